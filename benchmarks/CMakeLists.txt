@@ -1,0 +1,12 @@
+# ftmr_add_benchmark(NAME <exe> SOURCES <files...> LIBS <targets...>)
+function(ftmr_add_benchmark)
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark_main ftmr_warnings)
+  target_compile_definitions(${B_NAME} PRIVATE FTMR_DATA_DIR="${FTMR_DATA_DIR}")
+endfunction()
+
+file(GLOB _bm_lists RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(f ${_bm_lists})
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${f})
+endforeach()

@@ -1,0 +1,55 @@
+#pragma once
+// Multirotor description: rigid body + rotors. Sign conventions: core/conventions.hpp.
+#include <string>
+#include <vector>
+
+#include "ftmr/core/eigen_types.hpp"
+
+namespace ftmr {
+
+enum class Spin { kCW, kCCW };
+
+/// +1 for CW (reaction torque along +axis), -1 for CCW. See conventions.hpp.
+inline constexpr double spin_sign(Spin s) { return s == Spin::kCW ? 1.0 : -1.0; }
+
+/// One rotor, a plain aggregate (PX4 RotorGeometry-like).
+struct Rotor {
+  Vec3 position_B = Vec3::Zero();   ///< m, body frame (FLU, z up)
+  Vec3 axis_B = Vec3::UnitZ();      ///< unit thrust direction, body frame
+  Spin spin = Spin::kCW;
+  double thrust_coefficient = 1.0;  ///< N per command unit (T = k * u)
+  double moment_ratio = 0.0;        ///< m: |reaction torque| = moment_ratio * thrust
+  double command_min = 0.0;         ///< command units
+  double command_max = 1.0;         ///< command units
+};
+
+/// Rigid-body parameters (eq. (3) of Nam et al.).
+struct Body {
+  double mass = 1.0;                ///< kg
+  Mat3 inertia = Mat3::Identity();  ///< kg m^2, body frame about the CoM
+  double gravity = 9.81;            ///< m/s^2
+  double drag_translational = 0.0;  ///< k_t, N s/m (same on every axis)
+  double drag_yaw = 0.0;            ///< k_r, N m s/rad (yaw only)
+};
+
+struct Airframe {
+  std::string name;
+  std::string source;  ///< where the numbers come from
+  std::string notes;   ///< free text (estimates, caveats)
+  Body body;
+  std::vector<Rotor> rotors;
+
+  int num_rotors() const { return static_cast<int>(rotors.size()); }
+  /// Hover weight m*g in N.
+  double weight() const { return body.mass * body.gravity; }
+};
+
+/// Checks every physical condition (mass > 0, inertia SPD, finite numbers, unit axes,
+/// command_min < command_max, thrust_coefficient > 0, moment_ratio >= 0, 4 <= rotors <= kMaxRotors).
+/// Returns true if valid; otherwise false and a message naming the field in *why.
+bool is_valid(const Airframe& airframe, std::string* why);
+
+/// Mask with every rotor index < n set.
+RotorMask all_rotors(int n);
+
+}  // namespace ftmr

@@ -1,0 +1,35 @@
+#pragma once
+// TOML airframe files (data/airframes/*.toml). Format (units in brackets):
+//
+//   name = "..."            source = "..."      notes = "..." (optional)
+//   [body]           mass [kg], inertia = [Ixx, Iyy, Izz] or 3x3 rows [kg m^2],
+//                    gravity [m/s^2] (default 9.81), drag_translational [N s/m] (default 0),
+//                    drag_yaw [N m s/rad] (default 0)
+//   [rotor_default]  thrust_coefficient [N/command unit], moment_ratio [m],
+//                    command_min, command_max [command units]
+//   [[rotors]]       position = [x, y, z] [m, body FLU], axis = [ax, ay, az] (normalised on load),
+//                    spin = "cw" | "ccw", and any rotor_default key overridden per rotor
+//
+// Unknown keys are rejected. Every error names the file, the key (with line where known) and
+// the violated condition; a bad file never yields a half-built Airframe.
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "ftmr/core/airframe.hpp"
+
+namespace ftmr {
+
+/// Thrown for any malformed airframe description. what() = "<file>:<line>: <key>: <condition>".
+class AirframeError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Parses and validates TOML text. `source_name` is used in error messages (e.g. the path).
+Airframe parse_airframe(std::string_view toml_text, std::string_view source_name);
+
+/// Reads, parses and validates a file. Throws AirframeError (also for an unreadable file).
+Airframe load_airframe(const std::string& path);
+
+}  // namespace ftmr
