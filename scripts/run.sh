@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Command 1 of the README: set up (install packages, build) and run the main job on the shipped
+# presets. Writes the reports into ./out (each file written atomically) and prints a summary.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+B=${FTMR_BUILD_DIR:-build}
+OUT=${FTMR_OUT_DIR:-out}
+mkdir -p "$OUT"
+
+echo "== ftmr-report: effectiveness matrices and single-rotor-failure table of every preset -> $OUT/report.json" >&2
+"$B/apps/ftmr-report" --airframes data/airframes --out "$OUT/report.json"
+
+if [ -x "$B/apps/design-tilt-angle" ]; then
+  echo "== design-tilt-angle: hexacopter paper (Giribet et al. Example 2, q_max = 0.01 N m) -> $OUT/tilt/" >&2
+  "$B/apps/design-tilt-angle" --airframe data/airframes/hexacopter_paper.toml --qmax 0.01 \
+    --out "$OUT/tilt" --plot --json > "$OUT/tilt.json.tmp" && mv "$OUT/tilt.json.tmp" "$OUT/tilt.json"
+fi
+if [ -x "$B/apps/optimise-phiPE" ]; then
+  echo "== optimise-phiPE: quadrotor paper (Nam et al. Table 1, rotor 4 lost) -> $OUT/phipe/" >&2
+  "$B/apps/optimise-phiPE" --airframe data/airframes/quadrotor_paper.toml --failed-rotor 4 \
+    --out "$OUT/phipe" --plot --json > "$OUT/phipe.json.tmp" && mv "$OUT/phipe.json.tmp" "$OUT/phipe.json"
+fi
+echo "== done: results in $OUT/" >&2
+ls -1 "$OUT" >&2
