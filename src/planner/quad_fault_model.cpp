@@ -1,0 +1,135 @@
+#include "ftmr/planner/quad_fault_model.hpp"
+
+#include "ftmr/core/effectiveness.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ftmr {
+namespace {
+
+QuadFaultModelResult fail(QuadFaultModelStatus s, const std::string& msg) {
+  QuadFaultModelResult r;
+  r.status = s;
+  r.message = msg;
+  return r;
+}
+
+}  // namespace
+
+QuadFaultModelResult quad_fault_model(const Airframe& a, int failed_rotor) {
+  using S = QuadFaultModelStatus;
+  std::string why;
+  if (!is_valid(a, &why)) return fail(S::kNotSymmetricQuadrotor, "invalid airframe: " + why);
+  if (a.num_rotors() != 4) {
+    return fail(S::kNotSymmetricQuadrotor,
+                "rotors: expected 4 rotors, got " + std::to_string(a.num_rotors()));
+  }
+  if (failed_rotor < 0 || failed_rotor >= 4) {
+    return fail(S::kNoSuchRotor,
+                "failed_rotor: expected 0 <= index < 4, got " + std::to_string(failed_rotor));
+  }
+  const auto& R = a.rotors;
+  const Rotor& r0 = R[0];
+  // Identical rotors, vertical axes, coplanar hubs, zero minimum thrust.
+  double z_mean = 0, arm = 0;
+  for (const Rotor& r : R) {
+    z_mean += 0.25 * r.position_B.z();
+    arm += 0.25 * std::hypot(r.position_B.x(), r.position_B.y());
+  }
+  if (!(arm > 0)) return fail(S::kNotSymmetricQuadrotor, "rotors: zero arm length");
+  const double tol = 1e-6;
+  for (int i = 0; i < 4; ++i) {
+    const Rotor& r = R[static_cast<size_t>(i)];
+    const std::string at = "rotors[" + std::to_string(i) + "].";
+    if ((r.axis_B - Vec3::UnitZ()).norm() > tol)
+      return fail(S::kNotSymmetricQuadrotor, at + "axis: expected vertical (0,0,1)");
+    if (std::abs(r.position_B.z() - z_mean) > tol * arm)
+      return fail(S::kNotSymmetricQuadrotor, at + "position: rotor hubs must be coplanar");
+    if (std::abs(std::hypot(r.position_B.x(), r.position_B.y()) - arm) > tol * arm)
+      return fail(S::kNotSymmetricQuadrotor, at + "position: arm lengths must be equal");
+    if (std::abs(r.thrust_coefficient - r0.thrust_coefficient) > tol * r0.thrust_coefficient ||
+        std::abs(r.command_max - r0.command_max) > tol * std::abs(r0.command_max) ||
+        std::abs(r.moment_ratio - r0.moment_ratio) > tol * r0.moment_ratio)
+      return fail(S::kNotSymmetricQuadrotor,
+                  at + "thrust_coefficient/command_max/moment_ratio: must equal rotors[0]'s");
+    if (std::abs(r.command_min) > tol * std::abs(r.command_max))
+      return fail(S::kNotSymmetricQuadrotor, at + "command_min: expected 0 (zero minimum thrust)");
+    if (!(r.command_max > 0)) return fail(S::kNotSymmetricQuadrotor, at + "command_max: expected > 0");
+  }
+
+  // Paper frame: R4 (failed) on -y_P, so y_P = -d_failed, x_P = y_P x z.
+  const Vec3 d4 = arm_direction(R[static_cast<size_t>(failed_rotor)]);
+  const Vec3 yP = -d4;
+  const Vec3 xP = yP.cross(Vec3::UnitZ());
+  const double yaw_offset = std::atan2(xP.y(), xP.x());
+  // Expected paper-frame positions of R1..R4 (z ignored).
+  const Vec3 want[4] = {arm * xP, arm * yP, -arm * xP, -arm * yP};
+  std::array<int, 4> idx{{-1, -1, -1, -1}};
+  for (int k = 0; k < 4; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      Vec3 p = R[static_cast<size_t>(i)].position_B;
+      p.z() = 0;
+      if ((p - want[k]).norm() <= 1e-6 * arm) idx[static_cast<size_t>(k)] = i;
+    }
+    if (idx[static_cast<size_t>(k)] < 0)
+      return fail(S::kNotSymmetricQuadrotor,
+                  "rotors: positions are not at 90 deg spacing around the centre of mass (paper rotor R" +
+                      std::to_string(k + 1) + " missing)");
+  }
+  const Rotor& R1 = R[static_cast<size_t>(idx[0])];
+  const Rotor& R2 = R[static_cast<size_t>(idx[1])];
+  const Rotor& R3 = R[static_cast<size_t>(idx[2])];
+  const Rotor& R4 = R[static_cast<size_t>(idx[3])];
+  if (R1.spin != R3.spin || R2.spin != R4.spin || R1.spin == R2.spin)
+    return fail(S::kNotSymmetricQuadrotor, "rotors: spins must alternate (opposite rotors spin alike)");
+
+  // Inertia in P: I_P = R_PB I_B R_BP with R_BP = Rz(yaw_offset). Must be diagonal.
+  const Mat3 Rbp = Eigen::AngleAxisd(yaw_offset, Vec3::UnitZ()).toRotationMatrix();
+  const Mat3 Ip = Rbp.transpose() * a.body.inertia * Rbp;
+  const double off = std::max({std::abs(Ip(0, 1)), std::abs(Ip(0, 2)), std::abs(Ip(1, 2))});
+  if (off > 1e-9 * Ip.trace()) {
+    std::ostringstream s;
+    s << "body.inertia: expected diagonal in the paper frame (yaw offset " << yaw_offset
+      << " rad), largest product of inertia " << off << " kg m^2";
+    return fail(S::kNotSymmetricQuadrotor, s.str());
+  }
+
+  QuadFaultModelResult out;
+  QuadFaultModel& m = out.model;
+  m.m = a.body.mass;
+  m.g = a.body.gravity;
+  m.l = arm;
+  // Eq. (4): u_r = b (F1 - F2 + F3 - F4) with R1, R3 producing +z reaction torque. In ftmr's
+  // convention (conventions.hpp) rotor i gives s_i c_i T_i about +z, so b = s_R1 * c (signed:
+  // negative when the lost rotor spins CW; then r_PE < 0 and the PE orbit runs the other way).
+  m.b = spin_sign(R1.spin) * R1.moment_ratio;
+  m.Ix = Ip(0, 0);
+  m.Iy = Ip(1, 1);
+  m.Iz = Ip(2, 2);
+  m.kt = a.body.drag_translational;
+  m.kr = a.body.drag_yaw;
+  m.Fmax = r0.thrust_coefficient * r0.command_max;
+  m.airframe_rotor = idx;
+  m.yaw_offset = yaw_offset;
+  (void)R4;
+
+  if (!(m.kr > 0)) {
+    out.status = S::kCannotHover;
+    out.message = "body.drag_yaw: expected > 0 (without yaw drag the spin never settles: no periodic equilibrium)";
+  } else if (!(R1.moment_ratio > 0)) {
+    out.status = S::kCannotHover;
+    out.message = "rotors.moment_ratio: expected > 0 (the three-rotor periodic equilibrium needs a yaw torque)";
+  } else if (2.0 * m.Fmax < m.m * m.g) {
+    std::ostringstream s;
+    s << "cannot hover on three rotors: the two neighbours of the lost rotor need m g / 2 = "
+      << 0.5 * m.m * m.g << " N each, rotor limit F_max = " << m.Fmax << " N";
+    out.status = S::kCannotHover;
+    out.message = s.str();
+  }
+  return out;
+}
+
+}  // namespace ftmr
