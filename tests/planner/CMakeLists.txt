@@ -1,0 +1,6 @@
+ftmr_add_test(NAME test_planner
+  SOURCES
+    test_fixtures.cpp
+    quad_fault_model_test.cpp
+    periodic_equilibrium_test.cpp
+  LIBS ftmr::planner ftmr::sim)

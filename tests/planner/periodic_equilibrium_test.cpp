@@ -1,0 +1,166 @@
+// Periodic equilibrium, eqs. (18)-(21), Appendix B of Nam et al.; paper-notes items 2-4.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <complex>
+
+#include "ftmr/planner/periodic_equilibrium.hpp"
+#include "ftmr/sim/simulator.hpp"
+#include "test_fixtures.hpp"
+
+using namespace ftmr;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+
+// Eq. (21) exactly as printed (phi != 0 branch), used only as an independent cross-check.
+double r_eq21_printed(const QuadFaultModel& q, double phi) {
+  const double D = q.Iz - q.Iy, t = std::tan(phi);
+  return (-q.kr * q.l / q.b +
+          q.l * std::sqrt(std::pow(q.kr / q.b, 2) + 8 * q.m * q.g * D * t / (q.l * std::cos(phi)))) /
+         (4 * D * t);
+}
+}  // namespace
+
+TEST_CASE("PE yaw rates reproduce the authors' stored values (g = 9.81)", "[planner][pe]") {
+  // reference-implementation.md: r_PE for phi_PE = 0, 10, ..., 70 deg (authors' MATLAB data).
+  // They are r_PE (body yaw rate, eq. (21)), not psi_dot_PE; g = 9.81 reproduces all eight to
+  // 4 decimals (g = 9.80665 gives 4.1488 at phi = 0, which does not).
+  const double stored[8] = {4.1502, 4.1357, 4.2457, 4.4893, 4.8944, 5.5134, 6.4337, 7.7916};
+  const QuadFaultModel q = test::table1_model(9.81);
+  for (int k = 0; k < 8; ++k) {
+    INFO("phi_PE = " << 10 * k << " deg");
+    CHECK(std::abs(pe_yaw_rate(q, 10 * k * kDeg) - stored[k]) < 0.5e-4);
+  }
+  const QuadFaultModel q2 = test::table1_model(9.80665);
+  CHECK(std::abs(pe_yaw_rate(q2, 0) - stored[0]) > 0.5e-4);
+}
+
+TEST_CASE("r_PE: phi = 0 value, small-phi continuity, agreement with printed eq. (21)", "[planner][pe]") {
+  const QuadFaultModel q = test::table1_model();
+  const double r0 = q.b * q.m * q.g / q.kr;  // eq. (21), phi_PE = 0 branch
+  CHECK(pe_yaw_rate(q, 0.0) == Approx(r0).epsilon(1e-15));
+  // Small phi: the cancellation-free root must tend to b m g / k_r with error O(phi)
+  // (d r / d phi at 0 is finite), i.e. agree to machine precision for phi <= 1e-14.
+  for (double phi : {1e-16, 1e-15, 1e-14}) CHECK(std::abs(pe_yaw_rate(q, phi) - r0) <= 4e-15 * r0);
+  // Printed eq. (21) at moderate phi (no catastrophic cancellation there): same root.
+  for (double deg : {1.0, 5.0, 20.0, 40.0, 60.0})
+    CHECK(pe_yaw_rate(q, deg * kDeg) == Approx(r_eq21_printed(q, deg * kDeg)).epsilon(1e-12));
+  // ... whereas the printed form loses digits near 0 (why the rationalised form is used):
+  const double printed_err = std::abs(r_eq21_printed(q, 1e-9) - pe_yaw_rate(q, 1e-9)) / r0;
+  CHECK(printed_err > 1e-10);
+  // Root of (B.4): (2/l)(I_z - I_y) r^2 tan(phi) + (k_r/b) r - m g / cos(phi) = 0.
+  for (double deg : {0.0, 10.0, 30.0, 50.0}) {
+    const double phi = deg * kDeg, r = pe_yaw_rate(q, phi);
+    const double res = 2 / q.l * (q.Iz - q.Iy) * r * r * std::tan(phi) + q.kr / q.b * r - q.m * q.g / std::cos(phi);
+    CHECK(std::abs(res) < 1e-12 * q.m * q.g);
+  }
+  // Mirror image (b < 0, lost rotor spins CW): same magnitude, opposite sign.
+  QuadFaultModel qm = q;
+  qm.b = -q.b;
+  CHECK(pe_yaw_rate(qm, 30 * kDeg) == Approx(-pe_yaw_rate(q, 30 * kDeg)).epsilon(1e-15));
+}
+
+TEST_CASE("PE inputs and thrusts are consistent with eqs. (5), (6), (B.3)", "[planner][pe]") {
+  const QuadFaultModel q = test::table1_model();
+  for (double deg : {0.0, 15.0, 40.0, 60.0}) {
+    const PeriodicEquilibrium pe = periodic_equilibrium(q, deg * kDeg);
+    INFO(deg << " deg: " << pe.message);
+    REQUIRE(pe);
+    const double F1 = pe.F[0], F2 = pe.F[1], F3 = pe.F[2];
+    CHECK(F1 + F2 + F3 == Approx(pe.u_f).epsilon(1e-14));           // eq. (5) row 1
+    CHECK(q.l * F2 == Approx(pe.u_p).margin(1e-15));                // eq. (5) row 2
+    CHECK(q.l * (F3 - F1) == Approx(0).margin(1e-15));              // eq. (5) row 3, u_q = 0
+    CHECK(q.b * (F1 - F2 + F3) == Approx(pe.u_r).epsilon(1e-13));   // eq. (4) row 4, F4 = 0
+    CHECK(pe.u_r == Approx(q.kr * pe.r).epsilon(1e-12));            // (B.1) r_dot = 0
+    CHECK(pe.u_f == Approx(q.m * q.g / std::cos(deg * kDeg)));      // (B.3)
+    CHECK(pe.psi_dot == Approx(pe.r / std::cos(deg * kDeg)).epsilon(1e-14));  // eq. (20)
+    CHECK(pe.period == Approx(2 * M_PI / std::abs(pe.psi_dot)));    // eq. (19)
+    // Hand derivation (drag): |V| = m g tan(phi) / sqrt(k_t^2 + m^2 w^2), R = |V| / w; tends to
+    // eq. (19) as k_t -> 0 and is smaller by 1/sqrt(1 + (k_t/(m w))^2).
+    const double w = std::abs(pe.psi_dot), x = q.kt / (q.m * w);
+    CHECK(pe.radius_drag == Approx(pe.radius / std::sqrt(1 + x * x)).epsilon(1e-13));
+  }
+}
+
+TEST_CASE("Allowable phi_PE range: exact 0 <= F_i <= F_max vs eq. (29)", "[planner][pe]") {
+  const QuadFaultModel q = test::table1_model();
+  const PeRange rg = pe_phi_range(q);
+  REQUIRE(rg);
+  CHECK(rg.phi_min == 0);
+  // Eq. (29) line 1: acos(m g / (2 F_max)) = acos(1/2) = 60 deg for F_max = m g.
+  CHECK(rg.phi_max_paper == Approx(M_PI / 3).epsilon(1e-14));
+  // Exact end: F1 = F3 reaches F_max (code 11) at about 64.46 deg; independently re-check the
+  // constraint on both sides of the reported end.
+  CHECK(rg.limiting_constraint == 11);
+  CHECK(rg.connected);
+  CHECK(rg.phi_max > rg.phi_max_paper);
+  const PeriodicEquilibrium in = periodic_equilibrium(q, rg.phi_max - 1e-9);
+  const PeriodicEquilibrium out = periodic_equilibrium(q, rg.phi_max + 1e-9);
+  CHECK(in);
+  CHECK(out.status == PlanStatus::kInfeasible);
+  CHECK(in.F[0] == Approx(q.Fmax).epsilon(1e-7));
+  // Outside the range: status, not NaN.
+  CHECK(periodic_equilibrium(q, 70 * kDeg).status == PlanStatus::kInfeasible);   // F1 > F_max
+  CHECK(periodic_equilibrium(q, -5 * kDeg).status == PlanStatus::kInfeasible);   // F2 < 0
+  CHECK(periodic_equilibrium(q, NAN).status == PlanStatus::kInvalidInput);
+  CHECK(periodic_equilibrium(q, M_PI / 2).status == PlanStatus::kInvalidInput);
+  // Cannot hover on three rotors: 2 F_max < m g.
+  QuadFaultModel weak = q;
+  weak.Fmax = 0.45 * q.m * q.g;
+  CHECK(periodic_equilibrium(weak, 0.0).status == PlanStatus::kInfeasible);
+  CHECK(pe_phi_range(weak).status == PlanStatus::kInfeasible);
+}
+
+TEST_CASE("Open-loop simulation at the PE: constant attitude, circle of the drag-corrected radius",
+          "[planner][pe][sim]") {
+  // Independent computation: ftmr::sim (RK4 of eq. (3) with the full wrench from core's
+  // effectiveness matrix), rotor R4 failed, PE thrusts F1..F3 held constant.
+  const Airframe a = test::paper_quadrotor();
+  const QuadFaultModelResult qm = quad_fault_model(a, 3);
+  REQUIRE(qm);
+  const QuadFaultModel& q = qm.model;
+  const double phi = 40 * kDeg;
+  const PeriodicEquilibrium pe = periodic_equilibrium(q, phi);
+  REQUIRE(pe);
+  SimOptions so;
+  so.dt = 1e-3;
+  Simulator sim(a, so);
+  sim.inject_failure(rotor_bit(3), 0.0);
+  // Start on the steady orbit: psi = 0, z_dot = V = -i m g tan(phi) / (k_t + i m w) (complex
+  // notation z = x + i y, derivation in periodic_equilibrium.hpp), centre at z - V/(i w).
+  const double w = pe.psi_dot;
+  const std::complex<double> V = std::complex<double>(0, -q.m * q.g * std::tan(phi)) /
+                                 std::complex<double>(q.kt, q.m * w);
+  const std::complex<double> centre = -V / std::complex<double>(0, w);
+  State x = State::Zero();
+  x(kZ) = 3;
+  x(kVx) = V.real();
+  x(kVy) = V.imag();
+  x(kPhi) = phi;
+  x(kQ) = pe.q;
+  x(kR) = pe.r;
+  sim.reset(x, 0.0);
+  RotorVec u = RotorVec::Zero(4);
+  for (int k = 0; k < 3; ++k) u(q.airframe_rotor[static_cast<size_t>(k)]) = pe.F[static_cast<size_t>(k)];
+  double max_dphi = 0, max_dtheta = 0, max_dz = 0, rmin = 1e9, rmax = 0;
+  const int steps = static_cast<int>(std::round(2 * pe.period / so.dt));
+  for (int i = 0; i < steps; ++i) {
+    REQUIRE(sim.step(u));
+    const State& s = sim.state();
+    max_dphi = std::max(max_dphi, std::abs(s(kPhi) - phi));
+    max_dtheta = std::max(max_dtheta, std::abs(s(kTheta)));
+    max_dz = std::max(max_dz, std::abs(s(kZ) - 3));
+    const double rad = std::abs(std::complex<double>(s(kX), s(kY)) - centre);
+    rmin = std::min(rmin, rad);
+    rmax = std::max(rmax, rad);
+  }
+  CHECK(max_dphi < 1e-8);
+  CHECK(max_dtheta < 1e-8);
+  CHECK(max_dz < 1e-8);
+  CHECK(rmin == Approx(pe.radius_drag).epsilon(1e-7));
+  CHECK(rmax == Approx(pe.radius_drag).epsilon(1e-7));
+  // Eq. (19) (no drag) is off by the predicted ~0.19 % (paper-notes item 3): resolved here.
+  CHECK(std::abs(rmax - pe.radius) > 1e-3 * pe.radius);
+  // Period: yaw advances by psi_dot per second.
+  CHECK(sim.state()(kPsi) == Approx(w * steps * so.dt).epsilon(1e-8));
+}
