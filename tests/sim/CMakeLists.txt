@@ -1,0 +1,3 @@
+ftmr_add_test(NAME test_sim
+  SOURCES dynamics_test.cpp simulator_test.cpp recorder_test.cpp alloc_counter.cpp
+  LIBS ftmr::sim)
