@@ -44,11 +44,10 @@ PlantParams::PlantParams(const Body& body)
   inertia_inverse_ = inertia_.inverse();
 }
 
-Mat3 rotation_WB(double phi, double theta, double psi) noexcept {
-  // Eq. (1) of Nam et al., entry by entry.
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double cp = std::cos(psi), sp = std::sin(psi);
+namespace {
+
+// Eq. (1) of Nam et al., entry by entry, from precomputed sines/cosines.
+Mat3 rotation_from_trig(double cf, double sf, double ct, double st, double cp, double sp) noexcept {
   Mat3 R;
   R << ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,  //
       ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,   //
@@ -56,10 +55,9 @@ Mat3 rotation_WB(double phi, double theta, double psi) noexcept {
   return R;
 }
 
-Mat3 euler_rate_matrix(double phi, double theta) noexcept {
-  // Eq. (2) of Nam et al.
-  const double cf = std::cos(phi), sf = std::sin(phi);
-  const double ct = std::cos(theta), tt = std::tan(theta);
+// Eq. (2) of Nam et al.
+Mat3 euler_rate_from_trig(double cf, double sf, double ct, double st) noexcept {
+  const double tt = st / ct;
   Mat3 E;
   E << 1.0, sf * tt, cf * tt,  //
       0.0, cf, -sf,            //
@@ -67,8 +65,21 @@ Mat3 euler_rate_matrix(double phi, double theta) noexcept {
   return E;
 }
 
+}  // namespace
+
+Mat3 rotation_WB(double phi, double theta, double psi) noexcept {
+  return rotation_from_trig(std::cos(phi), std::sin(phi), std::cos(theta), std::sin(theta), std::cos(psi),
+                            std::sin(psi));
+}
+
+Mat3 euler_rate_matrix(double phi, double theta) noexcept {
+  return euler_rate_from_trig(std::cos(phi), std::sin(phi), std::cos(theta), std::sin(theta));
+}
+
 State derivative(const PlantParams& plant, const State& x, const Vec6& wrench_B) noexcept {
-  const double phi = x(kPhi), theta = x(kTheta), psi = x(kPsi);
+  const double cf = std::cos(x(kPhi)), sf = std::sin(x(kPhi));
+  const double ct = std::cos(x(kTheta)), st = std::sin(x(kTheta));
+  const double cp = std::cos(x(kPsi)), sp = std::sin(x(kPsi));
   const Vec3 v = x.segment<3>(kVx);
   const Vec3 w = x.segment<3>(kP);
   const Vec3 tau_B = wrench_B.head<3>();
@@ -77,11 +88,11 @@ State derivative(const PlantParams& plant, const State& x, const Vec6& wrench_B)
   State dx;
   dx.segment<3>(kX) = v;
   // m dv/dt = R_WB f_B - m g e_z - k_t v   (eq. (3))
-  Vec3 a = (rotation_WB(phi, theta, psi) * f_B - plant.drag_translational() * v) / plant.mass();
+  Vec3 a = (rotation_from_trig(cf, sf, ct, st, cp, sp) * f_B - plant.drag_translational() * v) / plant.mass();
   a.z() -= plant.gravity();
   dx.segment<3>(kVx) = a;
   // Euler kinematics, eq. (2)
-  dx.segment<3>(kPhi) = euler_rate_matrix(phi, theta) * w;
+  dx.segment<3>(kPhi) = euler_rate_from_trig(cf, sf, ct, st) * w;
   // I dw/dt = tau - w x I w - [0 0 k_r r]
   const Mat3& I = plant.inertia();
   Vec3 rhs = tau_B - w.cross(I * w);
