@@ -38,7 +38,7 @@ TEST_CASE("Recorder: CSV header names and units", "[sim][recorder]") {
   CHECK(h.back() == "excess");
 }
 
-TEST_CASE("Recorder: records without allocating within capacity; CSV round trip", "[sim][recorder]") {
+TEST_CASE("Recorder: records without allocating within capacity, CSV round trip", "[sim][recorder]") {
   const Airframe a = test::paper_quadrotor();
   Simulator sim(a);
   State x0 = State::Zero();

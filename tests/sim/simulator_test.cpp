@@ -7,6 +7,7 @@
 
 #include "alloc_counter.hpp"
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/core/effectiveness.hpp"
 #include "ftmr/sim/simulator.hpp"
 #include "sim_test_airframes.hpp"
 
@@ -90,6 +91,29 @@ TEST_CASE("quadrotor preset file equals the Table 1 factory and hovers", "[sim][
   const RotorVec u = constant(4, a.weight() / 4);
   for (int k = 0; k < 5000; ++k) REQUIRE(sa.step(u));
   CHECK((sa.state() - hover_state(3.0)).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("hexacopter preset, upright and uniformly tilted, hovers with equal commands", "[sim][simulator]") {
+  // Rotor i at l d_i (d_i at 60 i deg), axis a_i = -cos(th) d_i + sin(th) z (conventions.hpp).
+  // Equal thrusts T: sum a_i = 6 sin(th) z (sum d_i = 0); sum p_i x a_i = l sin(th) (sum d_i) x z = 0;
+  // reaction torques sum_i s_i c T a_i = -c T cos(th) sum_i s_i d_i + c T sin(th) (sum_i s_i) z = 0
+  // (alternating s_i: d_0 + d_120 + d_240 = d_60 + d_180 + d_300 = 0). So u = m g/(6 k_f sin th) hovers.
+  const std::string path = std::string(FTMR_DATA_DIR) + "/airframes/hexacopter_paper.toml";
+  if (!std::filesystem::exists(path)) {
+    WARN("skipped: " << path << " does not exist yet");
+    return;
+  }
+  const Airframe upright = load_airframe(path);
+  for (double th : {M_PI / 2, 73.0 * M_PI / 180.0}) {
+    const Airframe a = with_uniform_tilt(upright, th);
+    Simulator sim(a);
+    sim.reset(hover_state(5.0));
+    const RotorVec u = constant(6, a.weight() / (6 * a.rotors[0].thrust_coefficient * std::sin(th)));
+    for (int k = 0; k < 5000; ++k) REQUIRE(sim.step(u));
+    INFO("theta = " << th);
+    CHECK((sim.state() - hover_state(5.0)).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(sim.last_excess() == 0.0);
+  }
 }
 
 TEST_CASE("failure injection: rotor applies 0 from t_fail on, not before", "[sim][simulator]") {
