@@ -257,6 +257,70 @@ TEST_CASE("torque-free rotation with non-diagonal inertia conserves angular mome
   CHECK(energy(s) == Approx(E0).epsilon(1e-10));
 }
 
+TEST_CASE("Euler-angle model agrees with an independent quaternion integrator", "[sim][dynamics]") {
+  // Independent model: q_dot = q (0, w/2) (unit quaternion of R_WB), I w_dot = tau - w x I w,
+  // m v_dot = R(q) f_B - m g e_z - k_t v, integrated by its own RK4 at a fine step. The Euler
+  // model (eq. (1)-(3) generalised) must give the same R_WB, position and rates.
+  Body b = nondiagonal_body();
+  b.drag_translational = 0.3;
+  const PlantParams plant(b);
+  Vec6 wr;
+  wr << 0.003, -0.002, 0.001, 0.4, -0.6, 15.5;
+  State x0 = State::Zero();
+  x0(kPhi) = 0.2;
+  x0(kTheta) = -0.1;
+  x0(kPsi) = 0.5;
+  x0(kP) = 0.4;
+  x0(kQ) = 0.2;
+  x0(kR) = 1.5;
+  using Q = Eigen::Quaterniond;
+  struct Y {
+    Q q;
+    Vec3 p, v, w;
+  };
+  auto f = [&](const Y& y) {
+    Y d;
+    const Q wq(0, 0.5 * y.w.x(), 0.5 * y.w.y(), 0.5 * y.w.z());
+    d.q.coeffs() = (y.q * wq).coeffs();
+    d.p = y.v;
+    d.v = (y.q.normalized().toRotationMatrix() * wr.tail<3>() - b.drag_translational * y.v) / b.mass -
+          Vec3(0, 0, b.gravity);
+    d.w = b.inertia.inverse() * (wr.head<3>() - y.w.cross(b.inertia * y.w));
+    return d;
+  };
+  auto axpy = [](const Y& y, double h, const Y& d) {
+    Y o;
+    o.q.coeffs() = y.q.coeffs() + h * d.q.coeffs();
+    o.p = y.p + h * d.p;
+    o.v = y.v + h * d.v;
+    o.w = y.w + h * d.w;
+    return o;
+  };
+  Y y;
+  y.q = Q(rotation_WB(x0(kPhi), x0(kTheta), x0(kPsi)));
+  y.p = x0.segment<3>(kX);
+  y.v = x0.segment<3>(kVx);
+  y.w = x0.segment<3>(kP);
+  const double h = 1e-4;
+  for (int k = 0; k < 15000; ++k) {
+    const Y k1 = f(y), k2 = f(axpy(y, h / 2, k1)), k3 = f(axpy(y, h / 2, k2)), k4 = f(axpy(y, h, k3));
+    y.q.coeffs() += (h / 6) * (k1.q.coeffs() + 2 * k2.q.coeffs() + 2 * k3.q.coeffs() + k4.q.coeffs());
+    y.q.normalize();
+    y.p += (h / 6) * (k1.p + 2 * k2.p + 2 * k3.p + k4.p);
+    y.v += (h / 6) * (k1.v + 2 * k2.v + 2 * k3.v + k4.v);
+    y.w += (h / 6) * (k1.w + 2 * k2.w + 2 * k3.w + k4.w);
+  }
+  State x = x0;
+  for (int k = 0; k < 1500; ++k) x = rk4_step(plant, x, wr, 1e-3);
+  REQUIRE(std::abs(x(kTheta)) < 1.2);
+  const Mat3 R = rotation_WB(x(kPhi), x(kTheta), x(kPsi));
+  CHECK((R - y.q.toRotationMatrix()).cwiseAbs().maxCoeff() < 1e-8);
+  CHECK((x.segment<3>(kX) - y.p).norm() < 1e-8);
+  CHECK((x.segment<3>(kVx) - y.v).norm() < 1e-8);
+  CHECK((x.segment<3>(kP) - y.w).norm() < 1e-8);
+  CHECK((y.q.toRotationMatrix() - rotation_WB(x0(kPhi), x0(kTheta), x0(kPsi))).norm() > 0.5);  // it rotated
+}
+
 TEST_CASE("PlantParams validates the body", "[sim][dynamics]") {
   Body b = test::paper_quadrotor().body;
   const PlantParams p(b);

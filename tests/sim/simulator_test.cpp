@@ -165,6 +165,40 @@ TEST_CASE("failure injection: rotor applies 0 from t_fail on, not before", "[sim
   CHECK_THROWS_WITH(sim.inject_failure(rotor_bit(0), std::nan("")), Catch::Contains("t_fail"));
 }
 
+TEST_CASE("failure between step times takes effect at the next step start", "[sim][simulator]") {
+  // Rule (simulator.hpp): failed during a step starting at t iff t >= t_fail (- 1e-9 dt).
+  const Airframe a = test::paper_quadrotor();
+  Simulator sim(a);
+  sim.inject_failure(rotor_bit(1), 0.0104);
+  const RotorVec u = constant(4, 1.0);
+  for (int k = 0; k < 11; ++k) REQUIRE(sim.step(u));  // steps starting at 0 ... 0.010 s
+  CHECK(sim.last_applied()(1) == 1.0);
+  REQUIRE(sim.step(u));  // starts at 0.011 s > 0.0104 s
+  CHECK(sim.last_applied()(1) == 0.0);
+}
+
+TEST_CASE("three-rotor level spin converges to the stored r_PE at phi_PE = 0", "[sim][simulator]") {
+  // R4 failed, F1 = F3 = m g/2, F2 = 0: eq. (4) gives u_f = m g, u_p = l F2 = 0,
+  // u_q = l(F3 - F1) = 0, u_r = b(F1 - F2 + F3) = b m g. Eq. (3) from rest: level hover with
+  // r(t) = (b m g/k_r)(1 - e^{-k_r t/I_z}). The authors' stored PE yaw rate for phi_PE = 0 is
+  // 4.1502 rad/s (reference-implementation.md), = b m g / k_r.
+  const Airframe a = test::paper_quadrotor();
+  Simulator sim(a);
+  sim.reset(hover_state(3.0));
+  sim.inject_failure(rotor_bit(3), 0.0);
+  RotorVec u(4);
+  u << a.weight() / 2, 0.0, a.weight() / 2, a.weight() / 2;  // rotor 4 command ignored (failed)
+  for (int k = 0; k < 10000; ++k) REQUIRE(sim.step(u));
+  const double b = 6.6e-3, kr = a.body.drag_yaw, Iz = a.body.inertia(2, 2);
+  const double r_closed = (b * a.weight() / kr) * (1 - std::exp(-kr * 10.0 / Iz));
+  CHECK(sim.state()(kR) == Approx(r_closed).epsilon(1e-10));
+  CHECK(sim.state()(kR) == Approx(4.1502).margin(1e-4));
+  CHECK(sim.state().head<6>().norm() == Approx(3.0).epsilon(1e-12));  // z = 3, everything else 0
+  CHECK(sim.state().segment<2>(kPhi).norm() < 1e-12);
+  CHECK(sim.state().segment<2>(kP).norm() < 1e-12);
+  CHECK(sim.last_excess() == 0.0);
+}
+
 TEST_CASE("clipping and saturation excess bookkeeping", "[sim][simulator]") {
   const Airframe a = test::paper_quadrotor();
   const double Fmax = a.weight();  // command_max = m g (factory)
