@@ -1,0 +1,131 @@
+#pragma once
+// Attitude Stabilizing Motion Planner (ASMP), Nam et al. Section 4.1, eqs. (24)-(29),
+// Propositions 1-2, Lemma 2, Appendices C-E, with paper-notes items 5-7.
+//
+// Reference: theta_a = 0, z_d = z(t0), and the quintic (25)
+//   phi_a(t) = sum_k a_k tau^k, tau = t - t0 in [0, T],
+// with the full boundary conditions (26): phi_a(0) = phi0, phi_a'(0) = phi_dot0,
+// phi_a''(0) = phi_ddot0, phi_a(T) = phi_PE, phi_a'(T) = phi_a''(T) = 0 (coefficients (27)).
+// Outside [t0, t0 + T] the reference is held: phi0-side values are not extrapolated; for
+// t > t0 + T it is phi_PE at rest.
+#include <array>
+
+#include "ftmr/planner/periodic_equilibrium.hpp"
+#include "ftmr/planner/reference.hpp"
+
+namespace ftmr {
+
+/// Roll state at the start of the ASMP (rad, rad/s, rad/s^2).
+struct RollInitial {
+  double phi = 0, phi_dot = 0, phi_ddot = 0;
+};
+
+/// Quintic roll trajectory of eq. (25)/(27).
+struct AsmpTrajectory {
+  double t0 = 0;      ///< s, start time
+  double T = 1;       ///< s, horizon T^A (> 0)
+  double phi_pe = 0;  ///< rad, target phi_PE
+  std::array<double, 6> a{{0, 0, 0, 0, 0, 0}};  ///< a_0..a_5 of eq. (25), in rad/s^k
+
+  /// phi_a, phi_a', phi_a'' at time t (s); t < t0 gives the t0 values, t > t0 + T gives
+  /// (phi_PE, 0, 0). No allocation, no exceptions.
+  void eval(double t, double* phi, double* phi_dot, double* phi_ddot) const noexcept;
+  /// Full reference: roll from eval(), theta = 0, z = z_d (constant altitude).
+  AttitudeReference reference(double t, double z_d) const noexcept;
+};
+
+/// Coefficients (27) for horizon T > 0 (s). Not validated (T <= 0 gives non-finite values:
+/// callers check T). noexcept, allocation free.
+AsmpTrajectory make_asmp(double t0, double T, const RollInitial& init, double phi_pe) noexcept;
+
+/// Critical times of Definition 1 (28), relative to t0 (s), found in closed form for any
+/// initial rate/acceleration (paper-notes item 6): phi_a'' is a cubic in tau, so
+///   t_c1 = argmax phi_a'' and t_c3 = argmin phi_a'' over [0, T] (endpoints or roots of the
+///   quadratic phi_a'''), t_c2 = first zero of phi_a'' in (0, T) where it turns negative
+///   (closed-form cubic roots); t_c2 = 0 if phi_a''(0) < 0 already, t_c2 = T if phi_a'' never
+///   turns negative.
+/// For a rest-to-rest quintic these are (3 - sqrt 3) T/6, T/2, (3 + sqrt 3) T/6 (Appendix E).
+struct CriticalTimes {
+  double tc1 = 0, tc2 = 0, tc3 = 0;       ///< s from t0
+  double ddphi_max = 0, ddphi_min = 0;    ///< rad/s^2, phi_a''(tc1), phi_a''(tc3)
+};
+CriticalTimes critical_times(const AsmpTrajectory& traj) noexcept;
+
+/// Result of the Proposition 2 / eq. (29) test.
+struct [[nodiscard]] AsmpFeasibility {
+  PlanStatus status = PlanStatus::kInvalidInput;
+  const char* message = "";
+  CriticalTimes tc;
+  double phi_max = 0, phi_min = 0;  ///< rad, extrema of phi_a over [t0, t0 + T]
+  double u_r_max = 0, u_r_min = 0;  ///< N m, bar u_r, underline u_r of Lemma 2 (|b| used)
+  double u_p_max = 0;               ///< N m, bar u_p of Lemma 2
+  double r_max = 0;                 ///< rad/s, sup of bar r(t) (aligned with sign(b))
+  double r_low_tc2 = 0;             ///< rad/s, underline r at t_c2, clamped at 0 (item 6)
+  /// Left-hand sides of the three lines of (29) and their limits (feasible iff all hold):
+  double line1 = 0, line1_limit = 0;  ///< phi_max <= acos(m g / (2 F_max))
+  double line2 = 0, line2_limit = 0;  ///< I_x((I_z-I_y)/I_x r_max^2 tan(phi_max) + phi''(tc1)) <= l F_max
+  double line3 = 0;                   ///< (I_z-I_y)/I_x r_low^2 tan(phi_min after tc2) + phi''(tc3) >= 0
+  explicit operator bool() const noexcept { return status == PlanStatus::kOk; }
+};
+
+/// Certified feasibility of `traj` per Lemma 2 / Proposition 2 (eq. (29)), generalised as
+/// follows (each reduces to the printed formula for a rest-to-rest quintic from r(t0) = 0,
+/// 0 <= phi0 <= phi_PE):
+///  * yaw-rate bounds solve (D.1) from the actual initial yaw rate r0 (rad/s):
+///      r(t) bounds = u/k_r + (r0 - u/k_r) exp(-k_r (t - t0)/I_z), u = bar u_r or underline u_r;
+///  * max|phi_a|, min|phi_a| and max phi_a are the true extrema of the quintic (not phi_PE);
+///  * a negative lower bound on r is clamped at 0 before squaring (item 6);
+///  * line 3 uses min over [t_c2, T] of underline r^2 and of tan(phi_a), and if phi_a < 0
+///    before t_c2 also requires (I_z-I_y)/I_x r_max^2 tan(min phi_a) + min phi_a'' >= 0 there.
+/// Status kOk if all lines hold, kInfeasible (message names the line) otherwise.
+AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& traj,
+                                 double r0) noexcept;
+
+/// Minimal horizon T^A.
+struct [[nodiscard]] AsmpHorizon {
+  PlanStatus status = PlanStatus::kInvalidInput;
+  const char* message = "";
+  double T = 0;  ///< s, minimal horizon (valid if status == kOk), to within `tol`
+  explicit operator bool() const noexcept { return status == PlanStatus::kOk; }
+};
+
+/// Options of the horizon searches.
+struct HorizonSearch {
+  double T_min = 0.05;  ///< s, shortest horizon tried (> 0)
+  double T_max = 30.0;  ///< s, longest horizon tried (> T_min)
+  int grid = 120;       ///< geometric grid points between T_min and T_max (>= 2)
+  double tol = 1e-4;    ///< s, bisection tolerance on T (> 0)
+};
+
+/// Minimal certified horizon: smallest T (on the geometric grid, then bisected to `tol`
+/// between the last infeasible and the first feasible grid point) with asmp_feasibility() ok.
+/// kInfeasible if no T in [T_min, T_max] is certified. Not real time (~100 us).
+AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
+                                      double phi_pe, double r0,
+                                      const HorizonSearch& search = HorizonSearch{}) noexcept;
+
+/// Inverse dynamics of the reference alone (paper-notes item 7): the input the NDI law (12)
+/// needs to track (phi_a, theta = 0, z const) with zero tracking error, mapped to rotor thrusts
+/// by eq. (5). With theta = theta' = theta'' = 0: p = phi_a', q = r tan(phi_a),
+///   u_f = m g / cos(phi_a),  u_p = I_x phi_a'' + (I_z - I_y) r^2 tan(phi_a),
+///   u_q = I_y q' + (I_x - I_z) p r,  q' = (r' sin(phi) + r phi' / cos(phi)) / cos(phi),
+///   r' = (-k_r r + b (u_f - 2 u_p / l)) / I_z   (integrated by RK4 from r0 with step dt),
+///   F2 = u_p / l,  F1 = (u_f - F2 - u_q / l)/2,  F3 = (u_f - F2 + u_q / l)/2.
+struct [[nodiscard]] InverseDynamicsCheck {
+  bool within_limits = true;   ///< 0 <= F_i <= F_max over [t0, t0 + T]
+  double first_violation = 0;  ///< s from t0 of the first violation (if any)
+  double max_excess = 0;       ///< N, largest max(0, -F_i, F_i - F_max)
+  double r_end = 0;            ///< rad/s, yaw rate at t0 + T
+};
+InverseDynamicsCheck asmp_inverse_dynamics(const QuadFaultModel& q, const AsmpTrajectory& traj,
+                                           double r0, double dt = 1e-3) noexcept;
+
+/// Smallest horizon (same search as minimal_certified_horizon) for which the inverse dynamics
+/// of the reference stays within 0 <= F_i <= F_max: the horizon at which an NDI-tracked ASMP
+/// reference first leaves U, the non-conservative counterpart of eq. (29).
+AsmpHorizon minimal_inverse_dynamics_horizon(const QuadFaultModel& q, double t0,
+                                             const RollInitial& init, double phi_pe, double r0,
+                                             const HorizonSearch& search = HorizonSearch{},
+                                             double dt = 1e-3) noexcept;
+
+}  // namespace ftmr
