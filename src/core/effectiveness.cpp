@@ -1,5 +1,6 @@
 #include "ftmr/core/effectiveness.hpp"
 
+#include <Eigen/Geometry>  // Vec3::cross (declared in Core, defined in Geometry)
 #include <cmath>
 #include <stdexcept>
 

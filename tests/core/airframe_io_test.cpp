@@ -1,0 +1,252 @@
+// Tests of the TOML airframe loader (core/airframe_io.hpp): shipped presets, a corpus of malformed
+// files (one violated condition each), and format details.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "ftmr/core/airframe_io.hpp"
+
+namespace fs = std::filesystem;
+using namespace ftmr;
+
+namespace {
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// 1-based line of the first occurrence of `marker` in `text` (0 if absent).
+int line_of(const std::string& text, const std::string& marker) {
+  const auto pos = text.find(marker);
+  if (pos == std::string::npos) return 0;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    (void)load_airframe(path);
+  } catch (const AirframeError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kMinimal = R"(name = "t"
+source = "test"
+[body]
+mass = 2
+inertia = [[0.01, 0.0, 0.001], [0.0, 0.02, 0.0], [0.001, 0.0, 0.03]]
+[rotor_default]
+thrust_coefficient = 1.5
+moment_ratio = 0.02
+command_min = 0
+command_max = 10
+[[rotors]]
+position = [0.2, 0.0, 0.0]
+axis = [0.0, 0.0, 2.0]
+spin = "cw"
+[[rotors]]
+position = [0.0, 0.2, 0.0]
+axis = [1.0, 0.0, 1.0]
+spin = "ccw"
+thrust_coefficient = 3.0
+command_max = 4.0
+[[rotors]]
+position = [-0.2, 0.0, 0.0]
+spin = "cw"
+[[rotors]]
+position = [0.0, -0.2, 0.0]
+spin = "ccw"
+)";
+
+}  // namespace
+
+TEST_CASE("every shipped preset loads and passes is_valid", "[airframe_io][presets]") {
+  const fs::path dir = fs::path(FTMR_DATA_DIR) / "airframes";
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    ++count;
+    INFO(e.path().string());
+    Airframe a;
+    REQUIRE_NOTHROW(a = load_airframe(e.path().string()));
+    std::string why;
+    CHECK(is_valid(a, &why));
+    CHECK(why.empty());
+    // Convention of the data folder: name = file stem; source and notes are mandatory there.
+    CHECK(a.name == e.path().stem().string());
+    CHECK(!a.source.empty());
+    CHECK(!a.notes.empty());
+  }
+  // 2 paper presets + 5 vehicles (crazyflie2x, px4_iris, rotors_hummingbird, rotors_firefly, mrs_f450).
+  CHECK(count >= 7);
+}
+
+TEST_CASE("quadrotor preset holds Nam et al. Table 1", "[airframe_io][presets]") {
+  const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
+  // Table 1: m, g, I_x, I_y, I_z, b, k_t, k_r; F_max = m g (authors' code; Table 1 prints 12.58).
+  CHECK(a.body.mass == 1.282);
+  CHECK(a.body.gravity == 9.81);
+  CHECK(a.body.inertia == Vec3(4.856e-3, 4.856e-3, 8.801e-3).asDiagonal().toDenseMatrix());
+  CHECK(a.body.drag_translational == 0.5);
+  CHECK(a.body.drag_yaw == 0.02);
+  REQUIRE(a.num_rotors() == 4);
+  for (const Rotor& r : a.rotors) {
+    CHECK(r.moment_ratio == 6.6e-3);
+    CHECK(r.command_max == Approx(1.282 * 9.81).epsilon(1e-15));
+    CHECK(std::abs(r.command_max - 12.58) < 0.005);  // rounds to the printed 12.58
+    CHECK(r.position_B.norm() == Approx(0.1));        // l = 0.1
+  }
+}
+
+TEST_CASE("hexacopter preset holds Giribet et al. Table I", "[airframe_io][presets]") {
+  const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/hexacopter_paper.toml");
+  CHECK(a.body.mass == 1.4);
+  CHECK(a.body.inertia.diagonal() == Vec3(0.06, 0.06, 0.12));
+  REQUIRE(a.num_rotors() == 6);
+  for (int i = 0; i < 6; ++i) {
+    const Rotor& r = a.rotors[static_cast<size_t>(i)];
+    const double alpha = i * M_PI / 3;  // alpha_i = (i-1) pi/3, Sec. III-A
+    CHECK((r.position_B - 0.275 * Vec3(std::cos(alpha), std::sin(alpha), 0)).norm() < 1e-15);
+    CHECK(r.thrust_coefficient == 0.0667);                                       // k_f
+    CHECK(r.thrust_coefficient * r.moment_ratio == Approx(0.0346).epsilon(1e-15));  // k_t
+    CHECK(r.spin == (i % 2 == 0 ? Spin::kCW : Spin::kCCW));  // J = diag(+1,-1,...), eq. (2)
+  }
+}
+
+TEST_CASE("malformed airframe corpus: each file is rejected with file, key, line and condition",
+          "[airframe_io][bad]") {
+  struct Expect {
+    std::string key;        // key path that must appear in the message
+    std::string condition;  // text of the violated condition
+    std::string marker;     // the message's line is the first line containing this text
+  };
+  // Each file differs from tests/core/good_control.toml by one defect (generated from it).
+  const std::map<std::string, Expect> expected = {
+      {"negative_mass.toml", {"body.mass", "must be > 0", "mass = -1.0"}},
+      {"zero_mass.toml", {"body.mass", "must be > 0", "mass = 0"}},
+      {"nan_mass.toml", {"body.mass", "finite", "mass = nan"}},
+      {"wrong_type_mass.toml", {"body.mass", "expected a number, got string", "mass = \"1.0\""}},
+      {"missing_mass.toml", {"body.mass", "required key is missing", "[body]"}},
+      {"non_spd_inertia_diag.toml", {"body.inertia", "positive definite", "inertia ="}},
+      {"non_spd_inertia_3x3.toml", {"body.inertia", "positive definite", "inertia ="}},
+      {"asymmetric_inertia.toml", {"body.inertia", "must be symmetric", "inertia ="}},
+      {"inertia_two_elements.toml", {"body.inertia", "array of 3 elements, got 2", "inertia ="}},
+      {"inf_inertia.toml", {"body.inertia[1]", "finite", "inertia ="}},
+      {"zero_axis.toml", {"rotors[0].axis", "must be non-zero", "axis = [0.0, 0.0, 0.0]"}},
+      {"command_min_equals_max.toml", {"rotors[0].command_min", "command_min < command_max", "command_min ="}},
+      {"command_min_above_max.toml", {"rotors[0].command_min", "command_min < command_max", "command_min ="}},
+      {"bad_spin.toml", {"rotors[0].spin", "expected \"cw\" or \"ccw\", got \"clockwise\"", "spin = \"clockwise\""}},
+      {"three_rotors.toml", {"rotors", "at least 4 rotors required, got 3", "[[rotors]]"}},
+      {"thirteen_rotors.toml", {"rotors", "at most 12 rotors supported, got 13", "[[rotors]]"}},
+      {"zero_thrust_coefficient.toml", {"rotor_default.thrust_coefficient", "must be > 0", "thrust_coefficient ="}},
+      {"negative_moment_ratio.toml", {"rotor_default.moment_ratio", "must be >= 0", "moment_ratio ="}},
+      {"unknown_key_top.toml", {"colour", "unknown key", "colour ="}},
+      {"unknown_key_body.toml", {"body.massive", "unknown key", "massive ="}},
+      {"unknown_key_rotor.toml", {"rotors[3].propeller", "unknown key", "propeller ="}},
+      {"missing_command_max.toml", {"rotors[0].command_max", "required key is missing", "[[rotors]]"}},
+      {"wrong_type_position.toml", {"rotors[0].position", "expected an array, got float", "position = 0.2"}},
+      {"missing_name.toml", {"name", "required key is missing", ""}},
+      {"syntax_error.toml", {"TOML syntax error", "", ""}},
+  };
+  const fs::path dir = fs::path(FTMR_TEST_DIR) / "bad_airframes";
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    ++files;
+    const std::string name = e.path().filename().string();
+    INFO(name);
+    const auto it = expected.find(name);
+    REQUIRE(it != expected.end());  // every corpus file has a stated expectation
+    const std::string path = e.path().string();
+    const std::string msg = load_error(path);
+    INFO(msg);
+    REQUIRE(!msg.empty());                               // AirframeError was thrown
+    CHECK(msg.rfind(path, 0) == 0);                      // names the file (first)
+    CHECK(msg.find(": " + it->second.key) != std::string::npos);
+    CHECK(msg.find(it->second.condition) != std::string::npos);
+    if (!it->second.marker.empty()) {
+      const int line = line_of(read_text(e.path()), it->second.marker);
+      REQUIRE(line > 0);
+      CHECK(msg.rfind(path + ":" + std::to_string(line) + ":", 0) == 0);
+    }
+  }
+  CHECK(files == static_cast<int>(expected.size()));
+  CHECK(files >= 12);
+}
+
+TEST_CASE("syntax errors report line and column", "[airframe_io][bad]") {
+  // syntax_error.toml: the array opened on line 6 is never closed; toml++ detects it on the
+  // following non-empty line (8, "[rotor_default]"), column 1.
+  const std::string path = std::string(FTMR_TEST_DIR) + "/bad_airframes/syntax_error.toml";
+  const std::string msg = load_error(path);
+  INFO(msg);
+  CHECK(msg.rfind(path + ":8:1: TOML syntax error", 0) == 0);
+}
+
+TEST_CASE("control file of the corpus loads", "[airframe_io]") {
+  // good_control.toml is negative_mass.toml with mass = 1.0: the corpus defects are isolated.
+  const Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
+  CHECK(a.num_rotors() == 4);
+  CHECK(a.body.mass == 1.0);
+}
+
+TEST_CASE("format details: 3x3 inertia, axis normalisation, overrides, integers", "[airframe_io]") {
+  const Airframe a = parse_airframe(kMinimal, "minimal.toml");
+  Mat3 I;
+  I << 0.01, 0.0, 0.001, 0.0, 0.02, 0.0, 0.001, 0.0, 0.03;
+  CHECK(a.body.inertia == I);
+  CHECK(a.body.mass == 2.0);       // integer accepted for a number
+  CHECK(a.body.gravity == 9.81);   // documented default
+  CHECK(a.body.drag_yaw == 0.0);   // documented default
+  CHECK(a.rotors[0].axis_B == Vec3(0, 0, 1));  // [0,0,2] normalised
+  CHECK((a.rotors[1].axis_B - Vec3(1, 0, 1) / std::sqrt(2.0)).norm() < 1e-15);
+  CHECK(a.rotors[2].axis_B == Vec3(0, 0, 1));  // default axis +z
+  CHECK(a.rotors[0].thrust_coefficient == 1.5);  // from [rotor_default]
+  CHECK(a.rotors[1].thrust_coefficient == 3.0);  // per-rotor override
+  CHECK(a.rotors[1].command_max == 4.0);
+  CHECK(a.rotors[1].moment_ratio == 0.02);
+  CHECK(a.rotors[1].spin == Spin::kCCW);
+}
+
+TEST_CASE("parse_airframe names the source and rejects a non-table rotor", "[airframe_io][bad]") {
+  std::string text = kMinimal;
+  text += "rotors_extra = 1\n";  // lands inside the last [[rotors]] table -> unknown key there
+  try {
+    (void)parse_airframe(text, "mem.toml");
+    FAIL("no exception");
+  } catch (const AirframeError& e) {
+    const std::string msg = e.what();
+    CHECK(msg.rfind("mem.toml:", 0) == 0);
+    CHECK(msg.find("rotors[3].rotors_extra: unknown key") != std::string::npos);
+  }
+  const std::string inline_bad = R"(name = "t"
+source = "s"
+rotors = [1, 2, 3, 4]
+[body]
+mass = 1
+inertia = [1, 1, 1]
+)";
+  try {
+    (void)parse_airframe(inline_bad, "inline.toml");
+    FAIL("no exception");
+  } catch (const AirframeError& e) {
+    CHECK(std::string(e.what()).find("inline.toml:3: rotors[0]: expected a table, got integer") !=
+          std::string::npos);
+  }
+}
+
+TEST_CASE("unreadable file is an AirframeError naming the path", "[airframe_io][bad]") {
+  const std::string path = std::string(FTMR_TEST_DIR) + "/does_not_exist.toml";
+  const std::string msg = load_error(path);
+  CHECK(msg.rfind(path + ": cannot open", 0) == 0);
+}
