@@ -4,6 +4,8 @@ add_library(ftmr_planner
   quad_fault_model.cpp
   periodic_equilibrium.cpp
   asmp.cpp
+  psmp.cpp
+  planner.cpp
 )
 add_library(ftmr::planner ALIAS ftmr_planner)
 target_link_libraries(ftmr_planner PUBLIC ftmr::core PRIVATE ftmr_warnings)
