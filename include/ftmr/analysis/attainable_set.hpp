@@ -37,7 +37,7 @@
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/core/eigen_types.hpp"
 
-namespace ftmr {
+namespace ftmr::analysis {
 
 /// Options of attainable_torque_set(). Defaults are valid.
 struct AttainableSetOptions {
@@ -133,8 +133,11 @@ struct [[nodiscard]] TorqueLpResult {
 TorqueLpResult support_lp(const TorqueMap& A, const RotorVec& a, const RotorVec& lo,
                           const RotorVec& hi, double required_thrust, const Vec3& d);
 
-/// Reach by linear programming: max t  s.t.  A u = t d, a u = v, lo <= u <= hi, t >= 0.
+/// Reach by linear programming: max t  s.t.  A u = t d, a u = v, lo <= u <= hi, t free.
+/// t may come out negative (0 not in T but the line through 0 along d meets T); infeasible when
+/// that line misses T. Rounded input data can move a boundary origin outside by ~1e-17, which is
+/// why t is not constrained to t >= 0 here (compare with reach() within a tolerance).
 TorqueLpResult reach_lp(const TorqueMap& A, const RotorVec& a, const RotorVec& lo,
                         const RotorVec& hi, double required_thrust, const Vec3& d);
 
-}  // namespace ftmr
+}  // namespace ftmr::analysis
