@@ -5,6 +5,7 @@ add_library(ftmr_optim
   maxmin_1d_ipopt.cpp
   maxmin_1d_nlopt.cpp
   phi_pe_optimiser.cpp
+  psmp_amplitude.cpp
 )
 add_library(ftmr::optim ALIAS ftmr_optim)
 target_link_libraries(ftmr_optim PUBLIC ftmr::planner PRIVATE NLopt::nlopt PkgConfig::IPOPT ftmr_warnings)
