@@ -74,7 +74,7 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   double a_req = duration > 0 ? 2 * q.kt * c * c * p.distance / (q.m * q.g * duration)
                               : std::numeric_limits<double>::infinity();
   double a = std::min(a_req, 0.5 * pe.phi);
-  for (int it = 0; it < 3; ++it) {
+  for (int it = 0; it < 8; ++it) {
     p.phi_psmp = pe.phi - a;
     p.r_psmp = pe_yaw_rate(q, p.phi_psmp);
     p.psi_dot_psmp = p.r_psmp / std::cos(p.phi_psmp);
@@ -93,6 +93,9 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   p.phi_psmp = pe.phi - a;
   p.r_psmp = pe_yaw_rate(q, p.phi_psmp);
   p.psi_dot_psmp = p.r_psmp / std::cos(p.phi_psmp);
+  p.a_max = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, false);
+  const double pr = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, true);
+  p.a_max_printed = std::isfinite(pr) ? pr : 0.0;
   p.omega = p.psi_dot_psmp;  // (34)
   p.mean_speed = psmp_mean_speed(q, pe.phi, a);
   p.status = PlanStatus::kOk;

@@ -3,4 +3,5 @@ ftmr_add_test(NAME test_planner
     test_fixtures.cpp
     quad_fault_model_test.cpp
     periodic_equilibrium_test.cpp
+    asmp_psmp_test.cpp
   LIBS ftmr::planner ftmr::sim)

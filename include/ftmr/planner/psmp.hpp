@@ -50,7 +50,7 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 ///   t_p = earliest time >= t_earliest with psi(t_p) = heading + pi/2 (mod 2 pi)   (34, item 8);
 ///   a   = 2 k_t cos^2(phi_PE) d / (m g duration)  (34 with t_f - t_p = duration), then
 ///   a   = min(a, amplitude_fraction * a_max)       (35, item 10), a_max at phi_PSMP = phi_PE - a
-///         (two fixed-point passes, since psi_dot_PSMP depends on a).
+///         (eight fixed-point passes, since psi_dot_PSMP depends on a).
 /// duration <= 0 means "as fast as allowed": a = amplitude_fraction * a_max.
 /// kInfeasible if the bound is <= 0 or the PSMP mean state is infeasible.
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x,

@@ -1,0 +1,171 @@
+// ASMP (eqs. (25)-(29)) and PSMP (eqs. (30)-(35)) of Nam et al.; paper-notes items 5-10.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "ftmr/planner/asmp.hpp"
+#include "ftmr/planner/psmp.hpp"
+#include "test_fixtures.hpp"
+
+using namespace ftmr;
+
+namespace {
+constexpr double kDeg = M_PI / 180.0;
+}
+
+TEST_CASE("ASMP quintic meets the boundary conditions (26) with initial rate and acceleration",
+          "[planner][asmp]") {
+  // Source: eq. (26)/(27) and paper-notes item 5 (full quintic).
+  const RollInitial in{0.3, -0.7, 2.5};
+  const double T = 1.3, t0 = 2.0, pe = 40 * kDeg;
+  const AsmpTrajectory tr = make_asmp(t0, T, in, pe);
+  double p, dp, ddp;
+  tr.eval(t0, &p, &dp, &ddp);
+  CHECK(std::abs(p - in.phi) < 1e-12);
+  CHECK(std::abs(dp - in.phi_dot) < 1e-12);
+  CHECK(std::abs(ddp - in.phi_ddot) < 1e-12);
+  // At t0 + T via the polynomial itself (just before the hold takes over).
+  const double s = T;
+  const auto& a = tr.a;
+  const double pT = a[0] + a[1] * s + a[2] * s * s + a[3] * s * s * s + a[4] * s * s * s * s + a[5] * std::pow(s, 5);
+  const double dT = a[1] + 2 * a[2] * s + 3 * a[3] * s * s + 4 * a[4] * s * s * s + 5 * a[5] * std::pow(s, 4);
+  const double ddT = 2 * a[2] + 6 * a[3] * s + 12 * a[4] * s * s + 20 * a[5] * s * s * s;
+  CHECK(std::abs(pT - pe) < 1e-12);
+  CHECK(std::abs(dT) < 1e-12);
+  CHECK(std::abs(ddT) < 1e-12);
+  tr.eval(t0 + T + 1, &p, &dp, &ddp);
+  CHECK(p == pe);
+  CHECK(dp == 0);
+  CHECK(ddp == 0);
+}
+
+TEST_CASE("ASMP derivatives match central finite differences", "[planner][asmp]") {
+  const AsmpTrajectory tr = make_asmp(0.0, 1.1, RollInitial{-0.2, 0.4, -1.0}, 0.6);
+  const double h = 1e-5;
+  for (double t : {0.1, 0.37, 0.55, 0.9, 1.05}) {
+    double p0, d0, dd0, pm, dm, ddm, pp, dpp, ddpp;
+    tr.eval(t, &p0, &d0, &dd0);
+    tr.eval(t - h, &pm, &dm, &ddm);
+    tr.eval(t + h, &pp, &dpp, &ddpp);
+    CHECK(d0 == Approx((pp - pm) / (2 * h)).margin(1e-8));
+    CHECK(dd0 == Approx((dpp - dm) / (2 * h)).margin(1e-7));
+  }
+}
+
+TEST_CASE("Critical times: rest-to-rest closed form and dense search for nonzero rates", "[planner][asmp]") {
+  // Appendix E: rest-to-rest t_c = (3 - sqrt 3) T/6, T/2, (3 + sqrt 3) T/6.
+  const double T = 1.7;
+  const CriticalTimes c = critical_times(make_asmp(0, T, RollInitial{0.1, 0, 0}, 0.7));
+  CHECK(c.tc1 == Approx((3 - std::sqrt(3.0)) * T / 6).epsilon(1e-12));
+  CHECK(c.tc2 == Approx(T / 2).epsilon(1e-12));
+  CHECK(c.tc3 == Approx((3 + std::sqrt(3.0)) * T / 6).epsilon(1e-12));
+  // Nonzero initial rate/acceleration (item 6): compare with a dense numerical search.
+  for (const RollInitial in : {RollInitial{0.2, 1.5, 0}, RollInitial{0.0, -0.8, 4.0}, RollInitial{0.5, 0.3, -3.0}}) {
+    const AsmpTrajectory tr = make_asmp(0, T, in, 0.7);
+    const CriticalTimes ct = critical_times(tr);
+    double best_max = -1e9, best_min = 1e9, tmax = 0, tmin = 0, first_neg = T;
+    bool seen_neg = false;
+    const int N = 200000;
+    for (int k = 0; k <= N; ++k) {
+      const double t = T * k / N;
+      double p, d, dd;
+      tr.eval(t, &p, &d, &dd);
+      if (dd > best_max) { best_max = dd; tmax = t; }
+      if (dd < best_min) { best_min = dd; tmin = t; }
+      if (!seen_neg && dd < 0) { seen_neg = true; first_neg = t; }
+    }
+    INFO("phi0 " << in.phi << " dphi0 " << in.phi_dot << " ddphi0 " << in.phi_ddot);
+    CHECK(ct.tc1 == Approx(tmax).margin(2e-3));
+    CHECK(ct.tc3 == Approx(tmin).margin(2e-3));
+    CHECK(ct.ddphi_max == Approx(best_max).epsilon(1e-8));
+    CHECK(ct.ddphi_min == Approx(best_min).epsilon(1e-8));
+    CHECK(ct.tc2 == Approx(first_neg).margin(1e-4));
+    // The rest-to-rest formula would be wrong here:
+    CHECK(std::abs(ct.tc1 - (3 - std::sqrt(3.0)) * T / 6) + std::abs(ct.tc3 - (3 + std::sqrt(3.0)) * T / 6) > 1e-3);
+  }
+}
+
+TEST_CASE("Eq. (29) certificate: minimal horizon, conservatism vs inverse dynamics", "[planner][asmp]") {
+  const QuadFaultModel q = test::table1_model();
+  const RollInitial in{0, 0, 0};
+  const AsmpHorizon hc = minimal_certified_horizon(q, 0, in, 40 * kDeg, 0.0);
+  REQUIRE(hc);
+  // Certified just above T^A, not just below (independent re-evaluation of the certificate).
+  CHECK(asmp_feasibility(q, make_asmp(0, hc.T + 1e-3, in, 40 * kDeg), 0.0));
+  CHECK_FALSE(asmp_feasibility(q, make_asmp(0, hc.T - 2e-3, in, 40 * kDeg), 0.0));
+  // Item 7: the reference's own inverse dynamics (NDI, zero error) stays in U for a shorter T.
+  const AsmpHorizon hn = minimal_inverse_dynamics_horizon(q, 0, in, 40 * kDeg, 0.0);
+  REQUIRE(hn);
+  const double ratio = hc.T / hn.T;
+  WARN("phi 0 -> 40 deg from rest: certified T^A = " << hc.T << " s, inverse dynamics leaves U below "
+                                                      << hn.T << " s, ratio " << ratio);
+  CHECK(ratio > 1.2);  // paper-notes item 7: (29) conservative by ~1.5-3
+  CHECK(ratio < 3.5);
+  // The certificate is sufficient: certified horizons keep the inverse dynamics within U.
+  for (double T : {hc.T, 1.2 * hc.T, 2 * hc.T}) CHECK(asmp_inverse_dynamics(q, make_asmp(0, T, in, 40 * kDeg), 0).within_limits);
+  // Roll-down from rest with r = 0 needs u_p < 0 at once: never certified (status, not NaN).
+  const AsmpHorizon down = minimal_certified_horizon(q, 0, RollInitial{40 * kDeg, 0, 0}, 20 * kDeg, 0.0);
+  CHECK(down.status == PlanStatus::kInfeasible);
+  // Line 1 (eq. (29)): phi_PE = 62 deg > acos(1/2) = 60 deg is rejected for any T.
+  CHECK(minimal_certified_horizon(q, 0, in, 62 * kDeg, 0.0).status == PlanStatus::kInfeasible);
+}
+
+TEST_CASE("Lemma 2 yaw-rate bounds: negative lower bound clamped, not squared", "[planner][asmp]") {
+  const QuadFaultModel q = test::table1_model();
+  // Short horizon: bar u_p large -> underline u_r < 0 (hand check: phi''max = 5.77 * 0.698 / T^2
+  // = 179 rad/s^2 at T = 0.15 s, so 2/l * I_x phi''max = 17 N > m g).
+  const AsmpFeasibility f = asmp_feasibility(q, make_asmp(0, 0.15, RollInitial{0, 0, 0}, 40 * kDeg), 0.0);
+  REQUIRE(f.u_r_min < 0);
+  CHECK(f.r_low_tc2 == 0.0);
+  CHECK(f.status == PlanStatus::kInfeasible);
+  // With r_low clamped at 0 line 3 reduces to phi''(t_c3) (hand derivation).
+  CHECK(f.line3 == Approx(f.tc.ddphi_min).epsilon(1e-12));
+}
+
+TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)", "[planner][psmp]") {
+  const QuadFaultModel q = test::table1_model();
+  const PeriodicEquilibrium pe = periodic_equilibrium(q, 40 * kDeg);
+  REQUIRE(pe);
+  const double x = 1, y = 2, psi = 0.3, xd = 26, yd = -8, t0 = 5;
+  const PsmpPlan p = design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 0.0, 0.8);
+  REQUIRE(p);
+  // atan2 heading (item 8): (25, -10) direction is in the 4th quadrant.
+  CHECK(p.heading == Approx(std::atan2(-10.0, 25.0)).epsilon(1e-14));
+  // psi(t_p) = psi + psi_dot_PE (t_p - t0) = heading + pi/2 (mod 2 pi), t0 <= t_p < t0 + T_PE.
+  const double psi_tp = psi + pe.psi_dot * (p.t_p - t0);
+  CHECK(std::remainder(psi_tp - p.heading - M_PI / 2, 2 * M_PI) == Approx(0).margin(1e-12));
+  CHECK(p.t_p >= t0);
+  CHECK(p.t_p < t0 + pe.period);
+  // omega_p = psi_dot_PSMP evaluated at phi_PSMP = phi_PE - a via eqs. (20), (21).
+  CHECK(p.omega == Approx(pe_yaw_rate(q, pe.phi - p.a) / std::cos(pe.phi - p.a)).epsilon(1e-14));
+  // (35) corrected (item 10), by hand from (G.4) line 1 and (G.5):
+  const double D = q.Iz - q.Iy, ph = p.phi_psmp, r = p.r_psmp, w2 = q.Ix * p.psi_dot_psmp * p.psi_dot_psmp;
+  const double b1 = D * r * r * std::tan(ph), b2 = 2 * D * r * r / (std::cos(ph) * std::cos(ph));
+  CHECK(p.a_max == Approx(std::min((q.l * q.Fmax - b1) / w2, b1 / (b2 + w2))).epsilon(1e-13));
+  CHECK(p.a == Approx(0.8 * p.a_max).epsilon(1e-3));  // fixed point of a <-> psi_dot_PSMP
+  WARN("PSMP at 40 deg: a_max = " << p.a_max / kDeg << " deg (corrected (35)), printed (35) gives "
+                                  << p.a_max_printed / kDeg << " deg; mean speed " << p.mean_speed << " m/s");
+  CHECK(p.a_max / kDeg > 0.5);  // item 10: "a few degrees" for Table 1
+  CHECK(p.a_max / kDeg < 10);
+  // (F.7) by hand.
+  CHECK(p.mean_speed == Approx(q.m * q.g * p.a / (2 * q.kt * std::pow(std::cos(pe.phi), 2))).epsilon(1e-14));
+  // (34) with a leg duration: a = 2 k_t cos^2 d / (m g T) when below the bound.
+  const PsmpPlan p2 = design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 200.0, 0.8);
+  REQUIRE(p2);
+  CHECK(p2.a == Approx(2 * q.kt * std::pow(std::cos(pe.phi), 2) * std::hypot(25.0, 10.0) / (q.m * q.g * 200)).epsilon(1e-14));
+  // Reference: continuity at t_p, finite-difference derivatives, Definition 2 mean (item 9).
+  AttitudeReference before = p.reference(p.t_p - 1e-9, 0), at = p.reference(p.t_p, 0);
+  CHECK(before.phi == Approx(at.phi).margin(1e-12));
+  CHECK(at.phi_dot == Approx(0).margin(1e-12));
+  const double h = 1e-5;
+  for (double dt : {0.1, 0.4, 0.77}) {
+    const double t = p.t_p + dt;
+    const AttitudeReference a0 = p.reference(t, 0), am = p.reference(t - h, 0), ap = p.reference(t + h, 0);
+    CHECK(a0.phi_dot == Approx((ap.phi - am.phi) / (2 * h)).margin(1e-8));
+    CHECK(a0.phi_ddot == Approx((ap.phi_dot - am.phi_dot) / (2 * h)).margin(1e-7));
+  }
+  const double Tp = 2 * M_PI / std::abs(p.omega);
+  double mean = 0;
+  const int N = 100000;
+  for (int k = 0; k < N; ++k) mean += p.reference(p.t_p + (k + 0.5) * Tp / N, 0).phi / N;
+  CHECK(mean == Approx(pe.phi - p.a).epsilon(1e-9));  // (1/T) integral = phi_PE - a
+}
