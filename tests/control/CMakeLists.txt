@@ -1,0 +1,3 @@
+ftmr_add_test(NAME test_control
+  SOURCES ndi_ftc_test.cpp closed_loop_test.cpp
+  LIBS ftmr::control)
