@@ -250,3 +250,26 @@ TEST_CASE("unreadable file is an AirframeError naming the path", "[airframe_io][
   const std::string msg = load_error(path);
   CHECK(msg.rfind(path + ": cannot open", 0) == 0);
 }
+
+TEST_CASE("is_valid names the field and the offending value", "[airframe]") {
+  // Code-built airframes bypass the loader; is_valid is their gate (airframe.hpp).
+  Airframe a = parse_airframe(kMinimal, "minimal.toml");
+  std::string why;
+  REQUIRE(is_valid(a, &why));
+  Airframe b = a;
+  b.body.mass = -2;
+  CHECK_FALSE(is_valid(b, &why));
+  CHECK(why == "body.mass: must be finite and > 0, got -2");
+  b = a;
+  b.rotors[2].axis_B = Vec3(0, 0, 2);
+  CHECK_FALSE(is_valid(b, &why));
+  CHECK(why == "rotors[2].axis: must be a unit vector, got norm 2");
+  b = a;
+  b.rotors.pop_back();
+  CHECK_FALSE(is_valid(b, &why));
+  CHECK(why == "rotors: at least 4 rotors required, got 3");
+  b = a;
+  b.body.inertia(0, 0) = -1;
+  CHECK_FALSE(is_valid(b, &why));
+  CHECK(why.rfind("body.inertia: must be positive definite", 0) == 0);
+}

@@ -3,8 +3,12 @@
 // command limits); "not attainable" claims against the hand derivations written next to them.
 #include <catch2/catch.hpp>
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/core/effectiveness.hpp"
@@ -172,4 +176,58 @@ TEST_CASE("report: options and directory errors", "[report]") {
     n += e.path().extension() == ".toml";
   CHECK(static_cast<int>(all.size()) == n);
   for (const auto& rep : all) CHECK(rep.single_failures.size() == static_cast<size_t>(rep.num_rotors));
+}
+
+TEST_CASE("report: hover check agrees with an independent 1-D interval computation", "[report]") {
+  // Independent method for kernel dimension 1 (hexacopter, one failure, hover map rank 4): every
+  // solution of B u = b is u(t) = u_p + t n (u_p particular solution from a QR solve, n spanning
+  // ker B from a full-pivoting LU kernel); u(t) within [lo, hi] for t in the intersection of the
+  // per-rotor intervals. Feasible iff max lower bound <= min upper bound.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  int feasible = 0, infeasible = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Airframe a = with_uniform_tilt(preset("hexacopter_paper.toml"), (60.0 + 60.0 * U(rng)) * M_PI / 180.0);
+    for (Rotor& r : a.rotors) {
+      r.command_min = 30.0 * U(rng) * U(rng);
+      r.command_max = r.command_min + 20.0 + 80.0 * U(rng);
+    }
+    const int j = trial % 6;
+    const RotorMask f = rotor_bit(j);
+    const Eigen::MatrixXd B = hover_map(effectiveness(a, f, FailedColumns::kRemoved));
+    const Eigen::Vector4d b(0, 0, 0, a.weight());
+    const Eigen::VectorXd up = B.colPivHouseholderQr().solve(b);
+    const Eigen::MatrixXd K = B.fullPivLu().kernel();
+    REQUIRE(K.cols() == 1);
+    const Eigen::VectorXd n = K.col(0);
+    double tlo = -1e300, thi = 1e300;
+    int k = 0;
+    for (int i = 0; i < 6; ++i) {
+      if (i == j) continue;
+      const double lo = a.rotors[static_cast<size_t>(i)].command_min - up[k];
+      const double hi = a.rotors[static_cast<size_t>(i)].command_max - up[k];
+      if (std::abs(n[k]) < 1e-14) {
+        if (lo > 1e-9 || hi < -1e-9) tlo = 1, thi = 0;  // fixed component out of range
+      } else {
+        const double t1 = lo / n[k], t2 = hi / n[k];
+        tlo = std::max(tlo, std::min(t1, t2));
+        thi = std::min(thi, std::max(t1, t2));
+      }
+      ++k;
+    }
+    const double gap = tlo - thi;  // <= 0 feasible
+    if (std::abs(gap) < 1e-6) continue;  // too close to the boundary to compare statuses
+    const HoverCheck h = check_hover(a, f, {});
+    INFO("trial " << trial << " gap " << gap << " reason " << h.reason);
+    if (gap < 0) {
+      ++feasible;
+      verify_hover_command(a, f, h);
+    } else {
+      ++infeasible;
+      CHECK(h.status == HoverStatus::kNotAttainable);
+    }
+  }
+  // The sample must exercise both outcomes for the comparison to mean anything.
+  CHECK(feasible > 20);
+  CHECK(infeasible > 20);
 }
