@@ -1,5 +1,6 @@
 #include "ftmr/planner/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -133,7 +134,11 @@ PlanReport Planner::replan(double t, const State& x, double phi_ddot0) noexcept 
 
 bool Planner::design_leg(double t, const State& x) noexcept {
   const Waypoint& w = opt_.waypoints[static_cast<size_t>(wp_)];
-  PsmpPlan p = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), w.x, w.y, t, opt_.psmp_leg_time,
+  // Final leg: duration >= m / k_t, so the (F.7) mean speed is <= (k_t/m) d and the drag coast
+  // after stopping (speed * m / k_t <= d) ends near the goal instead of overshooting it.
+  double leg_time = opt_.psmp_leg_time;
+  if (wp_ == opt_.num_waypoints - 1) leg_time = std::max(leg_time, q_.m / q_.kt);
+  PsmpPlan p = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), w.x, w.y, t, leg_time,
                            opt_.amplitude_fraction);
   if (!p) return false;
   // Start at once if the yaw is already close to the desired psi(t_p) (avoids waiting one orbit).

@@ -52,6 +52,8 @@ struct PlannerOptions {
   double min_replan_interval = 0.25;   ///< s, >= 0: between two event-triggered ASMP re-plans
   double amplitude_fraction = 0.8;     ///< (0, 1]: a <= fraction * bound (35)
   /// s, planned duration t_f - t_p of a PSMP leg for eq. (34); <= 0 = fastest allowed by (35).
+  /// The final leg always uses at least m / k_t (drag time constant): mean speed <= (k_t/m) d,
+  /// so the coast after the stop (speed * m / k_t) does not overshoot the goal.
   double psmp_leg_time = 0.0;
   /// rad, if the yaw at a PSMP period end is within this of the desired psi(t_p) the next leg
   /// starts at once instead of waiting up to one PE orbit for exact alignment.
