@@ -10,8 +10,16 @@
 //   [[rotors]]       position = [x, y, z] [m, body FLU], axis = [ax, ay, az] (normalised on load),
 //                    spin = "cw" | "ccw", and any rotor_default key overridden per rotor
 //
+// Required: name, source, [body] mass and inertia, at least 4 (at most kMaxRotors) [[rotors]] each
+// with position and spin, and for every rotor all four rotor_default keys (from [rotor_default] or
+// the rotor itself). axis defaults to [0, 0, 1]. Numbers may be TOML integers or floats and must be
+// finite. Conditions: mass > 0, gravity > 0, drags >= 0, inertia symmetric positive definite,
+// axis non-zero, thrust_coefficient > 0, moment_ratio >= 0, command_min < command_max; is_valid()
+// is applied last. Rotor keys in messages are 0-based: rotors[0] is the first [[rotors]].
+//
 // Unknown keys are rejected. Every error names the file, the key (with line where known) and
-// the violated condition; a bad file never yields a half-built Airframe.
+// the violated condition; a bad file never yields a half-built Airframe. TOML syntax errors
+// read "<file>:<line>:<column>: TOML syntax error: <description>".
 #include <stdexcept>
 #include <string>
 #include <string_view>
