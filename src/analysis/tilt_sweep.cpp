@@ -280,11 +280,11 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
     if (!adjacent) {
       adjacent = true;
       for (const auto& s : S) {
-        const bool between = br.upper < kHalfPi ? (s.theta > br.upper && s.theta <= kHalfPi)
-                                                : (s.theta < br.lower && s.theta >= kHalfPi);
+        // unbounded grid points strictly between the branch and pi/2 (pi/2 itself may be singular)
+        const bool between = br.upper < kHalfPi ? (s.theta > br.upper && s.theta < kHalfPi - 1e-9)
+                                                : (s.theta < br.lower && s.theta > kHalfPi + 1e-9);
         if (between && !s.worst_min_thrust) adjacent = false;
       }
-      if (adjacent && br.upper < kHalfPi && !(S.back().theta >= kHalfPi) && br.upper < S.back().theta - 1e-12) adjacent = false;
     }
     br.adjacent_to_vertical = adjacent;
     std::ostringstream l;
