@@ -340,6 +340,50 @@ AttainableSetReport attainable_torque_set_nominal(const Airframe& airframe, cons
   return attainable_torque_set(airframe, RotorMask{0}, options);
 }
 
+std::vector<AttainableTiltSample> attainable_tilt_sweep(const Airframe& airframe, const std::vector<double>& thetas,
+                                                        std::optional<int> failed_rotor,
+                                                        const AttainableSetOptions& options) {
+  const int n = airframe.num_rotors();
+  if (failed_rotor && (*failed_rotor < 0 || *failed_rotor >= n))
+    throw std::invalid_argument("attainable_tilt_sweep: failed_rotor: expected an index in [0, " + std::to_string(n) +
+                                "), got " + std::to_string(*failed_rotor));
+  std::vector<AttainableTiltSample> out;
+  out.reserve(thetas.size());
+  for (double theta : thetas) {
+    if (!(theta > 0.0 && theta < 3.14159265358979323846))
+      throw std::invalid_argument("attainable_tilt_sweep: thetas: expected values in (0, pi) rad, got " + fmt(theta));
+    const Airframe af = with_uniform_tilt(airframe, theta);
+    AttainableTiltSample s;
+    s.theta = theta;
+    const AttainableSetReport nom = attainable_torque_set(af, RotorMask{0}, options);
+    s.nominal_status = nom.status;
+    if (nom.status != AttainableStatus::kThrustNotAttainable && nom.status != AttainableStatus::kDegenerate)
+      s.nominal_radius = nom.radius;
+    bool have_all = true;
+    for (int j = 0; j < n; ++j) {
+      if (failed_rotor && *failed_rotor != j) continue;
+      const AttainableSetReport r = attainable_torque_set(af, rotor_bit(j), options);
+      const bool hull = r.status != AttainableStatus::kThrustNotAttainable && r.status != AttainableStatus::kDegenerate;
+      if (!hull) {
+        if (have_all) {
+          have_all = false;
+          s.status = r.status;
+          s.worst_rotor = j;
+          s.radius.reset();
+        }
+        continue;
+      }
+      if (have_all && (!s.radius || r.radius < *s.radius)) {
+        s.radius = r.radius;
+        s.status = r.status;
+        s.worst_rotor = j;
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
 double support(const AttainableSetReport& rep, const Vec3& d) {
   if (rep.vertices.empty()) return 0.0;
   double h = rep.vertices.front().dot(d);

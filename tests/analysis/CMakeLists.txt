@@ -5,5 +5,5 @@ ftmr_add_test(NAME test_analysis
     worst_case_torque_test.cpp
     tilt_sweep_test.cpp
     # --- tests of the "design" helper (attainable torque set) go below this line ---
-    # attainable_set_test.cpp
+    attainable_set_test.cpp
   LIBS ftmr::analysis)

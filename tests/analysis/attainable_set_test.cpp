@@ -267,3 +267,33 @@ TEST_CASE("attainable set: tilted hexagon at 73 deg keeps a torque ball after an
   CHECK(nom.status == AttainableStatus::kOk);
   CHECK(nom.radius >= r0);
 }
+
+TEST_CASE("attainable set: tilt sweep agrees with direct calls", "[analysis][attainable]") {
+  // The sweep is a loop over with_uniform_tilt + attainable_torque_set: its min over failures
+  // must equal the direct per-rotor computation; at 90 deg the standard hexagon case above
+  // (boundary, radius 0) must reappear; a single analysed rotor gives that rotor's radius.
+  const Airframe hex = hexacopter();
+  const std::vector<double> thetas{kPi / 2, 73.0 * kPi / 180.0, 100.0 * kPi / 180.0};
+  const std::vector<AttainableTiltSample> s = attainable_tilt_sweep(hex, thetas, std::nullopt);
+  REQUIRE(s.size() == 3);
+  CHECK(s[0].status == AttainableStatus::kHoverOnBoundary);
+  REQUIRE(s[0].radius);
+  CHECK(*s[0].radius == 0.0);
+  CHECK(s[0].nominal_status == AttainableStatus::kOk);
+  for (size_t k = 1; k < 3; ++k) {
+    const Airframe af = with_uniform_tilt(hex, thetas[k]);
+    double rmin = INFINITY;
+    for (int j = 0; j < 6; ++j) rmin = std::min(rmin, attainable_torque_set(af, rotor_bit(j)).radius);
+    REQUIRE(s[k].radius);
+    CHECK(*s[k].radius == Approx(rmin).epsilon(1e-12));
+    CHECK(s[k].status == AttainableStatus::kOk);
+    REQUIRE(s[k].nominal_radius);
+    CHECK(*s[k].nominal_radius == Approx(attainable_torque_set_nominal(af).radius).epsilon(1e-12));
+  }
+  const auto one = attainable_tilt_sweep(hex, {thetas[1]}, 2);
+  CHECK(one[0].worst_rotor == 2);
+  CHECK(*one[0].radius == Approx(attainable_torque_set(with_uniform_tilt(hex, thetas[1]), rotor_bit(2)).radius)
+                              .epsilon(1e-12));
+  CHECK_THROWS_WITH(attainable_tilt_sweep(hex, thetas, 6), Catch::Contains("failed_rotor"));
+  CHECK_THROWS_WITH(attainable_tilt_sweep(hex, {0.0}, std::nullopt), Catch::Contains("thetas"));
+}

@@ -31,6 +31,7 @@
 //
 // Cost: m 2^(m-1) candidates (80 for a hexacopter with one failure, 192 nominal, 24 576 for
 // m = 12) plus one 3-D hull: tens of microseconds for a hexacopter.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -120,6 +121,27 @@ double support(const AttainableSetReport& report, const Vec3& d);
 /// r(d) = max { t >= 0 : t d in T } from the facets (N m per unit |d|); 0 if tau = 0 is not in T
 /// (status other than kOk / kHoverOnBoundary) or d = 0.
 double reach(const AttainableSetReport& report, const Vec3& d);
+
+/// T(m g) along a uniform-tilt sweep (core with_uniform_tilt, theta in rad), for the tilt-design tool.
+struct AttainableTiltSample {
+  double theta = 0.0;  ///< rad
+  /// Status of the analysed failure with the smallest radius, or the first failure without a
+  /// hull (kThrustNotAttainable / kDegenerate), which then decides.
+  AttainableStatus status = AttainableStatus::kDegenerate;
+  /// N m: min over the analysed failures of the radius (signed, see AttainableSetReport);
+  /// empty if some failure has no hull.
+  std::optional<double> radius;
+  int worst_rotor = -1;  ///< 0-based failed rotor attaining `radius` (or without a hull)
+  AttainableStatus nominal_status = AttainableStatus::kDegenerate;
+  std::optional<double> nominal_radius;  ///< N m, no failure; empty if no hull
+};
+
+/// One sample per theta (rad, each in (0, pi)); failed_rotor 0-based or std::nullopt (= every
+/// single failure). Throws std::invalid_argument for an invalid airframe, a rotor without arm,
+/// a rotor index outside [0, n), or a theta outside (0, pi).
+std::vector<AttainableTiltSample> attainable_tilt_sweep(const Airframe& airframe, const std::vector<double>& thetas,
+                                                        std::optional<int> failed_rotor,
+                                                        const AttainableSetOptions& options = {});
 
 /// Outcome of a linear program over the box slice (second, independent computation of T(v)).
 struct [[nodiscard]] TorqueLpResult {
