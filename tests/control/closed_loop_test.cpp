@@ -11,7 +11,11 @@
 
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/planner/asmp.hpp"
+#include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/sim/recorder.hpp"
+
+#include <random>
 
 using namespace ftmr;
 
@@ -159,16 +163,49 @@ TEST_CASE("tracking a smooth quintic reference (ASMP-like, 20 -> 40 deg in 1 s) 
   }
 }
 
-TEST_CASE("PD error dynamics follow e'' + Kd e' + Kp e = 0 when unsaturated", "[control][closed_loop]") {
-  // Appendix A, (A.1): with u in U, e'' = -K_D e' - K_P e (Table 2: K_P = K_D = 10 attitude,
-  // K_P,z = 10, K_D,z = 1). Set-up with u_p > 0 throughout (roll up from 5 to 10 deg, pitch
-  // 0 -> 2 deg, climb 0.1 m) so no rotor leaves [0, F_max]; checked below as a precondition.
+TEST_CASE("planner ASMP (eq. 25-27) to phi_PE = 40 deg reaches the periodic equilibrium", "[control][closed_loop]") {
+  // Reference: planner make_asmp (rest-to-rest from the fault state, T = 1 s as in the authors'
+  // code), theta_d = 0, z_d = z0. Oracle: the authors' stored PE yaw rate for phi_PE = 40 deg,
+  // r_PE = 4.8944 rad/s (reference-implementation.md list for 0, 10, ..., 70 deg), and
+  // q_PE = r_PE tan(phi_PE) (eq. (18)); cross-checked with the planner's eq. (21) root.
   const Airframe a = paper_quad();
+  const AsmpTrajectory traj = make_asmp(0.0, 1.0, RollInitial{20 * kDeg, 0, 0}, 40 * kDeg);
+  const ReferenceFn ref = [traj](double t, const State&) { return traj.reference(t, 3.0); };
+  for (VirtualControl law : {VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC}) {
+    NdiFtcOptions o;
+    o.law = law;
+    if (law == VirtualControl::kSMC) o.smc = SmcGains::reference_code();
+    ClosedLoopOptions lo;
+    lo.duration = 8.0;
+    const ClosedLoopReport r = run_closed_loop(a, o, fault_state(20 * kDeg, 0), ref, lo);
+    REQUIRE(r.status == ClosedLoopStatus::kCompleted);
+    const double r_end = r.final_state[kR], q_end = r.final_state[kQ];
+    std::printf("[ASMP 20->40 deg, %s] RMSE %.3f deg, sat excess %.4f N; r(8 s) = %.5f rad/s (stored 4.8944, "
+                "eq. (21) %.5f), q(8 s) = %.5f (4.8944 tan 40 deg = %.5f)\n",
+                to_string(law), r.rmse_attitude_rad / kDeg, r.sat_excess_max_N, r_end,
+                pe_yaw_rate(quad_fault_model(a, 3).model, 40 * kDeg), q_end, 4.8944 * std::tan(40 * kDeg));
+    INFO(to_string(law));
+    CHECK(r_end == Approx(4.8944).epsilon(2e-5));  // stored value has 5 significant digits
+    CHECK(q_end == Approx(4.8944 * std::tan(40 * kDeg)).epsilon(2e-5));
+    CHECK(r.final_state[kPhi] == Approx(40 * kDeg).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("PD and ideal-BSC error dynamics follow their linear closed forms when unsaturated", "[control][closed_loop]") {
+  // Appendix A, (A.1): with u in U, e'' = -K_D e' - K_P e (Table 2: K_P = K_D = 10 attitude,
+  // K_P,z = 10, K_D,z = 1). Start at the periodic equilibrium phi_PE = 40 deg (planner, eq. (18)-(21):
+  // q = q_PE, r = r_PE), whose gyroscopic load keeps u_p > 0 (F2 ~ 0.8 N), then step the reference
+  // by +2 deg roll, +1 deg pitch, +0.1 m altitude. No rotor leaves [0, F_max]: checked below.
+  const Airframe a = paper_quad();
+  const PeriodicEquilibrium pe = periodic_equilibrium(quad_fault_model(a, 3).model, 40 * kDeg);
+  REQUIRE(pe);
   AttitudeReference target;
-  target.phi = 10 * kDeg;
-  target.theta = 2 * kDeg;
+  target.phi = 42 * kDeg;
+  target.theta = 1 * kDeg;
   target.z = 3.1;
-  const State x0 = fault_state(5 * kDeg, 0.0, 3.0);
+  State x0 = fault_state(40 * kDeg, 0.0, 3.0);
+  x0[kQ] = pe.q;
+  x0[kR] = pe.r;
   ClosedLoopOptions lo;
   lo.duration = 3.0;
   lo.dt = 1e-4;
@@ -179,22 +216,38 @@ TEST_CASE("PD error dynamics follow e'' + Kd e' + Kp e = 0 when unsaturated", "[
     ts.push_back(s.t);
     es.push_back(s.control->error);
   };
-  const ClosedLoopReport rep = run_closed_loop(a, NdiFtcOptions{}, x0, constant_reference(target), lo, hooks);
-  REQUIRE(rep.status == ClosedLoopStatus::kCompleted);
-  REQUIRE(rep.sat_excess_max_N == 0.0);  // unsaturated: (A.1) applies
-  const double e0[3] = {5 * kDeg, 2 * kDeg, 0.1};
-  const double kp[3] = {10, 10, 10}, kd[3] = {10, 10, 1};
-  double worst[3] = {0, 0, 0};
-  for (size_t i = 0; i < ts.size(); ++i)
-    for (int j = 0; j < 3; ++j)
-      worst[j] = std::fmax(worst[j], std::abs(es[i][j] - second_order_response(kp[j], kd[j], e0[j], 0.0, ts[i])));
-  std::printf("[PD error dynamics, dt 1e-4] max |e - closed form|: phi %.2e rad, theta %.2e rad, z %.2e m\n",
-              worst[0], worst[1], worst[2]);
-  // Zero-order hold of u over dt = 1e-4 s: deviation O(dt) relative to e0.
-  CHECK(worst[0] < 1e-3 * e0[0]);
-  CHECK(worst[1] < 1e-3 * e0[1]);
-  CHECK(worst[2] < 1e-3 * e0[2]);
-  // Sanity of the comparison itself: at t = 1 s the closed form has decayed but is not ~0.
+  const double e0[3] = {2 * kDeg, 1 * kDeg, 0.1};
+  for (int variant = 0; variant < 2; ++variant) {
+    NdiFtcOptions o;
+    double kp[3] = {10, 10, 10}, kd[3] = {10, 10, 1};  // PD, Table 2
+    if (variant == 1) {
+      // Ideal backstepping (no command filter): e'' + (c1 + K) e' + (1 + c1 K) e = 0 (header
+      // derivation), c1 = 22, K = 4 attitude / 1 altitude.
+      o.law = VirtualControl::kBSC;
+      o.bsc.use_command_filter = false;
+      kp[0] = kp[1] = 1 + 22 * 4;
+      kd[0] = kd[1] = 22 + 4;
+      kp[2] = 1 + 22 * 1;
+      kd[2] = 22 + 1;
+    }
+    ts.clear();
+    es.clear();
+    const ClosedLoopReport rep = run_closed_loop(a, o, x0, constant_reference(target), lo, hooks);
+    REQUIRE(rep.status == ClosedLoopStatus::kCompleted);
+    REQUIRE(rep.sat_excess_max_N == 0.0);  // unsaturated: (A.1) applies
+    double worst[3] = {0, 0, 0};
+    for (size_t i = 0; i < ts.size(); ++i)
+      for (int j = 0; j < 3; ++j)
+        worst[j] = std::fmax(worst[j], std::abs(es[i][j] - second_order_response(kp[j], kd[j], e0[j], 0.0, ts[i])));
+    std::printf("[%s error dynamics, dt 1e-4] max |e - closed form|: phi %.2e rad, theta %.2e rad, z %.2e m\n",
+                variant == 0 ? "PD" : "BSC ideal", worst[0], worst[1], worst[2]);
+    // Zero-order hold of u over dt = 1e-4 s: deviation O(dt) relative to e0.
+    INFO("variant " << variant);
+    CHECK(worst[0] < 1e-3 * e0[0]);
+    CHECK(worst[1] < 1e-3 * e0[1]);
+    CHECK(worst[2] < 1e-3 * e0[2]);
+  }
+  // Sanity of the PD comparison itself: at t = 1 s the closed form has decayed but is not ~0.
   CHECK(std::abs(second_order_response(10, 10, e0[0], 0, 1.0)) > 0.2 * e0[0]);
 }
 
@@ -276,4 +329,42 @@ TEST_CASE("crash detection: falling to the ground and options validation", "[con
                     Catch::Contains("metrics_end"));
   CHECK_THROWS_WITH(run_closed_loop(a, NdiFtcOptions{}, x0, ReferenceFn{}, ClosedLoopOptions{}),
                     Catch::Contains("reference"));
+}
+
+TEST_CASE("scenario I Monte Carlo (100 runs, phi0 ~ N(20 deg, 10 deg), seed 1)", "[.][mc][control]") {
+  // Hidden (run with "[mc]"): prints the mean RMSE over [0, 6] s to compare with Table 3 scenario I
+  // (stand-alone PD 7.34 deg, SMC 6.80 deg, BSC 6.36 deg). Deterministic: std::mt19937 seed 1.
+  const Airframe a = paper_quad();
+  struct Case {
+    const char* name;
+    NdiFtcOptions o;
+  };
+  std::vector<Case> cases;
+  NdiFtcOptions o;
+  cases.push_back({"PD", o});
+  o.law = VirtualControl::kSMC;
+  cases.push_back({"SMC paper sign", o});
+  o.smc = SmcGains::reference_code();
+  cases.push_back({"SMC code tanh", o});
+  o.law = VirtualControl::kBSC;
+  cases.push_back({"BSC", o});
+  for (const Case& c : cases) {
+    std::mt19937 rng(1);
+    std::normal_distribution<double> phi0(20.0, 10.0);
+    double sum = 0, sum_sat = 0, sum_exc = 0;
+    int crashes = 0;
+    for (int run = 0; run < 100; ++run) {
+      ClosedLoopOptions lo;
+      lo.duration = 10.0;
+      lo.metrics_end = 6.0;
+      const ClosedLoopReport r = run_closed_loop(a, c.o, fault_state(phi0(rng) * kDeg, 0), constant_reference(level(3.0)), lo);
+      sum += r.rmse_attitude_rad / kDeg;
+      sum_sat += r.sat_time_s;
+      sum_exc += r.sat_excess_max_N;
+      crashes += r.crash_time_s ? 1 : 0;
+    }
+    std::printf("[MC scenario I, %-14s] mean RMSE [0,6] s %.3f deg, mean sat time %.3f s, mean max excess %.3f N, crashes %d/100\n",
+                c.name, sum / 100, sum_sat / 100, sum_exc / 100, crashes);
+    CHECK(crashes == 0);
+  }
 }
