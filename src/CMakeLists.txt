@@ -10,7 +10,7 @@ target_link_libraries(ftmr_core PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlp
 target_compile_features(ftmr_core PUBLIC cxx_std_17)
 
 # Each further module owns a CMakeLists.txt in its folder listing its sources.
-foreach(mod sim planner control analysis optim)
+foreach(mod sim planner control analysis optim scenario)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
     add_subdirectory(${mod})
   endif()

@@ -1,0 +1,478 @@
+// simulate-scenario: the simulation scenarios of Nam et al. Section 5 for the quadrotor that has
+// lost rotor R4, under the NDI FTC (PD / SMC / BSC), stand-alone and with the fault-tolerant
+// motion planner (Algorithm 1):
+//   I    hover Monte Carlo, phi0 ~ N(20 deg, 10 deg): attitude RMSE mean +- sd (Table 3);
+//   I-2  initial-condition grid phi0, theta0 in [-40, 40] deg: maximum attitude error,
+//        saturation excess/time, crashes (Figs. 14-19), compared with the authors' data;
+//   II   waypoint flight to (25, -10) with a 2 m safe zone: arrival time, final distance;
+//   III  the authors' waypoint route through the obstacle field: collisions, arrival.
+// Summary on stdout (JSON with --json, never NaN: null + reason), progress on stderr,
+// per-run / per-cell CSV and time series into --out (written to a temp name, then renamed).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "ftmr/core/airframe_io.hpp"
+#include "ftmr/scenario/scenarios.hpp"
+#include "ftmr/sim/recorder.hpp"
+
+using json = nlohmann::json;
+using namespace ftmr;
+
+namespace {
+
+constexpr double kDeg = kScenarioDeg;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json opt_num(const std::optional<double>& v, const char* reason_if_empty, json* reason_sink, const char* key) {
+  if (v && std::isfinite(*v)) return json(*v);
+  if (reason_sink) (*reason_sink)[key] = reason_if_empty;
+  return json(nullptr);
+}
+
+/// Writes `text` to path + ".tmp", then renames it to path.
+void write_atomic(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    if (!f) throw std::runtime_error("--out: cannot write '" + tmp.string() + "'");
+    f << text;
+    if (!f) throw std::runtime_error("--out: write failed for '" + tmp.string() + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+json figures_json(const RunFigures& f) {
+  json j;
+  j["status"] = to_string(f.status);
+  j["rmse_attitude_deg"] = num(f.rmse_attitude_rad / kDeg);
+  j["rmse_target_deg"] = num(f.rmse_target_rad / kDeg);
+  j["att_err_max_deg"] = num(f.max_attitude_error_rad / kDeg);
+  j["alt_err_signed_m"] = num(f.alt_err_signed_m);
+  j["sat_excess_max_N"] = num(f.sat_excess_max_N);
+  j["sat_time_s"] = num(f.sat_time_s);
+  j["crash_attitude"] = f.crash_attitude;
+  j["crash_ground"] = f.crash_ground;
+  j["crash_time_s"] = f.crash_time_s ? num(*f.crash_time_s) : json(nullptr);
+  j["controller_fail_steps"] = f.controller_fail_steps;
+  return j;
+}
+
+json stats_json(const SampleStats& s) {
+  return {{"n", s.n}, {"mean", num(s.mean)}, {"sd", num(s.sd)}, {"min", num(s.min)}, {"max", num(s.max)}};
+}
+
+json means_json(const GridMeans& m) {
+  return {{"n", m.n},
+          {"att_err_max_deg_mean", num(m.att_err_max_deg)},
+          {"alt_err_abs_m_mean", num(m.alt_err_abs_m)},
+          {"sat_excess_max_N_mean", num(m.sat_excess_max_N)},
+          {"sat_time_s_mean", num(m.sat_time_s)},
+          {"sat_time_percent", num(m.sat_time_percent)},
+          {"frac_att_err_le_45deg", num(m.frac_att_err_le_45deg)},
+          {"n_crash", m.n_crash}};
+}
+
+const Table3Row* table3_row(VirtualControl law) {
+  static const std::array<Table3Row, 3> t = paper_table3();
+  for (const Table3Row& r : t)
+    if (r.law == law) return &r;
+  return nullptr;
+}
+
+// reference-implementation.md "Grid (I-2) means": authors' means over 81 x 81 (deg, %).
+struct AuthorsGrid {
+  double sa_att, pl_att, sa_sat_pct, pl_sat_pct;
+};
+AuthorsGrid authors_grid(VirtualControl law) {
+  switch (law) {
+    case VirtualControl::kPD: return {43.1, 20.8, 4.05, 0.75};
+    case VirtualControl::kSMC: return {41.6, 20.5, 30.1, 0.54};
+    case VirtualControl::kBSC: return {41.3, 20.3, 22.6, 0.71};
+  }
+  return {0, 0, 0, 0};
+}
+
+std::string csv_num(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+struct Cli {
+  std::string scenario = "I";
+  std::string airframe = std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml";
+  std::string controller = "all";
+  int runs = 100;
+  std::uint64_t seed = 1;
+  double grid_step_deg = 1.0;
+  double grid_range_deg = 40.0;
+  std::string upstream = std::string(FTMR_DATA_DIR) + "/../../shared/data/upstream_grid.json";
+  std::string out;
+  bool as_json = false;
+  std::string gains = "paper";
+  int threads = 2;
+  bool replan = false;
+  double dt = 0, duration = 0;
+  double window_end = 6.0;
+  double excess_threshold = 1e-9;
+  double inflation = 0.2;
+  double phi_pe_deg = 40.0;
+  double asmp_horizon = -1;  // < 0: scenario default
+};
+
+std::vector<VirtualControl> laws_of(const std::string& s) {
+  if (s == "PD") return {VirtualControl::kPD};
+  if (s == "SMC") return {VirtualControl::kSMC};
+  if (s == "BSC") return {VirtualControl::kBSC};
+  if (s == "all") return {VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
+  throw std::invalid_argument("--controller: expected PD, SMC, BSC or all, got '" + s + "'");
+}
+
+int run(const Cli& c) {
+  const std::vector<VirtualControl> laws = laws_of(c.controller);
+  GainPreset gains;
+  if (c.gains == "paper") gains = GainPreset::kPaper;
+  else if (c.gains == "code") gains = GainPreset::kCode;
+  else throw std::invalid_argument("--gains: expected paper or code, got '" + c.gains + "'");
+  if (c.runs < 1) throw std::invalid_argument("--runs: expected >= 1, got " + std::to_string(c.runs));
+  if (c.threads < 1) throw std::invalid_argument("--threads: expected >= 1, got " + std::to_string(c.threads));
+  if (!(c.dt >= 0 && std::isfinite(c.dt))) throw std::invalid_argument("--dt: expected >= 0 (0 = scenario default)");
+  if (!(c.duration >= 0 && std::isfinite(c.duration)))
+    throw std::invalid_argument("--duration: expected >= 0 (0 = scenario default)");
+  std::filesystem::path out;
+  if (!c.out.empty()) {
+    out = c.out;
+    std::error_code ec;
+    std::filesystem::create_directories(out, ec);
+    if (ec || !std::filesystem::is_directory(out))
+      throw std::invalid_argument("--out: expected a writable directory, got '" + c.out + "'");
+  }
+  Airframe airframe;
+  try {
+    airframe = load_airframe(c.airframe);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("--airframe: ") + e.what());
+  }
+
+  json j;
+  j["scenario"] = c.scenario;
+  j["airframe"] = c.airframe;
+  j["gains"] = to_string(gains);
+  std::ostringstream text;
+
+  if (c.scenario == "I") {
+    HoverMonteCarloOptions o;
+    o.runs = c.runs;
+    o.seed = c.seed;
+    o.controllers = laws;
+    o.gains = gains;
+    o.threads = c.threads;
+    o.replanning = c.replan;
+    o.metrics_end = c.window_end;
+    o.excess_threshold = c.excess_threshold;
+    o.phi_pe = c.phi_pe_deg * kDeg;
+    if (c.dt > 0) o.dt = c.dt;
+    if (c.duration > 0) o.duration = c.duration;
+    if (c.asmp_horizon >= 0) o.asmp_horizon = c.asmp_horizon;
+    std::cerr << "scenario I: " << o.runs << " runs x " << laws.size() << " controllers x 2 ...\n";
+    const HoverMonteCarloReport r = run_hover_monte_carlo(airframe, o);
+    j["status"] = r.status == ScenarioStatus::kOk ? "ok" : "partial";
+    j["message"] = r.message;
+    j["settings"] = {{"runs", o.runs}, {"seed", o.seed}, {"phi0_mean_deg", o.phi0_mean / kDeg},
+                     {"phi0_sd_deg", o.phi0_sd / kDeg}, {"dt_s", o.dt}, {"duration_s", o.duration},
+                     {"rmse_window_s", {o.metrics_start, o.metrics_end}}, {"phi_pe_deg", o.phi_pe / kDeg},
+                     {"asmp_horizon_s", o.asmp_horizon}, {"replanning", o.replanning}};
+    text << "Scenario I (" << o.runs << " runs, seed " << o.seed << ", RMSE window [" << o.metrics_start << ", "
+         << o.metrics_end << "] s), attitude RMSE deg mean +- sd   [paper Table 3]\n";
+    for (const HoverMonteCarloController& hc : r.controllers) {
+      const Table3Row* t = table3_row(hc.law);
+      json cj;
+      cj["standalone"] = {{"rmse_deg", stats_json(hc.standalone.rmse_deg)},
+                          {"rmse_target_deg", stats_json(hc.standalone.rmse_target_deg)},
+                          {"sat_excess_max_N", stats_json(hc.standalone.sat_excess_N)},
+                          {"sat_time_s", stats_json(hc.standalone.sat_time_s)},
+                          {"crashed", hc.standalone.crashed},
+                          {"paper_table3_rmse_deg", t ? json(t->scen1_standalone) : json(nullptr)}};
+      cj["planner"] = {{"rmse_deg", stats_json(hc.planner.rmse_deg)},
+                       {"rmse_target_deg", stats_json(hc.planner.rmse_target_deg)},
+                       {"sat_excess_max_N", stats_json(hc.planner.sat_excess_N)},
+                       {"sat_time_s", stats_json(hc.planner.sat_time_s)},
+                       {"crashed", hc.planner.crashed},
+                       {"uncertified_first_asmp", hc.planner.uncertified_asmp},
+                       {"paper_table3_rmse_deg", t ? json(t->scen1_planner) : json(nullptr)}};
+      j["controllers"][to_string(hc.law)] = cj;
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "  %-4s stand-alone %6.3f +- %6.3f [%6.3f]   planner vs phi_PE %6.3f +- %6.3f [%6.3f]   "
+                    "planner tracking %6.3f +- %6.3f\n",
+                    to_string(hc.law), hc.standalone.rmse_deg.mean, hc.standalone.rmse_deg.sd,
+                    t ? t->scen1_standalone : 0.0, hc.planner.rmse_target_deg.mean, hc.planner.rmse_target_deg.sd,
+                    t ? t->scen1_planner : 0.0, hc.planner.rmse_deg.mean, hc.planner.rmse_deg.sd);
+      text << buf;
+    }
+    if (!out.empty()) {
+      std::ostringstream csv;
+      csv << "controller,run,phi0_deg,side,rmse_deg,rmse_target_deg,att_err_max_deg,sat_excess_max_N,sat_time_s,crash_time_s\n";
+      for (const HoverMonteCarloController& hc : r.controllers)
+        for (size_t i = 0; i < r.phi0_rad.size(); ++i)
+          for (int side = 0; side < 2; ++side) {
+            const RunFigures& f = side == 0 ? hc.standalone.runs[i] : hc.planner.runs[i];
+            csv << to_string(hc.law) << "," << i << "," << csv_num(r.phi0_rad[i] / kDeg) << ","
+                << (side == 0 ? "standalone" : "planner") << "," << csv_num(f.rmse_attitude_rad / kDeg) << ","
+                << csv_num(f.rmse_target_rad / kDeg) << ","
+                << csv_num(f.max_attitude_error_rad / kDeg) << "," << csv_num(f.sat_excess_max_N) << ","
+                << csv_num(f.sat_time_s) << "," << (f.crash_time_s ? csv_num(*f.crash_time_s) : "") << "\n";
+          }
+      write_atomic(out / "scenario_I_runs.csv", csv.str());
+    }
+  } else if (c.scenario == "I-2") {
+    GridOptions o;
+    if (!(std::isfinite(c.grid_step_deg) && c.grid_step_deg > 0))
+      throw std::invalid_argument("--grid-step: expected > 0 (deg), got " + std::to_string(c.grid_step_deg));
+    if (!(std::isfinite(c.grid_range_deg) && c.grid_range_deg >= 0 && c.grid_range_deg < 90))
+      throw std::invalid_argument("--grid-range: expected 0 <= range < 90 (deg)");
+    o.step = c.grid_step_deg * kDeg;
+    o.lo = -c.grid_range_deg * kDeg;
+    o.hi = c.grid_range_deg * kDeg;
+    o.controllers = laws;
+    o.gains = gains;
+    o.threads = c.threads;
+    o.replanning = c.replan;
+    o.excess_threshold = c.excess_threshold;
+    if (c.dt > 0) o.dt = c.dt;
+    if (c.duration > 0) o.duration = c.duration;
+    if (c.asmp_horizon >= 0) o.asmp_horizon = c.asmp_horizon;
+    const int n = grid_count(o);
+    std::cerr << "scenario I-2: " << n << " x " << n << " cells x " << laws.size() << " controllers x (1 + "
+              << o.phi_pe.size() << ") runs\n";
+    long last_pct = -1;
+    const GridReport r = run_grid(airframe, o, [&](long done, long total) {
+      const long pct = done * 100 / std::max(1L, total);
+      if (pct / 5 != last_pct / 5) {
+        std::cerr << "  " << pct << " % (" << done << "/" << total << ")\n";
+        last_pct = pct;
+      }
+    });
+    j["status"] = r.status == ScenarioStatus::kOk ? "ok" : "partial";
+    j["message"] = r.message;
+    json pe = json::array(), rej = json::array();
+    for (double p : r.phi_pe) pe.push_back(p / kDeg);
+    for (double p : r.phi_pe_rejected) rej.push_back(p / kDeg);
+    j["settings"] = {{"cells_per_axis", r.n}, {"step_deg", c.grid_step_deg}, {"range_deg", c.grid_range_deg},
+                     {"dt_s", o.dt}, {"duration_s", o.duration}, {"phi_pe_deg", pe},
+                     {"phi_pe_rejected_deg", rej}, {"asmp_horizon_s", o.asmp_horizon},
+                     {"replanning", o.replanning}, {"excess_threshold_N", o.excess_threshold}};
+    const UpstreamComparison up = compare_with_upstream(r, o, c.upstream);
+    j["upstream"] = {{"path", c.upstream}, {"status", to_string(up.status)}, {"message", up.message},
+                     {"cells", up.cells}};
+    text << "Scenario I-2 (" << r.n << " x " << r.n << ", step " << c.grid_step_deg
+         << " deg): means, stand-alone -> planner best   [authors' 81x81 means, reference-implementation.md]\n";
+    for (const GridController& g : r.controllers) {
+      const AuthorsGrid a = authors_grid(g.law);
+      json cj;
+      cj["standalone"] = means_json(g.standalone);
+      cj["planner_best"] = means_json(g.planner_best);
+      for (size_t p = 0; p < r.phi_pe.size(); ++p)
+        cj["planner_by_phi_pe"][csv_num(r.phi_pe[p] / kDeg)] = means_json(g.planner[p]);
+      cj["authors_81x81"] = {{"standalone_att_err_deg", a.sa_att}, {"planner_att_err_deg", a.pl_att},
+                             {"standalone_sat_time_percent", a.sa_sat_pct},
+                             {"planner_sat_time_percent", a.pl_sat_pct}};
+      j["controllers"][to_string(g.law)] = cj;
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "  %-4s att_err_max %6.2f -> %6.2f deg [%5.1f -> %5.1f]   sat time %6.2f -> %5.2f %% [%5.2f -> "
+                    "%4.2f]   sat excess %5.3f -> %5.3f N   crashes %d -> %d\n",
+                    to_string(g.law), g.standalone.att_err_max_deg, g.planner_best.att_err_max_deg, a.sa_att, a.pl_att,
+                    g.standalone.sat_time_percent, g.planner_best.sat_time_percent, a.sa_sat_pct, a.pl_sat_pct,
+                    g.standalone.sat_excess_max_N, g.planner_best.sat_excess_max_N, g.standalone.n_crash,
+                    g.planner_best.n_crash);
+      text << buf;
+    }
+    if (up) {
+      text << "  upstream comparison at the same " << up.cells << " cells (theirs | ours):\n";
+      for (const UpstreamControllerComparison& cc : up.controllers) {
+        json uj;
+        uj["standalone"] = {{"theirs", means_json(cc.standalone.theirs)}, {"ours", means_json(cc.standalone.ours)}};
+        uj["planner_best"] = {{"theirs", means_json(cc.planner_best.theirs)},
+                              {"ours", means_json(cc.planner_best.ours)}};
+        for (const auto& pp : cc.planner_by_phi_pe)
+          uj["planner_by_phi_pe"][csv_num(pp.first / kDeg)] = {{"theirs", means_json(pp.second.theirs)},
+                                                               {"ours", means_json(pp.second.ours)}};
+        j["upstream"]["controllers"][to_string(cc.law)] = uj;
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "    %-4s stand-alone att %6.2f | %6.2f deg, excess %5.3f | %5.3f N, sat %5.2f | %5.2f %%;  "
+                      "planner att %6.2f | %6.2f deg, excess %5.3f | %5.3f N, sat %5.2f | %5.2f %%\n",
+                      to_string(cc.law), cc.standalone.theirs.att_err_max_deg, cc.standalone.ours.att_err_max_deg,
+                      cc.standalone.theirs.sat_excess_max_N, cc.standalone.ours.sat_excess_max_N,
+                      cc.standalone.theirs.sat_time_percent, cc.standalone.ours.sat_time_percent,
+                      cc.planner_best.theirs.att_err_max_deg, cc.planner_best.ours.att_err_max_deg,
+                      cc.planner_best.theirs.sat_excess_max_N, cc.planner_best.ours.sat_excess_max_N,
+                      cc.planner_best.theirs.sat_time_percent, cc.planner_best.ours.sat_time_percent);
+        text << buf;
+      }
+    } else {
+      text << "  upstream comparison skipped: " << up.message << "\n";
+    }
+    if (!out.empty()) {
+      for (const GridController& g : r.controllers) {
+        std::ostringstream csv;
+        csv << "phi0_deg,theta0_deg,side,att_err_max_deg,alt_err_signed_m,sat_excess_max_N,sat_time_s,crash_"
+               "attitude,crash_ground,crash_time_s\n";
+        auto row = [&](const GridCell& cell, const std::string& side, const RunFigures& f) {
+          csv << csv_num(cell.phi0 / kDeg) << "," << csv_num(cell.theta0 / kDeg) << "," << side << ","
+              << csv_num(f.max_attitude_error_rad / kDeg) << "," << csv_num(f.alt_err_signed_m) << ","
+              << csv_num(f.sat_excess_max_N) << "," << csv_num(f.sat_time_s) << "," << int(f.crash_attitude) << ","
+              << int(f.crash_ground) << "," << (f.crash_time_s ? csv_num(*f.crash_time_s) : "") << "\n";
+        };
+        for (const GridCell& cell : g.cells) {
+          row(cell, "standalone", cell.standalone);
+          for (size_t p = 0; p < r.phi_pe.size(); ++p)
+            row(cell, "planner_" + csv_num(r.phi_pe[p] / kDeg), cell.planner[p]);
+          row(cell, "planner_best", cell.planner_best);
+        }
+        write_atomic(out / ("scenario_I-2_" + std::string(to_string(g.law)) + ".csv"), csv.str());
+      }
+    }
+  } else if (c.scenario == "II" || c.scenario == "III") {
+    const bool three = c.scenario == "III";
+    if (!(std::isfinite(c.inflation) && c.inflation >= 0))
+      throw std::invalid_argument("--inflation: expected >= 0 (m)");
+    WaypointScenarioOptions o = three ? scenario3_options(c.inflation) : scenario2_options();
+    o.controllers = laws;
+    o.gains = gains;
+    o.phi_pe = c.phi_pe_deg * kDeg;
+    if (c.dt > 0) o.dt = c.dt;
+    if (c.duration > 0) o.duration = c.duration;
+    if (c.asmp_horizon >= 0) o.asmp_horizon = c.asmp_horizon;
+    std::map<std::string, std::unique_ptr<Recorder>> recs;
+    auto recorder_for = [&](VirtualControl law, bool planner) -> Recorder* {
+      if (out.empty()) return nullptr;
+      const std::string key = std::string(to_string(law)) + (planner ? "_planner" : "_standalone");
+      auto rec = std::make_unique<Recorder>(4, static_cast<size_t>(o.duration / o.dt) + 2);
+      Recorder* p = rec.get();
+      recs[key] = std::move(rec);
+      return p;
+    };
+    std::cerr << "scenario " << c.scenario << ": " << laws.size() << " controllers ...\n";
+    const WaypointReport r = run_waypoint_scenario(airframe, o, recorder_for);
+    j["status"] = r.status == ScenarioStatus::kOk ? "ok" : "partial";
+    j["message"] = r.message;
+    json wps = json::array();
+    for (const Waypoint& w : o.waypoints) wps.push_back({w.x, w.y});
+    j["settings"] = {{"start_m", {o.x0(kX), o.x0(kY), o.x0(kZ)}}, {"waypoints_m", wps},
+                     {"safe_zone_radius_m", o.safe_zone_radius}, {"dt_s", o.dt}, {"duration_s", o.duration},
+                     {"phi_pe_deg", o.phi_pe / kDeg}, {"asmp_horizon_s", o.asmp_horizon},
+                     {"obstacles", o.obstacles.size()}, {"obstacle_inflation_m", o.obstacle_inflation}};
+    text << "Scenario " << c.scenario << " (goal (" << o.waypoints.back().x << ", " << o.waypoints.back().y
+         << "), safe zone " << o.safe_zone_radius << " m)   [paper Table 3 scenario II RMSE]\n";
+    auto side_json = [&](const WaypointSide& s) {
+      json sj = figures_json(s.figures);
+      json reasons;
+      sj["arrival_time_s"] = opt_num(s.arrival_time_s, "never within the safe zone", &reasons, "arrival_time_s");
+      sj["final_distance_m"] = num(s.final_distance_m);
+      sj["min_distance_m"] = num(s.min_distance_m);
+      sj["inside_at_end"] = s.inside_at_end;
+      sj["t_end_s"] = num(s.t_end_s);
+      sj["replans"] = s.replans;
+      sj["final_phase"] = to_string(s.final_phase);
+      if (!o.obstacles.empty()) {
+        sj["collided"] = s.collided;
+        sj["collision_time_s"] = opt_num(s.collision_time_s, "no collision", &reasons, "collision_time_s");
+        sj["collision_obstacle"] = s.collision_obstacle;
+        sj["min_clearance_m"] = num(s.min_clearance_m);
+      }
+      if (!reasons.is_null()) sj["null_reasons"] = reasons;
+      return sj;
+    };
+    for (const WaypointController& wc : r.controllers) {
+      const Table3Row* t = table3_row(wc.law);
+      json cj;
+      cj["planner"] = side_json(wc.planner);
+      if (!three && t) cj["planner"]["paper_table3_rmse_deg"] = t->scen2_planner;
+      if (wc.standalone) {
+        cj["standalone"] = side_json(*wc.standalone);
+        if (!three && t) cj["standalone"]["paper_table3_rmse_deg"] = t->scen2_standalone;
+      }
+      j["controllers"][to_string(wc.law)] = cj;
+      auto line = [&](const char* name, const WaypointSide& s, double paper) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "  %-4s %-11s arrival %s s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, "
+                      "sat %6.2f s%s%s\n",
+                      to_string(wc.law), name, s.arrival_time_s ? csv_num(*s.arrival_time_s).c_str() : "never",
+                      s.final_distance_m, s.figures.rmse_attitude_rad / kDeg,
+                      three ? "-" : csv_num(paper).c_str(), s.figures.sat_excess_max_N, s.figures.sat_time_s,
+                      s.figures.crash_time_s ? (", crashed at " + csv_num(*s.figures.crash_time_s) + " s").c_str() : "",
+                      s.collided ? (", collided at " + csv_num(*s.collision_time_s) + " s").c_str() : "");
+        text << buf;
+      };
+      line("planner", wc.planner, t ? t->scen2_planner : 0);
+      if (wc.standalone) line("stand-alone", *wc.standalone, t ? t->scen2_standalone : 0);
+    }
+    for (const auto& kv : recs)
+      kv.second->write_csv((out / ("scenario_" + c.scenario + "_" + kv.first + ".csv")).string());
+  } else {
+    throw std::invalid_argument("--scenario: expected I, I-2, II or III, got '" + c.scenario + "'");
+  }
+  if (!out.empty()) write_atomic(out / ("scenario_" + c.scenario + "_summary.json"), j.dump(1) + "\n");
+  if (c.as_json) std::cout << j.dump(1) << "\n";
+  else std::cout << text.str();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Simulate the fault scenarios of Nam et al. Section 5 (I, I-2, II, III)"};
+  Cli c;
+  app.add_option("--scenario", c.scenario, "I | I-2 | II | III")->capture_default_str();
+  app.add_option("--airframe", c.airframe, "airframe TOML (a '+' or X quadrotor)")->capture_default_str();
+  app.add_option("--controller", c.controller, "PD | SMC | BSC | all")->capture_default_str();
+  app.add_option("--runs", c.runs, "scenario I: Monte Carlo runs")->capture_default_str();
+  app.add_option("--seed", c.seed, "scenario I: std::mt19937_64 seed of the phi0 draws")->capture_default_str();
+  app.add_option("--grid-step", c.grid_step_deg, "scenario I-2: grid step (deg)")->capture_default_str();
+  app.add_option("--grid-range", c.grid_range_deg, "scenario I-2: phi0, theta0 in [-range, range] (deg)")
+      ->capture_default_str();
+  app.add_option("--upstream", c.upstream, "scenario I-2: the authors' upstream_grid.json (skipped if absent)")
+      ->capture_default_str();
+  app.add_option("--out", c.out, "directory for CSV / time series / summary JSON (none if empty)");
+  app.add_flag("--json", c.as_json, "JSON summary on stdout (default: a text table)");
+  app.add_option("--gains", c.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh)")
+      ->capture_default_str();
+  app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
+  app.add_flag("--replan", c.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
+  app.add_option("--dt", c.dt, "step (s); 0 = scenario default (I, II: 1 ms; I-2: 10 ms; III: 5 ms)")
+      ->capture_default_str();
+  app.add_option("--duration", c.duration, "run length (s); 0 = default (I: 10, I-2: 15, II: 120, III: 200)")
+      ->capture_default_str();
+  app.add_option("--window-end", c.window_end, "scenario I: RMSE window end (s from the fault)")
+      ->capture_default_str();
+  app.add_option("--excess-threshold", c.excess_threshold, "N; a step is saturated if its excess is > this")
+      ->capture_default_str();
+  app.add_option("--inflation", c.inflation, "scenario III: obstacle inflation (m)")->capture_default_str();
+  app.add_option("--phi-pe", c.phi_pe_deg, "I, II, III: phi_PE (deg)")->capture_default_str();
+  app.add_option("--asmp-horizon", c.asmp_horizon,
+                 "ASMP horizon (s); 0 = minimal certified (29); < 0 = scenario default (I, I-2: 1 s; II, III: 0)")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(c);
+  } catch (const std::exception& e) {
+    std::cerr << "simulate-scenario: error: " << e.what() << "\n";
+    return 2;
+  }
+}

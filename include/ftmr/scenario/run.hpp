@@ -1,0 +1,120 @@
+#pragma once
+// One closed-loop scenario run of Nam et al. Section 5: a faulty quadrotor (rotor `failed_rotor`
+// lost at t_fail) under the NDI FTC (control/ndi_ftc.hpp) with one of two reference sources:
+//
+//  * stand-alone FTC (reference-implementation.md "Plant and controllers as coded"):
+//      hover:          phi_d = theta_d = 0, z_d = z_ref
+//      position law:   phi_d   = K [(x_d - x) sin psi - (y_d - y) cos psi]          (rad, K in rad/m)
+//                      theta_d = K [(x_d - x) cos psi + (y_d - y) sin psi],  K = 0.1
+//                      (first and second derivatives of the reference set to 0, as in the code)
+//  * the real-time Planner (planner/planner.hpp, Algorithm 1): ASMP -> PE hold -> PSMP legs
+//    toward the waypoints -> PE hold inside the safe zone.
+//
+// The planner and the position law see the state in the paper frame P (planner/
+// quad_fault_model.hpp: Euler angles of R_WP, rates in P); for the paper airframe with rotor R4
+// lost, P = B. The closed loop itself is control/closed_loop.hpp (its metrics are reported
+// unchanged in `loop`). This file adds the scenario bookkeeping computed at every sample t_k:
+//   distance to the goal d_k = |(x_d, y_d) - (x_k, y_k)| (m); arrival = first t_k with
+//   d_k <= safe_zone_radius; signed altitude error z_d - z at the largest |z_d - z| in the
+//   metrics window (upstream_grid.json "alt_err_signed_m"); the RMSE against the final
+//   attitude target (see rmse_target_rad); collisions of (x_k, y_k) with
+//   axis-aligned obstacle rectangles grown by `obstacle_inflation` (scenario III).
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftmr/control/closed_loop.hpp"
+#include "ftmr/control/ndi_ftc.hpp"
+#include "ftmr/core/airframe.hpp"
+#include "ftmr/planner/planner.hpp"
+#include "ftmr/sim/state.hpp"
+
+namespace ftmr {
+
+class Recorder;
+
+/// Axis-aligned rectangle [x_min, x_min + width] x [y_min, y_min + height] in W (m), extruded
+/// vertically (reference-implementation.md, scenario III).
+struct Obstacle {
+  double x_min = 0, y_min = 0, width = 0, height = 0;
+};
+
+/// True if the point (x, y) lies in `o` grown by `inflation` >= 0 on every side (a rectangle
+/// with square corners: conservative by at most (sqrt 2 - 1) inflation at the corners).
+bool point_in_obstacle(const Obstacle& o, double x, double y, double inflation) noexcept;
+
+enum class ReferenceSource {
+  kStandaloneHover,     ///< phi_d = theta_d = 0, z_d = z_ref
+  kStandalonePosition,  ///< proportional position law toward `goal` (scenario II, authors' code)
+  kPlanner,             ///< Planner (Algorithm 1)
+};
+const char* to_string(ReferenceSource s) noexcept;
+
+struct ScenarioRunOptions {
+  NdiFtcOptions controller;          ///< law and gains (defaults: Table 2)
+  ReferenceSource reference = ReferenceSource::kStandaloneHover;
+  /// Planner configuration (kPlanner only). Its waypoints are the route; the goal is the last.
+  PlannerOptions planner;
+  /// m, goal (x_d, y_d) for kStandalonePosition and for the distance bookkeeping of the other
+  /// sources when track_goal is true (for kPlanner with waypoints the last waypoint is used).
+  Waypoint goal;
+  bool track_goal = false;           ///< report distance/arrival figures
+  double safe_zone_radius = 2.0;     ///< m, > 0: arrival radius around the goal
+  double position_gain = 0.1;        ///< rad/m, K of the position law; > 0
+  /// m, z_d of the stand-alone sources; NaN = z(0). (The planner keeps z_d = z at its first plan.)
+  double z_ref = std::numeric_limits<double>::quiet_NaN();
+  ClosedLoopOptions loop;            ///< dt, duration, failed rotor, t_fail, metrics window, crash
+  std::vector<Obstacle> obstacles;   ///< scenario III; empty = no collision check
+  double obstacle_inflation = 0.0;   ///< m, >= 0: vehicle radius added to every obstacle
+  /// Stop the run at the first collision (otherwise the first one is only recorded).
+  bool stop_on_collision = false;
+
+  /// Throws std::invalid_argument "ScenarioRunOptions.<key>: expected ..., got ..." (also for
+  /// invalid loop / controller / planner options, with their key).
+  void validate() const;
+};
+
+struct [[nodiscard]] ScenarioRunReport {
+  ClosedLoopReport loop;             ///< metrics of control/closed_loop.hpp
+  ReferenceSource reference = ReferenceSource::kStandaloneHover;
+  /// Signed z_d - z (m) at the sample of largest |z_d - z| inside the metrics window.
+  double alt_err_signed_m = 0;
+  /// RMSE (rad) over the metrics window of [phi - phi_T, theta] against the FINAL attitude
+  /// target instead of the time-varying reference: phi_T = phi_PE with the planner (the
+  /// "convergence to the designed PE state" of Table 3), 0 for stand-alone hover; for the
+  /// position law the reference itself (then equal to loop.rmse_attitude_rad).
+  double rmse_target_rad = 0;
+  // Goal bookkeeping (valid if track_goal):
+  std::optional<double> arrival_time_s;  ///< s, first sample with distance <= safe_zone_radius
+  double final_distance_m = 0;           ///< m, at the last sample
+  double min_distance_m = 0;             ///< m, over the run
+  bool inside_at_end = false;            ///< final_distance_m <= safe_zone_radius
+  // Planner bookkeeping (kPlanner):
+  int planner_replans = 0;               ///< Planner::replan_count() at the end
+  PlannerPhase final_phase = PlannerPhase::kIdle;
+  long planner_infeasible_samples = 0;   ///< samples whose PlannerOutput status != kOk
+  double initial_asmp_horizon_s = 0;     ///< s, T^A of the first ASMP
+  bool initial_asmp_certified = false;   ///< eq. (29) held for the first ASMP
+  // Collisions (obstacles non-empty):
+  bool collided = false;
+  std::optional<double> collision_time_s;  ///< s, first sample inside an inflated obstacle
+  int collision_obstacle = -1;             ///< index into options.obstacles
+  double min_clearance_m = 0;  ///< m, min over samples of the distance to the nearest raw obstacle
+};
+
+/// Runs one scenario from x0 (frame B, sim/state.hpp) at t = 0. `recorder` (4 rotors) receives
+/// every step if non-null. Throws std::invalid_argument for bad options or an airframe the
+/// simulator / quad_fault_model() / Planner reject.
+ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0,
+                               const ScenarioRunOptions& options, Recorder* recorder = nullptr);
+
+/// The state x (frame B) expressed in the paper frame P of `model` (positions and velocities
+/// unchanged, Euler angles of R_WP, body rates in P). Identity for yaw_offset = 0.
+State state_in_paper_frame(const QuadFaultModel& model, const State& x) noexcept;
+
+/// Initial fault state of scenarios I / I-2: position (0, 0, z0), zero velocity and rates,
+/// Euler angles (phi0, theta0, 0) in the paper frame P (rad).
+State fault_state(const QuadFaultModel& model, double phi0, double theta0, double z0) noexcept;
+
+}  // namespace ftmr

@@ -1,0 +1,13 @@
+# ftmr_scenario: the simulation scenarios of Nam et al. Section 5 (I hover Monte Carlo, I-2
+# initial-condition grid + comparison with the authors' data, II waypoint, III obstacles) on top
+# of the closed-loop runner. nlohmann_json (header only) is private to upstream.cpp.
+add_library(ftmr_scenario
+  run.cpp
+  scenarios.cpp
+  upstream.cpp
+)
+add_library(ftmr::scenario ALIAS ftmr_scenario)
+target_link_libraries(ftmr_scenario
+  PUBLIC ftmr::core ftmr::control ftmr::planner ftmr::sim
+  PRIVATE ftmr_warnings nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_features(ftmr_scenario PUBLIC cxx_std_17)

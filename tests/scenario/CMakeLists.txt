@@ -1,0 +1,3 @@
+ftmr_add_test(NAME test_scenario
+  SOURCES scenario_test.cpp
+  LIBS ftmr::scenario)
