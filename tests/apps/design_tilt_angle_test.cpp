@@ -1,0 +1,239 @@
+// End-to-end tests of the design-tilt-angle CLI (apps/design-tilt-angle.cpp): runs the built
+// executable on the paper's hexacopter preset and checks its JSON against Giribet et al.
+// (Example 2, Figs. 5-6, Sec. III-A) and paper-notes; bad input must exit non-zero with a message
+// naming the flag/file and leave no partial output.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ftmr_dta_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Runs the CLI with `args` (already shell-quoted where needed).
+Run run(const std::string& args) {
+  static int counter = 0;
+  const fs::path d = scratch("run" + std::to_string(counter++));
+  const std::string cmd = std::string("'") + FTMR_DESIGN_TILT_ANGLE_EXE + "' " + args + " > '" +
+                          (d / "out").string() + "' 2> '" + (d / "err").string() + "'";
+  const int rc = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = slurp(d / "out");
+  r.err = slurp(d / "err");
+  return r;
+}
+
+const std::string kHexa = std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/hexacopter_paper.toml'";
+
+/// No NaN / inf token anywhere (JSON must use null + reason).
+bool has_nonfinite_token(const std::string& s) {
+  static const std::regex re("\\b(nan|inf|infinity)\\b", std::regex::icase);
+  return std::regex_search(s, re);
+}
+
+bool no_files_left(const fs::path& dir) {
+  if (!fs::exists(dir)) return true;
+  return fs::directory_iterator(dir) == fs::directory_iterator();
+}
+
+}  // namespace
+
+TEST_CASE("design-tilt-angle: paper hexacopter, default sweep", "[apps][design-tilt-angle]") {
+  const Run r = run(kHexa + " --json");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_FALSE(has_nonfinite_token(r.out));
+  const json j = json::parse(r.out);  // exactly one JSON object
+  REQUIRE(j.is_object());
+
+  // Example 2: the failure-case minimum thrust is smallest at theta_m = 1.27 rad = 73 deg
+  // (Fig. 5, read to about a degree), on the branch between the singular angle and 90 deg.
+  REQUIRE(j["theta_min_thrust_deg"].is_number());
+  const double tm = j["theta_min_thrust_deg"].get<double>();
+  CHECK(tm > 72.0);
+  CHECK(tm < 74.5);
+  CHECK(j["min_thrust_branch"].get<std::string>().find("between the singular angle and vertical") != std::string::npos);
+  // Fig. 6 / paper-notes item 8: loss = 1 - sin(theta) = 4.4 % at 73 deg (paper: "5 %").
+  const double loss = j["thrust_loss_at_theta_min_thrust"].get<double>();
+  CHECK(loss == Approx(1.0 - std::sin(tm * kPi / 180.0)).epsilon(1e-9));
+  CHECK(loss > 0.04);
+  CHECK(loss < 0.05);
+  CHECK(j["v_min_at_theta_min_thrust"].get<double>() > 0.0);
+  CHECK(j["v_min_at_theta_min_thrust"].get<double>() < j["airframe"]["weight_N"].get<double>());
+
+  // Sec. III-A: vertical rotors are not fault tolerant (N(A~_2) forces w_4 = 0).
+  CHECK(j["fault_tolerant_vertical"] == false);
+
+  // Singular angle, closed form of Lemma 1 (alpha = 1): tan(theta_s) = k_t / (sqrt(3) l k_f) with
+  // Table I values (k_t = 0.0346, k_f = 0.0667, l = 0.275) -> 47.44 deg.
+  const double ts = std::atan(0.0346 / (std::sqrt(3.0) * 0.275 * 0.0667)) * 180.0 / kPi;
+  CHECK(j["theta_singular_deg"].get<double>() == Approx(ts).epsilon(1e-6));
+
+  // Design angle: exists, lies between theta_min_thrust and 90 deg (v_min grows toward 90 deg,
+  // Fig. 5), and v_min there is <= m g.
+  REQUIRE(j["theta_design_deg"].is_number());
+  const double td = j["theta_design_deg"].get<double>();
+  CHECK(td > tm);
+  CHECK(td < 90.0);
+  CHECK(j["v_min_at_design"].get<double>() <= j["airframe"]["weight_N"].get<double>() * (1 + 1e-9));
+  CHECK(j["tilt_from_vertical_at_design_deg"].get<double>() == Approx(90.0 - td).epsilon(1e-12));
+
+  // per_rotor: one entry per rotor 1..6; tolerant at the design angle, not at 90 deg.
+  REQUIRE(j["per_rotor"].size() == 6);
+  for (int k = 0; k < 6; ++k) {
+    const json& e = j["per_rotor"][static_cast<size_t>(k)];
+    CHECK(e["rotor"] == k + 1);
+    CHECK(e["fault_tolerant"] == true);
+    CHECK(e["kernel_margin"].get<double>() > 0.0);
+    CHECK(e["fault_tolerant_vertical"] == false);
+  }
+
+  // Curves: 60:0.5:120 -> 121 angles; 90 deg is on the grid: v_min and f undefined there (null +
+  // status), attainable radius 0 (standard hexagon, tau = 0 on the boundary).
+  const json& c = j["curves"];
+  REQUIRE(c["theta_deg"].size() == 121);
+  for (const char* key : {"v_min", "v_min_nominal", "f", "thrust_loss", "kernel_margin", "attainable_radius"})
+    CHECK(c[key].size() == 121);
+  const size_t k90 = 60;
+  CHECK(c["theta_deg"][k90].get<double>() == Approx(90.0));
+  CHECK(c["v_min"][k90].is_null());
+  CHECK(c["v_min_status"][k90] == "unbounded");
+  CHECK(c["f"][k90].is_null());
+  CHECK(c["attainable_radius"][k90].get<double>() == 0.0);
+  CHECK(c["thrust_loss"][k90].get<double>() == Approx(0.0).margin(1e-15));
+  for (const char* key : {"thrust", "f", "torque"}) CHECK(j["units"].contains(key));
+  CHECK(j["airframe"]["name"] == "hexacopter_paper");
+  CHECK(j["qmax"].get<double>() == 0.01);
+}
+
+TEST_CASE("design-tilt-angle: --out writes curves.csv atomically (and plots)", "[apps][design-tilt-angle]") {
+  const fs::path dir = scratch("out") / "nested";
+  const Run r = run(kHexa + " --theta-min 70 --theta-max 76 --step 1 --out '" + dir.string() + "' --plot");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_FALSE(has_nonfinite_token(r.out));
+  const std::string text = slurp(dir / "curves.csv");
+  CHECK(text.find("theta_deg,tilt_from_vertical_deg,v_min_N") != std::string::npos);  // header with units
+  CHECK_FALSE(has_nonfinite_token(text));
+  int lines = 0;
+  for (char ch : text) lines += ch == '\n';
+  CHECK(lines == 2 + 7);  // comment + header + 70..76 step 1
+  for (const auto& e : fs::directory_iterator(dir))
+    CHECK(e.path().filename().string()[0] != '.');  // no temporary files left
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    for (const char* f : {"f_theta.svg", "min_thrust.svg", "thrust_loss.svg"}) {
+      INFO(f);
+      CHECK(fs::exists(dir / f));
+      CHECK(slurp(dir / f).find("<svg") != std::string::npos);
+    }
+  } else {
+    CHECK(r.err.find("gnuplot") != std::string::npos);
+  }
+}
+
+TEST_CASE("design-tilt-angle: ranges through 90 deg and the singular angle stay finite", "[apps][design-tilt-angle]") {
+  // theta_min exactly at the closed-form singular angle (Lemma 1, Table I), theta_max exactly 90.
+  const double ts = std::atan(0.0346 / (std::sqrt(3.0) * 0.275 * 0.0667)) * 180.0 / kPi;
+  std::ostringstream a;
+  a.precision(17);
+  a << kHexa << " --json --theta-min " << ts << " --theta-max 90 --step 0.5";
+  const Run r = run(a.str());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_FALSE(has_nonfinite_token(r.out));
+  const json j = json::parse(r.out);
+  // The paper's optimum is still found on the branch (theta_s, 90 deg) (Example 2).
+  REQUIRE(j["theta_min_thrust_deg"].is_number());
+  CHECK(j["theta_min_thrust_deg"].get<double>() == Approx(73.0).margin(1.5));
+  const json& v = j["curves"]["v_min"];
+  CHECK(v.front().is_null());  // v_min -> infinity at theta_s (Example 2): null, not a number
+  CHECK(v.back().is_null());   // and at 90 deg
+  CHECK(j["curves"]["v_min_status"].front() == "unbounded");
+
+  SECTION("a single failed rotor") {
+    const Run r1 = run(kHexa + " --json --failed 2 --theta-min 72 --theta-max 74 --step 1");
+    REQUIRE(r1.code == 0);
+    const json j1 = json::parse(r1.out);
+    REQUIRE(j1["per_rotor"].size() == 1);
+    CHECK(j1["per_rotor"][0]["rotor"] == 2);
+    CHECK(j1["sweep"]["failed"] == 2);
+  }
+  SECTION("table output") {
+    const Run r2 = run(kHexa + " --theta-min 72 --theta-max 74 --step 1 --torque-plus-thrust");
+    REQUIRE(r2.code == 0);
+    CHECK(r2.out.find("DESIGN ANGLE") != std::string::npos);
+    CHECK_FALSE(has_nonfinite_token(r2.out));
+  }
+}
+
+TEST_CASE("design-tilt-angle: bad input exits non-zero, names the flag, leaves no output", "[apps][design-tilt-angle]") {
+  struct Case {
+    std::string args, must_contain;
+  };
+  const fs::path bad_toml = scratch("bad") / "negative_mass.toml";
+  {
+    std::ofstream f(bad_toml);
+    f << slurp(std::string(FTMR_DATA_DIR) + "/airframes/hexacopter_paper.toml");
+  }
+  {  // corrupt the mass: the loader must reject it and name the key
+    std::string t = slurp(bad_toml);
+    const std::string key = "mass = 1.4";
+    REQUIRE(t.find(key) != std::string::npos);
+    t.replace(t.find(key), key.size(), "mass = -1.4");
+    std::ofstream f(bad_toml, std::ios::trunc);
+    f << t;
+  }
+  const std::vector<Case> cases{
+      {kHexa + " --qmax 0", "--qmax"},
+      {kHexa + " --qmax -1", "--qmax"},
+      {kHexa + " --theta-min 100 --theta-max 80", "--theta-min"},
+      {kHexa + " --theta-min 80 --theta-max 80", "--theta-min"},
+      {kHexa + " --step 0", "--step"},
+      {kHexa + " --step -0.5", "--step"},
+      {kHexa + " --failed 7", "unknown rotor"},
+      {kHexa + " --failed 0", "--failed"},
+      {kHexa + " --failed two", "--failed"},
+      {"--airframe /nonexistent/x.toml", "/nonexistent/x.toml"},
+      {"--airframe '" + bad_toml.string() + "'", "mass"},
+      {kHexa + " --qmax abc", "--qmax"},
+  };
+  for (const Case& c : cases) {
+    const fs::path dir = scratch("badout");
+    const Run r = run(c.args + " --json --out '" + dir.string() + "'");
+    INFO(c.args << "\nstderr: " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(c.must_contain) != std::string::npos);
+    CHECK(r.out.empty());
+    CHECK(no_files_left(dir));
+  }
+}
