@@ -64,7 +64,12 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
   if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor ||
       qm.status == QuadFaultModelStatus::kNoSuchRotor)
     throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
-  NdiFtc ftc(qm.model, controller);  // throws for bad gains/model
+  if (options.controller_model && options.controller_model->airframe_rotor[3] != options.failed_rotor)
+    throw std::invalid_argument("ClosedLoopOptions.controller_model.airframe_rotor[3]: expected failed_rotor = " +
+                                std::to_string(options.failed_rotor) + ", got " +
+                                std::to_string(options.controller_model->airframe_rotor[3]));
+  const QuadFaultModel& ctrl_model = options.controller_model ? *options.controller_model : qm.model;
+  NdiFtc ftc(ctrl_model, controller);  // throws for bad gains/model
 
   SimOptions so;
   so.dt = options.dt;

@@ -368,3 +368,58 @@ TEST_CASE("scenario I Monte Carlo (100 runs, phi0 ~ N(20 deg, 10 deg), seed 1)",
     CHECK(crashes == 0);
   }
 }
+
+TEST_CASE("symmetry: losing rotor index 1 instead of R4 gives the same paper-frame run", "[control][closed_loop]") {
+  // Index 1 (R2, ccw like R4) lost: quad_fault_model puts P at 180 deg yaw from B, and the "+"
+  // airframe is symmetric under that rotation with spins preserved, so the same P-frame initial
+  // state must give the same P-frame trajectory (independent computation: the R4 run), up to
+  // round-off of the frame conversion. B-frame roll/pitch of the same P state are negated.
+  const Airframe a = paper_quad();
+  for (VirtualControl law : {VirtualControl::kPD, VirtualControl::kBSC}) {
+    NdiFtcOptions o;
+    o.law = law;
+    ClosedLoopOptions lo;
+    lo.duration = 3.0;
+    const ClosedLoopReport r4 = run_closed_loop(a, o, fault_state(20 * kDeg, 5 * kDeg), constant_reference(level(3.0)), lo);
+    lo.failed_rotor = 1;
+    const ClosedLoopReport r2 = run_closed_loop(a, o, fault_state(-20 * kDeg, -5 * kDeg), constant_reference(level(3.0)), lo);
+    INFO(to_string(law));
+    REQUIRE(r4.status == ClosedLoopStatus::kCompleted);
+    REQUIRE(r2.status == ClosedLoopStatus::kCompleted);
+    CHECK(r2.rmse_attitude_rad == Approx(r4.rmse_attitude_rad).epsilon(1e-9));
+    CHECK(r2.sat_excess_max_N == Approx(r4.sat_excess_max_N).epsilon(1e-9));
+    CHECK(r2.final_state[kPhi] == Approx(-r4.final_state[kPhi]).margin(1e-9));
+    CHECK(r2.final_state[kR] == Approx(r4.final_state[kR]).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("robustness smoke test: +10 % mass and inertia error in the controller model", "[control][closed_loop]") {
+  // Not from the paper: a model-mismatch smoke test. The NDI no longer cancels (9) exactly, so only
+  // "no crash and the attitude settles near the level reference" is asserted (scenario I set-up).
+  const Airframe a = paper_quad();
+  QuadFaultModel wrong = quad_fault_model(a, 3).model;
+  wrong.m *= 1.1;
+  wrong.Ix *= 1.1;
+  wrong.Iy *= 1.1;
+  wrong.Iz *= 0.9;
+  for (VirtualControl law : {VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC}) {
+    NdiFtcOptions o;
+    o.law = law;
+    if (law == VirtualControl::kSMC) o.smc = SmcGains::reference_code();
+    ClosedLoopOptions lo;
+    lo.duration = 10.0;
+    lo.controller_model = wrong;
+    lo.metrics_start = 9.0;
+    const ClosedLoopReport r = run_closed_loop(a, o, fault_state(20 * kDeg, 0), constant_reference(level(3.0)), lo);
+    std::printf("[mismatch +10 %%, %s] status %s, last-second max att err %.3f deg, max |e_z| %.3f m\n",
+                to_string(law), to_string(r.status), r.max_attitude_error_rad / kDeg, r.max_altitude_error_m);
+    INFO(to_string(law) << ": " << r.message);
+    CHECK(r.status == ClosedLoopStatus::kCompleted);
+    CHECK(r.max_attitude_error_rad < 2 * kDeg);
+  }
+  ClosedLoopOptions bad;
+  QuadFaultModel other = quad_fault_model(a, 0).model;
+  bad.controller_model = other;
+  CHECK_THROWS_WITH(run_closed_loop(a, NdiFtcOptions{}, fault_state(0, 0), constant_reference(level(3.0)), bad),
+                    Catch::Contains("controller_model"));
+}

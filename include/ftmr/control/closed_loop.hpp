@@ -49,6 +49,10 @@ struct ClosedLoopOptions {
   double crash_angle = 1.5707963267948966;  ///< rad, |phi| or |theta| limit (90 deg); > 0
   double ground_z = 0.0;                    ///< m, crash if z <= ground_z
   bool stop_on_crash = true;                ///< stop the run at the first crash sample
+  /// If set, the FTC uses this model instead of quad_fault_model(airframe, failed_rotor)
+  /// (model-mismatch / robustness studies); the plant always uses the airframe. Its
+  /// airframe_rotor must map R4 to failed_rotor.
+  std::optional<QuadFaultModel> controller_model;
 
   bool IsValid(std::string* why) const;
 };
