@@ -1,11 +1,4 @@
 # ftmr-report: JSON summary of every airframe preset (effectiveness, conditioning, single failures).
-# src/core/report.cpp belongs to ftmr_core; it is attached here until src/CMakeLists.txt lists it
-# (the guard keeps this harmless once it does).
-get_target_property(_ftmr_core_srcs ftmr_core SOURCES)
-if(NOT _ftmr_core_srcs MATCHES "core/report\\.cpp")
-  target_sources(ftmr_core PRIVATE ${PROJECT_SOURCE_DIR}/src/core/report.cpp)
-endif()
-
 add_executable(ftmr-report ${CMAKE_CURRENT_SOURCE_DIR}/ftmr-report.cpp)
 target_link_libraries(ftmr-report PRIVATE ftmr::core CLI11::CLI11 nlohmann_json::nlohmann_json ftmr_warnings)
 target_compile_definitions(ftmr-report PRIVATE FTMR_DATA_DIR="${FTMR_DATA_DIR}")

@@ -3,6 +3,7 @@ add_library(ftmr_core
   core/airframe.cpp
   core/airframe_io.cpp
   core/effectiveness.cpp
+  core/report.cpp
 )
 add_library(ftmr::core ALIAS ftmr_core)
 target_include_directories(ftmr_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
