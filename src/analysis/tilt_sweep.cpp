@@ -184,7 +184,14 @@ bool is_symmetric_hexagon(const Airframe& a, HexagonParams* p) {
 
 }  // namespace
 
-const char* to_string(SweepStatus s) { return s == SweepStatus::kOk ? "ok" : "no_angle_works"; }
+const char* to_string(SweepStatus s) {
+  switch (s) {
+    case SweepStatus::kOk: return "ok";
+    case SweepStatus::kNoAngleWorks: return "no_angle_works";
+    case SweepStatus::kExceedsCommandMax: return "exceeds_command_max";
+  }
+  return "unknown";
+}
 
 void TiltSweepOptions::validate() const {
   const std::string p = "TiltSweepOptions.";
@@ -262,41 +269,68 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
   }
   std::sort(rep.singular_angles.begin(), rep.singular_angles.end());
 
-  // ---- branches of finite failure-case v_min
+  // ---- branches of finite failure-case v_min, split at the singular angles found above
   auto vfinite = [&](double t) { return ev.worst_v(t).has_value(); };
-  std::vector<std::pair<int, int>> runs;
+  std::vector<std::pair<int, int>> runs;           // grid indices inside each branch (may be empty)
   for (int k = 0; k < G;) {
     if (!S[static_cast<size_t>(k)].worst_min_thrust) { ++k; continue; }
     int e = k;
     while (e + 1 < G && S[static_cast<size_t>(e + 1)].worst_min_thrust) ++e;
-    runs.emplace_back(k, e);
-    Branch br;
-    br.lower = k > 0 ? bisect(vfinite, S[static_cast<size_t>(k - 1)].theta, S[static_cast<size_t>(k)].theta, false, tol).second
-                     : S[static_cast<size_t>(k)].theta;
-    br.upper = e + 1 < G ? bisect(vfinite, S[static_cast<size_t>(e)].theta, S[static_cast<size_t>(e + 1)].theta, true, tol).first
-                         : S[static_cast<size_t>(e)].theta;
-    // Adjacent to vertical: contains pi/2, or no unbounded grid point between it and pi/2.
-    bool adjacent = br.lower <= kHalfPi && br.upper >= kHalfPi;
-    if (!adjacent) {
-      adjacent = true;
-      for (const auto& s : S) {
-        // unbounded grid points strictly between the branch and pi/2 (pi/2 itself may be singular)
-        const bool between = br.upper < kHalfPi ? (s.theta > br.upper && s.theta < kHalfPi - 1e-9)
-                                                : (s.theta < br.lower && s.theta > kHalfPi + 1e-9);
-        if (between && !s.worst_min_thrust) adjacent = false;
+    const double lo = k > 0 ? bisect(vfinite, S[static_cast<size_t>(k - 1)].theta, S[static_cast<size_t>(k)].theta, false, tol).second
+                            : S[static_cast<size_t>(k)].theta;
+    const double hi = e + 1 < G ? bisect(vfinite, S[static_cast<size_t>(e)].theta, S[static_cast<size_t>(e + 1)].theta, true, tol).first
+                                : S[static_cast<size_t>(e)].theta;
+    std::vector<double> edges = {lo};
+    for (double c : rep.singular_angles)
+      if (c > lo + 10 * tol && c < hi - 10 * tol) edges.push_back(c);
+    edges.push_back(hi);
+    for (size_t q = 0; q + 1 < edges.size(); ++q) {
+      Branch br;
+      br.lower = edges[q];
+      br.upper = edges[q + 1];
+      int k0 = G, k1 = -1;
+      for (int i = k; i <= e; ++i) {
+        const double t = S[static_cast<size_t>(i)].theta;
+        if (t >= br.lower && t <= br.upper) { k0 = std::min(k0, i); k1 = std::max(k1, i); }
       }
+      runs.emplace_back(k0, k1);
+      rep.branches.push_back(br);
     }
+    k = e + 1;
+  }
+  // Adjacent to vertical: the branch contains pi/2, or it is the branch nearest to pi/2 on its
+  // side (below / above) with no finite-v_min angle between it and pi/2 outside the sweep either
+  // (checked on an extension grid of the same step). Branches farther out lie beyond a blow-up of
+  // v_min (a singular angle): the degenerate branches of paper-notes item 11.
+  int contains = -1, below = -1, above = -1;
+  for (int b = 0; b < static_cast<int>(rep.branches.size()); ++b) {
+    const Branch& br = rep.branches[static_cast<size_t>(b)];
+    if (br.lower <= kHalfPi && br.upper >= kHalfPi) contains = b;
+    else if (br.upper < kHalfPi && (below < 0 || br.upper > rep.branches[static_cast<size_t>(below)].upper)) below = b;
+    else if (br.lower > kHalfPi && (above < 0 || br.lower < rep.branches[static_cast<size_t>(above)].lower)) above = b;
+  }
+  bool closer_outside_below = false, closer_outside_above = false;
+  if (contains < 0) {
+    for (double t = o.theta_max + o.theta_step; below >= 0 && t < kHalfPi - 1e-6 && !closer_outside_below; t += o.theta_step)
+      closer_outside_below = vfinite(t);
+    for (double t = o.theta_min - o.theta_step; above >= 0 && t > kHalfPi + 1e-6 && !closer_outside_above; t -= o.theta_step)
+      closer_outside_above = vfinite(t);
+  }
+  for (int b = 0; b < static_cast<int>(rep.branches.size()); ++b) {
+    Branch& br = rep.branches[static_cast<size_t>(b)];
+    const bool adjacent = contains >= 0 ? b == contains
+                                        : (b == below && !closer_outside_below) || (b == above && !closer_outside_above);
     br.adjacent_to_vertical = adjacent;
     std::ostringstream l;
     l.precision(4);
     l << "(" << deg(br.lower) << " deg, " << deg(br.upper) << " deg): ";
-    if (br.lower <= kHalfPi && br.upper >= kHalfPi) l << "contains vertical (90 deg)";
+    if (b == contains) l << "contains vertical (90 deg)";
     else if (adjacent) l << (br.upper < kHalfPi ? "between the singular angle and vertical, below 90 deg"
                                                 : "between vertical and the mirrored singular angle, above 90 deg");
+    else if ((b == below && closer_outside_below) || (b == above && closer_outside_above))
+      l << "a branch closer to vertical exists outside the swept range";
     else l << "beyond a singular angle (degenerate branch toward flat rotors, paper-notes item 11)";
     br.label = l.str();
-    rep.branches.push_back(br);
-    k = e + 1;
   }
 
   // ---- recommendation 1: min failure-case v_min on a branch adjacent to vertical
@@ -306,6 +340,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
     for (size_t b = 0; b < runs.size(); ++b) {
       const Branch& br = rep.branches[b];
       if (!br.adjacent_to_vertical) continue;
+      if (runs[b].first > runs[b].second) continue;  // no grid point inside
       int kb = runs[b].first;
       for (int k = runs[b].first; k <= runs[b].second; ++k)
         if (*S[static_cast<size_t>(k)].worst_min_thrust < *S[static_cast<size_t>(kb)].worst_min_thrust) kb = k;
@@ -329,6 +364,8 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
       std::ostringstream n;
       n << "argmin of the failure-case Lemma-4 thrust (max over analysed failures), golden-section refined; branch "
         << best.branch->label;
+      if (std::abs(best.theta - o.theta_min) < o.theta_step || std::abs(best.theta - o.theta_max) < o.theta_step)
+        n << "; at the edge of the swept range: the optimum may lie outside it";
       best.note = n.str();
     } else {
       best.note = "no branch of finite failure-case minimum thrust adjacent to vertical in the swept range";
@@ -387,6 +424,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
       std::ostringstream n;
       n.precision(6);
       n << "angle closest to 90 deg with failure-case v_min <= m g = " << ev.weight << " N (bisection-refined)";
+      if (d.branch && !d.branch->adjacent_to_vertical) n << "; WARNING: on a degenerate branch (paper-notes item 11)";
       d.note = n.str();
       double umax = 0;
       bool within = true;
@@ -397,7 +435,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
       }
       rep.design_within_command_max = within;
       rep.design_max_command = umax;
-      rep.status = SweepStatus::kOk;
+      rep.status = within ? SweepStatus::kOk : SweepStatus::kExceedsCommandMax;
       std::ostringstream m;
       m.precision(6);
       m << "design angle " << deg(t) << " deg (thrust loss " << 100 * thrust_loss(t) << " %), hover commands "

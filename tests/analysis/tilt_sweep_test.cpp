@@ -71,3 +71,142 @@ TEST_CASE("default sweep of the paper hexacopter: Example 2", "[analysis][sweep]
   REQUIRE(r.design_max_command);
   CHECK(r.branches.size() == 2);
 }
+
+TEST_CASE("sweep through the singular angle: two branches below 90 deg, the degenerate one is not chosen",
+          "[analysis][sweep]") {
+  TiltSweepOptions o;
+  o.theta_min = rad(5);
+  o.theta_max = rad(120);
+  o.theta_step = rad(1);
+  o.compute_worst_case_torque = false;
+  const TiltSweepReport r = tilt_sweep(hexacopter_preset(), o);
+  INFO(r.message);
+  check_no_nan(r);
+  CHECK_FALSE(r.min_worst_case_torque.found);
+  // Remark 2 (paper-notes item 9): theta_s = atan(k_t / (sqrt3 l k_f)) = 47.44 deg. The numeric
+  // detection (golden section on the LP margin) must agree with the closed form.
+  REQUIRE(r.singular_angles.size() == 2);
+  CHECK(r.singular_angles[0] == Approx(singular_angle(table1())).margin(1e-6));
+  CHECK(r.singular_angles[1] == Approx(kPi / 2).margin(1e-6));
+  REQUIRE(r.branches.size() == 3);
+  CHECK_FALSE(r.branches[0].adjacent_to_vertical);  // (5, 47.4) deg: degenerate branch
+  CHECK(r.branches[1].adjacent_to_vertical);        // (47.4, 90) deg
+  CHECK(r.branches[2].adjacent_to_vertical);        // (90, 120) deg
+  CHECK(r.branches[0].label.find("degenerate") != std::string::npos);
+  // paper-notes item 11: below theta_s the bound keeps falling toward flat rotors, lower than the
+  // interior optimum; the recommendation must still come from the branch next to vertical.
+  double low = 1e300;
+  for (const TiltSample& s : r.samples)
+    if (s.theta < r.singular_angles[0] && s.worst_min_thrust) low = std::min(low, *s.worst_min_thrust);
+  REQUIRE(r.min_failure_thrust.found);
+  CHECK(low < *r.min_failure_thrust.value);
+  CHECK(r.min_failure_thrust.theta > r.singular_angles[0]);
+  CHECK(r.min_failure_thrust.theta == Approx(1.27).margin(0.02));  // Example 2
+  // The refined optimum is no worse than any grid sample on its branch.
+  for (const TiltSample& s : r.samples)
+    if (s.theta > r.branches[1].lower && s.theta < r.branches[1].upper && s.worst_min_thrust)
+      CHECK(*r.min_failure_thrust.value <= *s.worst_min_thrust * (1 + 1e-12));
+}
+
+TEST_CASE("realistic torque/thrust ratio: no angle works (paper-notes item 12)", "[analysis][sweep]") {
+  // Same hexagon with a typical propeller ratio c = 0.016 m (RotorS firefly, airframes.md) and
+  // q_max = 0.05 N m over practical tilts 10..170 deg: the failure-case v_min exceeds m g everywhere.
+  Airframe a = hexacopter_preset();
+  for (Rotor& rot : a.rotors) rot.moment_ratio = 0.016;
+  TiltSweepOptions o;
+  o.theta_min = rad(10);
+  o.theta_max = rad(170);
+  o.theta_step = rad(1);
+  o.q_max = 0.05;
+  o.compute_worst_case_torque = false;
+  const TiltSweepReport r = tilt_sweep(a, o);
+  INFO(r.message);
+  CHECK(r.status == SweepStatus::kNoAngleWorks);
+  CHECK_FALSE(r.design.found);
+  CHECK(r.message.find("no angle works") != std::string::npos);
+  CHECK(r.message.find("m g") != std::string::npos);
+  for (const TiltSample& s : r.samples)
+    if (s.worst_min_thrust) CHECK(*s.worst_min_thrust > r.weight);
+  // The least-bad angle is still reported, but flagged as lying at the edge of the range.
+  REQUIRE(r.min_failure_thrust.found);
+  CHECK(*r.min_failure_thrust.value > r.weight);
+  CHECK(r.min_failure_thrust.note.find("edge") != std::string::npos);
+}
+
+TEST_CASE("sweep of a perturbed hexagon and of one failed rotor", "[analysis][sweep]") {
+  TiltSweepOptions o;
+  o.theta_step = rad(1);
+  const TiltSweepReport r = tilt_sweep(perturbed_hexacopter(), o);
+  INFO(r.message);
+  check_no_nan(r);
+  CHECK_FALSE(r.symmetric_hexagon);
+  CHECK_FALSE(r.closed_form_singular_angle);
+  REQUIRE(r.min_failure_thrust.found);
+  // Near the symmetric optimum (17 deg from vertical) or its mirror: the perturbation breaks the
+  // symmetry about 90 deg, so either side may win.
+  CHECK(std::abs(r.min_failure_thrust.theta - kPi / 2) == Approx(rad(17)).margin(rad(6)));
+  REQUIRE(r.min_failure_thrust.branch);
+  CHECK(r.min_failure_thrust.branch->adjacent_to_vertical);
+  // Off symmetry, Lemma 4's equivalence (n_i > 0 iff fault tolerant) no longer holds: there are
+  // angles where the LP test passes but the pseudo-inverse bound is unbounded (n_i <= 0).
+  bool ft_but_unbounded = false;
+  for (const TiltSample& s : r.samples) ft_but_unbounded = ft_but_unbounded || (s.all_fault_tolerant && !s.worst_min_thrust);
+  CHECK(ft_but_unbounded);
+  // Asymmetry is visible: the margins differ between failed rotors at 73 deg.
+  const TiltSample& s73 = r.samples[13];
+  CHECK(s73.theta == Approx(rad(73)));
+  double mn = 1, mx = 0;
+  for (const FailureSample& f : s73.failures) {
+    REQUIRE(f.kernel_margin);
+    mn = std::min(mn, *f.kernel_margin);
+    mx = std::max(mx, *f.kernel_margin);
+  }
+  CHECK(mx - mn > 1e-4);
+  // One rotor only.
+  o.failed_rotor = 2;
+  const TiltSweepReport one = tilt_sweep(hexacopter_preset(), o);
+  REQUIRE(one.samples.size() == 61);
+  CHECK(one.samples[0].failures.size() == 1);
+  CHECK(one.samples[0].failures[0].failed_rotor == 2);
+}
+
+TEST_CASE("sweep options are validated by name", "[analysis][sweep]") {
+  const Airframe a = hexacopter_preset();
+  auto throws_with = [&](const TiltSweepOptions& o, const std::string& key) {
+    CHECK_THROWS_WITH(tilt_sweep(a, o), Catch::Contains(key));
+  };
+  TiltSweepOptions o;
+  o.q_max = 0;
+  throws_with(o, "q_max");
+  o = {};
+  o.q_max = -0.01;
+  throws_with(o, "q_max");
+  o = {};
+  o.theta_max = o.theta_min;  // empty range
+  throws_with(o, "theta_max");
+  o = {};
+  o.theta_min = rad(100);
+  o.theta_max = rad(80);  // reversed range
+  throws_with(o, "theta_max");
+  o = {};
+  o.theta_step = 0;
+  throws_with(o, "theta_step");
+  o = {};
+  o.theta_step = rad(90);  // larger than the range
+  throws_with(o, "theta_step");
+  o = {};
+  o.theta_min = std::nan("");
+  throws_with(o, "theta_min");
+  o = {};
+  o.theta_max = kPi;
+  throws_with(o, "theta_max");
+  o = {};
+  o.failed_rotor = 6;
+  throws_with(o, "failed_rotor");
+  o = {};
+  o.failed_rotor = -1;
+  throws_with(o, "failed_rotor");
+  o = {};
+  o.worst_case.global_evaluations = 0;
+  throws_with(o, "global_evaluations");
+}

@@ -20,13 +20,16 @@ struct TiltSweepOptions {
   /// Failed rotor to analyse (0-based); std::nullopt = every single failure (default).
   std::optional<int> failed_rotor;
   /// Torque bound q_max [N m] used for min thrust and f (overrides min_thrust.q_max and
-  /// worst_case.q_max). Default 0.01 (Example 2). Finite and > 0.
+  /// worst_case.q_max). Default 0.01 (Example 2). Finite and > 0. For the kTorqueAndThrust
+  /// variant a worst_case.thrust <= 0 means "use m g".
   double q_max = 0.01;
   bool compute_worst_case_torque = true;  ///< f(theta) is the expensive part (~1 ms per theta and rotor)
   PositiveKernelOptions kernel;
   MinThrustOptions min_thrust;            ///< q_max ignored (see q_max)
   WorstCaseTorqueOptions worst_case;      ///< q_max ignored (see q_max)
   /// Angles are refined (bisection / golden section) to this tolerance [rad]. Default 1e-9, > 0.
+  /// Branch edges and singular angles are where the tolerance-based classification switches
+  /// (e.g. n_tolerance, margin_tolerance), so they can sit ~1e-8..1e-3 rad from the exact point.
   double refine_tolerance = 1e-9;
   void validate() const;                  ///< throws std::invalid_argument naming the field
 };
@@ -76,8 +79,9 @@ struct Recommendation {
 };
 
 enum class SweepStatus {
-  kOk,            ///< a design angle exists
-  kNoAngleWorks,  ///< no swept angle gives v_min <= m g for every single failure (paper-notes item 12)
+  kOk,                 ///< a design angle exists and hover commands stay <= command_max there
+  kNoAngleWorks,       ///< no swept angle gives v_min <= m g for every single failure (paper-notes item 12)
+  kExceedsCommandMax,  ///< a design angle exists but the worst-case hover command exceeds command_max there
 };
 const char* to_string(SweepStatus s);
 
