@@ -193,6 +193,16 @@ void HoverMonteCarloOptions::validate() const {
   if (threads < 1) bad(w, "threads", ">= 1", threads);
 }
 
+std::vector<double> hover_initial_rolls(const HoverMonteCarloOptions& o) {
+  o.validate();
+  std::mt19937_64 gen(o.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> v;
+  v.reserve(static_cast<size_t>(o.runs));
+  for (int i = 0; i < o.runs; ++i) v.push_back(o.phi0_mean + o.phi0_sd * normal(gen));
+  return v;
+}
+
 HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const HoverMonteCarloOptions& o) {
   o.validate();
   const QuadFaultModelResult qm = quad_fault_model(airframe, 3);
@@ -202,9 +212,7 @@ HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const Hove
   { Planner check(qm.model, hover_planner(o.phi_pe, o.asmp_horizon, o.replanning)); }
 
   HoverMonteCarloReport rep;
-  std::mt19937_64 gen(o.seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (int i = 0; i < o.runs; ++i) rep.phi0_rad.push_back(o.phi0_mean + o.phi0_sd * normal(gen));
+  rep.phi0_rad = hover_initial_rolls(o);
 
   const size_t nc = o.controllers.size();
   const long nr = o.runs;

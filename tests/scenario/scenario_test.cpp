@@ -1,8 +1,347 @@
+// Tests of the scenario module (Nam et al. Section 5 scenarios on top of control + planner + sim).
+// Every expected value names its source. Airframe: data/airframes/quadrotor_paper.toml (Table 1).
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
 
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/scenario/scenarios.hpp"
 
 using namespace ftmr;
 
-TEST_CASE("placeholder", "[scenario]") { CHECK(true); }
+namespace {
+
+constexpr double kDeg = kScenarioDeg;
+
+const Airframe& paper_airframe() {
+  static const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
+  return a;
+}
+
+QuadFaultModel paper_model() {
+  const QuadFaultModelResult r = quad_fault_model(paper_airframe(), 3);
+  REQUIRE(r);
+  return r.model;
+}
+
+/// The authors' grid (shared/data/README.md): $REPO/../shared/data/upstream_grid.json.
+std::string upstream_path() { return std::string(FTMR_DATA_DIR) + "/../../shared/data/upstream_grid.json"; }
+
+bool same(const RunFigures& a, const RunFigures& b) {
+  return a.rmse_attitude_rad == b.rmse_attitude_rad && a.rmse_target_rad == b.rmse_target_rad &&
+         a.max_attitude_error_rad == b.max_attitude_error_rad && a.alt_err_signed_m == b.alt_err_signed_m &&
+         a.sat_excess_max_N == b.sat_excess_max_N && a.sat_time_s == b.sat_time_s &&
+         a.crash_time_s == b.crash_time_s;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------- building blocks
+
+TEST_CASE("fault_state: Euler angles in the paper frame, also for an X airframe", "[scenario][run]") {
+  // Paper airframe, rotor R4 lost: P = B (quad_fault_model yaw_offset 0), so the state holds
+  // (phi0, theta0, 0) exactly.
+  const QuadFaultModel q = paper_model();
+  REQUIRE(q.yaw_offset == 0.0);
+  const State x = fault_state(q, 0.3, -0.2, 3.0);
+  CHECK(x(kPhi) == 0.3);
+  CHECK(x(kTheta) == -0.2);
+  CHECK(x(kPsi) == 0.0);
+  CHECK(x(kZ) == 3.0);
+  // X airframe (rotors rotated by 45 deg): P != B. Independent check: to_paper_frame (control
+  // module) of the B state must give back (phi0, theta0, 0).
+  Airframe xa = paper_airframe();
+  const double c = std::sqrt(0.5);
+  for (Rotor& r : xa.rotors) {
+    const Vec3 p = r.position_B;
+    r.position_B = Vec3(c * (p.x() - p.y()), c * (p.x() + p.y()), p.z());
+  }
+  const QuadFaultModelResult xm = quad_fault_model(xa, 3);
+  REQUIRE(xm);
+  REQUIRE(std::abs(xm.model.yaw_offset) > 0.1);
+  const State xb = fault_state(xm.model, 0.3, -0.2, 3.0);
+  const PaperFrameState X = to_paper_frame(xm.model, xb);
+  CHECK(X.phi == Approx(0.3).margin(1e-12));
+  CHECK(X.theta == Approx(-0.2).margin(1e-12));
+  CHECK(X.psi == Approx(0.0).margin(1e-12));
+  CHECK(state_in_paper_frame(xm.model, xb)(kPhi) == Approx(0.3).margin(1e-12));
+}
+
+TEST_CASE("point_in_obstacle: hand cases on the rectangle [10, 14] x [0, 8]", "[scenario][run]") {
+  const Obstacle o{10, 0, 4, 8};  // reference-implementation.md obstacle [10, 0, 4, 8]
+  CHECK(point_in_obstacle(o, 12, 4, 0));      // interior
+  CHECK(point_in_obstacle(o, 10, 0, 0));      // corner belongs to the closed set
+  CHECK_FALSE(point_in_obstacle(o, 9.9, 4, 0));
+  CHECK(point_in_obstacle(o, 9.9, 4, 0.2));   // 0.1 m outside, inflation 0.2 m
+  CHECK_FALSE(point_in_obstacle(o, 14.3, 8.3, 0.2));
+}
+
+TEST_CASE("Options are validated with the key named", "[scenario][options]") {
+  HoverMonteCarloOptions h;
+  h.runs = 0;
+  CHECK_THROWS_WITH(run_hover_monte_carlo(paper_airframe(), h), Catch::Contains("runs"));
+  GridOptions g;
+  g.step = 0;
+  CHECK_THROWS_WITH(run_grid(paper_airframe(), g), Catch::Contains("step"));
+  WaypointScenarioOptions w;
+  w.waypoints.clear();
+  CHECK_THROWS_WITH(run_waypoint_scenario(paper_airframe(), w), Catch::Contains("waypoints"));
+  ScenarioRunOptions r;
+  r.position_gain = -1;
+  CHECK_THROWS_WITH(run_scenario(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
+                    Catch::Contains("position_gain"));
+  r = ScenarioRunOptions{};
+  r.reference = ReferenceSource::kPlanner;
+  r.planner.phi_pe = 70 * kDeg;  // outside the exact PE range (planner test: F1 > F_max)
+  CHECK_THROWS_WITH(run_scenario(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
+                    Catch::Contains("phi_pe"));
+}
+
+// ------------------------------------------------------------------------- scenario I
+
+TEST_CASE("Scenario I draws: phi0 ~ N(20 deg, 10 deg) from the seed", "[scenario][I]") {
+  // Paper Sec. 5.1: mean 20 deg, sd 10 deg. For n = 20000 draws the sample mean has standard
+  // error 10/sqrt(n) = 0.071 deg (check within 4 of them) and the sample sd is within 2 %.
+  HoverMonteCarloOptions o;
+  o.runs = 20000;
+  o.seed = 7;
+  const SampleStats s = sample_stats(hover_initial_rolls(o));
+  CHECK(s.mean / kDeg == Approx(20.0).margin(4 * 10 / std::sqrt(20000.0)));
+  CHECK(s.sd / kDeg == Approx(10.0).epsilon(0.02));
+  o.runs = 50;
+  CHECK(hover_initial_rolls(o) == hover_initial_rolls(o));
+  HoverMonteCarloOptions o2 = o;
+  o2.seed = 8;
+  CHECK(hover_initial_rolls(o) != hover_initial_rolls(o2));
+}
+
+TEST_CASE("Scenario I: same seed -> identical output, different seed -> different", "[scenario][I]") {
+  HoverMonteCarloOptions o;
+  o.runs = 4;
+  o.duration = 2.0;
+  o.metrics_end = 2.0;
+  o.controllers = {VirtualControl::kPD, VirtualControl::kBSC};
+  o.seed = 42;
+  o.threads = 1;
+  const HoverMonteCarloReport a = run_hover_monte_carlo(paper_airframe(), o);
+  o.threads = 2;  // thread count must not change anything
+  const HoverMonteCarloReport b = run_hover_monte_carlo(paper_airframe(), o);
+  o.seed = 43;
+  const HoverMonteCarloReport c = run_hover_monte_carlo(paper_airframe(), o);
+  REQUIRE(a.controllers.size() == 2);
+  CHECK(a.phi0_rad == b.phi0_rad);
+  CHECK(a.phi0_rad != c.phi0_rad);
+  for (size_t k = 0; k < 2; ++k)
+    for (int i = 0; i < o.runs; ++i) {
+      CHECK(same(a.controllers[k].standalone.runs[static_cast<size_t>(i)], b.controllers[k].standalone.runs[static_cast<size_t>(i)]));
+      CHECK(same(a.controllers[k].planner.runs[static_cast<size_t>(i)], b.controllers[k].planner.runs[static_cast<size_t>(i)]));
+    }
+  CHECK(a.controllers[0].standalone.rmse_deg.mean != c.controllers[0].standalone.rmse_deg.mean);
+  // Stand-alone RMSE against phi_d = 0 is at least the RMS of a decaying error that starts at
+  // |phi0|: nonzero; with the planner the ASMP starts at phi0 (zero initial error), so its
+  // tracking RMSE is far below the stand-alone one (paper Table 3: planner < stand-alone).
+  for (const HoverMonteCarloController& hc : a.controllers)
+    CHECK(hc.planner.rmse_deg.mean < hc.standalone.rmse_deg.mean);
+}
+
+// ------------------------------------------------------------------------- Proposition 2
+
+TEST_CASE("Proposition 2: a certified ASMP is tracked without leaving [0, F_max]", "[scenario][asmp]") {
+  // Eq. (29) certifies that the ASMP reference needs inputs in U = {0 <= F_i <= F_max}; with an
+  // FTC that tracks it (zero initial error: the ASMP starts at phi0 with the initial rates 0)
+  // the simulated commanded thrusts stay in U over [0, T^A]. Horizons from
+  // minimal_certified_horizon (planner module), phi_PE = 40 deg, 0 <= phi0 <= phi_PE as in
+  // Proposition 2; threshold 0: any excess counts.
+  const QuadFaultModel q = paper_model();
+  for (double phi0_deg : {0.0, 10.0, 20.0, 30.0}) {
+    const double phi0 = phi0_deg * kDeg;
+    const AsmpHorizon h = minimal_certified_horizon(q, 0.0, RollInitial{phi0, 0, 0}, 40 * kDeg, 0.0);
+    REQUIRE(h);
+    for (VirtualControl law : {VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC}) {
+      for (GainPreset preset : {GainPreset::kPaper, GainPreset::kCode}) {
+        if (law != VirtualControl::kSMC && preset == GainPreset::kCode) continue;  // same gains
+        ScenarioRunOptions ro;
+        ro.controller = controller_options(law, preset);
+        ro.reference = ReferenceSource::kPlanner;
+        ro.planner.phi_pe = 40 * kDeg;
+        ro.planner.asmp_horizon = 0.0;      // minimal certified, chosen by the Planner
+        ro.planner.eps_attitude = 1e6;      // one ASMP, no re-planning
+        ro.loop.dt = 1e-3;
+        ro.loop.duration = h.T + 1.0;
+        ro.loop.metrics_end = h.T;          // the ASMP phase only
+        ro.loop.excess_threshold = 0.0;
+        const ScenarioRunReport r = run_scenario(paper_airframe(), fault_state(q, phi0, 0, 3), ro);
+        INFO(to_string(law) << " (" << to_string(preset) << ") phi0 = " << phi0_deg << " deg, T = " << h.T);
+        CHECK(r.initial_asmp_certified);
+        CHECK(r.initial_asmp_horizon_s == Approx(h.T).margin(1e-12));
+        CHECK_FALSE(r.loop.crash_time_s);
+        if (law == VirtualControl::kSMC && preset == GainPreset::kPaper) {
+          // The paper's SMC switches K sign(s): u_p jumps by I_x K = 4.856e-3 * 10 N m, i.e. F2 =
+          // u_p / l by I_x K / l = 0.4856 N around the tracked value (hand derivation from
+          // Table A.6 and eq. (5)); near F2 ~ 0 this is the whole excess. Proposition 2 assumes
+          // exact tracking, which the discontinuous law does not give.
+          CHECK(r.loop.sat_excess_max_N > 0.1);
+          CHECK(r.loop.sat_excess_max_N <= q.Ix * 10.0 / q.l + 1e-3);
+        } else {
+          CHECK(r.loop.sat_excess_max_N == 0.0);
+          CHECK(r.loop.sat_time_s == 0.0);
+        }
+        // Tracking error stays small (well below 1 deg) along the certified ASMP.
+        CHECK(r.loop.max_attitude_error_rad < 1.0 * kDeg);
+      }
+    }
+  }
+  // Counter-check that the excess measure can fail: an uncertified 0.3 s horizon from
+  // phi0 = 10 deg needs more than the rotors give (asmp_inverse_dynamics: excess > 1 N).
+  const double phi0 = 10 * kDeg;
+  const InverseDynamicsCheck id = asmp_inverse_dynamics(q, make_asmp(0, 0.3, RollInitial{phi0, 0, 0}, 40 * kDeg), 0.0);
+  REQUIRE_FALSE(id.within_limits);
+  ScenarioRunOptions ro;
+  ro.controller = controller_options(VirtualControl::kPD, GainPreset::kPaper);
+  ro.reference = ReferenceSource::kPlanner;
+  ro.planner.phi_pe = 40 * kDeg;
+  ro.planner.asmp_horizon = 0.3;
+  ro.planner.eps_attitude = 1e6;
+  ro.loop.duration = 1.3;
+  ro.loop.metrics_end = 0.3;
+  ro.loop.excess_threshold = 0.0;
+  const ScenarioRunReport r = run_scenario(paper_airframe(), fault_state(q, phi0, 0, 3), ro);
+  CHECK_FALSE(r.initial_asmp_certified);
+  CHECK(r.loop.sat_excess_max_N > 0.5 * id.max_excess);
+}
+
+// ------------------------------------------------------------------------- scenario II / III
+
+TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, SMC, BSC)", "[scenario][II]") {
+  // Propositions 3-4 + Algorithm 1 (re-planning at every PSMP period): the PSMP legs end
+  // inside the safe zone (paper Figs. 20-21: every FTC with the planner reaches (25, -10)).
+  // Start level at rest at (0, 0, 3) (reference-implementation.md), safe zone radius 2 m.
+  WaypointScenarioOptions o = scenario2_options();
+  o.duration = 90.0;
+  o.stop_after_arrival = 10.0;  // stays inside for 10 s after arrival
+  const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
+  REQUIRE(r.controllers.size() == 3);
+  for (const WaypointController& c : r.controllers) {
+    INFO(to_string(c.law));
+    const WaypointSide& p = c.planner;
+    CHECK_FALSE(p.figures.crash_time_s);
+    REQUIRE(p.arrival_time_s);
+    CHECK(*p.arrival_time_s < o.duration);
+    CHECK(p.final_distance_m <= o.safe_zone_radius);
+    CHECK(p.inside_at_end);
+    CHECK(p.t_end_s == Approx(*p.arrival_time_s + 10.0).margin(2 * o.dt));
+    // Straight-line lower bound on the travel time: 26.9 m at the fastest PSMP mean speed; the
+    // arrival cannot be earlier than the ASMP + hold (>= 1 s) plus a positive flight time.
+    CHECK(*p.arrival_time_s > 2.0);
+    WARN(to_string(c.law) << " + planner: arrival " << *p.arrival_time_s << " s, final distance "
+                          << p.final_distance_m << " m, replans " << p.replans << ", sat excess "
+                          << p.figures.sat_excess_max_N << " N");
+    // Stand-alone FTC with the proportional law (authors' code): the paper (Sec. 5.2, Fig. 20)
+    // reports that it never reaches the safe zone.
+    REQUIRE(c.standalone);
+    CHECK_FALSE(c.standalone->inside_at_end);
+    CHECK_FALSE(c.standalone->arrival_time_s);
+  }
+}
+
+TEST_CASE("Scenario III: route, collision bookkeeping against inflated rectangles", "[scenario][III]") {
+  // reference-implementation.md scenario III: the authors' waypoints and obstacles. Checked here:
+  // the bookkeeping (clearance >= 0, a collision iff some sample lies within the inflation,
+  // i.e. min clearance <= inflation) and that the planner reaches the safe zone around (40, 44).
+  WaypointScenarioOptions o = scenario3_options(0.2);
+  o.controllers = {VirtualControl::kPD};
+  o.run_standalone = false;
+  o.stop_after_arrival = 2.0;
+  const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
+  REQUIRE(r.controllers.size() == 1);
+  const WaypointSide& p = r.controllers[0].planner;
+  CHECK_FALSE(p.figures.crash_time_s);
+  REQUIRE(p.arrival_time_s);
+  CHECK(p.inside_at_end);
+  CHECK(p.min_clearance_m >= 0);
+  CHECK(p.collided == (p.min_clearance_m <= o.obstacle_inflation));
+  WARN("scenario III PD + planner: arrival " << *p.arrival_time_s << " s, collided " << p.collided
+                                              << " (obstacle " << p.collision_obstacle << "), min clearance "
+                                              << p.min_clearance_m << " m");
+}
+
+// ------------------------------------------------------------------------- scenario I-2
+
+TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude error", "[scenario][I-2]") {
+  GridOptions o;
+  o.step = 10 * kDeg;  // 9 x 9 cells of the authors' -40:1:40 grid
+  o.gains = GainPreset::kCode;  // the authors' SMC surface/switch (upstream data were made with it)
+  const GridReport g = run_grid(paper_airframe(), o);
+  REQUIRE(g.n == 9);
+  REQUIRE(g.controllers.size() == 3);
+  for (const GridController& c : g.controllers) {
+    INFO(to_string(c.law));
+    REQUIRE(c.cells.size() == 81);
+    // Figs. 14/16 and the authors' 81 x 81 means (reference-implementation.md): with the planner
+    // the mean max attitude error roughly halves (PD 43.1 -> 20.8 deg, SMC 41.6 -> 20.5,
+    // BSC 41.3 -> 20.3).
+    CHECK(c.planner_best.att_err_max_deg < c.standalone.att_err_max_deg);
+    // Stand-alone: the error includes t = 0, so every cell is >= |phi0| + |theta0|
+    // (upstream_grid.json metric definition, shared/data/README.md).
+    for (const GridCell& cell : c.cells) {
+      CHECK(cell.standalone.max_attitude_error_rad >= std::abs(cell.phi0) + std::abs(cell.theta0) - 1e-12);
+      // Planner reference starts at phi0, so its initial error is |theta0| only.
+      CHECK(cell.planner_best.max_attitude_error_rad >= std::abs(cell.theta0) - 1e-12);
+    }
+    WARN(to_string(c.law) << ": stand-alone " << c.standalone.att_err_max_deg << " deg -> planner "
+                          << c.planner_best.att_err_max_deg << " deg (authors' 81x81: see above)");
+  }
+  // Comparison with the authors' data at the same 81 cells.
+  std::ifstream probe(upstream_path());
+  if (!probe) {
+    WARN("upstream_grid.json not found at " << upstream_path() << ": comparison skipped");
+    const UpstreamComparison up = compare_with_upstream(g, o, upstream_path());
+    CHECK(up.status == UpstreamStatus::kFileMissing);
+    return;
+  }
+  const UpstreamComparison up = compare_with_upstream(g, o, upstream_path());
+  REQUIRE(up);
+  CHECK(up.cells == 81);
+  for (const UpstreamControllerComparison& c : up.controllers) {
+    WARN(to_string(c.law) << " theirs | ours: stand-alone " << c.standalone.theirs.att_err_max_deg << " | "
+                          << c.standalone.ours.att_err_max_deg << " deg, planner " << c.planner_best.theirs.att_err_max_deg
+                          << " | " << c.planner_best.ours.att_err_max_deg << " deg");
+    if (c.law == VirtualControl::kPD || c.law == VirtualControl::kSMC) {
+      // PD and SMC (code variant) are fully specified by Table 2 + reference-implementation.md,
+      // so an independent implementation of the same plant and law must agree with the
+      // authors' Simulink output (upstream_grid.json) up to integrator/sampling details:
+      // within 1 deg in the means and 0.05 N in the mean saturation excess.
+      CHECK(c.standalone.ours.att_err_max_deg == Approx(c.standalone.theirs.att_err_max_deg).margin(1.0));
+      CHECK(c.planner_best.ours.att_err_max_deg == Approx(c.planner_best.theirs.att_err_max_deg).margin(1.0));
+      CHECK(c.standalone.ours.sat_excess_max_N == Approx(c.standalone.theirs.sat_excess_max_N).margin(0.05));
+    }
+  }
+}
+
+TEST_CASE("Scenario I-2: results do not depend on the thread count; missing upstream file is a status",
+          "[scenario][I-2]") {
+  GridOptions o;
+  o.lo = -20 * kDeg;
+  o.hi = 20 * kDeg;
+  o.step = 20 * kDeg;
+  o.duration = 3.0;
+  o.controllers = {VirtualControl::kBSC};
+  o.phi_pe = {20 * kDeg, 40 * kDeg};
+  o.threads = 1;
+  const GridReport a = run_grid(paper_airframe(), o);
+  o.threads = 2;
+  const GridReport b = run_grid(paper_airframe(), o);
+  REQUIRE(a.controllers[0].cells.size() == 9);
+  for (size_t i = 0; i < 9; ++i) {
+    CHECK(same(a.controllers[0].cells[i].standalone, b.controllers[0].cells[i].standalone));
+    CHECK(same(a.controllers[0].cells[i].planner_best, b.controllers[0].cells[i].planner_best));
+  }
+  // Best-of rule (FTMP_Simulation_Results.m): the best att_err is the min over the candidates.
+  for (const GridCell& c : a.controllers[0].cells)
+    CHECK(c.planner_best.max_attitude_error_rad ==
+          std::fmin(c.planner[0].max_attitude_error_rad, c.planner[1].max_attitude_error_rad));
+  const UpstreamComparison up = compare_with_upstream(a, o, "/nonexistent/upstream_grid.json");
+  CHECK(up.status == UpstreamStatus::kFileMissing);
+  CHECK_THAT(up.message, Catch::Contains("/nonexistent/upstream_grid.json"));
+}

@@ -105,6 +105,11 @@ struct [[nodiscard]] HoverMonteCarloReport {
   std::vector<HoverMonteCarloController> controllers;
 };
 
+/// The initial rolls of the runs (rad): phi0_k = phi0_mean + phi0_sd * n_k, n_k the k-th draw
+/// of std::normal_distribution<double>(0, 1) on std::mt19937_64(seed). Deterministic for a given
+/// standard library (the distribution's algorithm is implementation-defined).
+std::vector<double> hover_initial_rolls(const HoverMonteCarloOptions& options);
+
 HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const HoverMonteCarloOptions& options);
 
 /// Paper Table 3 (attitude RMSE, deg): scenario I / II, stand-alone and with planner.
