@@ -1,0 +1,46 @@
+// The hot paths documented as allocation-free really do not allocate (global operator new counted).
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <Eigen/Core>
+#include <new>
+
+#include "analysis_test_util.hpp"
+#include "ftmr/analysis/min_thrust.hpp"
+#include "ftmr/analysis/worst_case_torque.hpp"
+
+namespace {
+long g_allocations = 0;
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace ftmr;
+using namespace ftmr::analysis;
+
+TEST_CASE("min_vertical_thrust(W, j) and min_norm_nonnegative_allocation do not allocate", "[analysis][alloc]") {
+  const WrenchMap W = effectiveness(ftmr_test::hexacopter(ftmr_test::rad(73)));
+  AllocMap M = W.topRows<3>().rightCols(5);
+  const AllocTarget q = Vec3(0.003, -0.007, 0.005);
+  const MinThrustOptions o;
+  const long before = g_allocations;
+  double sink = 0;
+  for (int k = 0; k < 10; ++k) {
+    const MinThrustReport r = min_vertical_thrust(W, 1, o);  // finite case: message "ok" (SSO)
+    sink += *r.min_thrust;
+    const MinNormAllocation a = min_norm_nonnegative_allocation(M, q);
+    sink += *a.norm;
+  }
+  CHECK(g_allocations == before);
+  CHECK(sink > 0);
+  // The counter itself works: a heap-backed Eigen matrix is counted.
+  const long b2 = g_allocations;
+  Eigen::MatrixXd big = Eigen::MatrixXd::Random(50, 50);
+  CHECK(big.sum() != 12345.0);
+  CHECK(g_allocations > b2);
+}
