@@ -1,7 +1,7 @@
 // The hot paths documented as allocation-free really do not allocate (global operator new counted).
 #include <catch2/catch.hpp>
 #include <cstdlib>
-#include <Eigen/Core>
+#include <vector>
 #include <new>
 
 #include "analysis_test_util.hpp"
@@ -38,9 +38,10 @@ TEST_CASE("min_vertical_thrust(W, j) and min_norm_nonnegative_allocation do not 
   }
   CHECK(g_allocations == before);
   CHECK(sink > 0);
-  // The counter itself works: a heap-backed Eigen matrix is counted.
+  // The counter itself works: a std::vector allocation is counted.
   const long b2 = g_allocations;
-  Eigen::MatrixXd big = Eigen::MatrixXd::Random(50, 50);
-  CHECK(big.sum() != 12345.0);
-  CHECK(g_allocations > b2);
+  std::vector<double> big(1000, 1.0);
+  const long b3 = g_allocations;
+  CHECK(big.size() == 1000);
+  CHECK(b3 > b2);
 }
