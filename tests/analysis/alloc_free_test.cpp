@@ -1,6 +1,7 @@
 // The hot paths documented as allocation-free really do not allocate (global operator new counted).
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <Eigen/Core>
 #include <vector>
 #include <new>
 
@@ -12,9 +13,18 @@ namespace {
 long g_allocations = 0;
 }
 
+// Eigen allocates through std::malloc (aligned_malloc), not operator new: the test executable is
+// linked with -Wl,--wrap=malloc (tests/analysis/CMakeLists.txt), which routes every malloc call
+// of the statically linked ftmr libraries through this counter.
+extern "C" void* __real_malloc(std::size_t n);
+extern "C" void* __wrap_malloc(std::size_t n) {
+  ++g_allocations;
+  return __real_malloc(n);
+}
+
 void* operator new(std::size_t n) {
   ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
+  if (void* p = __real_malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }
@@ -38,10 +48,16 @@ TEST_CASE("min_vertical_thrust(W, j) and min_norm_nonnegative_allocation do not 
   }
   CHECK(g_allocations == before);
   CHECK(sink > 0);
-  // The counter itself works: a std::vector allocation is counted.
+  // The counter itself works: a std::vector and a heap Eigen matrix are counted.
   const long b2 = g_allocations;
   std::vector<double> big(1000, 1.0);
   const long b3 = g_allocations;
   CHECK(big.size() == 1000);
   CHECK(b3 > b2);
+  const long b4 = g_allocations;
+  Eigen::MatrixXd heap = Eigen::MatrixXd::Ones(40, 40);
+  asm volatile("" : : "g"(heap.data()) : "memory");  // keep the allocation observable
+  const long b5 = g_allocations;
+  CHECK(heap.sum() == 1600.0);
+  CHECK(b5 > b4);
 }
