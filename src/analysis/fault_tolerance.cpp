@@ -132,20 +132,22 @@ FaultToleranceReport single_failure_analysis(const Airframe& airframe, const Pos
   rep.nominal = positive_kernel_test(airframe, std::nullopt, o);
   bool all = rep.nominal.fault_tolerant();
   bool all_margins = true;
+  int first_bad = -1;
   for (int j = 0; j < airframe.num_rotors(); ++j) {
     rep.single_failure.push_back(positive_kernel_test(airframe, j, o));
     const PositiveKernelReport& r = rep.single_failure.back();
-    if (!r.fault_tolerant() && all && rep.worst_rotor < 0) rep.worst_rotor = j;
+    if (!r.fault_tolerant() && first_bad < 0) first_bad = j;
     all = all && r.fault_tolerant();
     if (!r.margin) all_margins = false;
   }
   rep.all_fault_tolerant = all;
+  rep.worst_rotor = first_bad;
   if (all_margins) {
-    int w = 0;
-    for (int j = 1; j < airframe.num_rotors(); ++j)
-      if (*rep.single_failure[static_cast<size_t>(j)].margin < *rep.single_failure[static_cast<size_t>(w)].margin) w = j;
-    rep.worst_margin = rep.single_failure[static_cast<size_t>(w)].margin;
-    rep.worst_rotor = w;
+    size_t w = 0;
+    for (size_t j = 1; j < rep.single_failure.size(); ++j)
+      if (*rep.single_failure[j].margin < *rep.single_failure[w].margin) w = j;
+    rep.worst_margin = rep.single_failure[w].margin;
+    rep.worst_rotor = static_cast<int>(w);
   }
   return rep;
 }

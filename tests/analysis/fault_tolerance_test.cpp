@@ -142,6 +142,18 @@ TEST_CASE("theta = 73 deg passes for every failed rotor with equal margins (symm
   CHECK(*rep.nominal.margin == Approx(1.0 / 6).epsilon(1e-12));  // 1 in N(A(theta)) (Sec. III-B)
 }
 
+TEST_CASE("single_failure_analysis names the worst rotor of a perturbed hexagon", "[analysis][kernel]") {
+  const Airframe a = with_uniform_tilt(perturbed_hexacopter(), rad(73));
+  const FaultToleranceReport rep = single_failure_analysis(a);
+  REQUIRE(rep.worst_margin);
+  int w = 0;
+  for (int j = 1; j < 6; ++j)  // argmin recomputed from the individual reports
+    if (*rep.single_failure[static_cast<size_t>(j)].margin < *rep.single_failure[static_cast<size_t>(w)].margin) w = j;
+  CHECK(rep.worst_rotor == w);
+  CHECK(*rep.worst_margin == *rep.single_failure[static_cast<size_t>(w)].margin);
+  CHECK(rep.all_fault_tolerant);
+}
+
 TEST_CASE("LP margin equals the enumeration across angles and on a perturbed hexagon", "[analysis][kernel]") {
   for (double deg : {35.0, 47.0, 55.0, 65.0, 80.0, 88.0, 100.0, 125.0}) {
     for (const Airframe& a : {hexacopter(rad(deg)), with_uniform_tilt(perturbed_hexacopter(), rad(deg))})

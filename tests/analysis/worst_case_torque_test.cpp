@@ -113,6 +113,21 @@ TEST_CASE("f at 73 deg: the optimiser matches a 20k-point sphere sampling", "[an
     }
 }
 
+TEST_CASE("f matches the sphere sampling off 73 deg, also on a perturbed hexagon", "[analysis][wct]") {
+  for (double deg : {35.0, 85.0, 125.0})
+    for (const Airframe& base : {hexacopter_preset(), perturbed_hexacopter()})
+      for (int j = 0; j < 6; ++j) {
+        const Airframe a = with_uniform_tilt(base, rad(deg));
+        const WorstCaseTorqueReport r = worst_case_torque(a, j);
+        const auto s = sampled_f(alloc_map(a, j, false), 0.01);
+        INFO(deg << " deg, rotor " << j << ": " << r.message);
+        REQUIRE(s.has_value() == (r.status == WorstCaseStatus::kFinite));
+        if (!s) continue;
+        CHECK(*r.f >= *s * (1 - 1e-9));
+        CHECK(*r.f <= *s * 1.01);
+      }
+}
+
 TEST_CASE("f is symmetric over failed rotors and deterministic for a seed", "[analysis][wct]") {
   const Airframe a = hexacopter(rad(73));
   WorstCaseTorqueOptions o;

@@ -45,10 +45,10 @@ struct [[nodiscard]] MinThrustReport {
   int rank = 0;                    ///< numerical rank of B~ (4 needed)
   std::optional<double> min_thrust;///< v_min [N of total vertical thrust f_z]; empty unless kFinite
   int limiting_rotor = -1;         ///< rotor attaining the max in eq. (11), or the rotor with n_i <= 0
-  /// N column of B~+ [command units per N], one entry per column of B~ (healthy rotors in
-  /// index order; for the zeroed-column overloads the failed rotor's entry is 0).
+  /// N column of B~+ [command units per N], one entry per rotor of the airframe (n entries,
+  /// indexed by rotor; the failed rotor's entry is 0).
   RotorVec n;
-  /// ||m_i|| row norms of M [command units per N m], same indexing as n.
+  /// ||m_i|| row norms of M [command units per N m], same indexing as n (failed rotor: 0).
   RotorVec m_row_norms;
 };
 
