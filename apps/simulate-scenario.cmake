@@ -5,3 +5,27 @@ if(TARGET ftmr::scenario)
                         nlohmann_json::nlohmann_json ftmr_warnings)
   target_compile_definitions(simulate-scenario PRIVATE FTMR_DATA_DIR="${FTMR_DATA_DIR}")
 endif()
+
+if(FTMR_BUILD_TESTS AND TARGET simulate-scenario)
+  # Smoke test: scenario II with PD reaches the safe zone with the planner (JSON on stdout).
+  add_test(NAME simulate-scenario:II_PD
+    COMMAND simulate-scenario --scenario II --controller PD --duration 45 --json
+            --out ${CMAKE_CURRENT_BINARY_DIR}/simulate-scenario-II)
+  set_tests_properties(simulate-scenario:II_PD PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"inside_at_end\": true")
+  # Bad input: the message names the flag (the exit status is 2, see main()).
+  foreach(case "scenario;--scenario;IV" "controller;--controller;XYZ" "runs;--runs;0"
+               "grid_step;--grid-step;0" "airframe;--airframe;/nonexistent/airframe.toml")
+    list(GET case 0 name)
+    list(GET case 1 flag)
+    list(GET case 2 value)
+    if(name STREQUAL "grid_step")
+      set(extra --scenario I-2)
+    else()
+      set(extra)
+    endif()
+    add_test(NAME simulate-scenario:bad_${name} COMMAND simulate-scenario ${extra} ${flag} ${value})
+    set_tests_properties(simulate-scenario:bad_${name} PROPERTIES
+      PASS_REGULAR_EXPRESSION "error: ${flag}")
+  endforeach()
+endif()

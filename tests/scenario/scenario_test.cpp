@@ -319,7 +319,7 @@ TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude 
   }
 }
 
-TEST_CASE("Scenario I-2: results do not depend on the thread count; missing upstream file is a status",
+TEST_CASE("Scenario I-2: results do not depend on the thread count, a missing upstream file is a status",
           "[scenario][I-2]") {
   GridOptions o;
   o.lo = -20 * kDeg;
