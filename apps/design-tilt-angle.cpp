@@ -456,7 +456,7 @@ void print_table(const Design& d, std::ostream& os) {
        << std::setprecision(3) << 100 * s.thrust_loss << std::setw(11) << cell(s.min_kernel_margin, "none")
        << std::setw(13) << cell(d.attainable[k].radius, "none") << "\n";
   }
-  if (every > 1) os << "(every " << every << "th angle shown; all in --out curves.csv / --json)\n";
+  if (every > 1) os << "(one angle in " << every << " shown; all of them in --out curves.csv / --json)\n";
   os << "\nRecommendations\n";
   const Recommendation& mt = r.min_failure_thrust;
   if (mt.found)
