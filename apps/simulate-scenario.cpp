@@ -131,6 +131,7 @@ struct Cli {
   double inflation = 0.2;
   double phi_pe_deg = 40.0;
   double asmp_horizon = -1;  // < 0: scenario default
+  int record_every = 10;     // II, III time series: keep every k-th step
 };
 
 std::vector<VirtualControl> laws_of(const std::string& s) {
@@ -148,6 +149,8 @@ int run(const Cli& c) {
   else if (c.gains == "code") gains = GainPreset::kCode;
   else throw std::invalid_argument("--gains: expected paper or code, got '" + c.gains + "'");
   if (c.runs < 1) throw std::invalid_argument("--runs: expected >= 1, got " + std::to_string(c.runs));
+  if (c.record_every < 1)
+    throw std::invalid_argument("--record-every: expected >= 1, got " + std::to_string(c.record_every));
   if (c.threads < 1) throw std::invalid_argument("--threads: expected >= 1, got " + std::to_string(c.threads));
   if (!(c.dt >= 0 && std::isfinite(c.dt))) throw std::invalid_argument("--dt: expected >= 0 (0 = scenario default)");
   if (!(c.duration >= 0 && std::isfinite(c.duration)))
@@ -423,8 +426,15 @@ int run(const Cli& c) {
       line("planner", wc.planner, t ? t->scen2_planner : 0);
       if (wc.standalone) line("stand-alone", *wc.standalone, t ? t->scen2_standalone : 0);
     }
-    for (const auto& kv : recs)
-      kv.second->write_csv((out / ("scenario_" + c.scenario + "_" + kv.first + ".csv")).string());
+    for (const auto& kv : recs) {
+      // Keep every k-th step (and the last one) of the time series.
+      Recorder thin(4, kv.second->size() / static_cast<size_t>(c.record_every) + 2);
+      const std::vector<Sample>& s = kv.second->samples();
+      for (size_t i = 0; i < s.size(); ++i)
+        if (i % static_cast<size_t>(c.record_every) == 0 || i + 1 == s.size())
+          thin.record(s[i].t, s[i].x, s[i].commanded, s[i].applied, s[i].excess);
+      thin.write_csv((out / ("scenario_" + c.scenario + "_" + kv.first + ".csv")).string());
+    }
   } else {
     throw std::invalid_argument("--scenario: expected I, I-2, II or III, got '" + c.scenario + "'");
   }
@@ -467,6 +477,8 @@ int main(int argc, char** argv) {
   app.add_option("--phi-pe", c.phi_pe_deg, "I, II, III: phi_PE (deg)")->capture_default_str();
   app.add_option("--asmp-horizon", c.asmp_horizon,
                  "ASMP horizon (s); 0 = minimal certified (29); < 0 = scenario default (I, I-2: 1 s; II, III: 0)")
+      ->capture_default_str();
+  app.add_option("--record-every", c.record_every, "II, III: write every k-th step of the time series to --out")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
