@@ -57,6 +57,18 @@ struct Evaluator {
     return worst;
   }
 
+  /// Worst (max) f over the analysed rotors; empty if any is not finite.
+  std::optional<double> worst_f(double theta) const {
+    const WrenchMap W = map(theta);
+    double worst = 0;
+    for (int j : rotors) {
+      const WorstCaseTorqueReport r = worst_case_torque(W, j, wc);
+      if (!r.f) return std::nullopt;
+      worst = std::max(worst, *r.f);
+    }
+    return worst;
+  }
+
   /// Every analysed failure passes the LP test; *min_margin = min t* (empty if some LP infeasible).
   bool all_ft(double theta, std::optional<double>* min_margin = nullptr) const {
     const WrenchMap W = map(theta);
@@ -373,9 +385,12 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
     rep.min_failure_thrust = best;
   }
 
-  // ---- recommendation 2: min worst-case f (grid point), preferring branches adjacent to vertical
+  // ---- recommendation 2: min worst-case f, preferring branches adjacent to vertical; the grid
+  // argmin is refined by golden section between its neighbours (f is ~1 ms per rotor, so the
+  // refinement stops at max(refine_tolerance, 1e-5 rad)).
   if (o.compute_worst_case_torque) {
     Recommendation r;
+    int kbest = -1;
     for (int pass = 0; pass < 2 && !r.found; ++pass) {
       for (size_t b = 0; b < runs.size() || (pass == 1 && b == 0); ++b) {
         if (pass == 0 && !rep.branches[b].adjacent_to_vertical) continue;
@@ -387,13 +402,25 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
             r.theta = s.theta;
             r.value = s.worst_f;
             r.branch = pass == 0 ? std::optional<Branch>(rep.branches[b]) : std::nullopt;
+            kbest = k;
           }
         }
         if (pass == 1) break;
       }
     }
-    r.note = r.found ? "grid argmin of the worst-case torque effort f (" + std::string(to_string(o.worst_case.variant)) +
-                           "), resolution theta_step; differs from the min-thrust optimum (paper-notes item 10)"
+    bool refined = false;
+    if (r.found) {
+      double a = S[static_cast<size_t>(std::max(kbest - 1, 0))].theta;
+      double c = S[static_cast<size_t>(std::min(kbest + 1, G - 1))].theta;
+      if (r.branch) { a = std::max(a, r.branch->lower); c = std::min(c, r.branch->upper); }
+      if (c > a) {
+        const auto [tg, vg] = golden([&](double t) { return ev.worst_f(t); }, a, c, std::max(tol, 1e-5));
+        if (vg < *r.value) { r.theta = tg; r.value = vg; refined = true; }
+      }
+    }
+    r.note = r.found ? std::string("argmin of the worst-case torque effort f (max over analysed failures, ") +
+                           to_string(ev.wc.variant) + "), " + (refined ? "golden-section refined" : "grid point") +
+                           "; differs from the min-thrust optimum (paper-notes item 10)"
                      : "f is unbounded at every swept angle";
     rep.min_worst_case_torque = r;
   } else {

@@ -59,7 +59,11 @@ TEST_CASE("default sweep of the paper hexacopter: Example 2", "[analysis][sweep]
   CHECK(loss < 0.05);
   // f minimiser close to but not equal to the thrust minimiser (paper-notes item 10).
   REQUIRE(r.min_worst_case_torque.found);
-  CHECK(std::abs(r.min_worst_case_torque.theta - kPi / 2) > rad(5));
+  CHECK(r.min_worst_case_torque.theta == Approx(rad(72.5)).margin(rad(3)));  // Fig. 4: minimum near 73 deg
+  CHECK(r.min_worst_case_torque.theta < kPi / 2);
+  CHECK(r.min_worst_case_torque.note.find("torque_only") != std::string::npos);
+  for (const TiltSample& s : r.samples)  // refined value no worse than any grid value
+    if (s.worst_f) CHECK(*r.min_worst_case_torque.value <= *s.worst_f * (1 + 1e-9));
   // Design: closest to 90 deg with failure-case v_min <= m g.
   CHECK(r.status == SweepStatus::kOk);
   REQUIRE(r.design.found);
@@ -168,6 +172,24 @@ TEST_CASE("sweep of a perturbed hexagon and of one failed rotor", "[analysis][sw
   REQUIRE(one.samples.size() == 61);
   CHECK(one.samples[0].failures.size() == 1);
   CHECK(one.samples[0].failures[0].failed_rotor == 2);
+}
+
+TEST_CASE("sweep with the torque-plus-thrust variant is labelled and uses m g", "[analysis][sweep]") {
+  TiltSweepOptions o;
+  o.theta_min = rad(65);
+  o.theta_max = rad(85);
+  o.theta_step = rad(2);
+  o.failed_rotor = 0;
+  o.worst_case.variant = WorstCaseVariant::kTorqueAndThrust;  // thrust 0 -> m g
+  const TiltSweepReport r = tilt_sweep(hexacopter_preset(), o);
+  REQUIRE(r.min_worst_case_torque.found);
+  CHECK(r.min_worst_case_torque.note.find("torque_and_thrust") != std::string::npos);
+  // Same number as a direct call with T = m g (independent path through worst_case_torque).
+  WorstCaseTorqueOptions w;
+  w.variant = WorstCaseVariant::kTorqueAndThrust;
+  w.thrust = r.weight;
+  const WorstCaseTorqueReport d = worst_case_torque(hexacopter(r.samples[3].theta), 0, w);
+  CHECK(*r.samples[3].failures[0].worst_case_f == Approx(*d.f).epsilon(1e-12));
 }
 
 TEST_CASE("sweep options are validated by name", "[analysis][sweep]") {
