@@ -92,6 +92,8 @@ struct [[nodiscard]] TiltSweepReport {
   std::vector<TiltSample> samples;
   /// Angles where some analysed failure loses the positive kernel or the rank (refined by
   /// bisection on the LP status / golden section on the margin), inside the swept range [rad].
+  /// A non-tolerant interval narrower than 1e-6 rad is reported as its midpoint, a wider one by
+  /// both ends (an end that coincides with the sweep edge is clipped to it).
   std::vector<double> singular_angles;
   bool symmetric_hexagon = false;                ///< airframe recognised as the paper's hexagon layout
   std::optional<double> closed_form_singular_angle;  ///< theta_s in (0, pi/2) (symmetric hexagon only)

@@ -64,10 +64,13 @@ struct WorstCaseTorqueOptions {
   /// Vertical thrust T [N] for kTorqueAndThrust (ignored otherwise). Must be finite and > 0 then.
   double thrust = 0.0;
   GlobalMethod global_method = GlobalMethod::kDirectL;
-  /// Objective evaluations for the global stage (>= 10) and the local refinement (>= 0).
+  /// Objective evaluations for the global stage (>= 10) and the local Nelder-Mead refinement
+  /// (>= 0). Defaults 300 + 150 (+ 6 axis probes): ~0.35 ms per call on the 5-rotor hexagon, and
+  /// within 1 % of (never below) a 20k-point sphere sampling in the tests.
   int global_evaluations = 300;
   int local_evaluations = 150;
-  /// Seed for NLopt's random numbers (MLSL); every run with the same seed is identical.
+  /// Seed for NLopt's random numbers (MLSL; set with nlopt_srand, which is process-global, so do
+  /// not run MLSL concurrently); every run with the same seed is identical. DIRECT-L is deterministic.
   std::uint64_t seed = 1;
   double infeasibility_tolerance = 1e-10;  ///< see min_norm_nonnegative_allocation, in [0, 1)
   double rank_tolerance = 1e-9;            ///< in (0, 1)
