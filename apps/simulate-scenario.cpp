@@ -414,9 +414,9 @@ int run(const Cli& c) {
       auto line = [&](const char* name, const WaypointSide& s, double paper) {
         char buf[320];
         std::snprintf(buf, sizeof buf,
-                      "  %-4s %-11s arrival %s s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, "
+                      "  %-4s %-11s arrival %s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, "
                       "sat %6.2f s%s%s\n",
-                      to_string(wc.law), name, s.arrival_time_s ? csv_num(*s.arrival_time_s).c_str() : "never",
+                      to_string(wc.law), name, s.arrival_time_s ? (csv_num(*s.arrival_time_s) + " s").c_str() : "never",
                       s.final_distance_m, s.figures.rmse_attitude_rad / kDeg,
                       three ? "-" : csv_num(paper).c_str(), s.figures.sat_excess_max_N, s.figures.sat_time_s,
                       s.figures.crash_time_s ? (", crashed at " + csv_num(*s.figures.crash_time_s) + " s").c_str() : "",

@@ -21,5 +21,11 @@ if [ -x "$B/apps/optimise-phiPE" ]; then
   "$B/apps/optimise-phiPE" --airframe data/airframes/quadrotor_paper.toml --failed-rotor 4 \
     --out "$OUT/phipe" --plot --json > "$OUT/phipe.json.tmp" && mv "$OUT/phipe.json.tmp" "$OUT/phipe.json"
 fi
+if [ -x "$B/apps/simulate-scenario" ]; then
+  echo "== simulate-scenario II: waypoint flight after losing rotor 4, stand-alone FTC vs planner -> $OUT/scenario_II.json" >&2
+  "$B/apps/simulate-scenario" --scenario II --controller all --json > "$OUT/scenario_II.json.tmp" \
+    && mv "$OUT/scenario_II.json.tmp" "$OUT/scenario_II.json"
+  "$B/apps/simulate-scenario" --scenario II --controller all 2>/dev/null
+fi
 echo "== done: results in $OUT/" >&2
 ls -1 "$OUT" >&2
