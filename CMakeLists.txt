@@ -3,11 +3,12 @@ project(ftmr VERSION 0.1.0 LANGUAGES CXX)
 
 # ftmr: design and verification of fault-tolerant multirotors.
 # Targets are split only where a third-party dependency enters:
-#   ftmr_core     Eigen (+ toml++ privately): airframe model, loader, effectiveness matrices
-#   ftmr_sim      core: 12-state faulty-multirotor simulator, recorder
-#   ftmr_planner  core: periodic equilibrium, ASMP/PSMP planner (real-time, Eigen only)
+#   ftmr_core     Eigen (+ toml++ privately). Folders core/ (airframe model, loader, effectiveness),
+#                 sim/ (simulator), planner/ (PE, ASMP/PSMP), control/ (NDI FTC); aliases
+#                 ftmr::sim, ftmr::planner, ftmr::control name the same target.
 #   ftmr_analysis core + CGAL/NLopt (private): fault-tolerance analysis of any airframe
-#   ftmr_optim    planner + NLopt/Ipopt (private): offline optimisation (phi_PE, PSMP amplitude)
+#   ftmr_optim    core + NLopt/Ipopt (private): offline optimisation (phi_PE, PSMP amplitude)
+#   ftmr_scenario core + nlohmann_json/threads (private): the paper's simulation scenarios
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

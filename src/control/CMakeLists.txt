@@ -1,8 +1,7 @@
 # ---- control: NDI fault-tolerant controller (PD/SMC/BSC) and the offline closed-loop runner.
-add_library(ftmr_control
+# Eigen only, so its sources are part of ftmr_core; ftmr::control names it.
+target_sources(ftmr_core PRIVATE
   ndi_ftc.cpp
   closed_loop.cpp
 )
-add_library(ftmr::control ALIAS ftmr_control)
-target_link_libraries(ftmr_control PUBLIC ftmr::core ftmr::planner ftmr::sim PRIVATE ftmr_warnings)
-target_compile_features(ftmr_control PUBLIC cxx_std_17)
+add_library(ftmr::control ALIAS ftmr_core)

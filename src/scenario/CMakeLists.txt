@@ -8,6 +8,6 @@ add_library(ftmr_scenario
 )
 add_library(ftmr::scenario ALIAS ftmr_scenario)
 target_link_libraries(ftmr_scenario
-  PUBLIC ftmr::core ftmr::control ftmr::planner ftmr::sim
+  PUBLIC ftmr::core
   PRIVATE ftmr_warnings nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(ftmr_scenario PUBLIC cxx_std_17)

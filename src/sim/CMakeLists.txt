@@ -1,8 +1,8 @@
-# ---- sim: 12-state faulty-multirotor simulator (Eigen only), recorder.
-add_library(ftmr_sim
+# ---- sim: 12-state faulty-multirotor simulator, recorder. Eigen only, so its sources are part of
+# ftmr_core (targets split only where a third-party dependency enters); ftmr::sim names it.
+target_sources(ftmr_core PRIVATE
   dynamics.cpp
   simulator.cpp
   recorder.cpp
 )
-add_library(ftmr::sim ALIAS ftmr_sim)
-target_link_libraries(ftmr_sim PUBLIC ftmr::core PRIVATE ftmr_warnings)
+add_library(ftmr::sim ALIAS ftmr_core)
