@@ -93,22 +93,30 @@ bool Simulator::step(const RotorVec& command) noexcept {
   const int n = num_rotors();
   if (command.size() != n || !command.allFinite()) return false;
   const RotorMask failed_now = failed();
-  double excess = 0.0;
+  // Work on locals (bounded sizes, stack only) and commit only a finite result.
+  RotorVec applied(n);
+  double excess = 0.0;  // >= 0: starts at 0
   for (int i = 0; i < n; ++i) {
     const double u = command(i), lo = command_min_(i), hi = command_max_(i);
-    last_commanded_(i) = u;
     if (failed_now & rotor_bit(i)) {
-      last_applied_(i) = 0.0;
+      applied(i) = 0.0;
       continue;
     }
     excess = std::max(excess, std::max(u - hi, lo - u));
-    last_applied_(i) = std::clamp(u, lo, hi);
+    applied(i) = std::clamp(u, lo, hi);
   }
-  last_excess_ = excess;  // >= 0: starts at 0
+  Vec6 wrench;
+  wrench.noalias() = effectiveness_ * applied;
+  const State next = rk4_step(plant_, state_, wrench, options_.dt);
+  if (!next.allFinite()) return false;  // e.g. gimbal lock, cos(theta) = 0 in eq. (2)
+
+  last_commanded_ = command;
+  last_applied_ = applied;
+  last_excess_ = excess;
   if (excess > 0) saturation_time_ += options_.dt;
   max_excess_ = std::max(max_excess_, excess);
-  last_wrench_.noalias() = effectiveness_ * last_applied_;
-  state_ = rk4_step(plant_, state_, last_wrench_, options_.dt);
+  last_wrench_ = wrench;
+  state_ = next;
   ++steps_;
   return true;
 }

@@ -242,6 +242,39 @@ TEST_CASE("clipping and saturation excess bookkeeping", "[sim][simulator]") {
   CHECK(sim.max_excess() == 0.0);
 }
 
+TEST_CASE("a step whose result would not be finite is refused and changes nothing", "[sim][simulator]") {
+  // Eq. (2): psi_dot = (q sin(phi) + r cos(phi)) / cos(theta). At theta = pi/2 (cos = 6.1e-17 in
+  // double) with r = 1e300 this is 1e300 / 6.1e-17 = inf > DBL_MAX, so x + dt k1 is not finite.
+  const Airframe a = test::paper_quadrotor();
+  Simulator sim(a);
+  const RotorVec u = constant(4, a.weight() / 4);
+  REQUIRE(sim.step(u));  // one valid step first: its records must survive the refusal
+  State x = sim.state();
+  x(kTheta) = M_PI / 2;
+  x(kR) = 1e300;
+  sim.set_state(x);
+  const double t_before = sim.time();
+  const Vec6 wrench_before = sim.last_wrench();
+  // A different command: if accepted it would change every record and count an excess of
+  // 5 N (rotor 0 at -5 N below command_min = 0; the others at command_max = m g, no excess).
+  RotorVec other = constant(4, a.weight());
+  other(0) = -5.0;
+  CHECK_FALSE(sim.step(other));
+  CHECK(sim.state() == x);
+  CHECK(sim.time() == t_before);
+  CHECK(sim.last_commanded() == u);
+  CHECK(sim.last_wrench() == wrench_before);
+  CHECK(sim.last_excess() == 0.0);
+  CHECK(sim.max_excess() == 0.0);
+  CHECK(sim.saturation_time() == 0.0);
+  // A finite state steps again.
+  x(kTheta) = 0.1;
+  x(kR) = 1.0;
+  sim.set_state(x);
+  CHECK(sim.step(other));
+  CHECK(sim.last_excess() == Approx(5.0).epsilon(1e-14));  // 0 - (-5) (simulator.hpp excess)
+}
+
 TEST_CASE("Simulator::step does not allocate", "[sim][simulator]") {
   Simulator sim(test::paper_hexacopter());
   sim.inject_failure(rotor_bit(2), 0.01);

@@ -46,8 +46,10 @@ class Simulator {
   /// Rotors failed for the next step (failed_at(time())).
   RotorMask failed() const noexcept { return failed_at(time()); }
 
-  /// Advances one RK4 step. Returns false, and changes nothing, if command.size() !=
-  /// num_rotors() or an entry is not finite. No heap allocation, no exceptions.
+  /// Advances one RK4 step. Returns false, and changes nothing (state, time, last-step records,
+  /// saturation totals), if command.size() != num_rotors(), an entry is not finite, or the new
+  /// state would not be finite (e.g. at gimbal lock, cos(theta) = 0, where eq. (2) is singular).
+  /// No heap allocation, no exceptions.
   bool step(const RotorVec& command) noexcept;
 
   const State& state() const noexcept { return state_; }
