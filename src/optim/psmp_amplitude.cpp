@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ftmr/planner/inverse_dynamics.hpp"
 #include "ftmr/planner/psmp.hpp"
 
 namespace ftmr {
@@ -21,31 +22,7 @@ std::string num(double v) {
   return os.str();
 }
 
-/// Thrusts (F1, F2, F3) and r' for the reference roll (phi, phi', phi'') at yaw rate r
-/// (header comment of psmp_amplitude.hpp).
-void inverse_dynamics(const QuadFaultModel& q, double phi, double phi_d, double phi_dd, double r,
-                      double* F, double* r_dot) {
-  const double c = std::cos(phi), s = std::sin(phi), t = s / c;
-  const double uf = q.m * q.g / c;
-  const double up = q.Ix * phi_dd + (q.Iz - q.Iy) * r * r * t;
-  const double rd = (-q.kr * r + q.b * (uf - 2.0 * up / q.l)) / q.Iz;
-  const double qd = (rd * s + r * phi_d / c) / c;
-  const double uq = q.Iy * qd + (q.Ix - q.Iz) * phi_d * r;
-  const double F2 = up / q.l;
-  F[0] = 0.5 * (uf - F2 - uq / q.l);
-  F[1] = F2;
-  F[2] = 0.5 * (uf - F2 + uq / q.l);
-  *r_dot = rd;
-}
-
 }  // namespace
-
-ReferenceInverse reference_inverse_dynamics(const QuadFaultModel& q, double phi, double phi_dot,
-                                            double phi_ddot, double r) {
-  ReferenceInverse out;
-  inverse_dynamics(q, phi, phi_dot, phi_ddot, r, out.F.data(), &out.r_dot);
-  return out;
-}
 
 bool PsmpThrustOptions::IsValid(std::string* why) const {
   if (periods < 1) {
@@ -118,25 +95,26 @@ PsmpThrustProfile psmp_reference_thrusts(const QuadFaultModel& q, double phi_pe,
   out.duration = n * h;
 
   double r = pe.r;  // at the PE until t_p
-  double F[3], rd = 0;
   out.min_margin = std::numeric_limits<double>::infinity();
   out.F_min = {1e300, 1e300, 1e300};
   out.F_max = {-1e300, -1e300, -1e300};
   out.r_min = out.r_max = r;
-  auto rdot = [&](double t, double rr) {
-    const AttitudeReference ref = plan.reference(t, 0.0);
-    double FF[3], d = 0;
-    inverse_dynamics(q, ref.phi, ref.phi_dot, ref.phi_ddot, rr, FF, &d);
-    return d;
-  };
+  // Inverse dynamics of the reference (planner/inverse_dynamics.hpp) at time t, yaw rate rr.
+  auto inv = [&](double t, double rr) { return reference_inverse_dynamics(q, plan.reference(t, 0.0), rr); };
+  auto rdot = [&](double t, double rr) { return inv(t, rr).r_dot; };
   for (int k = 0; k <= n; ++k) {
     const double t = k * h;
-    const AttitudeReference ref = plan.reference(t, 0.0);
-    inverse_dynamics(q, ref.phi, ref.phi_dot, ref.phi_ddot, r, F, &rd);
+    const ReferenceInverse id = inv(t, r);
+    if (!id) {
+      out.message = "singular or invalid reference point along the PSMP";
+      out.min_margin = 0;
+      return out;
+    }
     for (int i = 0; i < 3; ++i) {
-      out.F_min[i] = std::min(out.F_min[i], F[i]);
-      out.F_max[i] = std::max(out.F_max[i], F[i]);
-      const double m = std::min(F[i], q.Fmax - F[i]);
+      const double F = id.F[static_cast<size_t>(i)];
+      out.F_min[i] = std::min(out.F_min[i], F);
+      out.F_max[i] = std::max(out.F_max[i], F);
+      const double m = std::min(F, q.Fmax - F);
       if (m < out.min_margin) {
         out.min_margin = m;
         out.t_min_margin = t;
@@ -146,7 +124,7 @@ PsmpThrustProfile psmp_reference_thrusts(const QuadFaultModel& q, double phi_pe,
     out.r_max = std::max(out.r_max, r);
     if (k == n) break;
     // RK4 on r' = f(t, r).
-    const double k1 = rd;
+    const double k1 = id.r_dot;
     const double k2 = rdot(t + 0.5 * h, r + 0.5 * h * k1);
     const double k3 = rdot(t + 0.5 * h, r + 0.5 * h * k2);
     const double k4 = rdot(t + h, r + h * k3);

@@ -3,6 +3,7 @@
 target_sources(ftmr_core PRIVATE
   quad_fault_model.cpp
   periodic_equilibrium.cpp
+  inverse_dynamics.cpp
   asmp.cpp
   psmp.cpp
   planner.cpp

@@ -1,5 +1,7 @@
 #include "ftmr/planner/asmp.hpp"
 
+#include "ftmr/planner/inverse_dynamics.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -347,30 +349,13 @@ InverseDynamicsCheck asmp_inverse_dynamics(const QuadFaultModel& q, const AsmpTr
   InverseDynamicsCheck out;
   const int n = std::max(1, static_cast<int>(std::ceil(tr.T / dt)));
   const double h = tr.T / n;
-  const double D = q.Iz - q.Iy;
-  auto up_of = [&](double s, double r) {
-    double ph, dph, ddph;
-    tr.eval(tr.t0 + s, &ph, &dph, &ddph);
-    return q.Ix * ddph + D * r * r * std::tan(ph);
-  };
-  auto rdot = [&](double s, double r) {
-    double ph, dph, ddph;
-    tr.eval(tr.t0 + s, &ph, &dph, &ddph);
-    const double uf = q.m * q.g / std::cos(ph);
-    return (-q.kr * r + q.b * (uf - 2.0 / q.l * up_of(s, r))) / q.Iz;
-  };
-  auto check = [&](double s, double r) {
-    double ph, dph, ddph;
-    tr.eval(tr.t0 + s, &ph, &dph, &ddph);
-    const double c = std::cos(ph), sn = std::sin(ph);
-    const double uf = q.m * q.g / c;
-    const double up = q.Ix * ddph + D * r * r * std::tan(ph);
-    const double rd = rdot(s, r);
-    const double qd = (rd * sn + r * dph / c) / c;  // d/dt (r tan(phi))
-    const double uq = q.Iy * qd + (q.Ix - q.Iz) * dph * r;
-    const double F2 = up / q.l, F1 = 0.5 * (uf - F2 - uq / q.l), F3 = 0.5 * (uf - F2 + uq / q.l);
+  // Reference inverse dynamics (planner/inverse_dynamics.hpp) at tau = s, yaw rate r.
+  auto inv = [&](double s, double r) { return reference_inverse_dynamics(q, tr.reference(tr.t0 + s, 0.0), r); };
+  auto rdot = [&](double s, double r) { return inv(s, r).r_dot; };
+  auto check = [&](const ReferenceInverse& id, double s) {
     double ex = 0;
-    for (double F : {F1, F2, F3}) ex = std::max({ex, -F, F - q.Fmax});
+    if (!id) ex = q.Fmax;  // singular / invalid reference point: counts as a violation
+    for (double F : id.F) ex = std::max({ex, -F, F - q.Fmax});
     if (ex > 1e-12 * q.Fmax) {
       if (out.within_limits) out.first_violation = s;
       out.within_limits = false;
@@ -380,12 +365,13 @@ InverseDynamicsCheck asmp_inverse_dynamics(const QuadFaultModel& q, const AsmpTr
   double r = r0;
   for (int k = 0; k < n; ++k) {
     const double s = k * h;
-    check(s, r);
-    const double k1 = rdot(s, r), k2 = rdot(s + h / 2, r + h / 2 * k1);
+    const ReferenceInverse id = inv(s, r);
+    check(id, s);
+    const double k1 = id.r_dot, k2 = rdot(s + h / 2, r + h / 2 * k1);
     const double k3 = rdot(s + h / 2, r + h / 2 * k2), k4 = rdot(s + h, r + h * k3);
     r += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
   }
-  check(tr.T, r);
+  check(inv(tr.T, r), tr.T);
   out.r_end = r;
   return out;
 }

@@ -1,4 +1,4 @@
-// Tests of the PSMP amplitude optimisation (Remark 5) and the reference inverse dynamics.
+// Tests of the PSMP amplitude optimisation (Remark 5) and the thrusts along the PSMP.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -12,38 +12,7 @@ using namespace ftmr;
 using ftmr::optim_test::crazyflie;
 using ftmr::optim_test::table1;
 
-TEST_CASE("reference_inverse_dynamics: forward eq. (3) reproduces the reference", "[optim][psmp]") {
-  // Source: independent computation. Apply the thrusts to eq. (3)-(5) written out here:
-  //   u_f = F1+F2+F3, u_p = l F2, u_q = l (F3 - F1), u_r = b (F1 - F2 + F3),
-  //   p' = (-(I_z - I_y) q r + u_p)/I_x, q' = (-(I_x - I_z) p r + u_q)/I_y, r' = (-k_r r + u_r)/I_z,
-  // with theta = 0, p = phi', q = r tan(phi) (so theta' = q cos(phi) - r sin(phi) = 0), and
-  //   phi'' = p',  theta'' = q' cos(phi) - q sin(phi) phi' - r' sin(phi) - r cos(phi) phi',
-  //   z'' = cos(phi) u_f / m - g.
-  for (const QuadFaultModel& q : {table1(3), table1(0), crazyflie(3)}) {
-    for (double phi : {0.1, 0.5, 0.9}) {
-      for (double phid : {-0.7, 0.0, 0.4}) {
-        for (double phidd : {-3.0, 0.0, 2.0}) {
-          const double r = 1.3 * pe_yaw_rate(q, phi);
-          const ReferenceInverse inv = reference_inverse_dynamics(q, phi, phid, phidd, r);
-          const auto& F = inv.F;
-          const double uf = F[0] + F[1] + F[2], up = q.l * F[1], uq = q.l * (F[2] - F[0]);
-          const double ur = q.b * (F[0] - F[1] + F[2]);
-          const double p = phid, qq = r * std::tan(phi);
-          const double pd = (-(q.Iz - q.Iy) * qq * r + up) / q.Ix;
-          const double qd = (-(q.Ix - q.Iz) * p * r + uq) / q.Iy;
-          const double rd = (-q.kr * r + ur) / q.Iz;
-          const double thdd = qd * std::cos(phi) - qq * std::sin(phi) * phid - rd * std::sin(phi) -
-                              r * std::cos(phi) * phid;
-          const double zdd = std::cos(phi) * uf / q.m - q.g;
-          CHECK(pd == Approx(phidd).margin(1e-9));
-          CHECK(thdd == Approx(0.0).margin(1e-9));
-          CHECK(zdd == Approx(0.0).margin(1e-9));
-          CHECK(rd == Approx(inv.r_dot).margin(1e-9));
-        }
-      }
-    }
-  }
-}
+// The inverse dynamics itself is tested in tests/planner/inverse_dynamics_test.cpp.
 
 TEST_CASE("psmp_reference_thrusts: a = 0 is the periodic equilibrium", "[optim][psmp]") {
   // Source: eq. (24)/(B.3): with phi_d = phi_PE constant the inverse dynamics are the PE's.

@@ -4,5 +4,6 @@ ftmr_add_test(NAME test_planner
     quad_fault_model_test.cpp
     periodic_equilibrium_test.cpp
     asmp_psmp_test.cpp
+    inverse_dynamics_test.cpp
     planner_test.cpp
   LIBS ftmr::planner ftmr::sim)

@@ -7,13 +7,13 @@
 // psi_dot_PSMP by eq. (20) (taken from periodic_equilibrium(q, phi_PE - a)).
 //
 // Rotor thrusts along the reference (psmp_reference_thrusts) are the NDI inversion (12) of the
-// reference with zero tracking error (nu = reference second derivatives), computed HERE because
-// the planner has no PSMP inverse dynamics (its asmp_inverse_dynamics is the same algebra for the
-// quintic). With theta = theta' = theta'' = 0 (eqs. (3), (5), (6)):
+// reference with zero tracking error, planner/inverse_dynamics.hpp (reference_inverse_dynamics,
+// the same function the planner's asmp_inverse_dynamics uses). With theta = theta' = theta'' = 0:
 //   p = phi',  q = r tan(phi),  u_f = m g / cos(phi),  u_p = I_x phi'' + (I_z - I_y) r^2 tan(phi),
 //   r' = (-k_r r + b (u_f - 2 u_p / l)) / I_z          (integrated by RK4 from r(t_p) = r_PE),
 //   q' = (r' sin(phi) + r phi' / cos(phi)) / cos(phi),  u_q = I_y q' + (I_x - I_z) p r,
-//   F2 = u_p / l,  F1 = (u_f - F2 - u_q / l) / 2,  F3 = (u_f - F2 + u_q / l) / 2.
+//   F2 = u_p / l,  F1 = (u_f - F2 - u_q / l) / 2,  F3 = (u_f - F2 + u_q / l) / 2
+// ((I_x - I_y) p q / I_z is added to r' when I_x != I_y).
 // The PSMP saturation margin of amplitude a is
 //   M_PSMP(a) = min over tau in [0, periods * 2 pi/|omega|] and i = 1..3 of min(F_i, F_max - F_i).
 //
@@ -38,16 +38,6 @@
 #include "ftmr/planner/quad_fault_model.hpp"
 
 namespace ftmr {
-
-/// NDI inversion of one reference point (formulas above): rotor thrusts F_1..F_3 (N) and the
-/// yaw acceleration r' (rad/s^2) for roll phi, phi', phi'' (rad, rad/s, rad/s^2), theta = 0,
-/// constant altitude, at yaw rate r (rad/s).
-struct ReferenceInverse {
-  std::array<double, 3> F{{0, 0, 0}};
-  double r_dot = 0;
-};
-ReferenceInverse reference_inverse_dynamics(const QuadFaultModel& q, double phi, double phi_dot,
-                                            double phi_ddot, double r);
 
 struct PsmpThrustOptions {
   int periods = 10;            ///< PSMP periods evaluated from t_p (>= 1): transient of r included

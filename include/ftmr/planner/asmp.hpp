@@ -104,13 +104,10 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
                                       double phi_pe, double r0,
                                       const HorizonSearch& search = HorizonSearch{}) noexcept;
 
-/// Inverse dynamics of the reference alone (paper-notes item 7): the input the NDI law (12)
-/// needs to track (phi_a, theta = 0, z const) with zero tracking error, mapped to rotor thrusts
-/// by eq. (5). With theta = theta' = theta'' = 0: p = phi_a', q = r tan(phi_a),
-///   u_f = m g / cos(phi_a),  u_p = I_x phi_a'' + (I_z - I_y) r^2 tan(phi_a),
-///   u_q = I_y q' + (I_x - I_z) p r,  q' = (r' sin(phi) + r phi' / cos(phi)) / cos(phi),
-///   r' = (-k_r r + b (u_f - 2 u_p / l)) / I_z   (integrated by RK4 from r0 with step dt),
-///   F2 = u_p / l,  F1 = (u_f - F2 - u_q / l)/2,  F3 = (u_f - F2 + u_q / l)/2.
+/// Inverse dynamics of the reference alone (paper-notes item 7): the rotor thrusts the NDI law
+/// (12) needs to track (phi_a, theta = 0, z const) with zero tracking error, from
+/// reference_inverse_dynamics() (planner/inverse_dynamics.hpp), with the yaw rate integrated by
+/// RK4 from r0 along r' of that function (step <= dt), thrusts checked at every step.
 struct [[nodiscard]] InverseDynamicsCheck {
   bool within_limits = true;   ///< 0 <= F_i <= F_max over [t0, t0 + T]
   double first_violation = 0;  ///< s from t0 of the first violation (if any)
