@@ -1,15 +1,13 @@
-// Real-time Planner (Algorithm 1) in closed loop with ftmr::sim. The NDI law (12)-(13) with PD
-// gains (Table 2: K_P = K_D = 10 attitude, 10 / 1 altitude) is written here as a TEST ORACLE
-// only (ftmr::control is developed concurrently); the Jacobian terms of (11) are obtained by
-// central differences of (phi_dot, theta_dot, z_dot)(x) along the exact plant derivative, which
-// is affine in u = [u_f u_p u_q].
-#include <Eigen/LU>
+// Real-time Planner (Algorithm 1) in closed loop with ftmr::sim and ftmr::control's NDI FTC
+// (eq. (12)-(13), PD virtual control with the Table 2 gains). The scenario module's tests
+// (tests/scenario) run the same scenarios through its runner with PD, SMC and BSC; here the
+// planner's own behaviour is checked (phases, waypoint switching, stop at the goal).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
 
+#include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/planner/planner.hpp"
-#include "ftmr/sim/dynamics.hpp"
 #include "ftmr/sim/simulator.hpp"
 #include "test_fixtures.hpp"
 
@@ -18,44 +16,12 @@ using namespace ftmr;
 namespace {
 constexpr double kDeg = M_PI / 180.0;
 
-Vec3 outputs_rate(const State& x) {  // (phi_dot, theta_dot, z_dot), eqs. (2)/(10)
-  const Vec3 e = euler_rate_matrix(x(kPhi), x(kTheta)) * x.segment<3>(kP);
-  return Vec3(e(0), e(1), x(kVz));
-}
-
-Vec6 wrench_of(const QuadFaultModel& q, const Vec3& u) {  // eqs. (5), (6), paper frame = B
-  Vec6 w;
-  w << u(1), u(2), q.b * (u(0) - 2 * u(1) / q.l), 0, 0, u(0);
-  return w;
-}
-
-Vec3 second_derivs(const PlantParams& pl, const QuadFaultModel& q, const State& x, const Vec3& u) {
-  const State xd = derivative(pl, x, wrench_of(q, u));
-  const double h = 1e-6;
-  return (outputs_rate(x + h * xd) - outputs_rate(x - h * xd)) / (2 * h);
-}
-
-/// NDI-PD: [phi'' theta'' z''] = nu, solved for u; returns rotor thrusts F1..F4 (F4 = 0).
-RotorVec ndi_pd(const PlantParams& pl, const QuadFaultModel& q, const State& x, const AttitudeReference& r) {
-  const Vec3 y(x(kPhi), x(kTheta), x(kZ)), yd = outputs_rate(x);
-  const Vec3 nu(r.phi_ddot + 10 * (r.phi_dot - yd(0)) + 10 * (r.phi - y(0)),
-                r.theta_ddot + 10 * (r.theta_dot - yd(1)) + 10 * (r.theta - y(1)),
-                r.z_ddot + 1 * (r.z_dot - yd(2)) + 10 * (r.z - y(2)));
-  const Vec3 c = second_derivs(pl, q, x, Vec3::Zero());
-  Mat3 M;
-  for (int j = 0; j < 3; ++j) M.col(j) = second_derivs(pl, q, x, Vec3::Unit(j)) - c;
-  const Vec3 u = M.partialPivLu().solve(nu - c);
-  RotorVec F = RotorVec::Zero(4);
-  F(1) = u(1) / q.l;
-  F(0) = 0.5 * (u(0) - F(1) - u(2) / q.l);
-  F(2) = 0.5 * (u(0) - F(1) + u(2) / q.l);
-  return F;
-}
-
 struct RunResult {
   bool crashed = false;
   double t_arrive = -1, max_excess = 0, final_dist = 0, max_dist_after = 0;
   int replans = 0;
+  int last_waypoint = 0;      ///< index of the waypoint flown to at the end
+  bool phases_in_order = true;  ///< kAsmp/kPeHold before the first kPsmp, kArrived last
 };
 
 RunResult fly(const PlannerOptions& opt, const State& x0, double t_end) {
@@ -68,8 +34,9 @@ RunResult fly(const PlannerOptions& opt, const State& x0, double t_end) {
   Simulator sim(a, so);
   sim.inject_failure(rotor_bit(3), 0.0);
   sim.reset(x0, 0.0);
-  const PlantParams pl(a.body);
+  NdiFtc ftc(qm.model);  // PD, Table 2 gains
   RunResult res;
+  bool seen_psmp = false, seen_arrived = false;
   const Waypoint g = opt.waypoints[static_cast<size_t>(opt.num_waypoints - 1)];
   while (sim.time() < t_end) {
     const State& x = sim.state();
@@ -81,14 +48,23 @@ RunResult fly(const PlannerOptions& opt, const State& x0, double t_end) {
     REQUIRE(std::isfinite(o.ref.phi));
     REQUIRE(std::isfinite(o.ref.phi_ddot));
     if (o.phase == PlannerPhase::kArrived && res.t_arrive < 0) res.t_arrive = sim.time();
+    if (o.phase == PlannerPhase::kPsmp) seen_psmp = true;
+    if (o.phase == PlannerPhase::kArrived) seen_arrived = true;
+    if (seen_arrived && o.phase != PlannerPhase::kArrived) res.phases_in_order = false;
+    if (!seen_psmp && opt.num_waypoints > 0 && o.phase == PlannerPhase::kArrived &&
+        std::hypot(x(kX) - g.x, x(kY) - g.y) > opt.safe_zone_radius)
+      res.phases_in_order = false;
     const double d = std::hypot(x(kX) - g.x, x(kY) - g.y);
     if (res.t_arrive >= 0) res.max_dist_after = std::max(res.max_dist_after, d);
-    REQUIRE(sim.step(ndi_pd(pl, qm.model, x, o.ref)));
+    const NdiOutput u = ftc.compute(x, o.ref, so.dt);
+    REQUIRE(u);
+    REQUIRE(sim.step(u.thrust_airframe));  // thrust_coefficient 1: command = thrust
     res.max_excess = std::max(res.max_excess, sim.last_excess());
   }
   const State& x = sim.state();
   res.final_dist = std::hypot(x(kX) - g.x, x(kY) - g.y);
   res.replans = planner.replan_count();
+  res.last_waypoint = planner.waypoint();
   return res;
 }
 
@@ -129,6 +105,13 @@ TEST_CASE("Closed loop: ASMP -> PE hold -> PSMP reaches the safe zone of scenari
                                       << r.max_excess << " N");
   CHECK_FALSE(r.crashed);
   REQUIRE(r.t_arrive > 0);
+  CHECK(r.phases_in_order);
+  // Arrival needs real flight: the goal is 26.9 m away and the planner starts after the ASMP
+  // and a 1 s hold, at most at the (F.7) speed of the amplitude bound (35).
+  CHECK(r.t_arrive > 2.0);
+  // Propositions 2 and 4: a certified ASMP (29) and PSMP amplitudes within the corrected (35)
+  // keep the tracked inputs in U = [0, F_max] (the simulator's pre-clip excess stays 0).
+  CHECK(r.max_excess < 1e-9);
   // After arrival the vehicle orbits the PE circle (R ~ 0.2 m) near where it stopped.
   CHECK(r.max_dist_after <= opt.safe_zone_radius + 0.5);  // PE orbit R ~ 0.2 m + coast
   CHECK(r.final_dist < opt.safe_zone_radius);
@@ -149,5 +132,8 @@ TEST_CASE("Closed loop: waypoint list (scenario III path of the authors)", "[pla
                                                  << " m, re-plans " << r.replans);
   CHECK_FALSE(r.crashed);
   REQUIRE(r.t_arrive > 0);
+  CHECK(r.phases_in_order);
+  // Waypoints are switched in order (within switching_radius): the planner ends on the last one.
+  CHECK(r.last_waypoint == 5);
   CHECK(r.final_dist < opt.safe_zone_radius);
 }
