@@ -17,6 +17,9 @@ if(TARGET optimise-phiPE)
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
             -DARGS=--airframe\;${_af}/quadrotor_paper.toml\;--json\;--solver\;ipopt\;--travel-time\;30\;--failed-rotor\;1
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_json.cmake)
+  add_test(NAME optimise-phiPE:json_x_layout
+    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=--airframe\;${_af}/quadrotor_paper_x.toml\;--json\;--failed-rotor\;2
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_json.cmake)
   add_test(NAME optimise-phiPE:csv_plot
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
             -DARGS=--airframe\;${_af}/quadrotor_paper.toml\;--json\;--plot\;--out\;${CMAKE_CURRENT_BINARY_DIR}/cli_out

@@ -11,6 +11,7 @@
 using namespace ftmr;
 using ftmr::optim_test::crazyflie;
 using ftmr::optim_test::table1;
+using ftmr::optim_test::table1_x;
 
 namespace {
 double margin_of(const QuadFaultModel& q, double phi) {
@@ -193,4 +194,23 @@ TEST_CASE("pe_sweep: figures of Fig. 5, consistent with the optimum", "[optim][p
   }
   CHECK_THROWS_WITH(pe_sweep(q, 0.0, 2.0, 10), Catch::Contains("phi_hi"));
   CHECK_THROWS_WITH(pe_sweep(q, 0.0, 1.0, 1), Catch::Contains("n:"));
+}
+
+TEST_CASE("optimise_phi_pe: '+' and X presets give the same optimum for every failed rotor",
+          "[optim][phi_pe]") {
+  // Source: frame independence. quadrotor_paper_x is Table 1 with the arms rotated by 45 deg, so
+  // the paper-frame model, hence the optimum and its margin, must equal the '+' preset's with R4
+  // lost, for every lost rotor of either layout (the mirror image b < 0 has the same thrusts).
+  const PhiPeOptimum ref = optimise_phi_pe(table1(3));
+  REQUIRE(ref);
+  for (int f = 0; f < 4; ++f) {
+    for (const QuadFaultModel& q : {table1(f), table1_x(f)}) {
+      const PhiPeOptimum o = optimise_phi_pe(q);
+      INFO("failed rotor index " << f << ", b = " << q.b << ": " << o.message);
+      REQUIRE(o);
+      CHECK(o.phi_opt == Approx(ref.phi_opt).margin(1e-7));
+      CHECK(o.margin == Approx(ref.margin).margin(1e-9));
+      CHECK(o.range.phi_max == Approx(ref.range.phi_max).margin(1e-12));
+    }
+  }
 }

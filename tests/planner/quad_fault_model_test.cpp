@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "ftmr/core/airframe_io.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
 #include "test_fixtures.hpp"
 
@@ -104,4 +106,36 @@ TEST_CASE("quad_fault_model: rejects non-symmetric or unusable airframes", "[pla
   Airframe k = a;
   k.body.drag_yaw = 0;  // no yaw drag: r never settles
   CHECK(quad_fault_model(k, 3).status == S::kCannotHover);
+}
+
+TEST_CASE("Presets '+' and X (data/airframes): same PE and range for every failed rotor", "[planner][qfm][pe]") {
+  // Source: quadrotor_paper_x.toml is Table 1 with the arms rotated by 45 deg about z_B, so the
+  // paper-frame model (and everything computed from it) must not depend on the layout; a lost
+  // rotor whose neighbours spin CCW is the mirror image (b < 0, r_PE < 0, same |r_PE| and thrusts).
+  const Airframe plus = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
+  const Airframe xl = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper_x.toml");
+  const QuadFaultModel ref = quad_fault_model(plus, 3).model;
+  for (int f = 0; f < 4; ++f) {
+    for (const Airframe* a : {&plus, &xl}) {
+      const QuadFaultModelResult r = quad_fault_model(*a, f);
+      INFO(a->name << ", failed rotor index " << f << ": " << r.message);
+      REQUIRE(r);
+      check_mapping(*a, f);
+      const QuadFaultModel& q = r.model;
+      CHECK(std::abs(q.b) == Approx(ref.b).epsilon(1e-12));
+      CHECK(q.Fmax == Approx(ref.Fmax).epsilon(1e-12));
+      const PeRange rg = pe_phi_range(q), rg0 = pe_phi_range(ref);
+      REQUIRE(rg);
+      CHECK(rg.phi_max == Approx(rg0.phi_max).epsilon(1e-12));
+      CHECK(rg.phi_max_paper == Approx(rg0.phi_max_paper).epsilon(1e-12));
+      for (double phi : {0.0, 0.4, 0.9}) {
+        const PeriodicEquilibrium pe = periodic_equilibrium(q, phi), pe0 = periodic_equilibrium(ref, phi);
+        REQUIRE(pe);
+        CHECK(std::abs(pe.r) == Approx(pe0.r).epsilon(1e-12));
+        CHECK(pe.r * q.b > 0);  // r_PE has the sign of b (mirror image)
+        for (int k = 0; k < 3; ++k) CHECK(pe.F[static_cast<size_t>(k)] == Approx(pe0.F[static_cast<size_t>(k)]).epsilon(1e-12));
+        CHECK(pe.radius_drag == Approx(pe0.radius_drag).epsilon(1e-12));
+      }
+    }
+  }
 }
