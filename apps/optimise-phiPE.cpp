@@ -187,6 +187,77 @@ json write_outputs(const Cli& cli, const ftmr::QuadFaultModel& q, const ftmr::Ph
   return files;
 }
 
+/// "1.2345 s" or the reason no horizon exists.
+std::string horizon_text(const ftmr::AsmpHorizon& h) {
+  if (!h) return std::string("none (") + ftmr::to_string(h.status) + ": " + h.message + ")";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4f s", h.T);
+  return buf;
+}
+
+/// "<prefix> <v> deg" with %g.
+std::string deg_label(const char* prefix, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s %g deg", prefix, v);
+  return buf;
+}
+
+void print_psmp_text(const char* label, const ftmr::PsmpAmplitudeReport& r) {
+  using S = ftmr::PsmpAmplitudeStatus;
+  if (r.status == S::kInvalidPe || r.status == S::kNoBound || r.status == S::kMarginUnattainable) {
+    std::printf("  %-22s %s: %s\n", label, ftmr::to_string(r.status), r.message.c_str());
+    return;
+  }
+  std::printf("  %-22s bound (35) %.4f deg, margin-limited %.4f deg, chosen a = %.4f deg%s\n", label,
+              r.a_bound * kDeg, r.a_margin * kDeg, r.a_opt * kDeg,
+              r.status == S::kTooSlow ? " (required travel time not reachable)" : "");
+  std::printf("  %-22s margin along the PSMP %.4f N, mean speed (F.7) %.4f m/s", "", r.margin_at_a_opt,
+              r.mean_speed);
+  if (r.travel_time > 0) std::printf(", travel time %.4f s", r.travel_time);
+  std::printf("\n");
+}
+
+void print_text(const Cli& cli, const ftmr::PhiPeOptimum& opt, const ftmr::AsmpHorizon& h_opt,
+                const ftmr::AsmpHorizon& h_user, const ftmr::AsmpHorizon& hid_opt,
+                const ftmr::AsmpHorizon& hid_user, const ftmr::PeriodicEquilibrium& pe_user,
+                const ftmr::PsmpAmplitudeReport& ps_opt, const ftmr::PsmpAmplitudeReport& ps_user,
+                double agreement_tolerance) {
+  const ftmr::PeriodicEquilibrium& pe = opt.pe;
+  std::printf("Optimal periodic equilibrium (Remark 4): %s, rotor %d lost\n", cli.airframe.c_str(),
+              cli.failed_rotor);
+  std::printf("  %-22s %.4f deg, saturation margin %.4f N (status %s)\n", "phi_PE optimum",
+              opt.phi_opt * kDeg, opt.margin, ftmr::to_string(opt.status));
+  if (opt.runs.size() == 2)
+    std::printf("  %-22s |ipopt - nlopt| = %.2e deg (tolerance %.2e deg)%s\n", "solver agreement",
+                opt.disagreement * kDeg, agreement_tolerance * kDeg,
+                opt.status == ftmr::PhiPeStatus::kSolversDisagree ? ": SOLVERS DISAGREE" : "");
+  if (opt.status != ftmr::PhiPeStatus::kOk) std::printf("  %-22s %s\n", "note", opt.message.c_str());
+  for (const auto& r : opt.runs)
+    std::printf("    %-20s %.6f deg, %s, %d iterations, %.3f ms\n", r.solver.c_str(), r.phi * kDeg,
+                ftmr::to_string(r.status), r.iterations, r.time_ms);
+  std::printf("  %-22s [%.4f, %.4f] deg exact (0 <= F_i <= F_max); paper eq. (29): [%.4f, %.4f] deg\n",
+              "allowable phi_PE", opt.range.phi_min * kDeg, opt.range.phi_max * kDeg,
+              opt.range.phi_min_paper * kDeg, opt.range.phi_max_paper * kDeg);
+  std::printf("  %-22s r %.4f rad/s, psi_dot %.4f rad/s, period %.4f s\n", "PE at the optimum", pe.r,
+              pe.psi_dot, pe.period);
+  std::printf("  %-22s radius %.4f m (eq. 19), %.4f m with drag; F1..F3 = %.4f, %.4f, %.4f N\n", "",
+              pe.radius, pe.radius_drag, pe.F[0], pe.F[1], pe.F[2]);
+  std::printf("  %-22s margin %.4f N, F1..F3 = %.4f, %.4f, %.4f N\n",
+              deg_label("PE at", cli.phi_pe_deg).c_str(),
+              pe_user.margin, pe_user.F[0], pe_user.F[1], pe_user.F[2]);
+  std::printf("ASMP horizon from phi0 = %g deg at rest: certified by eq. (29) | inverse dynamics "
+              "first stays in [0, F_max]\n", cli.phi0_deg);
+  std::printf("  %-22s %s | %s\n", "to the optimum", horizon_text(h_opt).c_str(),
+              horizon_text(hid_opt).c_str());
+  std::printf("  %-22s %s | %s\n", deg_label("to", cli.phi_pe_deg).c_str(),
+              horizon_text(h_user).c_str(), horizon_text(hid_user).c_str());
+  std::printf("PSMP amplitude (Remark 5): margin %g N, distance %g m", cli.margin, cli.distance);
+  if (cli.travel_time) std::printf(", required travel time %g s", *cli.travel_time);
+  std::printf("\n");
+  print_psmp_text("at the optimum", ps_opt);
+  print_psmp_text(deg_label("at", cli.phi_pe_deg).c_str(), ps_user);
+}
+
 int run(const Cli& cli) {
   // --- inputs
   ftmr::Airframe airframe;
@@ -301,23 +372,8 @@ int run(const Cli& cli) {
   if (cli.json_out) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("phi_PE optimum   %.4f deg, saturation margin %.4f N (%s)\n", opt.phi_opt * kDeg,
-                opt.margin, opt.message.c_str());
-    std::printf("allowable range  [%.4f, %.4f] deg exact; paper (29): [%.4f, %.4f] deg\n",
-                opt.range.phi_min * kDeg, opt.range.phi_max * kDeg,
-                opt.range.phi_min_paper * kDeg, opt.range.phi_max_paper * kDeg);
-    for (const auto& r : opt.runs)
-      std::printf("  %-12s phi %.6f deg  %s  %d it  %.3f ms\n", r.solver.c_str(), r.phi * kDeg,
-                  ftmr::to_string(r.status), r.iterations, r.time_ms);
-    std::printf("PE at optimum    r %.4f rad/s, psi_dot %.4f rad/s, radius %.4f m, period %.4f s,"
-                " F = (%.4f, %.4f, %.4f) N\n",
-                opt.pe.r, opt.pe.psi_dot, opt.pe.radius, opt.pe.period, opt.pe.F[0], opt.pe.F[1],
-                opt.pe.F[2]);
-    std::cout << "ASMP horizon (29) from " << cli.phi0_deg << " deg: optimum "
-              << (h_opt ? std::to_string(h_opt.T) + " s" : std::string(h_opt.message))
-              << ", user " << cli.phi_pe_deg << " deg: "
-              << (h_user ? std::to_string(h_user.T) + " s" : std::string(h_user.message)) << "\n";
-    std::cout << "PSMP at optimum: " << pj.dump() << "\n";
+    print_text(cli, opt, h_opt, h_user, hid_opt, hid_user, pe_user, ps_opt, ps_user,
+               popt.agreement_tolerance);
   }
   return 0;
 }
@@ -325,8 +381,14 @@ int run(const Cli& cli) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Optimal periodic-equilibrium roll angle (Remark 4), ASMP horizon and PSMP "
-               "amplitude (Remark 5) for a quadrotor that lost one rotor (Nam et al.)"};
+  CLI::App app{
+      "Optimal periodic-equilibrium roll angle (Remark 4), ASMP horizon and PSMP amplitude "
+      "(Remark 5) for a quadrotor that lost one rotor (Nam et al.).\n"
+      "Objectives: phi_PE maximises the saturation margin min_i min(F_i, F_max - F_i) at the PE "
+      "over the exact allowable range (Ipopt and NLopt, must agree to 1e-4 rad). PSMP amplitude: "
+      "without --travel-time the LARGEST a satisfying the corrected bound (35) and keeping --margin "
+      "N of saturation margin along the PSMP (fastest); with --travel-time the SMALLEST a whose "
+      "(F.7) mean speed covers --distance in that time (most margin)."};
   Cli cli;
   app.add_option("--airframe", cli.airframe, "airframe TOML file (e.g. data/airframes/quadrotor_paper.toml)")
       ->required();
