@@ -120,6 +120,10 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
       if (options.stop_on_crash) break;
     }
     if (k == n_steps) break;
+    if (hooks.stop && hooks.stop(t, x)) {
+      rep.stopped_early = true;
+      break;
+    }
 
     const NdiOutput out = ftc.compute(x, ref, options.dt);
     if (!out) ++rep.controller_fail_steps;
@@ -160,6 +164,10 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
   } else if (rep.controller_fail_steps > 0) {
     rep.status = ClosedLoopStatus::kControllerFailed;
     rep.message += std::to_string(rep.controller_fail_steps) + " controller steps singular/invalid (hover fallback)";
+  } else if (rep.stopped_early) {
+    std::ostringstream s;
+    s << "completed (stopped by hooks.stop at t = " << rep.t_end_s << " s)";
+    rep.message += s.str();
   } else {
     rep.message += "completed";
   }

@@ -423,3 +423,52 @@ TEST_CASE("robustness smoke test: +10 % mass and inertia error in the controller
   CHECK_THROWS_WITH(run_closed_loop(a, NdiFtcOptions{}, fault_state(0, 0), constant_reference(level(3.0)), bad),
                     Catch::Contains("controller_model"));
 }
+
+TEST_CASE("hooks.stop ends the run at the sample exactly like a shorter duration", "[control][closed_loop]") {
+  // Independent computation: the same loop with duration = the stop sample's time. The step
+  // sequence up to t_k does not depend on what happens after it, so every figure must be equal
+  // bit for bit (samples 0..k in both; no step from t_k).
+  const Airframe a = paper_quad();
+  NdiFtcOptions o;
+  o.law = VirtualControl::kBSC;  // stateful (command filter): the strictest case
+  ClosedLoopOptions lo;
+  lo.duration = 3.0;
+  lo.dt = 2e-3;
+  Recorder rec_stop(4, 2000), rec_short(4, 2000);
+  ClosedLoopHooks stop;
+  stop.recorder = &rec_stop;
+  long calls = 0;
+  stop.stop = [&](double t, const State& x) {
+    ++calls;
+    return t >= 1.2 - 1e-9 && x[kZ] > 0;  // first sample at t = 1.2 s (k = 600)
+  };
+  const ClosedLoopReport rs =
+      run_closed_loop(a, o, fault_state(25 * kDeg, -5 * kDeg), constant_reference(level(3.0)), lo, stop);
+  ClosedLoopOptions ls = lo;
+  ls.duration = 1.2;
+  ClosedLoopHooks short_hooks;
+  short_hooks.recorder = &rec_short;
+  const ClosedLoopReport rr =
+      run_closed_loop(a, o, fault_state(25 * kDeg, -5 * kDeg), constant_reference(level(3.0)), ls, short_hooks);
+  CHECK(rs.stopped_early);
+  CHECK_FALSE(rr.stopped_early);
+  CHECK(rs.status == ClosedLoopStatus::kCompleted);
+  CHECK(calls == 601);  // samples k = 0..600
+  CHECK(rs.steps == 600);
+  CHECK(rs.steps == rr.steps);
+  CHECK(rs.t_end_s == rr.t_end_s);
+  CHECK(rs.window_samples == rr.window_samples);
+  CHECK(rs.rmse_attitude_rad == rr.rmse_attitude_rad);
+  CHECK(rs.max_attitude_error_rad == rr.max_attitude_error_rad);
+  CHECK(rs.sat_excess_max_N == rr.sat_excess_max_N);
+  CHECK(rs.final_state == rr.final_state);
+  CHECK(rec_stop.size() == rec_short.size());
+  // A predicate that never fires changes nothing against a run without one.
+  ClosedLoopHooks never;
+  never.stop = [](double, const State&) { return false; };
+  const ClosedLoopReport rn = run_closed_loop(a, o, fault_state(25 * kDeg, -5 * kDeg), constant_reference(level(3.0)), lo, never);
+  const ClosedLoopReport rf = run_closed_loop(a, o, fault_state(25 * kDeg, -5 * kDeg), constant_reference(level(3.0)), lo);
+  CHECK_FALSE(rn.stopped_early);
+  CHECK(rn.final_state == rf.final_state);
+  CHECK(rn.steps == 1500);
+}

@@ -6,6 +6,7 @@
 //   ref_k = reference(t_k, x_k)                   (frame P, planner/reference.hpp)
 //   e_k   = [phi_d - phi, theta_d - theta, z_d - z] (P-frame Euler angles)
 //   metrics and crash check on (t_k, e_k)          (sample k; k = 0 is the initial error)
+//   if hooks.stop(t_k, x_k) returns true: the run ends at sample k (stopped_early)
 //   if k < N: u = NdiFtc::compute(x_k, ref_k, dt); rotor command = commanded thrust / k_i;
 //             simulator step (clipping to [command_min, command_max], failed rotors give 0)
 // Rotor `failed_rotor` fails at t_fail. The FTC runs from t = 0 and always commands 0 N to the
@@ -77,6 +78,10 @@ struct ClosedLoopHooks {
   std::function<void(const ClosedLoopStep&)> on_step;
   /// If set, Recorder::record(sim) after every step (reserve capacity to avoid allocation).
   Recorder* recorder = nullptr;
+  /// If set, called at every sample t_k (after reference(t_k, x_k), the metrics and the crash
+  /// check of that sample); returning true ends the run at t_k, exactly as a run with duration
+  /// t_k would end (no further controller/simulator step; report.stopped_early = true).
+  std::function<bool(double t, const State& x)> stop;
 };
 
 enum class ClosedLoopStatus {
@@ -100,6 +105,7 @@ struct [[nodiscard]] ClosedLoopReport {
   bool crash_ground = false;
   std::optional<double> crash_time_s;  ///< s, first crash sample (empty if none)
   double t_end_s = 0;                  ///< s, time of the last sample
+  bool stopped_early = false;          ///< hooks.stop ended the run before `duration`
   long steps = 0;                      ///< simulator steps taken
   long window_samples = 0;             ///< samples inside the metrics window
   long controller_fail_steps = 0;      ///< steps where NdiFtc::compute() was not kOk
