@@ -55,6 +55,7 @@ void ScenarioRunOptions::validate() const {
   if (std::isinf(z_ref)) bad("z_ref", "finite or NaN (= z(0)) (m)", z_ref);
   if (!(std::isfinite(obstacle_inflation) && obstacle_inflation >= 0))
     bad("obstacle_inflation", "finite and >= 0 (m)", obstacle_inflation);
+  if (!(stop_after_arrival >= 0)) bad("stop_after_arrival", ">= 0 (s; +inf = never)", stop_after_arrival);
   for (size_t i = 0; i < obstacles.size(); ++i) {
     const Obstacle& o = obstacles[i];
     if (!(std::isfinite(o.x_min) && std::isfinite(o.y_min) && std::isfinite(o.width) &&
@@ -119,7 +120,7 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
   double min_clear = std::numeric_limits<double>::infinity();
   bool first_plan_seen = false;
   bool collided = false;
-  ClosedLoopOptions loop = options.loop;
+  const ClosedLoopOptions loop = options.loop;
 
   ReferenceFn ref_fn = [&](double t, const State& x) -> AttitudeReference {
     const State xp = state_in_paper_frame(model, x);
@@ -185,20 +186,19 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
     return ref;
   };
 
-  // The closed loop stops only on a crash. With stop_on_collision the run is repeated up to
-  // the first collision sample (same inputs, hence the same trajectory up to that time).
+  // Early stop at the sample where the bookkeeping above (run by ref_fn for the same sample)
+  // records the first collision, or stop_after_arrival after the arrival (nearest step).
   ClosedLoopHooks hooks;
   hooks.recorder = recorder;
-  rep.loop = run_closed_loop(airframe, options.controller, x0, ref_fn, loop, hooks);
-  if (collided && options.stop_on_collision && rep.collision_time_s && *rep.collision_time_s < rep.loop.t_end_s) {
-    // Second pass up to the collision sample: same inputs, same trajectory up to that time.
-    ScenarioRunOptions o2 = options;
-    o2.stop_on_collision = false;
-    o2.loop.duration = std::fmax(*rep.collision_time_s, loop.dt);
-    o2.loop.metrics_end = std::fmin(o2.loop.metrics_end, o2.loop.duration);
-    if (recorder) recorder->clear();
-    return run_scenario(airframe, x0, o2, recorder);
+  const bool stop_arrival = options.track_goal && std::isfinite(options.stop_after_arrival);
+  if (options.stop_on_collision || stop_arrival) {
+    hooks.stop = [&](double t, const State&) {
+      if (options.stop_on_collision && collided) return true;
+      return stop_arrival && rep.arrival_time_s &&
+             t >= *rep.arrival_time_s + options.stop_after_arrival - 0.5 * loop.dt;
+    };
   }
+  rep.loop = run_closed_loop(airframe, options.controller, x0, ref_fn, loop, hooks);
   rep.final_distance_m = options.track_goal ? last_dist : 0.0;
   rep.min_distance_m = options.track_goal ? min_dist : 0.0;
   rep.inside_at_end = options.track_goal && last_dist <= options.safe_zone_radius;

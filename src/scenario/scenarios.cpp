@@ -451,20 +451,15 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const WaypointSce
     ro.planner.safe_zone_radius = o.safe_zone_radius;
     ro.planner.switching_radius = o.switching_radius;
     Recorder* rec = recorders ? recorders(law, true) : nullptr;
-    ScenarioRunReport r = run_scenario(airframe, o.x0, ro, rec);
-    if (r.arrival_time_s && std::isfinite(o.stop_after_arrival) &&
-        *r.arrival_time_s + o.stop_after_arrival < r.loop.t_end_s) {
-      // Same inputs, shorter duration: identical trajectory up to the new end.
-      ro.loop.duration = std::fmax(*r.arrival_time_s + o.stop_after_arrival, o.dt);
-      if (rec) rec->clear();
-      r = run_scenario(airframe, o.x0, ro, rec);
-    }
+    ro.stop_after_arrival = o.stop_after_arrival;  // ClosedLoopHooks::stop: one simulation
+    const ScenarioRunReport r = run_scenario(airframe, o.x0, ro, rec);
     wc.planner = side_of(r);
     if (!r.inside_at_end || r.loop.crash_time_s || r.collided) ++failures;
     if (o.run_standalone) {
       ScenarioRunOptions rs = ro;
       rs.reference = ReferenceSource::kStandalonePosition;
       rs.loop = loop;
+      rs.stop_after_arrival = std::numeric_limits<double>::infinity();  // as before: full duration
       Recorder* rec2 = recorders ? recorders(law, false) : nullptr;
       wc.standalone = side_of(run_scenario(airframe, o.x0, rs, rec2));
     }

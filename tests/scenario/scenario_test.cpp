@@ -345,3 +345,54 @@ TEST_CASE("Scenario I-2: results do not depend on the thread count, a missing up
   CHECK(up.status == UpstreamStatus::kFileMissing);
   CHECK_THAT(up.message, Catch::Contains("/nonexistent/upstream_grid.json"));
 }
+
+TEST_CASE("Early stops (arrival + T, first collision) equal a run of the shorter duration", "[scenario][run]") {
+  // Independent computation: the same run with loop.duration = the stop time. The loop is
+  // causal, so both must agree bit for bit up to their common last sample.
+  const QuadFaultModel q = paper_model();
+  ScenarioRunOptions ro;
+  ro.reference = ReferenceSource::kPlanner;
+  ro.planner.num_waypoints = 1;
+  ro.planner.waypoints[0] = {6.0, 0.0};
+  ro.planner.asmp_horizon = 0.0;
+  ro.goal = {6.0, 0.0};
+  ro.track_goal = true;
+  ro.loop.dt = 2e-3;
+  ro.loop.duration = 60.0;
+  ro.stop_after_arrival = 1.5;
+  const State x0 = fault_state(q, 0, 0, 3);
+  const ScenarioRunReport a = run_scenario(paper_airframe(), x0, ro);
+  REQUIRE(a.arrival_time_s);
+  CHECK(a.loop.stopped_early);
+  CHECK(a.loop.t_end_s == Approx(*a.arrival_time_s + 1.5).margin(0.5 * ro.loop.dt));
+  ScenarioRunOptions rs = ro;
+  rs.stop_after_arrival = std::numeric_limits<double>::infinity();
+  rs.loop.duration = a.loop.t_end_s;
+  const ScenarioRunReport b = run_scenario(paper_airframe(), x0, rs);
+  CHECK_FALSE(b.loop.stopped_early);
+  CHECK(b.loop.steps == a.loop.steps);
+  CHECK(b.loop.final_state == a.loop.final_state);
+  CHECK(b.loop.rmse_attitude_rad == a.loop.rmse_attitude_rad);
+  CHECK(b.arrival_time_s == a.arrival_time_s);
+  CHECK(b.final_distance_m == a.final_distance_m);
+  CHECK(b.planner_replans == a.planner_replans);
+  // Collision stop: an obstacle across the route (x in [3, 4]) is hit on the way.
+  ScenarioRunOptions rc = rs;
+  rc.loop.duration = 60.0;
+  rc.obstacles = {{3.0, -5.0, 1.0, 10.0}};
+  rc.stop_on_collision = true;
+  const ScenarioRunReport c = run_scenario(paper_airframe(), x0, rc);
+  REQUIRE(c.collided);
+  REQUIRE(c.collision_time_s);
+  CHECK(c.loop.stopped_early);
+  CHECK(c.loop.t_end_s == *c.collision_time_s);
+  rc.stop_on_collision = false;
+  rc.loop.duration = *c.collision_time_s;
+  const ScenarioRunReport d = run_scenario(paper_airframe(), x0, rc);
+  CHECK(d.loop.steps == c.loop.steps);
+  CHECK(d.loop.final_state == c.loop.final_state);
+  CHECK(d.collision_time_s == c.collision_time_s);
+  CHECK(d.min_clearance_m == c.min_clearance_m);
+  ro.stop_after_arrival = -1;
+  CHECK_THROWS_WITH(run_scenario(paper_airframe(), x0, ro), Catch::Contains("stop_after_arrival"));
+}

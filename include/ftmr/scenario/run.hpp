@@ -67,8 +67,11 @@ struct ScenarioRunOptions {
   ClosedLoopOptions loop;            ///< dt, duration, failed rotor, t_fail, metrics window, crash
   std::vector<Obstacle> obstacles;   ///< scenario III; empty = no collision check
   double obstacle_inflation = 0.0;   ///< m, >= 0: vehicle radius added to every obstacle
-  /// Stop the run at the first collision (otherwise the first one is only recorded).
+  /// Stop the run at the first collision sample (otherwise the first one is only recorded).
   bool stop_on_collision = false;
+  /// s, >= 0 (+inf = never): end the run at the first sample t_k >= arrival + this (nearest
+  /// step; needs track_goal). Both stops use ClosedLoopHooks::stop: the run is simulated once.
+  double stop_after_arrival = std::numeric_limits<double>::infinity();
 
   /// Throws std::invalid_argument "ScenarioRunOptions.<key>: expected ..., got ..." (also for
   /// invalid loop / controller / planner options, with their key).
