@@ -169,3 +169,36 @@ TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)"
   for (int k = 0; k < N; ++k) mean += p.reference(p.t_p + (k + 0.5) * Tp / N, 0).phi / N;
   CHECK(mean == Approx(pe.phi - p.a).epsilon(1e-9));  // (1/T) integral = phi_PE - a
 }
+
+TEST_CASE("Minimal certified horizon: default (coarse) search equals a fine grid search", "[planner][asmp]") {
+  // Source: independent computation, the same certificate (29) scanned on a 2000-point geometric
+  // grid (ratio 1.0032) before bisection. The default grid (120 points) relies on the certified
+  // set {T : (29) holds} having no window narrower than its spacing before T^A; this checks that
+  // on initial states with nonzero rate/acceleration/yaw rate (a 16-point grid FAILS here: phi0 =
+  // -10 deg -> 30 deg is certified only for T in [1.66, 2.06] s). The returned T is re-certified.
+  const QuadFaultModel q = test::table1_model();
+  HorizonSearch fine;
+  fine.grid = 2000;
+  int compared = 0, feasible = 0;
+  for (double phi0 : {-10.0, 0.0, 20.0, 35.0})
+    for (double dphi0 : {-1.0, 0.0, 1.5})
+      for (double ddphi0 : {-5.0, 0.0, 5.0})
+        for (double r0 : {0.0, 3.0, 6.0})
+          for (double pe : {30.0, 40.0, 55.0}) {
+            const RollInitial in{phi0 * kDeg, dphi0, ddphi0};
+            const AsmpHorizon a = minimal_certified_horizon(q, 0, in, pe * kDeg, r0);
+            const AsmpHorizon b = minimal_certified_horizon(q, 0, in, pe * kDeg, r0, fine);
+            INFO("phi0 " << phi0 << " dphi0 " << dphi0 << " ddphi0 " << ddphi0 << " r0 " << r0 << " phi_PE " << pe
+                         << ": default " << a.T << " (" << a.message << "), fine " << b.T);
+            REQUIRE(a.status == b.status);
+            if (a) {
+              CHECK(std::abs(a.T - b.T) <= 2 * HorizonSearch{}.tol);
+              CHECK(asmp_feasibility(q, make_asmp(0, a.T, in, pe * kDeg), r0));
+              ++feasible;
+            }
+            ++compared;
+          }
+  CHECK(compared == 324);
+  WARN("minimal certified horizon: " << feasible << " of " << compared << " initial states certified");
+  CHECK(feasible > 50);
+}

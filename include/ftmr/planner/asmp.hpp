@@ -99,7 +99,15 @@ struct HorizonSearch {
 
 /// Minimal certified horizon: smallest T (on the geometric grid, then bisected to `tol`
 /// between the last infeasible and the first feasible grid point) with asmp_feasibility() ok.
-/// kInfeasible if no T in [T_min, T_max] is certified. Not real time (~100 us).
+/// kInfeasible if no T in [T_min, T_max] is certified. The returned T is always certified.
+/// The certified set is NOT an interval in general (e.g. phi0 = -10 deg -> phi_PE = 30 deg from
+/// rest is certified only for T in [1.66, 2.06] s): a 16-point grid misses it, so the
+/// grid stays fine (120 points, ratio 1.055) and no monotone bisection over [T_min, T_max] is used.
+/// Cost: ~60 certificate evaluations, ~22 us on the development machine (bm_planner,
+/// BM_ReplanMinimalHorizon) - above the 2 us re-plan budget. noexcept and allocation free, but
+/// the REAL-TIME PATH is a fixed horizon (PlannerOptions::asmp_horizon > 0: one make_asmp +
+/// one certificate, ~0.8 us per re-plan); asmp_horizon <= 0 runs this search at every ASMP re-plan
+/// (event-triggered, not per step).
 AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
                                       double phi_pe, double r0,
                                       const HorizonSearch& search = HorizonSearch{}) noexcept;

@@ -34,7 +34,9 @@ struct Waypoint {
 struct PlannerOptions {
   double phi_pe = 0.6981317007977318;  ///< rad, phi_PE (default 40 deg); must be PE-feasible
   /// s, ASMP horizon T^A; <= 0 selects the minimal certified horizon (eq. (29)) at every ASMP
-  /// (re)plan, falling back to asmp_horizon_fallback when no horizon is certified.
+  /// (re)plan, falling back to asmp_horizon_fallback when no horizon is certified. Real-time
+  /// budget: a fixed horizon re-plans in ~0.8 us, the minimal-horizon search in ~22 us
+  /// (minimal_certified_horizon); both are event-triggered, step() itself is ~20 ns.
   double asmp_horizon = 1.0;
   double asmp_horizon_fallback = 2.0;  ///< s, > 0
   HorizonSearch horizon_search;        ///< search used when asmp_horizon <= 0
