@@ -46,9 +46,9 @@ static_assert(noexcept(reference_inverse_dynamics(std::declval<const QuadFaultMo
 TEST_CASE("Planner step and re-plans allocate nothing", "[planner][realtime]") {
   {  // the counter sees heap allocations (so the check below can fail)
     const long c0 = g_allocations;
-    void* p = std::malloc(64);
+    void* volatile p = std::malloc(64);  // volatile: the pair cannot be elided
     std::free(p);
-    int* i = new int(3);
+    int* volatile i = new int(3);
     delete i;
     REQUIRE(g_allocations - c0 == 2);
   }
