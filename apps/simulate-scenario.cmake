@@ -27,5 +27,13 @@ if(FTMR_BUILD_TESTS AND TARGET simulate-scenario)
     add_test(NAME simulate-scenario:bad_${name} COMMAND simulate-scenario ${extra} ${flag} ${value})
     set_tests_properties(simulate-scenario:bad_${name} PROPERTIES
       PASS_REGULAR_EXPRESSION "error: ${flag}")
+    # PASS_REGULAR_EXPRESSION ignores the exit status: check the non-zero exit separately.
+    add_test(NAME simulate-scenario:bad_${name}_exit COMMAND simulate-scenario ${extra} ${flag} ${value})
+    set_tests_properties(simulate-scenario:bad_${name}_exit PROPERTIES WILL_FAIL TRUE)
   endforeach()
+  # Scenario III with PD: the planner reaches the safe zone and touches no obstacle (Table 4: 0 %).
+  add_test(NAME simulate-scenario:III_PD
+    COMMAND simulate-scenario --scenario III --controller PD --duration 110 --json)
+  set_tests_properties(simulate-scenario:III_PD PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"collided\": false,[^}]*\"inside_at_end\": true")
 endif()

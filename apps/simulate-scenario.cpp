@@ -47,9 +47,19 @@ void write_atomic(const std::filesystem::path& path, const std::string& text) {
     std::ofstream f(tmp);
     if (!f) throw std::runtime_error("--out: cannot write '" + tmp.string() + "'");
     f << text;
-    if (!f) throw std::runtime_error("--out: write failed for '" + tmp.string() + "'");
+    f.flush();
+    if (!f) {
+      f.close();
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("--out: write failed for '" + tmp.string() + "'");
+    }
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error("--out: cannot rename '" + tmp.string() + "' to '" + path.string() + "': " + ec.message());
+  }
 }
 
 json figures_json(const RunFigures& f) {
@@ -132,6 +142,7 @@ struct Cli {
   double phi_pe_deg = 40.0;
   double asmp_horizon = -1;  // < 0: scenario default
   int record_every = 10;     // II, III time series: keep every k-th step
+  double heading_tol_deg = -1;  // < 0: scenario default (II: planner default 20 deg; III: 0)
 };
 
 std::vector<VirtualControl> laws_of(const std::string& s) {
@@ -361,6 +372,10 @@ int run(const Cli& c) {
     if (c.dt > 0) o.dt = c.dt;
     if (c.duration > 0) o.duration = c.duration;
     if (c.asmp_horizon >= 0) o.asmp_horizon = c.asmp_horizon;
+    if (!(std::isfinite(c.heading_tol_deg) && c.heading_tol_deg < 180))
+      throw std::invalid_argument("--heading-tol: expected < 180 (deg; < 0 = scenario default), got " +
+                                  std::to_string(c.heading_tol_deg));
+    if (c.heading_tol_deg >= 0) o.planner_base.heading_tolerance = c.heading_tol_deg * kDeg;
     std::map<std::string, std::unique_ptr<Recorder>> recs;
     auto recorder_for = [&](VirtualControl law, bool planner) -> Recorder* {
       if (out.empty()) return nullptr;
@@ -379,6 +394,7 @@ int run(const Cli& c) {
     j["settings"] = {{"start_m", {o.x0(kX), o.x0(kY), o.x0(kZ)}}, {"waypoints_m", wps},
                      {"safe_zone_radius_m", o.safe_zone_radius}, {"dt_s", o.dt}, {"duration_s", o.duration},
                      {"phi_pe_deg", o.phi_pe / kDeg}, {"asmp_horizon_s", o.asmp_horizon},
+                     {"heading_tolerance_deg", o.planner_base.heading_tolerance / kDeg},
                      {"obstacles", o.obstacles.size()}, {"obstacle_inflation_m", o.obstacle_inflation}};
     text << "Scenario " << c.scenario << " (goal (" << o.waypoints.back().x << ", " << o.waypoints.back().y
          << "), safe zone " << o.safe_zone_radius << " m)   [paper Table 3 scenario II RMSE]\n";
@@ -477,6 +493,10 @@ int main(int argc, char** argv) {
   app.add_option("--phi-pe", c.phi_pe_deg, "I, II, III: phi_PE (deg)")->capture_default_str();
   app.add_option("--asmp-horizon", c.asmp_horizon,
                  "ASMP horizon (s); 0 = minimal certified (29); < 0 = scenario default (I, I-2: 1 s; II, III: 0)")
+      ->capture_default_str();
+  app.add_option("--heading-tol", c.heading_tol_deg,
+                 "II, III: PSMP heading tolerance (deg) at a leg start (PlannerOptions::heading_tolerance); "
+                 "< 0 = scenario default (II: planner default 20 deg, III: 0)")
       ->capture_default_str();
   app.add_option("--record-every", c.record_every, "II, III: write every k-th step of the time series to --out")
       ->capture_default_str();

@@ -245,25 +245,37 @@ TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, S
   }
 }
 
-TEST_CASE("Scenario III: route, collision bookkeeping against inflated rectangles", "[scenario][III]") {
-  // reference-implementation.md scenario III: the authors' waypoints and obstacles. Checked here:
-  // the bookkeeping (clearance >= 0, a collision iff some sample lies within the inflation,
-  // i.e. min clearance <= inflation) and that the planner reaches the safe zone around (40, 44).
+TEST_CASE("Scenario III: the planner reaches the safe zone without touching an obstacle", "[scenario][III]") {
+  // reference-implementation.md scenario III: the authors' waypoints and obstacles; paper
+  // Table 4: 0 % collisions with the proposed planner. Checked: bookkeeping (clearance >= 0, a
+  // collision iff some sample lies within the inflation, i.e. min clearance <= inflation),
+  // arrival in the safe zone around (40, 44), and no collision with the 0.2 m inflation (vehicle
+  // arm l = 0.1 m, Table 1, plus margin) for every FTC.
   WaypointScenarioOptions o = scenario3_options(0.2);
-  o.controllers = {VirtualControl::kPD};
   o.run_standalone = false;
   o.stop_after_arrival = 2.0;
   const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
-  REQUIRE(r.controllers.size() == 1);
-  const WaypointSide& p = r.controllers[0].planner;
-  CHECK_FALSE(p.figures.crash_time_s);
-  REQUIRE(p.arrival_time_s);
-  CHECK(p.inside_at_end);
-  CHECK(p.min_clearance_m >= 0);
-  CHECK(p.collided == (p.min_clearance_m <= o.obstacle_inflation));
-  WARN("scenario III PD + planner: arrival " << *p.arrival_time_s << " s, collided " << p.collided
-                                              << " (obstacle " << p.collision_obstacle << "), min clearance "
-                                              << p.min_clearance_m << " m");
+  REQUIRE(r.controllers.size() == 3);
+  for (const WaypointController& c : r.controllers) {
+    const WaypointSide& p = c.planner;
+    INFO(to_string(c.law) << ": collided " << p.collided << " (obstacle " << p.collision_obstacle
+                          << "), min clearance " << p.min_clearance_m << " m");
+    CHECK_FALSE(p.figures.crash_time_s);
+    REQUIRE(p.arrival_time_s);
+    CHECK(p.inside_at_end);
+    CHECK(p.min_clearance_m >= 0);
+    CHECK(p.collided == (p.min_clearance_m <= o.obstacle_inflation));
+    CHECK_FALSE(p.collided);
+    WARN("scenario III " << to_string(c.law) << " + planner: arrival " << *p.arrival_time_s
+                         << " s, min clearance " << p.min_clearance_m << " m");
+  }
+  // The bookkeeping can report a collision: the planner's default heading tolerance (0.35 rad)
+  // flies the route with a direction bias and touches an obstacle (PD: obstacle 9 at ~73 s).
+  WaypointScenarioOptions biased = o;
+  biased.controllers = {VirtualControl::kPD};
+  biased.planner_base.heading_tolerance = PlannerOptions{}.heading_tolerance;
+  const WaypointReport rb = run_waypoint_scenario(paper_airframe(), biased);
+  CHECK(rb.controllers[0].planner.collided);
 }
 
 // ------------------------------------------------------------------------- scenario I-2

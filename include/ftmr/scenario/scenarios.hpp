@@ -272,7 +272,10 @@ WaypointReport run_waypoint_scenario(
 /// Scenario II defaults (goal (25, -10) at z = 3, reference-implementation.md).
 WaypointScenarioOptions scenario2_options();
 /// Scenario III: start (0, 0, 3) level, the authors' RRT* waypoints to (40, 44), the ten drawn
-/// obstacles of reference-implementation.md, inflation `inflation` (m).
+/// obstacles of reference-implementation.md, inflation `inflation` (m), 5 ms step, 200 s, and
+/// planner_base.heading_tolerance = 0 (every PSMP leg starts at the exact yaw of eq. (34); the
+/// planner default 0.35 rad biases the flight direction by up to 20 deg and the vehicle touches
+/// obstacles 7 / 9, see scenarios.cpp).
 WaypointScenarioOptions scenario3_options(double inflation = 0.2);
 
 }  // namespace ftmr
