@@ -112,8 +112,12 @@ struct Evaluator {
       const MinThrustReport r = min_vertical_thrust(W, j, mt);
       fsmp.min_thrust_status = r.status;
       fsmp.min_thrust = r.min_thrust;
-      if (r.min_thrust) worst_v = std::max(worst_v, *r.min_thrust);
-      else vs = false;
+      if (r.min_thrust) {
+        worst_v = std::max(worst_v, *r.min_thrust);
+      } else if (vs) {
+        vs = false;
+        s.worst_min_thrust_status = r.status;
+      }
       if (r.status != MinThrustStatus::kRankDeficient) {
         double hi = -1e300, lo = 1e300;
         for (int i = 0; i < W.cols(); ++i) {
@@ -131,14 +135,21 @@ struct Evaluator {
         const WorstCaseTorqueReport f = worst_case_torque(W, j, wc);
         fsmp.worst_case_status = f.status;
         fsmp.worst_case_f = f.f;
-        if (f.f) worst_f = std::max(worst_f, *f.f);
-        else fs = false;
+        if (f.f) {
+          worst_f = std::max(worst_f, *f.f);
+        } else if (fs) {
+          fs = false;
+          s.worst_f_status = f.status;
+        }
       }
       s.failures.push_back(fsmp);
     }
     if (margins) s.min_kernel_margin = min_margin;
     if (vs) s.worst_min_thrust = worst_v;
-    if (fs) s.worst_f = worst_f;
+    if (fs) {
+      s.worst_f = worst_f;
+      s.worst_f_status = WorstCaseStatus::kFinite;
+    }
     if (hov) s.worst_hover_max_command = worst_h;
     return s;
   }
@@ -260,10 +271,15 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
     int e = k;
     while (e + 1 < G && !S[static_cast<size_t>(e + 1)].all_fault_tolerant) ++e;
     double lo = S[static_cast<size_t>(k)].theta, hi = S[static_cast<size_t>(e)].theta;
-    if (k > 0) lo = bisect(ft, S[static_cast<size_t>(k - 1)].theta, lo, true, tol).second;
-    if (e + 1 < G) hi = bisect(ft, hi, S[static_cast<size_t>(e + 1)].theta, false, tol).first;
-    if (hi - lo <= 1e-6) rep.singular_angles.push_back(0.5 * (lo + hi));
-    else { rep.singular_angles.push_back(lo); rep.singular_angles.push_back(hi); }
+    const bool lo_refined = k > 0, hi_refined = e + 1 < G;
+    if (lo_refined) lo = bisect(ft, S[static_cast<size_t>(k - 1)].theta, lo, true, tol).second;
+    if (hi_refined) hi = bisect(ft, hi, S[static_cast<size_t>(e + 1)].theta, false, tol).first;
+    if (hi - lo <= 1e-6) {
+      rep.singular_angles.push_back(0.5 * (lo + hi));
+    } else {  // a wide interval: only its refined ends are angles where tolerance is lost
+      if (lo_refined) rep.singular_angles.push_back(lo);
+      if (hi_refined) rep.singular_angles.push_back(hi);
+    }
     k = e + 1;
   }
   // Isolated touch-downs of the margin between fault-tolerant grid points (|alpha| = 1 type):
@@ -473,13 +489,26 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
       std::ostringstream m;
       m.precision(6);
       m << "no angle works: no swept angle gives a failure-case minimum thrust <= m g = " << ev.weight << " N";
-      if (rep.min_failure_thrust.found)
-        m << "; the smallest, on branch " << rep.min_failure_thrust.branch->label << ", is " << *rep.min_failure_thrust.value
-          << " N at " << deg(rep.min_failure_thrust.theta) << " deg";
-      else
+      const Recommendation& mt = rep.min_failure_thrust;
+      const bool any_finite = std::any_of(S.begin(), S.end(), [](const TiltSample& s) { return s.worst_min_thrust.has_value(); });
+      const bool all_rank_deficient = std::all_of(S.begin(), S.end(), [](const TiltSample& s) {
+        return s.worst_min_thrust_status == MinThrustStatus::kRankDeficient;
+      });
+      if (mt.found) {
+        m << "; the smallest, on branch " << mt.branch->label << ", is " << *mt.value << " N at " << deg(mt.theta) << " deg";
+        if (std::abs(mt.theta - o.theta_min) < o.theta_step || std::abs(mt.theta - o.theta_max) < o.theta_step)
+          m << ", at the edge of the swept range: a wider range may contain an angle that works";
+      } else if (any_finite) {
+        m << "; it is finite only on branches not adjacent to vertical";
+      } else if (all_rank_deficient) {
+        m << "; rank(B~) < 4 at every swept angle after a failure: the " << airframe.num_rotors() - 1
+          << " remaining rotors cannot allocate the three torques and the thrust independently";
+      } else {
         m << "; the failure-case minimum thrust is unbounded at every swept angle";
-      m << " (pseudo-inverse allocation cannot stay non-negative at hover for every ||q|| <= " << o.q_max
-        << " N m; paper-notes item 12)";
+      }
+      if (mt.found || !all_rank_deficient)
+        m << " (pseudo-inverse allocation cannot stay non-negative at hover for every ||q|| <= " << o.q_max
+          << " N m; paper-notes item 12)";
       rep.message = m.str();
       d.note = rep.message;
     }

@@ -135,6 +135,59 @@ TEST_CASE("realistic torque/thrust ratio: no angle works (paper-notes item 12)",
   REQUIRE(r.min_failure_thrust.found);
   CHECK(*r.min_failure_thrust.value > r.weight);
   CHECK(r.min_failure_thrust.note.find("edge") != std::string::npos);
+  // The headline message says so too: the least-bad angle at the sweep edge is not a design.
+  CHECK(r.message.find("edge of the swept range") != std::string::npos);
+}
+
+TEST_CASE("quadrotor: rank-deficient after any failure, labelled, no singular angles", "[analysis][sweep]") {
+  // Nam et al. Table 1 "+" quadrotor. Hand derivation: after one failure 3 columns remain, so
+  // rank(B~) <= 3 < 4 (Lemma 4 needs [q; v] reachable) and the 3 x 3 torque map A~ is invertible
+  // (rank 3 for every theta in the sweep), so u = A~^-1 q; u >= 0 for q and for -q would need
+  // A~^-1 q = 0: g is infinite in some direction (f unbounded) and N(A~) = {0} (no positive kernel).
+  const Airframe quad = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
+  TiltSweepOptions o;
+  o.theta_step = rad(2);
+  const TiltSweepReport r = tilt_sweep(quad, o);
+  INFO(r.message);
+  check_no_nan(r);
+  CHECK(r.status == SweepStatus::kNoAngleWorks);
+  CHECK_FALSE(r.design.found);
+  CHECK_FALSE(r.min_failure_thrust.found);
+  CHECK_FALSE(r.min_worst_case_torque.found);
+  CHECK(r.branches.empty());
+  // Not fault tolerant anywhere: the sweep edges are not reported as singular angles.
+  CHECK(r.singular_angles.empty());
+  CHECK(r.message.find("rank(B~) < 4") != std::string::npos);
+  for (const TiltSample& s : r.samples) {
+    CHECK_FALSE(s.all_fault_tolerant);
+    CHECK_FALSE(s.worst_min_thrust);
+    CHECK(s.worst_min_thrust_status == MinThrustStatus::kRankDeficient);
+    REQUIRE(s.worst_f_status);
+    CHECK(*s.worst_f_status == WorstCaseStatus::kUnbounded);
+    for (const FailureSample& f : s.failures) CHECK(f.kernel_status == KernelStatus::kNoKernel);
+  }
+}
+
+TEST_CASE("per-sample statuses say why v_min and f are missing", "[analysis][sweep]") {
+  // 89..91 deg in 1 deg steps: at 90 deg (standard configuration) the Lemma-4 bound and f are
+  // unbounded (Lemma 4 proof: n_4 = 0 at 90 deg; Sec. III-A: no u >= 0 for some q), finite at 89/91.
+  TiltSweepOptions o;
+  o.theta_min = rad(89);
+  o.theta_max = rad(91);
+  o.theta_step = rad(1);
+  const TiltSweepReport r = tilt_sweep(hexacopter_preset(), o);
+  REQUIRE(r.samples.size() == 3);
+  for (size_t k : {size_t{0}, size_t{2}}) {
+    CHECK(r.samples[k].worst_min_thrust);
+    CHECK(r.samples[k].worst_min_thrust_status == MinThrustStatus::kFinite);
+    REQUIRE(r.samples[k].worst_f_status);
+    CHECK(*r.samples[k].worst_f_status == WorstCaseStatus::kFinite);
+  }
+  CHECK(r.samples[1].worst_min_thrust_status == MinThrustStatus::kUnbounded);
+  REQUIRE(r.samples[1].worst_f_status);
+  CHECK(*r.samples[1].worst_f_status == WorstCaseStatus::kUnbounded);
+  o.compute_worst_case_torque = false;
+  CHECK_FALSE(tilt_sweep(hexacopter_preset(), o).samples[0].worst_f_status);
 }
 
 TEST_CASE("sweep of a perturbed hexagon and of one failed rotor", "[analysis][sweep]") {

@@ -57,8 +57,14 @@ struct TiltSample {
   std::vector<FailureSample> failures;       ///< one per analysed failed rotor
   bool all_fault_tolerant = false;           ///< every analysed failure passes the LP test
   std::optional<double> min_kernel_margin;   ///< min over failures of t* (empty if some LP infeasible)
-  std::optional<double> worst_min_thrust;    ///< max over failures of v_min (empty if any unbounded)
-  std::optional<double> worst_f;             ///< max over failures of f (empty if any unbounded / not computed)
+  std::optional<double> worst_min_thrust;    ///< max over failures of v_min (empty if any not finite)
+  /// kFinite iff worst_min_thrust is set; otherwise the status of the first analysed failure whose
+  /// v_min is not finite (kUnbounded or kRankDeficient), i.e. why worst_min_thrust is empty.
+  MinThrustStatus worst_min_thrust_status = MinThrustStatus::kFinite;
+  std::optional<double> worst_f;             ///< max over failures of f (empty if any not finite / not computed)
+  /// Empty if f was not computed; kFinite iff worst_f is set; otherwise the status of the first
+  /// analysed failure whose f is not finite (kUnbounded or kRankDeficient).
+  std::optional<WorstCaseStatus> worst_f_status;
   std::optional<double> worst_hover_max_command;  ///< max over failures of hover_max_command
 };
 
@@ -93,7 +99,9 @@ struct [[nodiscard]] TiltSweepReport {
   /// Angles where some analysed failure loses the positive kernel or the rank (refined by
   /// bisection on the LP status / golden section on the margin), inside the swept range [rad].
   /// A non-tolerant interval narrower than 1e-6 rad is reported as its midpoint, a wider one by
-  /// both ends (an end that coincides with the sweep edge is clipped to it).
+  /// its refined ends; an end of a wide interval that reaches the sweep edge is not reported (the
+  /// tolerance is lost outside the sweep, at an unknown angle). So an airframe that is not fault
+  /// tolerant at any swept angle (e.g. a quadrotor) has no singular angles.
   std::vector<double> singular_angles;
   bool symmetric_hexagon = false;                ///< airframe recognised as the paper's hexagon layout
   std::optional<double> closed_form_singular_angle;  ///< theta_s in (0, pi/2) (symmetric hexagon only)
