@@ -18,6 +18,7 @@
 // Output: a table (or one JSON object with --json) on stdout, progress on stderr, CSV and SVG
 // plots in --out. Exit codes: 0 ok, 2 bad configuration (flag or airframe file), 1 runtime error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -157,6 +158,8 @@ struct Design {
   std::vector<AttainableSetReport> eval_attainable;
   std::optional<double> theta_singular;
   std::string theta_singular_source;
+  /// Sample with the largest attainable torque-ball radius (any allocation in the command box).
+  std::optional<size_t> best_attainable;
   double seconds = 0.0;
 };
 
@@ -229,6 +232,12 @@ Design run(const CliOptions& cli, const Airframe& airframe, std::optional<int> f
     d.eval_attainable.push_back(attainable_torque_set(at, rotor_bit(j)));
   }
 
+  for (size_t k = 0; k < d.attainable.size(); ++k)
+    if (d.attainable[k].radius && (!d.best_attainable || *d.attainable[k].radius > *d.attainable[*d.best_attainable].radius))
+      d.best_attainable = k;
+
+  const bool tolerant_somewhere = std::any_of(d.sweep.samples.begin(), d.sweep.samples.end(),
+                                              [](const TiltSample& s) { return s.all_fault_tolerant; });
   if (d.sweep.closed_form_singular_angle) {
     d.theta_singular = d.sweep.closed_form_singular_angle;
     d.theta_singular_source = "closed form tan(theta_s) = k_t / (sqrt(3) l k_f) (symmetric hexagon, Lemma 1)";
@@ -239,7 +248,9 @@ Design run(const CliOptions& cli, const Airframe& airframe, std::optional<int> f
         d.theta_singular_source = "numerical: positive kernel lost (sweep refinement)";
         break;
       }
-    if (!d.theta_singular)
+    if (!d.theta_singular && !tolerant_somewhere)
+      d.theta_singular_source = "not fault tolerant to a single failure at any swept angle (positive-kernel test)";
+    else if (!d.theta_singular)
       d.theta_singular_source = "no singular angle other than 90 deg found in the swept range and no closed form "
                                 "for this airframe";
   }
@@ -247,8 +258,10 @@ Design run(const CliOptions& cli, const Airframe& airframe, std::optional<int> f
   return d;
 }
 
-std::string status_of(const std::optional<double>& v, const std::string& ok, const std::string& why) {
-  return v ? ok : why;
+/// Why a worst-case v_min / f is missing ("finite" when present, "not_computed" for f off).
+std::string v_min_status(const TiltSample& s) { return to_string(s.worst_min_thrust_status); }
+std::string f_status(const TiltSample& s) {
+  return s.worst_f_status ? to_string(*s.worst_f_status) : "not_computed";
 }
 
 std::string csv(const Design& d) {
@@ -268,11 +281,11 @@ std::string csv(const Design& d) {
     const AttainableTiltSample& a = d.attainable[k];
     s << deg(t.theta) << ',' << 90.0 - deg(t.theta) << ',';
     field(t.worst_min_thrust);
-    s << ',' << status_of(t.worst_min_thrust, "finite", "unbounded") << ',';
+    s << ',' << v_min_status(t) << ',';
     field(t.nominal_min_thrust);
     s << ',';
     field(t.worst_f);
-    s << ',' << status_of(t.worst_f, "finite", "unbounded") << ',' << t.thrust_loss << ',';
+    s << ',' << f_status(t) << ',' << t.thrust_loss << ',';
     field(t.min_kernel_margin);
     s << ',' << (t.all_fault_tolerant ? 1 : 0) << ',';
     field(a.radius);
@@ -344,9 +357,7 @@ json to_json(const Design& d) {
   // Best torque ball over the sweep with ANY allocation in the command box (not only the
   // pseudo-inverse): radius >= q_max means every ||q|| <= q_max is attainable at hover m g there.
   {
-    std::optional<size_t> kb;
-    for (size_t k = 0; k < d.attainable.size(); ++k)
-      if (d.attainable[k].radius && (!kb || *d.attainable[k].radius > *d.attainable[*kb].radius)) kb = k;
+    const std::optional<size_t>& kb = d.best_attainable;
     j["theta_max_attainable_radius_deg"] = kb ? json(deg(d.attainable[*kb].theta)) : json(nullptr);
     j["max_attainable_radius"] = kb ? json(*d.attainable[*kb].radius) : json(nullptr);
     j["qmax_ball_attainable_somewhere"] = kb ? json(*d.attainable[*kb].radius >= d.cli.qmax) : json(false);
@@ -393,10 +404,10 @@ json to_json(const Design& d) {
     th.push_back(deg(s.theta));
     tv.push_back(90.0 - deg(s.theta));
     v.push_back(jnum(s.worst_min_thrust));
-    vs.push_back(status_of(s.worst_min_thrust, "finite", "unbounded"));
+    vs.push_back(v_min_status(s));
     vn.push_back(jnum(s.nominal_min_thrust));
     f.push_back(jnum(s.worst_f));
-    fsx.push_back(status_of(s.worst_f, "finite", "unbounded"));
+    fsx.push_back(f_status(s));
     tl.push_back(s.thrust_loss);
     km.push_back(jnum(s.min_kernel_margin));
     ar.push_back(jnum(a.radius));
@@ -418,7 +429,7 @@ json to_json(const Design& d) {
   j["curves"] = c;
   j["curves_note"] =
       "v_min, f, kernel_margin, attainable_radius: worst case over the analysed failures (max v_min, max f, min "
-      "margin, min radius); null where undefined (v_min/f unbounded: see *_status)";
+      "margin, min radius); null where undefined (unbounded or rank deficient: see *_status)";
   j["units"] = {{"theta", "deg (90 = vertical rotor)"},
                 {"thrust", "N"},
                 {"v_min", "N (total vertical thrust)"},
@@ -468,7 +479,7 @@ void print_table(const Design& d, std::ostream& os) {
   const Recommendation& mf = r.min_worst_case_torque;
   if (mf.found)
     os << "  min worst-case effort f: theta = " << num(deg(mf.theta), 5) << " deg, f = " << num(*mf.value, 5)
-       << " command units (grid point)\n";
+       << " command units\n";
   else
     os << "  min worst-case effort f: none (" << mf.note << ")\n";
   if (d.theta_singular)
@@ -490,9 +501,7 @@ void print_table(const Design& d, std::ostream& os) {
     os << "  DESIGN ANGLE: none. " << r.message << "\n";
   }
   {
-    std::optional<size_t> kb;
-    for (size_t k = 0; k < d.attainable.size(); ++k)
-      if (d.attainable[k].radius && (!kb || *d.attainable[k].radius > *d.attainable[*kb].radius)) kb = k;
+    const std::optional<size_t>& kb = d.best_attainable;
     if (kb)
       os << "  largest torque ball at hover (any allocation in the command box): radius "
          << num(*d.attainable[*kb].radius, 5) << " N m at theta = " << num(deg(d.attainable[*kb].theta), 5) << " deg ("
@@ -505,7 +514,12 @@ void print_table(const Design& d, std::ostream& os) {
   for (size_t k = 0; k < rotors.size(); ++k)
     os << "    rotor " << rotors[k] + 1 << " failed: " << to_string(d.eval_kernel[k].status) << ", margin "
        << cell(d.eval_kernel[k].margin, "none") << ", v_min " << cell(d.eval_min_thrust[k].min_thrust, "unbounded")
-       << " N, torque-ball radius " << num(d.eval_attainable[k].radius, 5) << " N m ("
+       << " N, torque-ball radius "
+       << (d.eval_attainable[k].status == AttainableStatus::kDegenerate ||
+                   d.eval_attainable[k].status == AttainableStatus::kThrustNotAttainable
+               ? std::string("none")
+               : num(d.eval_attainable[k].radius, 5) + " N m")
+       << " ("
        << to_string(d.eval_attainable[k].status) << ")\n";
   os << "  " << num(d.seconds, 3) << " s\n";
 }
@@ -528,17 +542,23 @@ void plot(const Design& d, const fs::path& dir) {
   const std::string csvp = (dir / "curves.csv").string();
   const std::string q = "'" + csvp + "'";
   const std::string mg = num(d.airframe.weight(), 8);
+  // Enhanced-text titles: an underscore in the airframe name would start a subscript ("\\_" in a
+  // double-quoted gnuplot string is a literal underscore).
+  std::string name;
+  for (char ch : d.airframe.name) name += ch == '_' ? std::string("\\\\_") : std::string(1, ch);
   const std::vector<Fig> figs{
       {"f_theta.svg", "Worst-case allocation effort f(theta) after one failure (cf. Fig. 4)",
-       "f [command units]", q + " using 1:6 with lines lw 2 title 'f (worst failure)'", true},
+       "f [command units]", q + " using 1:(strcol(7) eq 'finite' ? column(6) : NaN) with lines lw 2 title 'f (worst failure)'", true},
       {"min_thrust.svg", "Minimum thrust for worst-case torques (Lemma 3/4, cf. Fig. 5)", "v_{min} [N]",
-       q + " using 1:3 with lines lw 2 title 'v_{min}, worst failure', " + q +
+       q + " using 1:(strcol(4) eq 'finite' ? column(3) : NaN) with lines lw 2 title 'v_{min}, worst failure', " + q +
            " using 1:5 with lines dt 2 title 'v_{min}, nominal', " + mg + " with lines lc rgb 'black' title 'm g'",
        true},
       {"thrust_loss.svg", "Loss of vertical thrust 1 - sin(theta) (cf. Fig. 6)", "thrust loss [%]",
        q + " using 1:(100*$8) with lines lw 2 title 'thrust loss'", false},
       {"attainable_radius.svg", "Torque ball attainable at hover m g after one failure", "radius [N m]",
-       q + " using 1:11 with lines lw 2 title 'attainable radius (worst failure)'", false},
+       q + " using 1:(strcol(12) eq 'degenerate' || strcol(12) eq 'thrust_not_attainable' ? NaN : column(11)) with "
+           "lines lw 2 title 'attainable radius (worst failure)'",
+       false},
   };
   for (const Fig& f : figs) {
     const std::string tmp = "." + std::string(f.file) + ".tmp." + std::to_string(::getpid());
@@ -547,7 +567,7 @@ void plot(const Design& d, const fs::path& dir) {
     g << "set terminal svg size 800,500 dynamic enhanced font 'sans,12'\n"
       << "set output '" << tmp_path.string() << "'\n"
       << "set datafile separator ','\nset datafile missing ''\n"
-      << "set title \"" << f.title << " - " << d.airframe.name << ", q_{max} = " << d.cli.qmax << " N m\"\n"
+      << "set title \"" << f.title << " - " << name << ", q_{max} = " << d.cli.qmax << " N m\"\n"
       << "set xlabel 'theta [deg] (90 = vertical rotor)'\nset ylabel '" << f.ylabel << "'\n"
       << "set grid\nset key top right\n"
       << (f.logy ? "set logscale y\n" : "") << "plot " << f.plots << "\n"

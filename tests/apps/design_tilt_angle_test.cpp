@@ -39,11 +39,11 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-/// Runs the CLI with `args` (already shell-quoted where needed).
-Run run(const std::string& args) {
+/// Runs the CLI with `args` (already shell-quoted where needed), `env` = "VAR=value ..." prefix.
+Run run_with_env(const std::string& env, const std::string& args) {
   static int counter = 0;
   const fs::path d = scratch("run" + std::to_string(counter++));
-  const std::string cmd = std::string("'") + FTMR_DESIGN_TILT_ANGLE_EXE + "' " + args + " > '" +
+  const std::string cmd = env + " '" + FTMR_DESIGN_TILT_ANGLE_EXE + "' " + args + " > '" +
                           (d / "out").string() + "' 2> '" + (d / "err").string() + "'";
   const int rc = std::system(cmd.c_str());
   Run r;
@@ -52,6 +52,7 @@ Run run(const std::string& args) {
   r.err = slurp(d / "err");
   return r;
 }
+Run run(const std::string& args) { return run_with_env("", args); }
 
 const std::string kHexa = std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/hexacopter_paper.toml'";
 
@@ -235,5 +236,77 @@ TEST_CASE("design-tilt-angle: bad input exits non-zero, names the flag, leaves n
     CHECK(r.err.find(c.must_contain) != std::string::npos);
     CHECK(r.out.empty());
     CHECK(no_files_left(dir));
+  }
+}
+
+TEST_CASE("design-tilt-angle: a quadrotor gets a labelled 'no angle works', not a crash", "[apps][design-tilt-angle]") {
+  // Nam et al. Table 1 quadrotor: after one failure 3 rotors remain, rank(B~) = 3 < 4 at every
+  // tilt (hand: 3 columns), and the 3 x 3 torque map has no kernel, so no angle is fault tolerant.
+  const Run r = run(std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/quadrotor_paper.toml' --json --step 2");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_FALSE(has_nonfinite_token(r.out));
+  const json j = json::parse(r.out);
+  CHECK(j["status"] == "no_angle_works");
+  CHECK(j["theta_design_deg"].is_null());
+  CHECK(j["theta_design_reason"].get<std::string>().find("rank") != std::string::npos);
+  CHECK(j["theta_min_thrust_deg"].is_null());
+  CHECK(j["theta_singular_deg"].is_null());  // the sweep edges are not singular angles
+  CHECK(j["theta_singular_source"].get<std::string>().find("not fault tolerant") != std::string::npos);
+  CHECK(j["fault_tolerant_vertical"] == false);
+  for (const json& s : j["curves"]["v_min_status"]) CHECK(s == "rank_deficient");
+  for (const json& s : j["curves"]["f_status"]) CHECK(s == "unbounded");
+  REQUIRE(j["per_rotor"].size() == 4);
+  for (const json& e : j["per_rotor"]) {
+    CHECK(e["fault_tolerant"] == false);
+    CHECK(e["kernel_margin"].is_null());
+  }
+}
+
+TEST_CASE("design-tilt-angle: realistic torque/thrust ratio says that no swept angle works", "[apps][design-tilt-angle]") {
+  // RotorS firefly preset: k_t/k_f = 0.016 m (paper-notes item 12). Over the default 60..120 deg
+  // the failure-case v_min exceeds m g everywhere; the least-bad angle lies at the range edge.
+  const Run r = run(std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/rotors_firefly.toml' --json --step 2");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const json j = json::parse(r.out);
+  CHECK(j["status"] == "no_angle_works");
+  CHECK(j["theta_design_deg"].is_null());
+  const std::string why = j["theta_design_reason"].get<std::string>();
+  CHECK(why.find("m g") != std::string::npos);
+  CHECK(why.find("edge of the swept range") != std::string::npos);
+  for (const json& v : j["curves"]["v_min"])
+    if (v.is_number()) CHECK(v.get<double>() > j["airframe"]["weight_N"].get<double>());
+}
+
+TEST_CASE("design-tilt-angle: plots have labelled axes with units; without gnuplot CSV only", "[apps][design-tilt-angle]") {
+  const std::string args = kHexa + " --theta-min 85 --theta-max 95 --step 1 --json";
+  // Progress goes to stderr, the JSON alone to stdout.
+  {
+    const fs::path dir = scratch("plots");
+    const Run r = run(args + " --out '" + dir.string() + "' --plot");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.err.find("sweeping") != std::string::npos);
+    CHECK(json::parse(r.out).is_object());
+    if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+      const std::string v = slurp(dir / "min_thrust.svg"), f = slurp(dir / "f_theta.svg"),
+                        l = slurp(dir / "thrust_loss.svg");
+      for (const std::string* s : {&v, &f, &l}) CHECK(s->find("theta [deg]") != std::string::npos);
+      CHECK(v.find("[N]") != std::string::npos);
+      CHECK(f.find("[command units]") != std::string::npos);
+      CHECK(l.find("thrust loss [%]") != std::string::npos);
+      CHECK(v.find("hexacopter_paper") != std::string::npos);  // '_' escaped, not a subscript
+    }
+  }
+  {  // PATH without gnuplot: a message on stderr, exit 0, curves.csv but no SVG.
+    const fs::path dir = scratch("noplot");
+    const Run r = run_with_env("PATH=/nonexistent", args + " --out '" + dir.string() + "' --plot");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.err.find("gnuplot not found") != std::string::npos);
+    CHECK(fs::exists(dir / "curves.csv"));
+    CHECK_FALSE(fs::exists(dir / "min_thrust.svg"));
+    CHECK(json::parse(r.out).is_object());
   }
 }
