@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "ftmr/analysis/attainable_set.hpp"
 #include "ftmr/analysis/fault_tolerance.hpp"
 #include "ftmr/analysis/min_thrust.hpp"
 #include "ftmr/analysis/tilt_sweep.hpp"
@@ -79,5 +81,18 @@ void BM_DefaultSweep(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_DefaultSweep)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// What design-tilt-angle computes for its default run: the sweep above plus the attainable
+// torque set at every swept angle (nominal + each failure).
+void BM_DesignTiltAngleDefault(benchmark::State& st) {
+  for (auto _ : st) {
+    const auto r = ftmr::analysis::tilt_sweep(preset(), ftmr::analysis::TiltSweepOptions{});
+    std::vector<double> thetas;
+    for (const auto& s : r.samples) thetas.push_back(s.theta);
+    auto a = ftmr::analysis::attainable_tilt_sweep(preset(), thetas, std::nullopt);
+    benchmark::DoNotOptimize(a);
+  }
+}
+BENCHMARK(BM_DesignTiltAngleDefault)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

@@ -1,5 +1,6 @@
 # ftmr_analysis: fault-tolerance analysis of any airframe (Giribet et al.).
-# CGAL (exact LP) is confined to fault_tolerance.cpp; NLopt to worst_case_torque.cpp.
+# CGAL is confined to fault_tolerance.cpp (exact LP) and attainable_set.cpp (hull); NLopt to
+# worst_case_torque.cpp. No public header includes either.
 add_library(ftmr_analysis
   fault_tolerance.cpp
   min_thrust.cpp

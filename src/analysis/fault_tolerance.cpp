@@ -1,4 +1,5 @@
-// The only translation unit of ftmr_analysis that includes CGAL (exact LP solver).
+// One of the two translation units of ftmr_analysis that include CGAL (exact LP solver); the
+// other is attainable_set.cpp (convex hull, LP cross-checks).
 #include "ftmr/analysis/fault_tolerance.hpp"
 
 #include <CGAL/Gmpzf.h>
