@@ -12,8 +12,6 @@ bool fail(std::string* why, const std::string& msg) {
   return false;
 }
 
-bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
-
 std::string got(double v, const char* what = "") {
   std::ostringstream s;
   s.precision(17);
@@ -30,7 +28,7 @@ bool is_valid(const Airframe& a, std::string* why) {
   if (!std::isfinite(b.drag_translational) || b.drag_translational < 0)
     return fail(why, "body.drag_translational: must be finite and >= 0" + got(b.drag_translational));
   if (!std::isfinite(b.drag_yaw) || b.drag_yaw < 0) return fail(why, "body.drag_yaw: must be finite and >= 0" + got(b.drag_yaw));
-  if (!finite(b.inertia)) return fail(why, "body.inertia: must be finite");
+  if (!b.inertia.allFinite()) return fail(why, "body.inertia: must be finite");
   if (!(b.inertia - b.inertia.transpose()).isZero(1e-12 * b.inertia.norm()))
     return fail(why, "body.inertia: must be symmetric");
   Eigen::SelfAdjointEigenSolver<Mat3> es(b.inertia);
