@@ -66,6 +66,8 @@ spin = "cw"
 [[rotors]]
 position = [0.0, -0.2, 0.0]
 spin = "ccw"
+moment_ratio = 0.05
+command_min = -1
 )";
 
 }  // namespace
@@ -87,8 +89,9 @@ TEST_CASE("every shipped preset loads and passes is_valid", "[airframe_io][prese
     CHECK(!a.source.empty());
     CHECK(!a.notes.empty());
   }
-  // 2 paper presets + 5 vehicles (crazyflie2x, px4_iris, rotors_hummingbird, rotors_firefly, mrs_f450).
-  CHECK(count >= 7);
+  // 2 paper presets + the X variant of Table 1 (quadrotor_paper_x) + 5 vehicles (crazyflie2x,
+  // px4_iris, rotors_hummingbird, rotors_firefly, mrs_f450).
+  CHECK(count >= 8);
 }
 
 TEST_CASE("quadrotor preset holds Nam et al. Table 1", "[airframe_io][presets]") {
@@ -105,6 +108,29 @@ TEST_CASE("quadrotor preset holds Nam et al. Table 1", "[airframe_io][presets]")
     CHECK(r.command_max == Approx(1.282 * 9.81).epsilon(1e-15));
     CHECK(std::abs(r.command_max - 12.58) < 0.005);  // rounds to the printed 12.58
     CHECK(r.position_B.norm() == Approx(0.1));        // l = 0.1
+  }
+}
+
+TEST_CASE("quadrotor_paper_x holds the same Table 1 parameters as the + preset", "[airframe_io][presets]") {
+  // Only the rotor positions may differ (file header); geometry: effectiveness_test.cpp.
+  const std::string dir = std::string(FTMR_DATA_DIR) + "/airframes/";
+  const Airframe x = load_airframe(dir + "quadrotor_paper_x.toml");
+  const Airframe p = load_airframe(dir + "quadrotor_paper.toml");
+  CHECK(x.body.mass == p.body.mass);
+  CHECK(x.body.gravity == p.body.gravity);
+  CHECK(x.body.inertia == p.body.inertia);
+  CHECK(x.body.drag_translational == p.body.drag_translational);
+  CHECK(x.body.drag_yaw == p.body.drag_yaw);
+  REQUIRE(x.num_rotors() == 4);
+  for (int i = 0; i < 4; ++i) {
+    const Rotor &rx = x.rotors[static_cast<size_t>(i)], &rp = p.rotors[static_cast<size_t>(i)];
+    CHECK(rx.axis_B == rp.axis_B);
+    CHECK(rx.spin == rp.spin);
+    CHECK(rx.thrust_coefficient == rp.thrust_coefficient);
+    CHECK(rx.moment_ratio == rp.moment_ratio);
+    CHECK(rx.command_min == rp.command_min);
+    CHECK(rx.command_max == rp.command_max);
+    CHECK(rx.position_B.norm() == Approx(0.1).epsilon(1e-15));  // l = 0.1 m (Table 1)
   }
 }
 
@@ -216,6 +242,36 @@ TEST_CASE("format details: 3x3 inertia, axis normalisation, overrides, integers"
   CHECK(a.rotors[1].command_max == 4.0);
   CHECK(a.rotors[1].moment_ratio == 0.02);
   CHECK(a.rotors[1].spin == Spin::kCCW);
+  // The other two rotor_default keys overridden in rotors[3] only; the rest keep the defaults.
+  CHECK(a.rotors[3].moment_ratio == 0.05);
+  CHECK(a.rotors[3].command_min == -1.0);
+  CHECK(a.rotors[3].command_max == 10.0);
+  CHECK(a.rotors[3].thrust_coefficient == 1.5);
+  for (int i = 0; i < 3; ++i) {
+    CHECK(a.rotors[static_cast<size_t>(i)].moment_ratio == 0.02);
+    CHECK(a.rotors[static_cast<size_t>(i)].command_min == 0.0);
+  }
+  CHECK(a.rotors[0].command_max == 10.0);
+}
+
+TEST_CASE("a per-rotor override is checked against the defaults it combines with", "[airframe_io][bad]") {
+  // command_min = 12 in rotors[2] with command_max = 10 from [rotor_default]: 12 >= 10 violates
+  // command_min < command_max; the message names the rotor key and the line of the override.
+  std::string text = kMinimal;
+  const std::string marker = "position = [-0.2, 0.0, 0.0]\nspin = \"cw\"\n";
+  const auto pos = text.find(marker);
+  REQUIRE(pos != std::string::npos);
+  text.insert(pos + marker.size(), "command_min = 12\n");
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos + marker.size()), '\n'));
+  try {
+    (void)parse_airframe(text, "override.toml");
+    FAIL("no exception");
+  } catch (const AirframeError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).rfind("override.toml:" + std::to_string(line) +
+                                          ": rotors[2].command_min: command_min < command_max required, got 12 >= 10",
+                                      0) == 0);
+  }
 }
 
 TEST_CASE("parse_airframe names the source and rejects a non-table rotor", "[airframe_io][bad]") {

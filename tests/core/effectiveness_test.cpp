@@ -2,6 +2,7 @@
 // papers' equations. Row order of ftmr: [tau_x, tau_y, tau_z, f_x, f_y, f_z].
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <cmath>
 #include <random>
@@ -178,6 +179,29 @@ TEST_CASE("quad-X written out by hand", "[effectiveness]") {
       0, 0, 0, 0,
       k, k, k, k;
   CHECK(max_abs_diff(effectiveness(a), expected) < 1e-15);
+}
+
+TEST_CASE("quadrotor_paper_x preset: quad-X by hand and the 45 deg rotation of eq. (4)", "[effectiveness][paper]") {
+  const WrenchMap X = effectiveness(preset("quadrotor_paper_x.toml"));
+  const WrenchMap P = effectiveness(preset("quadrotor_paper.toml"));
+  REQUIRE(X.cols() == 4);
+  // Hand derivation: rotor i at (x_i, y_i, 0) = l (cos a_i, sin a_i, 0), a_i = 45, 135, 225, 315 deg,
+  // vertical, k = 1 N/N: tau = p_i x e_z + s_i b e_z = (y_i, -x_i, s_i b), f = e_z; c = l / sqrt 2.
+  // Spins R1, R3 cw (+b), R2, R4 ccw (-b), as the yaw row of eq. (4). Table 1: l = 0.1, b = 6.6e-3.
+  const double c = 0.1 / std::sqrt(2.0), b = 6.6e-3;
+  Eigen::Matrix<double, 6, 4> expected;
+  expected << c, c, -c, -c,  // tau_x = y
+      -c, c, c, -c,          // tau_y = -x
+      b, -b, b, -b,          // tau_z = s b
+      0, 0, 0, 0,            //
+      0, 0, 0, 0,            //
+      1, 1, 1, 1;            // f_z
+  CHECK(max_abs_diff(X, expected) < 1e-15);
+  // Independent relation: every position is Rz(45 deg) of the "+" preset's, and p x e_z rotates
+  // with p about z, so tau_X = Rz(45 deg) tau_+ column by column, forces equal.
+  const Mat3 Rz = Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()).toRotationMatrix();
+  CHECK(max_abs_diff(X.topRows<3>(), Rz * P.topRows<3>()) < 1e-15);
+  CHECK(max_abs_diff(X.bottomRows<3>(), P.bottomRows<3>()) < 1e-15);
 }
 
 TEST_CASE("perturbed geometry: continuous change and reported rank", "[effectiveness][report]") {
