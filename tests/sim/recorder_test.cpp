@@ -36,6 +36,15 @@ TEST_CASE("Recorder: CSV header names and units", "[sim][recorder]") {
   CHECK(h[13] == "cmd_0");
   CHECK(h[17] == "applied_0");
   CHECK(h.back() == "excess");
+  // With a command unit (recorder.hpp): every command column carries it, the state columns do not.
+  const auto hn = split(Recorder::csv_header(4, "N"));
+  REQUIRE(hn.size() == h.size());
+  for (std::size_t k = 0; k < 13; ++k) CHECK(hn[k] == h[k]);
+  CHECK(hn[13] == "cmd_0_N");
+  CHECK(hn[16] == "cmd_3_N");
+  CHECK(hn[17] == "applied_0_N");
+  CHECK(hn[20] == "applied_3_N");
+  CHECK(hn.back() == "excess_N");
 }
 
 TEST_CASE("Recorder: records without allocating within capacity, CSV round trip", "[sim][recorder]") {
@@ -46,7 +55,7 @@ TEST_CASE("Recorder: records without allocating within capacity, CSV round trip"
   sim.reset(x0);
   sim.inject_failure(rotor_bit(3), 0.05);
   const int n_steps = 100;
-  Recorder rec(4, n_steps);
+  Recorder rec(4, n_steps, "N");  // commands are thrusts in N (factory: thrust_coefficient 1)
   RotorVec u(4);
   u << 4.0, 2.0, 4.0, 13.0;  // rotor 3 over F-bar = m g before the failure -> excess > 0
   const long allocs = test::allocation_count();
@@ -71,7 +80,8 @@ TEST_CASE("Recorder: records without allocating within capacity, CSV round trip"
   std::ifstream in(path);
   std::string line;
   REQUIRE(std::getline(in, line));
-  CHECK(line == Recorder::csv_header(4));
+  CHECK(line == Recorder::csv_header(4, "N"));
+  CHECK(line.find(",cmd_0_N,") != std::string::npos);
   std::size_t rows = 0;
   while (std::getline(in, line)) {
     const auto cells = split(line);
@@ -92,6 +102,9 @@ TEST_CASE("Recorder: records without allocating within capacity, CSV round trip"
 TEST_CASE("Recorder: errors", "[sim][recorder]") {
   CHECK_THROWS_AS(Recorder(0), std::invalid_argument);
   CHECK_THROWS_AS(Recorder(kMaxRotors + 1), std::invalid_argument);
+  CHECK_THROWS_WITH(Recorder(4, 0, "N,m"), Catch::Contains("command_unit"));  // would split a CSV cell
+  CHECK_THROWS_WITH(Recorder(4, 0, "N m"), Catch::Contains("command_unit"));
+  CHECK(Recorder(4, 0, "%").command_unit() == "%");
   Recorder rec(4);
   CHECK_THROWS_AS(rec.record(0.0, State::Zero(), RotorVec::Zero(3), RotorVec::Zero(4), 0.0), std::invalid_argument);
   Simulator hexa(test::paper_hexacopter());

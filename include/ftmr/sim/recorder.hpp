@@ -3,10 +3,11 @@
 //
 // One row per record() call after a step: the time t and state x(t) at the END of the step, and
 // the commanded / applied rotor values and saturation excess of the step that ended at t
-// (held over [t - dt, t]). CSV columns (header row, units in the names; command columns are in
-// the airframe's command units, e.g. N for the quadrotor preset, % PWM for the hexacopter):
+// (held over [t - dt, t]). CSV columns (header row, units in the names):
 //   t_s, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps, phi_rad, theta_rad, psi_rad,
-//   p_radps, q_radps, r_radps, cmd_0..cmd_{n-1}, applied_0..applied_{n-1}, excess
+//   p_radps, q_radps, r_radps, cmd_0<U>..cmd_{n-1}<U>, applied_0<U>..applied_{n-1}<U>, excess<U>
+// Command columns are in the airframe's command units (N for the quadrotor preset, % PWM for the
+// hexacopter); <U> is "_" + command_unit (e.g. cmd_0_N) when a unit is given, else empty.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -28,9 +29,11 @@ struct Sample {
 
 class Recorder {
  public:
-  /// Records num_rotors-wide samples; reserves `capacity` samples up front. Throws
-  /// std::invalid_argument unless 1 <= num_rotors <= kMaxRotors.
-  explicit Recorder(int num_rotors, std::size_t capacity = 0);
+  /// Records num_rotors-wide samples; reserves `capacity` samples up front. `command_unit` names
+  /// the airframe's command unit in the CSV header (e.g. "N", "pct"; empty = not stated). Throws
+  /// std::invalid_argument unless 1 <= num_rotors <= kMaxRotors and command_unit holds only
+  /// letters, digits, '_', '%' or '/'.
+  explicit Recorder(int num_rotors, std::size_t capacity = 0, std::string command_unit = "");
 
   /// Reserve room for `capacity` samples (record() does not allocate while size() < capacity).
   void reserve(std::size_t capacity) { samples_.reserve(capacity); }
@@ -42,6 +45,7 @@ class Recorder {
   void clear() noexcept { samples_.clear(); }
 
   int num_rotors() const noexcept { return num_rotors_; }
+  const std::string& command_unit() const noexcept { return command_unit_; }
   std::size_t size() const noexcept { return samples_.size(); }
   std::size_t capacity() const noexcept { return samples_.capacity(); }
   const std::vector<Sample>& samples() const noexcept { return samples_; }
@@ -51,14 +55,15 @@ class Recorder {
   /// Largest recorded excess (command units), 0 if empty.
   double max_excess() const noexcept;
 
-  /// CSV header line (no newline) for n rotors.
-  static std::string csv_header(int num_rotors);
+  /// CSV header line (no newline) for n rotors and a command unit (see file comment).
+  static std::string csv_header(int num_rotors, const std::string& command_unit = "");
   /// Writes header + one row per sample (17 significant digits) to `path` + ".tmp", then
   /// renames it to `path`. Throws std::runtime_error naming the path if it cannot be written.
   void write_csv(const std::string& path) const;
 
  private:
   int num_rotors_;
+  std::string command_unit_;
   std::vector<Sample> samples_;
 };
 
