@@ -1,6 +1,6 @@
 // Simulator core timings: derivative (eq. (3) generalised), one RK4 step, one Simulator step
-// (clip + failure mask + allocation product + RK4) for the quadrotor and hexacopter presets,
-// and a 10 s run at 1 ms. Figures are machine-specific.
+// (clip + failure mask + allocation product + RK4) for the quadrotor and hexacopter presets with
+// one rotor failed, and a 10 s run at 1 ms on a bounded trajectory. Figures are machine-specific.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -24,11 +24,17 @@ State moving_state() {
   return x;
 }
 
-/// Hover command m g / sum(k_i) per rotor (every rotor vertical in both presets).
-RotorVec hover_command(const Airframe& a) {
-  double k = 0;
-  for (const Rotor& r : a.rotors) k += r.thrust_coefficient;
-  return RotorVec::Constant(a.num_rotors(), a.weight() / k);
+/// Command that keeps the vehicle on a bounded trajectory with rotor 0 failed: rotor 0 and the
+/// opposite rotor n/2 at 0, the other n - 2 at m g / ((n - 2) k) (every rotor vertical, equal k in
+/// both presets). Quadrotor "+": F2 = F4 = m g/2 gives zero roll/pitch torque and u_r = -b m g,
+/// a level spin-up to r = -b m g/k_r (eq. (3)); hexagon: rotors 2, 3, 5, 6 (spins ccw, cw, cw, ccw)
+/// give zero torque, a hover at 51.4 % (Giribet et al. Sec. III-A kernel).
+RotorVec one_failure_command(const Airframe& a) {
+  const int n = a.num_rotors();
+  RotorVec u = RotorVec::Constant(n, a.weight() / ((n - 2) * a.rotors[0].thrust_coefficient));
+  u(0) = 0.0;
+  u(n / 2) = 0.0;
+  return u;
 }
 
 void BM_Derivative(benchmark::State& st) {
@@ -61,27 +67,35 @@ void BM_SimulatorStep(benchmark::State& st) {
   Simulator sim(a);
   sim.reset(moving_state());
   sim.inject_failure(rotor_bit(0), 0.0);
-  const RotorVec u = hover_command(a);
+  const RotorVec u = one_failure_command(a);
   for (auto _ : st) {
-    benchmark::DoNotOptimize(sim.step(u));
+    if (!sim.step(u)) {
+      st.SkipWithError("Simulator::step refused a step");
+      break;
+    }
     benchmark::DoNotOptimize(sim.state());
-    if (sim.time() > 1.0) sim.reset(moving_state());  // stay on a bounded trajectory
+    if (sim.time() > 1.0) sim.reset(moving_state());  // stay near the same operating point
   }
 }
 BENCHMARK(BM_SimulatorStep)->Arg(4)->Arg(6);
 
-/// 10 s at dt = 1 ms (10 000 steps), hover command, one rotor failed at 1 s.
+/// 10 s at dt = 1 ms (10 000 steps) from rest, rotor 0 failed at t = 0, one_failure_command().
 void BM_Run10s(benchmark::State& st) {
   const Airframe a = preset(static_cast<int>(st.range(0)));
   Simulator sim(a);
-  sim.inject_failure(rotor_bit(0), 1.0);
-  const RotorVec u = hover_command(a);
+  sim.inject_failure(rotor_bit(0), 0.0);
+  const RotorVec u = one_failure_command(a);
   for (auto _ : st) {
     State x0 = State::Zero();
     x0(kZ) = 3;
     sim.reset(x0);
-    for (int k = 0; k < 10000; ++k) benchmark::DoNotOptimize(sim.step(u));
+    int accepted = 0;
+    for (int k = 0; k < 10000; ++k) accepted += sim.step(u) ? 1 : 0;
     benchmark::DoNotOptimize(sim.state());
+    if (accepted != 10000) {
+      st.SkipWithError("Simulator::step refused a step");
+      break;
+    }
   }
   st.counters["steps/s"] = benchmark::Counter(10000.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
