@@ -82,10 +82,14 @@ void write_atomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing");
+    if (!out) throw std::runtime_error(tmp + ": cannot open for writing (target " + path + ")");
     out << text;
     out.flush();
-    if (!out) throw std::runtime_error(tmp + ": write failed");
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());  // never leave a partial file behind
+      throw std::runtime_error(tmp + ": write failed (target " + path + ")");
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
