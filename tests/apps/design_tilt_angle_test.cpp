@@ -279,7 +279,7 @@ TEST_CASE("design-tilt-angle: realistic torque/thrust ratio says that no swept a
     if (v.is_number()) CHECK(v.get<double>() > j["airframe"]["weight_N"].get<double>());
 }
 
-TEST_CASE("design-tilt-angle: plots have labelled axes with units; without gnuplot CSV only", "[apps][design-tilt-angle]") {
+TEST_CASE("design-tilt-angle: plots have labelled axes with units, without gnuplot CSV only", "[apps][design-tilt-angle]") {
   const std::string args = kHexa + " --theta-min 85 --theta-max 95 --step 1 --json";
   // Progress goes to stderr, the JSON alone to stdout.
   {
