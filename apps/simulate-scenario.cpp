@@ -397,7 +397,8 @@ int run(const Cli& c) {
                      {"heading_tolerance_deg", o.planner_base.heading_tolerance / kDeg},
                      {"obstacles", o.obstacles.size()}, {"obstacle_inflation_m", o.obstacle_inflation}};
     text << "Scenario " << c.scenario << " (goal (" << o.waypoints.back().x << ", " << o.waypoints.back().y
-         << "), safe zone " << o.safe_zone_radius << " m)   [paper Table 3 scenario II RMSE]\n";
+         << "), safe zone " << o.safe_zone_radius << " m)   "
+         << (three ? "[paper Table 4: planner 0 % collisions]\n" : "[paper Table 3 scenario II RMSE]\n");
     auto side_json = [&](const WaypointSide& s) {
       json sj = figures_json(s.figures);
       json reasons;
@@ -436,7 +437,9 @@ int run(const Cli& c) {
                       s.final_distance_m, s.figures.rmse_attitude_rad / kDeg,
                       three ? "-" : csv_num(paper).c_str(), s.figures.sat_excess_max_N, s.figures.sat_time_s,
                       s.figures.crash_time_s ? (", crashed at " + csv_num(*s.figures.crash_time_s) + " s").c_str() : "",
-                      s.collided ? (", collided at " + csv_num(*s.collision_time_s) + " s").c_str() : "");
+                      !three ? ""
+                      : s.collided ? (", collided at " + csv_num(*s.collision_time_s) + " s").c_str()
+                                   : (", no collision, min clearance " + csv_num(s.min_clearance_m) + " m").c_str());
         text << buf;
       };
       line("planner", wc.planner, t ? t->scen2_planner : 0);
