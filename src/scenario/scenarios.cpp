@@ -485,14 +485,9 @@ WaypointScenarioOptions scenario3_options(double inflation) {
   o.obstacles = {{0, 35, 8, 5},   {10, 10, 7, 6}, {10, 0, 4, 8},  {19, 14, 7, 6}, {8, 17, 9, 7},
                  {10, 36, 7, 9},  {19, 30, 8, 5}, {20, 22, 12, 4}, {38, 20, 5, 6}, {36, 30, 5, 6}};
   o.obstacle_inflation = inflation;
-  // Heading: the PSMP dip is centred half an orbit after t_p, so a yaw error delta accepted at
-  // t_p (PlannerOptions::heading_tolerance, default 0.35 rad) rotates the mean thrust direction,
-  // hence the mean velocity (F.7), by delta; re-designing every orbit keeps accepting the same
-  // delta, so the route is flown with a bias of up to 20 deg. This route keeps only 1.6-2 m
-  // from the obstacles (waypoints (29.88, 27.92), (34, 36) vs obstacles 7 and 9), and a leg of
-  // L = 14 m drifts L sin(delta) laterally: 4.8 m at 20 deg. Tolerance 0: every leg waits for
-  // the exact yaw (at most one PE orbit, 2 pi / psi_dot_PE ~ 1 s at phi_PE = 40 deg).
-  o.planner_base.heading_tolerance = 0.0;
+  // Heading tolerance stays at the planner default 0 (exact eq. (34)): this route keeps only
+  // 1.6-2 m from obstacles 7 and 9, and an accepted yaw error delta makes a leg of L = 14 m drift
+  // L sin(delta) sideways (4.8 m at 20 deg); see PlannerOptions::heading_tolerance.
   o.duration = 200.0;
   o.dt = 5e-3;  // code: 5 ms
   return o;

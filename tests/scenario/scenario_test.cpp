@@ -269,11 +269,12 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
     WARN("scenario III " << to_string(c.law) << " + planner: arrival " << *p.arrival_time_s
                          << " s, min clearance " << p.min_clearance_m << " m");
   }
-  // The bookkeeping can report a collision: the planner's default heading tolerance (0.35 rad)
-  // flies the route with a direction bias and touches an obstacle (PD: obstacle 9 at ~73 s).
+  // The bookkeeping can report a collision: a heading tolerance of 0.35 rad (the planner's
+  // earlier default) flies the route with a direction bias and touches an obstacle (PD:
+  // obstacle 9 at ~73 s).
   WaypointScenarioOptions biased = o;
   biased.controllers = {VirtualControl::kPD};
-  biased.planner_base.heading_tolerance = PlannerOptions{}.heading_tolerance;
+  biased.planner_base.heading_tolerance = 0.35;
   const WaypointReport rb = run_waypoint_scenario(paper_airframe(), biased);
   CHECK(rb.controllers[0].planner.collided);
 }

@@ -58,8 +58,11 @@ struct PlannerOptions {
   /// so the coast after the stop (speed * m / k_t) does not overshoot the goal.
   double psmp_leg_time = 0.0;
   /// rad, if the yaw at a PSMP period end is within this of the desired psi(t_p) the next leg
-  /// starts at once instead of waiting up to one PE orbit for exact alignment.
-  double heading_tolerance = 0.35;
+  /// starts at once instead of waiting up to one PE orbit for exact alignment (eq. (34)).
+  /// An accepted yaw error delta turns the mean velocity by delta (the PSMP dip is centred half
+  /// an orbit after t_p) and is accepted again at every re-design, so the route is flown with a
+  /// bias: default 0 (exact eq. (34)); scenario III collides with 0.35 rad.
+  double heading_tolerance = 0.0;
 
   void validate() const;
 };
