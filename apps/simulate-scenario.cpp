@@ -180,6 +180,10 @@ int run(const Cli& c) {
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("--airframe: ") + e.what());
   }
+  // CSV command columns are in N when the commands are rotor thrusts (thrust_coefficient 1).
+  bool thrust_commands = true;
+  for (const Rotor& r : airframe.rotors) thrust_commands = thrust_commands && r.thrust_coefficient == 1.0;
+  const std::string cmd_unit = thrust_commands ? "N" : "";
 
   json j;
   j["scenario"] = c.scenario;
@@ -380,7 +384,7 @@ int run(const Cli& c) {
     auto recorder_for = [&](VirtualControl law, bool planner) -> Recorder* {
       if (out.empty()) return nullptr;
       const std::string key = std::string(to_string(law)) + (planner ? "_planner" : "_standalone");
-      auto rec = std::make_unique<Recorder>(4, static_cast<size_t>(o.duration / o.dt) + 2);
+      auto rec = std::make_unique<Recorder>(4, static_cast<size_t>(o.duration / o.dt) + 2, cmd_unit);
       Recorder* p = rec.get();
       recs[key] = std::move(rec);
       return p;
@@ -447,7 +451,7 @@ int run(const Cli& c) {
     }
     for (const auto& kv : recs) {
       // Keep every k-th step (and the last one) of the time series.
-      Recorder thin(4, kv.second->size() / static_cast<size_t>(c.record_every) + 2);
+      Recorder thin(4, kv.second->size() / static_cast<size_t>(c.record_every) + 2, cmd_unit);
       const std::vector<Sample>& s = kv.second->samples();
       for (size_t i = 0; i < s.size(); ++i)
         if (i % static_cast<size_t>(c.record_every) == 0 || i + 1 == s.size())

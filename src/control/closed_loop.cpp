@@ -130,7 +130,7 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
     for (int i = 0; i < sim.num_rotors(); ++i) command[i] = out.thrust_airframe[i] * k_inv[i];
     if (!sim.step(command)) {
       rep.status = ClosedLoopStatus::kSimulatorRejected;
-      rep.message += "simulator rejected the command at t = " + std::to_string(t) + " s";
+      rep.message += "simulator refused the step (non-finite command or state) at t = " + std::to_string(t) + " s";
       stopped = true;
       break;
     }
