@@ -1,0 +1,3 @@
+ftmr_add_test(NAME test_pathplan
+  SOURCES rrt_star_test.cpp
+  LIBS ftmr::pathplan)
