@@ -5,7 +5,8 @@
 //   I-2  initial-condition grid phi0, theta0 in [-40, 40] deg: maximum attitude error,
 //        saturation excess/time, crashes (Figs. 14-19), compared with the authors' data;
 //   II   waypoint flight to (25, -10) with a 2 m safe zone: arrival time, final distance;
-//   III  the authors' waypoint route through the obstacle field: collisions, arrival.
+//   III  the waypoint route through the obstacle field (the authors' precomputed list, or
+//        planned here with OMPL RRT*: --waypoints rrtstar): collisions, arrival.
 // Summary on stdout (JSON with --json, never NaN: null + reason), progress on stderr,
 // per-run / per-cell CSV and time series into --out (written to a temp name, then renamed).
 #include <cmath>
@@ -143,6 +144,10 @@ struct Cli {
   double asmp_horizon = -1;  // < 0: scenario default
   int record_every = 10;     // II, III time series: keep every k-th step
   double heading_tol_deg = -1;  // < 0: scenario default (II: planner default 20 deg; III: 0)
+  std::string waypoints = "authors";  // III: authors | rrtstar
+  std::uint32_t rrt_seed = 1;
+  double rrt_inflation = kScenario3PlanningInflation;
+  int rrt_iterations = 3000;
 };
 
 std::vector<VirtualControl> laws_of(const std::string& s) {
@@ -380,6 +385,41 @@ int run(const Cli& c) {
       throw std::invalid_argument("--heading-tol: expected < 180 (deg; < 0 = scenario default), got " +
                                   std::to_string(c.heading_tol_deg));
     if (c.heading_tol_deg >= 0) o.planner_base.heading_tolerance = c.heading_tol_deg * kDeg;
+    if (c.waypoints != "authors" && c.waypoints != "rrtstar")
+      throw std::invalid_argument("--waypoints: expected authors or rrtstar, got '" + c.waypoints + "'");
+    if (!three && c.waypoints != "authors")
+      throw std::invalid_argument("--waypoints: expected authors for scenario II (rrtstar plans scenario III only)");
+    const Waypoint start{o.x0(kX), o.x0(kY)};
+    json route;
+    route["source"] = c.waypoints;
+    if (three && c.waypoints == "rrtstar") {
+      RrtStarOptions rp = scenario3_rrt_problem(c.rrt_seed, c.rrt_inflation);
+      rp.max_iterations = c.rrt_iterations;
+      if (!(std::isfinite(c.rrt_inflation) && c.rrt_inflation >= 0))
+        throw std::invalid_argument("--rrt-inflation: expected finite and >= 0 (m), got " + std::to_string(c.rrt_inflation));
+      if (c.rrt_iterations < 1)
+        throw std::invalid_argument("--rrt-iterations: expected >= 1, got " + std::to_string(c.rrt_iterations));
+      if (c.rrt_seed < 1) throw std::invalid_argument("--rrt-seed: expected >= 1, got 0");
+      std::cerr << "scenario III: RRT* (seed " << c.rrt_seed << ", inflation " << c.rrt_inflation << " m, "
+                << c.rrt_iterations << " iterations) ...\n";
+      const PathReport pr = plan_rrt_star(rp);
+      route["rrt_status"] = to_string(pr.status);
+      route["rrt_message"] = pr.message;
+      route["rrt_seed"] = c.rrt_seed;
+      route["rrt_planning_inflation_m"] = c.rrt_inflation;
+      route["rrt_iterations"] = pr.iterations;
+      route["rrt_planning_time_ms"] = num(pr.planning_time_ms);
+      route["rrt_raw_waypoints"] = pr.raw_waypoints;
+      route["rrt_raw_length_m"] = num(pr.raw_length_m);
+      if (pr.status != PathStatus::kSolved)
+        throw std::invalid_argument("--waypoints rrtstar: RRT* did not solve scenario III: " + pr.message);
+      o.waypoints = waypoints_from_path(pr);
+      if (o.waypoints.size() > static_cast<size_t>(kMaxWaypoints))
+        throw std::invalid_argument("--waypoints rrtstar: " + std::to_string(o.waypoints.size()) +
+                                    " waypoints, expected <= " + std::to_string(kMaxWaypoints));
+    }
+    route["length_m"] = num(route_length(start, o.waypoints));
+    if (three) route["min_clearance_m"] = num(route_min_clearance(start, o.waypoints, o.obstacles));
     std::map<std::string, std::unique_ptr<Recorder>> recs;
     auto recorder_for = [&](VirtualControl law, bool planner) -> Recorder* {
       if (out.empty()) return nullptr;
@@ -400,9 +440,18 @@ int run(const Cli& c) {
                      {"phi_pe_deg", o.phi_pe / kDeg}, {"asmp_horizon_s", o.asmp_horizon},
                      {"heading_tolerance_deg", o.planner_base.heading_tolerance / kDeg},
                      {"obstacles", o.obstacles.size()}, {"obstacle_inflation_m", o.obstacle_inflation}};
+    j["route"] = route;
     text << "Scenario " << c.scenario << " (goal (" << o.waypoints.back().x << ", " << o.waypoints.back().y
          << "), safe zone " << o.safe_zone_radius << " m)   "
          << (three ? "[paper Table 4: planner 0 % collisions]\n" : "[paper Table 3 scenario II RMSE]\n");
+    text << "  route: " << c.waypoints << ", " << o.waypoints.size() << " waypoints, " << csv_num(route_length(start, o.waypoints))
+         << " m";
+    if (three) text << ", route clearance " << csv_num(route_min_clearance(start, o.waypoints, o.obstacles)) << " m";
+    if (route.contains("rrt_planning_time_ms"))
+      text << ", RRT* " << route["rrt_iterations"].get<long>() << " iterations in "
+           << csv_num(route["rrt_planning_time_ms"].get<double>()) << " ms (seed " << c.rrt_seed << ", planning inflation "
+           << c.rrt_inflation << " m)";
+    text << "\n";
     auto side_json = [&](const WaypointSide& s) {
       json sj = figures_json(s.figures);
       json reasons;
@@ -504,6 +553,17 @@ int main(int argc, char** argv) {
   app.add_option("--heading-tol", c.heading_tol_deg,
                  "II, III: PSMP heading tolerance (deg) at a leg start (PlannerOptions::heading_tolerance); "
                  "< 0 = scenario default (II: planner default 20 deg, III: 0)")
+      ->capture_default_str();
+  app.add_option("--waypoints", c.waypoints,
+                 "III: authors (the authors' precomputed RRT* list) | rrtstar (plan with OMPL RRT* here)")
+      ->capture_default_str();
+  app.add_option("--rrt-seed", c.rrt_seed, "III --waypoints rrtstar: seed of every RRT* random draw (>= 1)")
+      ->capture_default_str();
+  app.add_option("--rrt-inflation", c.rrt_inflation,
+                 "III --waypoints rrtstar: planning inflation around every obstacle (m; vehicle 0.2 + PE orbit "
+                 "0.34 + measured tracking deviation 1.33, see kScenario3PlanningInflation)")
+      ->capture_default_str();
+  app.add_option("--rrt-iterations", c.rrt_iterations, "III --waypoints rrtstar: RRT* iterations (the termination rule)")
       ->capture_default_str();
   app.add_option("--record-every", c.record_every, "II, III: write every k-th step of the time series to --out")
       ->capture_default_str();

@@ -493,4 +493,92 @@ WaypointScenarioOptions scenario3_options(double inflation) {
   return o;
 }
 
+RrtStarOptions scenario3_rrt_problem(std::uint32_t seed, double planning_inflation) {
+  const WaypointScenarioOptions s3 = scenario3_options();
+  RrtStarOptions o;
+  o.x_min = -5;
+  o.x_max = 50;
+  o.y_min = -5;
+  o.y_max = 50;
+  for (const Obstacle& b : s3.obstacles) o.obstacles.push_back({b.x_min, b.y_min, b.width, b.height});
+  o.inflation = planning_inflation;
+  o.start = {s3.x0(kX), s3.x0(kY)};
+  o.goal = {s3.waypoints.back().x, s3.waypoints.back().y};
+  o.goal_tolerance = 0.5;
+  o.range = 5.0;
+  o.max_iterations = 3000;
+  o.seed = seed;
+  o.simplify = true;
+  return o;
+}
+
+std::vector<Waypoint> waypoints_from_path(const PathReport& path) {
+  std::vector<Waypoint> w;
+  if (path.status != PathStatus::kSolved) return w;
+  for (size_t i = 1; i < path.waypoints.size(); ++i) w.push_back({path.waypoints[i].x, path.waypoints[i].y});
+  return w;
+}
+
+namespace {
+/// Euclidean distance from (px, py) to the closed rectangle r.
+double point_rect_distance(double px, double py, const Obstacle& r) noexcept {
+  const double dx = std::fmax(std::fmax(r.x_min - px, 0.0), px - r.x_min - r.width);
+  const double dy = std::fmax(std::fmax(r.y_min - py, 0.0), py - r.y_min - r.height);
+  return std::hypot(dx, dy);
+}
+/// Euclidean distance from (px, py) to the segment a-b.
+double point_segment_distance(double px, double py, const Waypoint& a, const Waypoint& b) noexcept {
+  const double ux = b.x - a.x, uy = b.y - a.y, L2 = ux * ux + uy * uy;
+  double t = L2 > 0 ? ((px - a.x) * ux + (py - a.y) * uy) / L2 : 0.0;
+  t = std::fmin(1.0, std::fmax(0.0, t));
+  return std::hypot(a.x + t * ux - px, a.y + t * uy - py);
+}
+/// Segment a-b meets the closed rectangle r (slab clipping of t in [0, 1]).
+bool segment_meets_rect(const Waypoint& a, const Waypoint& b, const Obstacle& r) noexcept {
+  double t0 = 0, t1 = 1;
+  const double p[2] = {a.x, a.y}, d[2] = {b.x - a.x, b.y - a.y};
+  const double lo[2] = {r.x_min, r.y_min}, hi[2] = {r.x_min + r.width, r.y_min + r.height};
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0) {
+      if (p[k] < lo[k] || p[k] > hi[k]) return false;
+      continue;
+    }
+    double ta = (lo[k] - p[k]) / d[k], tb = (hi[k] - p[k]) / d[k];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::fmax(t0, ta);
+    t1 = std::fmin(t1, tb);
+  }
+  return t0 <= t1;
+}
+}  // namespace
+
+double route_min_clearance(const Waypoint& start, const std::vector<Waypoint>& waypoints,
+                           const std::vector<Obstacle>& obstacles) noexcept {
+  // A segment and a convex polygon that do not meet are closest at an endpoint of the segment
+  // or at a vertex of the polygon: min over those candidates.
+  double best = std::numeric_limits<double>::infinity();
+  Waypoint a = start;
+  for (const Waypoint& b : waypoints) {
+    for (const Obstacle& r : obstacles) {
+      if (segment_meets_rect(a, b, r)) return 0.0;
+      best = std::fmin(best, std::fmin(point_rect_distance(a.x, a.y, r), point_rect_distance(b.x, b.y, r)));
+      const double xs[2] = {r.x_min, r.x_min + r.width}, ys[2] = {r.y_min, r.y_min + r.height};
+      for (double x : xs)
+        for (double y : ys) best = std::fmin(best, point_segment_distance(x, y, a, b));
+    }
+    a = b;
+  }
+  return best;
+}
+
+double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoints) noexcept {
+  double L = 0;
+  Waypoint a = start;
+  for (const Waypoint& b : waypoints) {
+    L += std::hypot(b.x - a.x, b.y - a.y);
+    a = b;
+  }
+  return L;
+}
+
 }  // namespace ftmr

@@ -281,6 +281,57 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
 
 // ------------------------------------------------------------------------- scenario I-2
 
+TEST_CASE("route_min_clearance / route_length: hand cases", "[scenario][III]") {
+  // Hand geometry: the leg (0, 0) -> (10, 0) passes 2 m below the square [4, 6] x [2, 4];
+  // the leg (10, 0) -> (10, 5) ends 4 m right of it (x = 10 vs x_max = 6); a leg through it is 0.
+  const std::vector<Obstacle> sq{{4, 2, 2, 2}};
+  CHECK(route_min_clearance({0, 0}, {{10, 0}}, sq) == Approx(2.0).margin(1e-12));
+  CHECK(route_min_clearance({10, 0}, {{10, 5}}, sq) == Approx(4.0).margin(1e-12));
+  CHECK(route_min_clearance({0, 0}, {{10, 0}, {10, 5}}, sq) == Approx(2.0).margin(1e-12));
+  CHECK(route_min_clearance({0, 3}, {{10, 3}}, sq) == 0.0);
+  // Corner: the leg (0, 10) -> (10, 0) (x + y = 10) vs the corner (6, 4) on it -> 0; shifted to
+  // x + y = 12 the distance is |6 + 4 - 12| / sqrt(2) = sqrt(2).
+  CHECK(route_min_clearance({0, 12}, {{12, 0}}, sq) == Approx(std::sqrt(2.0)).epsilon(1e-12));
+  CHECK(route_length({0, 0}, {{3, 4}, {3, 10}}) == Approx(11.0).epsilon(1e-15));  // 5 + 6
+}
+
+TEST_CASE("Scenario III with RRT* waypoints (seed 1, planning inflation 2 m): PD reaches the safe zone",
+          "[scenario][III][rrtstar]") {
+  // The paper's Scenario III plans the waypoints with RRT*; here OMPL RRT* (pathplan) on the
+  // obstacles of reference-implementation.md grown by kScenario3PlanningInflation (derivation in
+  // scenarios.hpp), then the closed loop as with the authors' waypoints. Checked: the planned
+  // route keeps the planning inflation from every raw obstacle (exact Euclidean clearance of the
+  // polyline >= L_inf clearance >= inflation, rrt_star.hpp guarantee), a moderate waypoint count,
+  // and for PD: arrival in the safe zone, no crash, no collision with the 0.2 m vehicle
+  // inflation (paper Table 4: 0 % collisions).
+  const PathReport path = plan_rrt_star(scenario3_rrt_problem(1));
+  INFO(path.message);
+  REQUIRE(path.status == PathStatus::kSolved);
+  WaypointScenarioOptions o = scenario3_options(0.2);
+  o.waypoints = waypoints_from_path(path);
+  REQUIRE(o.waypoints.size() >= 2);
+  CHECK(o.waypoints.size() <= 12);
+  CHECK(o.waypoints.back().x == 40.0);  // the exact goal (reference-implementation.md)
+  CHECK(o.waypoints.back().y == 44.0);
+  const Waypoint start{o.x0(kX), o.x0(kY)};
+  CHECK(route_min_clearance(start, o.waypoints, o.obstacles) >= kScenario3PlanningInflation - 1e-9);
+  CHECK(route_length(start, o.waypoints) == Approx(path.length_m).epsilon(1e-12));
+  o.controllers = {VirtualControl::kPD};
+  o.run_standalone = false;
+  o.stop_after_arrival = 2.0;
+  const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
+  const WaypointSide& p = r.controllers.at(0).planner;
+  INFO("collided " << p.collided << " (obstacle " << p.collision_obstacle << "), min clearance " << p.min_clearance_m);
+  CHECK_FALSE(p.figures.crash_time_s);
+  REQUIRE(p.arrival_time_s);
+  CHECK(p.inside_at_end);
+  CHECK_FALSE(p.collided);
+  CHECK(p.min_clearance_m > o.obstacle_inflation);
+  WARN("scenario III RRT* (" << o.waypoints.size() << " waypoints, " << path.length_m << " m, "
+                             << path.planning_time_ms << " ms) + PD planner: arrival " << *p.arrival_time_s
+                             << " s, min clearance " << p.min_clearance_m << " m");
+}
+
 TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude error", "[scenario][I-2]") {
   GridOptions o;
   o.step = 10 * kDeg;  // 9 x 9 cells of the authors' -40:1:40 grid

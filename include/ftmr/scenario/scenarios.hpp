@@ -21,6 +21,7 @@
 
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
+#include "ftmr/pathplan/rrt_star.hpp"
 #include "ftmr/scenario/run.hpp"
 
 namespace ftmr {
@@ -277,5 +278,35 @@ WaypointScenarioOptions scenario2_options();
 /// planner default 0.35 rad biases the flight direction by up to 20 deg and the vehicle touches
 /// obstacles 7 / 9, see scenarios.cpp).
 WaypointScenarioOptions scenario3_options(double inflation = 0.2);
+
+/// Scenario III with waypoints planned by RRT* (the paper plans them with RRT*; the authors'
+/// code flies a precomputed list). Planning inflation (m) around every raw obstacle, the sum of
+///   0.20 m  vehicle radius (the collision check's inflation, scenario3_options),
+///   0.34 m  PE orbit radius g tan(phi_PE) / psi_dot_PE^2 (eq. (19), phi_PE = 40 deg,
+///           psi_dot_PE = 4.894 rad/s): the PSMP flies the mean path with this circle on top,
+///   1.33 m  largest tracking deviation measured with PD (seeds 1-5, planning inflation 1.5 m:
+///           route clearance 1.63 m, flown clearance down to 0.30 m; the waypoint switch at
+///           1.5 m (L1) cuts corners),
+/// = 1.87 m, rounded up to 2.0 m. With 2.0 m, RRT* takes the wider corridors (route ~79 m
+/// instead of ~70 m) and the flown PD clearance is >= 2.77 m (seeds 1-5).
+inline constexpr double kScenario3PlanningInflation = 2.0;
+
+/// RRT* problem of scenario III: box [-5, 50]^2 m, the ten obstacles of scenario3_options grown
+/// by `planning_inflation`, start (0, 0), goal (40, 44) within 0.5 m, range 5 m, 3000
+/// iterations, path simplification on, seed `seed`.
+RrtStarOptions scenario3_rrt_problem(std::uint32_t seed = 1,
+                                     double planning_inflation = kScenario3PlanningInflation);
+
+/// Route for WaypointScenarioOptions::waypoints from a planned path: its points without the
+/// start; the last is the goal. Empty when the path is not kSolved.
+std::vector<Waypoint> waypoints_from_path(const PathReport& path);
+
+/// Min Euclidean distance (m) between the polyline start -> waypoints[0] -> ... and the raw
+/// obstacle rectangles (0 if a leg touches one): the clearance of the commanded route, to be
+/// compared with the flown WaypointSide::min_clearance_m.
+double route_min_clearance(const Waypoint& start, const std::vector<Waypoint>& waypoints,
+                           const std::vector<Obstacle>& obstacles) noexcept;
+/// Sum of the leg lengths of start -> waypoints[0] -> ... (m).
+double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoints) noexcept;
 
 }  // namespace ftmr
