@@ -15,12 +15,15 @@ if(FTMR_BUILD_TESTS AND TARGET simulate-scenario)
     PASS_REGULAR_EXPRESSION "\"inside_at_end\": true")
   # Bad input: the message names the flag (the exit status is 2, see main()).
   foreach(case "scenario;--scenario;IV" "controller;--controller;XYZ" "runs;--runs;0"
-               "grid_step;--grid-step;0" "airframe;--airframe;/nonexistent/airframe.toml")
+               "grid_step;--grid-step;0" "airframe;--airframe;/nonexistent/airframe.toml"
+               "waypoints;--waypoints;foo")
     list(GET case 0 name)
     list(GET case 1 flag)
     list(GET case 2 value)
     if(name STREQUAL "grid_step")
       set(extra --scenario I-2)
+    elseif(name STREQUAL "waypoints")
+      set(extra --scenario III)
     else()
       set(extra)
     endif()
@@ -35,5 +38,11 @@ if(FTMR_BUILD_TESTS AND TARGET simulate-scenario)
   add_test(NAME simulate-scenario:III_PD
     COMMAND simulate-scenario --scenario III --controller PD --duration 110 --json)
   set_tests_properties(simulate-scenario:III_PD PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"collided\": false,[^}]*\"inside_at_end\": true")
+  # Scenario III with RRT* waypoints (OMPL, seed 1, planning inflation 2 m) and PD: reaches the
+  # safe zone without touching an obstacle (tests/scenario checks the same in the library).
+  add_test(NAME simulate-scenario:III_PD_rrtstar
+    COMMAND simulate-scenario --scenario III --controller PD --waypoints rrtstar --rrt-seed 1 --duration 130 --json)
+  set_tests_properties(simulate-scenario:III_PD_rrtstar PROPERTIES
     PASS_REGULAR_EXPRESSION "\"collided\": false,[^}]*\"inside_at_end\": true")
 endif()
