@@ -114,6 +114,14 @@ AuthorsGrid authors_grid(VirtualControl law) {
   return {0, 0, 0, 0};
 }
 
+// Text-report number: fixed notation with `digits` decimals ("" if not finite).
+std::string txt_num(double v, int digits = 2) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
 std::string csv_num(double v) {
   if (!std::isfinite(v)) return "";
   std::ostringstream s;
@@ -444,14 +452,16 @@ int run(const Cli& c) {
     text << "Scenario " << c.scenario << " (goal (" << o.waypoints.back().x << ", " << o.waypoints.back().y
          << "), safe zone " << o.safe_zone_radius << " m)   "
          << (three ? "[paper Table 4: planner 0 % collisions]\n" : "[paper Table 3 scenario II RMSE]\n");
-    text << "  route: " << c.waypoints << ", " << o.waypoints.size() << " waypoints, " << csv_num(route_length(start, o.waypoints))
-         << " m";
-    if (three) text << ", route clearance " << csv_num(route_min_clearance(start, o.waypoints, o.obstacles)) << " m";
-    if (route.contains("rrt_planning_time_ms"))
-      text << ", RRT* " << route["rrt_iterations"].get<long>() << " iterations in "
-           << csv_num(route["rrt_planning_time_ms"].get<double>()) << " ms (seed " << c.rrt_seed << ", planning inflation "
-           << c.rrt_inflation << " m)";
-    text << "\n";
+    if (three) {
+      text << "  route: " << c.waypoints << ", " << o.waypoints.size() << " waypoints, " << txt_num(route_length(start, o.waypoints))
+           << " m";
+      text << ", route clearance " << txt_num(route_min_clearance(start, o.waypoints, o.obstacles)) << " m";
+      if (route.contains("rrt_planning_time_ms"))
+        text << ", RRT* " << route["rrt_iterations"].get<long>() << " iterations in "
+             << txt_num(route["rrt_planning_time_ms"].get<double>(), 1) << " ms (seed " << c.rrt_seed << ", planning inflation "
+             << c.rrt_inflation << " m)";
+      text << "\n";
+    }
     auto side_json = [&](const WaypointSide& s) {
       json sj = figures_json(s.figures);
       json reasons;
@@ -486,13 +496,13 @@ int run(const Cli& c) {
         std::snprintf(buf, sizeof buf,
                       "  %-4s %-11s arrival %s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, "
                       "sat %6.2f s%s%s\n",
-                      to_string(wc.law), name, s.arrival_time_s ? (csv_num(*s.arrival_time_s) + " s").c_str() : "never",
+                      to_string(wc.law), name, s.arrival_time_s ? (txt_num(*s.arrival_time_s) + " s").c_str() : "never",
                       s.final_distance_m, s.figures.rmse_attitude_rad / kDeg,
-                      three ? "-" : csv_num(paper).c_str(), s.figures.sat_excess_max_N, s.figures.sat_time_s,
-                      s.figures.crash_time_s ? (", crashed at " + csv_num(*s.figures.crash_time_s) + " s").c_str() : "",
+                      three ? "-" : txt_num(paper).c_str(), s.figures.sat_excess_max_N, s.figures.sat_time_s,
+                      s.figures.crash_time_s ? (", crashed at " + txt_num(*s.figures.crash_time_s) + " s").c_str() : "",
                       !three ? ""
-                      : s.collided ? (", collided at " + csv_num(*s.collision_time_s) + " s").c_str()
-                                   : (", no collision, min clearance " + csv_num(s.min_clearance_m) + " m").c_str());
+                      : s.collided ? (", collided at " + txt_num(*s.collision_time_s) + " s").c_str()
+                                   : (", no collision, min clearance " + txt_num(s.min_clearance_m) + " m").c_str());
         text << buf;
       };
       line("planner", wc.planner, t ? t->scen2_planner : 0);
