@@ -1,7 +1,9 @@
 #include "ftmr/scenario/run.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -38,6 +40,7 @@ const char* to_string(ReferenceSource s) noexcept {
     case ReferenceSource::kStandaloneHover: return "standalone_hover";
     case ReferenceSource::kStandalonePosition: return "standalone_position";
     case ReferenceSource::kPlanner: return "planner";
+    case ReferenceSource::kGovernor: return "governor";
   }
   return "?";
 }
@@ -47,6 +50,16 @@ void ScenarioRunOptions::validate() const {
   if (!controller.IsValid(&why)) throw std::invalid_argument("ScenarioRunOptions.controller." + why);
   if (!loop.IsValid(&why)) throw std::invalid_argument("ScenarioRunOptions.loop." + why);
   if (reference == ReferenceSource::kPlanner) planner.validate();
+  if (reference == ReferenceSource::kGovernor) {
+    governor.validate();
+    if (planner.num_waypoints < 1) bad("planner.num_waypoints", ">= 1 (the governor's route)", planner.num_waypoints);
+  }
+  if (!(std::isfinite(governor_filter_wn) && governor_filter_wn > 0))
+    bad("governor_filter_wn", "finite and > 0 (rad/s)", governor_filter_wn);
+  if (!(std::isfinite(position_noise_sd) && position_noise_sd >= 0))
+    bad("position_noise_sd", "finite and >= 0 (m)", position_noise_sd);
+  if (!(std::isfinite(position_noise_period) && position_noise_period > 0))
+    bad("position_noise_period", "finite and > 0 (s)", position_noise_period);
   if (!(std::isfinite(goal.x) && std::isfinite(goal.y))) bad("goal", "finite coordinates (m)", goal.x);
   if (!(std::isfinite(safe_zone_radius) && safe_zone_radius > 0))
     bad("safe_zone_radius", "finite and > 0 (m)", safe_zone_radius);
@@ -106,8 +119,14 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
   std::optional<Planner> planner;
   if (options.reference == ReferenceSource::kPlanner) planner.emplace(model, options.planner);  // throws
 
+  std::optional<ReferenceGovernor> governor;
+  if (options.reference == ReferenceSource::kGovernor)
+    governor.emplace(model, options.governor,
+                     std::vector<Waypoint>(options.planner.waypoints.begin(),
+                                           options.planner.waypoints.begin() + options.planner.num_waypoints));
+
   Waypoint goal = options.goal;
-  if (planner && options.planner.num_waypoints > 0)
+  if ((planner || governor) && options.planner.num_waypoints > 0)
     goal = options.planner.waypoints[static_cast<size_t>(options.planner.num_waypoints - 1)];
 
   // Per-sample bookkeeping (the reference function is called once per sample t_k).
@@ -122,8 +141,30 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
   bool collided = false;
   const ClosedLoopOptions loop = options.loop;
 
+  // Position noise (piecewise constant) and the governor's command filter.
+  std::mt19937_64 noise_rng(options.noise_seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  Vec3 noise_xyz = Vec3::Zero();
+  double next_noise_t = 0.0;
+  double next_governor_t = 0.0;
+  double phi_cmd = 0.0, phi_f = x0(kPhi), phi_f_dot = 0.0, last_t = 0.0;
+  bool governor_started = false;
+  double compute_sum = 0.0;
+  using Clock = std::chrono::steady_clock;
+
   ReferenceFn ref_fn = [&](double t, const State& x) -> AttitudeReference {
     const State xp = state_in_paper_frame(model, x);
+    State xm = xp;  // measured state seen by the reference source
+    if (options.position_noise_sd > 0) {
+      if (t >= next_noise_t - t_eps) {
+        for (int i = 0; i < 3; ++i) noise_xyz(i) = options.position_noise_sd * noise(noise_rng);
+        next_noise_t += options.position_noise_period;
+        while (next_noise_t <= t + t_eps) next_noise_t += options.position_noise_period;
+      }
+      xm(kX) += noise_xyz(0);
+      xm(kY) += noise_xyz(1);
+      xm(kZ) += noise_xyz(2);
+    }
     AttitudeReference ref;
     switch (options.reference) {
       case ReferenceSource::kStandaloneHover:
@@ -132,22 +173,57 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
       case ReferenceSource::kStandalonePosition: {
         // reference-implementation.md: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
         // theta_d = K[(x_d - x) cos psi + (y_d - y) sin psi].
-        const double ex = goal.x - xp(kX), ey = goal.y - xp(kY);
-        const double s = std::sin(xp(kPsi)), c = std::cos(xp(kPsi));
+        const double ex = goal.x - xm(kX), ey = goal.y - xm(kY);
+        const double s = std::sin(xm(kPsi)), c = std::cos(xm(kPsi));
         ref.phi = options.position_gain * (ex * s - ey * c);
         ref.theta = options.position_gain * (ex * c + ey * s);
         ref.z = z_ref;
         break;
       }
       case ReferenceSource::kPlanner: {
-        const PlannerOutput out = planner->step(t, xp);
+        const auto c0 = Clock::now();
+        const PlannerOutput out = planner->step(t, xm);
+        const double dt_c = std::chrono::duration<double>(Clock::now() - c0).count();
+        ++rep.compute_calls;
+        compute_sum += dt_c;
+        rep.compute_time_max_s = std::fmax(rep.compute_time_max_s, dt_c);
         ref = out.ref;
         if (out.status != PlanStatus::kOk) ++rep.planner_infeasible_samples;
         if (!first_plan_seen) {
           first_plan_seen = true;
           rep.initial_asmp_horizon_s = planner->asmp().T;
-          rep.initial_asmp_certified = asmp_feasibility(model, planner->asmp(), xp(kR)).status == PlanStatus::kOk;
+          rep.initial_asmp_certified = asmp_feasibility(model, planner->asmp(), xm(kR)).status == PlanStatus::kOk;
         }
+        break;
+      }
+      case ReferenceSource::kGovernor: {
+        if (t >= next_governor_t - t_eps) {
+          const auto c0 = Clock::now();
+          const GovernorOutput g = governor->step(xm, z_ref);
+          const double dt_c = std::chrono::duration<double>(Clock::now() - c0).count();
+          ++rep.compute_calls;
+          compute_sum += dt_c;
+          rep.compute_time_max_s = std::fmax(rep.compute_time_max_s, dt_c);
+          if (g.status != GovernorStatus::kOk) ++rep.governor_failed_solves;
+          phi_cmd = g.phi_cmd;
+          next_governor_t += options.governor.period;
+          while (next_governor_t <= t + t_eps) next_governor_t += options.governor.period;
+        }
+        // Second-order filter (semi-implicit Euler over the time since the last sample).
+        const double wn = options.governor_filter_wn;
+        const double h = governor_started ? t - last_t : 0.0;
+        governor_started = true;
+        last_t = t;
+        double acc = wn * wn * (phi_cmd - phi_f) - 2 * wn * phi_f_dot;
+        if (h > 0) {
+          phi_f_dot += h * acc;
+          phi_f += h * phi_f_dot;
+          acc = wn * wn * (phi_cmd - phi_f) - 2 * wn * phi_f_dot;
+        }
+        ref.phi = phi_f;
+        ref.phi_dot = phi_f_dot;
+        ref.phi_ddot = acc;
+        ref.z = z_ref;
         break;
       }
     }
@@ -207,6 +283,7 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
     rep.planner_replans = planner->replan_count();
     rep.final_phase = planner->phase();
   }
+  rep.compute_time_mean_s = rep.compute_calls > 0 ? compute_sum / static_cast<double>(rep.compute_calls) : 0.0;
   if (alt_abs_max < 0) rep.alt_err_signed_m = 0;
   rep.rmse_target_rad = target_n > 0 ? std::sqrt(target_sq / static_cast<double>(target_n)) : 0.0;
   return rep;

@@ -9,6 +9,18 @@
 //                      (first and second derivatives of the reference set to 0, as in the code)
 //  * the real-time Planner (planner/planner.hpp, Algorithm 1): ASMP -> PE hold -> PSMP legs
 //    toward the waypoints -> PE hold inside the safe zone.
+//  * the reference-governor baseline (optim/reference_governor.hpp, paper ref. [26]) on the
+//    same route (planner.waypoints): every governor period it returns a roll command phi_c;
+//    phi_d, phi_dot_d, phi_ddot_d are the output of a critically damped second-order filter
+//      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor_filter_wn,
+//    integrated by semi-implicit Euler at the loop step dt, phi_f(0) = phi(0), phi_f'(0) = 0;
+//    theta_d = 0 (and derivatives 0), z_d = z_ref constant.
+// Position noise (scenario III, reference-implementation.md): N(0, position_noise_sd) on the
+// measured x, y, z seen by the reference source only (planner / governor / position law; the
+// FTC and the bookkeeping use the clean state), a new draw every position_noise_period s
+// (piecewise constant), from std::mt19937_64(noise_seed).
+// Computation time (planner / governor only): std::chrono::steady_clock around Planner::step()
+// (every sample) or ReferenceGovernor::step() (every governor period), nothing else.
 //
 // The planner and the position law see the state in the paper frame P (planner/
 // quad_fault_model.hpp: Euler angles of R_WP, rates in P); for the paper airframe with rotor R4
@@ -19,6 +31,7 @@
 //   metrics window (upstream_grid.json "alt_err_signed_m"); the RMSE against the final
 //   attitude target (see rmse_target_rad); collisions of (x_k, y_k) with
 //   axis-aligned obstacle rectangles grown by `obstacle_inflation` (scenario III).
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -27,6 +40,7 @@
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
+#include "ftmr/optim/reference_governor.hpp"
 #include "ftmr/planner/planner.hpp"
 #include "ftmr/sim/state.hpp"
 
@@ -48,14 +62,21 @@ enum class ReferenceSource {
   kStandaloneHover,     ///< phi_d = theta_d = 0, z_d = z_ref
   kStandalonePosition,  ///< proportional position law toward `goal` (scenario II, authors' code)
   kPlanner,             ///< Planner (Algorithm 1)
+  kGovernor,            ///< reference-governor baseline (paper ref. [26]) on planner.waypoints
 };
 const char* to_string(ReferenceSource s) noexcept;
 
 struct ScenarioRunOptions {
   NdiFtcOptions controller;          ///< law and gains (defaults: Table 2)
   ReferenceSource reference = ReferenceSource::kStandaloneHover;
-  /// Planner configuration (kPlanner only). Its waypoints are the route; the goal is the last.
+  /// Planner configuration (kPlanner only). Its waypoints are the route; the goal is the last
+  /// (also the route of kGovernor).
   PlannerOptions planner;
+  ReferenceGovernorOptions governor;  ///< kGovernor only
+  double governor_filter_wn = 20.0;   ///< rad/s, > 0: wn of the roll-command filter (kGovernor)
+  double position_noise_sd = 0.0;     ///< m, >= 0 (scenario III paper: 0.01 m)
+  double position_noise_period = 0.01;  ///< s, > 0 (code: 10 ms, piecewise constant)
+  std::uint64_t noise_seed = 1;       ///< std::mt19937_64 seed of the position noise
   /// m, goal (x_d, y_d) for kStandalonePosition and for the distance bookkeeping of the other
   /// sources when track_goal is true (for kPlanner with waypoints the last waypoint is used).
   Waypoint goal;
@@ -99,6 +120,11 @@ struct [[nodiscard]] ScenarioRunReport {
   long planner_infeasible_samples = 0;   ///< samples whose PlannerOutput status != kOk
   double initial_asmp_horizon_s = 0;     ///< s, T^A of the first ASMP
   bool initial_asmp_certified = false;   ///< eq. (29) held for the first ASMP
+  // Computation time of the reference source (kPlanner, kGovernor), steady_clock:
+  long compute_calls = 0;                ///< Planner::step() / ReferenceGovernor::step() calls
+  double compute_time_mean_s = 0;        ///< s, mean per call (0 if no call)
+  double compute_time_max_s = 0;         ///< s, worst call
+  long governor_failed_solves = 0;       ///< governor periods whose status != kOk
   // Collisions (obstacles non-empty):
   bool collided = false;
   std::optional<double> collision_time_s;  ///< s, first sample inside an inflated obstacle
