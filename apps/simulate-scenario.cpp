@@ -135,6 +135,11 @@ struct Cli {
   std::string airframe = std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml";
   std::string controller = "all";
   int runs = 100;
+  bool runs_given = false;           // --runs on the command line (III --compare-governor: default 25)
+  bool compare_governor = false;
+  std::uint64_t noise_seed = 1;
+  double noise_sd = 0.01;
+  std::string governor_set = "exact";
   std::uint64_t seed = 1;
   double grid_step_deg = 1.0;
   double grid_range_deg = 40.0;
@@ -428,6 +433,81 @@ int run(const Cli& c) {
     }
     route["length_m"] = num(route_length(start, o.waypoints));
     if (three) route["min_clearance_m"] = num(route_min_clearance(start, o.waypoints, o.obstacles));
+    if (c.compare_governor) {
+      if (!three) throw std::invalid_argument("--compare-governor: expected --scenario III, got " + c.scenario);
+      GovernorComparisonOptions g;
+      g.base = o;
+      g.runs = c.runs_given ? c.runs : 25;
+      if (g.runs < 1) throw std::invalid_argument("--runs: expected >= 1, got " + std::to_string(g.runs));
+      g.noise_seed = c.noise_seed;
+      g.position_noise_sd = c.noise_sd;
+      g.law = laws.size() == 1 ? laws.front() : VirtualControl::kPD;  // "all": PD as in Fig. 22
+      if (c.governor_set == "exact") g.governor.input_set = GovernorInputSet::kExactRotorLimits;
+      else if (c.governor_set == "code") g.governor.input_set = GovernorInputSet::kCodeBox;
+      else throw std::invalid_argument("--governor-set: expected exact or code, got '" + c.governor_set + "'");
+      std::cerr << "scenario III: planner vs reference governor, " << g.runs << " runs each ...\n";
+      const GovernorComparisonReport r = run_governor_comparison(airframe, g, [](int k, int n) {
+        std::cerr << "  run " << k << "/" << n << "\n";
+      });
+      j["status"] = r.status == ScenarioStatus::kOk ? "ok" : "partial";
+      j["message"] = r.message;
+      j["route"] = route;
+      j["settings"] = {{"runs", g.runs}, {"noise_seed", g.noise_seed}, {"position_noise_sd_m", g.position_noise_sd},
+                       {"position_noise_period_s", g.position_noise_period}, {"controller", to_string(g.law)},
+                       {"dt_s", o.dt}, {"duration_s", o.duration}, {"governor_period_s", g.governor.period},
+                       {"governor_horizon_s", g.governor.horizon}, {"governor_input_set", to_string(g.governor.input_set)},
+                       {"governor_method", to_string(g.governor.method)}, {"governor_filter_wn", g.governor_filter_wn},
+                       {"stop_on_collision", g.stop_on_collision}, {"stop_after_arrival_s", g.stop_after_arrival}};
+      const auto paper = paper_table4();
+      auto side = [&](const char* name, const ComparisonSide& s, const Table4Row& p) {
+        json sj;
+        sj["runs"] = s.runs;
+        sj["collisions"] = s.collisions;
+        sj["collision_rate_percent"] = num(s.collision_rate_percent);
+        sj["arrivals"] = s.arrivals;
+        sj["crashes"] = s.crashes;
+        sj["rmse_attitude_deg_mean"] = num(s.rmse_attitude_deg.mean);
+        sj["rmse_attitude_deg_sd"] = num(s.rmse_attitude_deg.sd);
+        sj["compute_mean_s"] = num(s.compute_mean_s);
+        sj["compute_worst_s"] = num(s.compute_worst_s);
+        sj["compute_calls"] = s.compute_calls;
+        sj["governor_failed_solves"] = s.governor_failed_solves;
+        sj["paper_table4"] = {{"collision_rate_percent", p.collision_percent}, {"rmse_attitude_deg", p.rmse_deg},
+                              {"mean_s", p.mean_s}, {"worst_s", p.worst_s}};
+        json runs = json::array();
+        for (size_t i = 0; i < s.per_run.size(); ++i) {
+          const WaypointSide& w = s.per_run[i];
+          runs.push_back({{"collided", w.collided}, {"collision_obstacle", w.collision_obstacle},
+                          {"arrived", w.arrival_time_s.has_value()}, {"final_distance_m", num(w.final_distance_m)},
+                          {"min_clearance_m", num(w.min_clearance_m)}, {"t_end_s", num(w.t_end_s)},
+                          {"rmse_attitude_deg", num(w.figures.rmse_attitude_rad / kDeg)},
+                          {"compute_mean_s", num(s.per_run_compute_mean_s[i])},
+                          {"compute_max_s", num(s.per_run_compute_max_s[i])}});
+        }
+        sj["per_run"] = runs;
+        j["comparison"][name] = sj;
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      "  %-18s %5.1f %% (%d/%d) [%4.0f %%]  %8.4f deg [%6.4f]  %9.3g s [%9.3g]  %9.3g s [%6.3g]  "
+                      "arrivals %d/%d\n",
+                      name, s.collision_rate_percent, s.collisions, s.runs, p.collision_percent, s.rmse_attitude_deg.mean,
+                      p.rmse_deg, s.compute_mean_s, p.mean_s, s.compute_worst_s, p.worst_s, s.arrivals, s.runs);
+        text << buf;
+      };
+      text << "Scenario III, Table 4: " << to_string(g.law) << ", " << g.runs << " runs, position noise "
+           << g.position_noise_sd << " m / " << g.position_noise_period * 1e3 << " ms (seed " << g.noise_seed
+           << "), governor set " << to_string(g.governor.input_set) << "; [paper]\n"
+           << "  side               collision rate          attitude RMSE          mean time/step         "
+              "worst time/step\n";
+      side("planner", r.planner, paper[0]);
+      side("governor", r.governor, paper[1]);
+      text << "  (planner: Planner::step() per " << o.dt * 1e3 << " ms sample; governor: both NLopt solves per "
+           << g.governor.period * 1e3 << " ms period; timings are machine-dependent)\n  " << r.message << "\n";
+      if (!out.empty()) write_atomic(out / "scenario_III_governor_comparison.json", j.dump(1) + "\n");
+      if (c.as_json) std::cout << j.dump(1) << "\n";
+      else std::cout << text.str();
+      return 0;
+    }
     std::map<std::string, std::unique_ptr<Recorder>> recs;
     auto recorder_for = [&](VirtualControl law, bool planner) -> Recorder* {
       if (out.empty()) return nullptr;
@@ -577,7 +657,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--record-every", c.record_every, "II, III: write every k-th step of the time series to --out")
       ->capture_default_str();
+  app.add_flag("--compare-governor", c.compare_governor,
+               "III: planner vs reference governor (paper ref. [26], Table 4), --runs runs each (default 25)");
+  app.add_option("--noise-seed", c.noise_seed, "III --compare-governor: seed of the position noise (run k: seed + k)")
+      ->capture_default_str();
+  app.add_option("--noise-sd", c.noise_sd, "III --compare-governor: position noise sd (m; paper 0.01)")
+      ->capture_default_str();
+  app.add_option("--governor-set", c.governor_set,
+                 "III --compare-governor: exact (0 <= F_i <= Fmax) | code (u_f in [mg, 2mg], u_p in [0, l mg])")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  c.runs_given = app.count("--runs") > 0;
   try {
     return run(c);
   } catch (const std::exception& e) {

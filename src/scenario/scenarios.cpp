@@ -581,4 +581,110 @@ double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoint
   return L;
 }
 
+// ------------------------------------------------------------------------- scenario III: Table 4
+
+void GovernorComparisonOptions::validate() const {
+  const char* w = "GovernorComparisonOptions";
+  base.validate();
+  governor.validate();
+  if (!(runs >= 1)) bad(w, "runs", ">= 1", runs);
+  if (!(std::isfinite(position_noise_sd) && position_noise_sd >= 0))
+    bad(w, "position_noise_sd", "finite and >= 0 (m)", position_noise_sd);
+  if (!(std::isfinite(position_noise_period) && position_noise_period > 0))
+    bad(w, "position_noise_period", "finite and > 0 (s)", position_noise_period);
+  if (!(std::isfinite(governor_filter_wn) && governor_filter_wn > 0))
+    bad(w, "governor_filter_wn", "finite and > 0 (rad/s)", governor_filter_wn);
+  if (!(stop_after_arrival >= 0)) bad(w, "stop_after_arrival", ">= 0 (s)", stop_after_arrival);
+}
+
+std::array<Table4Row, 2> paper_table4() noexcept {
+  // Nam et al. Table 4.
+  return {{{"proposed motion planner", 0.0, 0.0136, 2.6141e-6, 1.2e-3},
+           {"reference governor", 75.0, 0.0974, 4.068e-3, 0.21}}};
+}
+
+GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const GovernorComparisonOptions& o,
+                                                 const std::function<void(int, int)>& progress) {
+  o.validate();
+  const WaypointScenarioOptions& b = o.base;
+  ScenarioRunOptions ro;
+  ro.controller = controller_options(o.law, b.gains);
+  ro.loop = loop_options(b.dt, b.duration, 0.0, std::numeric_limits<double>::infinity(), 1e-9);
+  ro.goal = b.waypoints.back();
+  ro.track_goal = true;
+  ro.safe_zone_radius = b.safe_zone_radius;
+  ro.obstacles = b.obstacles;
+  ro.obstacle_inflation = b.obstacle_inflation;
+  ro.stop_on_collision = o.stop_on_collision;
+  ro.stop_after_arrival = o.stop_after_arrival;
+  ro.planner = b.planner_base;
+  ro.planner.phi_pe = b.phi_pe;
+  ro.planner.asmp_horizon = b.asmp_horizon;
+  ro.planner.num_waypoints = static_cast<int>(b.waypoints.size());
+  for (size_t i = 0; i < b.waypoints.size(); ++i) ro.planner.waypoints[i] = b.waypoints[i];
+  ro.planner.safe_zone_radius = b.safe_zone_radius;
+  ro.planner.switching_radius = b.switching_radius;
+  ro.governor = o.governor;
+  ro.governor.switching_radius = b.switching_radius;
+  ro.governor_filter_wn = o.governor_filter_wn;
+  ro.position_noise_sd = o.position_noise_sd;
+  ro.position_noise_period = o.position_noise_period;
+
+  GovernorComparisonReport rep;
+  std::vector<double> rmse[2];
+  double sum[2] = {0, 0};
+  ComparisonSide* sides[2] = {&rep.planner, &rep.governor};
+  for (int k = 0; k < o.runs; ++k) {
+    for (int side = 0; side < 2; ++side) {
+      ScenarioRunOptions r = ro;
+      r.reference = side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor;
+      r.noise_seed = o.noise_seed + static_cast<std::uint64_t>(k);
+      const ScenarioRunReport rr = run_scenario(airframe, b.x0, r);
+      ComparisonSide& cs = *sides[side];
+      WaypointSide ws;
+      ws.figures = figures_of(rr);
+      ws.arrival_time_s = rr.arrival_time_s;
+      ws.final_distance_m = rr.final_distance_m;
+      ws.min_distance_m = rr.min_distance_m;
+      ws.inside_at_end = rr.inside_at_end;
+      ws.replans = rr.planner_replans;
+      ws.collided = rr.collided;
+      ws.collision_time_s = rr.collision_time_s;
+      ws.collision_obstacle = rr.collision_obstacle;
+      ws.min_clearance_m = rr.min_clearance_m;
+      ws.t_end_s = rr.loop.t_end_s;
+      ws.final_phase = rr.final_phase;
+      cs.per_run.push_back(ws);
+      ++cs.runs;
+      cs.collisions += rr.collided ? 1 : 0;
+      cs.arrivals += rr.arrival_time_s ? 1 : 0;
+      cs.crashes += rr.loop.crash_time_s ? 1 : 0;
+      rmse[side].push_back(rr.loop.rmse_attitude_rad / kScenarioDeg);
+      cs.compute_calls += rr.compute_calls;
+      sum[side] += rr.compute_time_mean_s * static_cast<double>(rr.compute_calls);
+      cs.compute_worst_s = std::fmax(cs.compute_worst_s, rr.compute_time_max_s);
+      cs.governor_failed_solves += rr.governor_failed_solves;
+      cs.per_run_compute_mean_s.push_back(rr.compute_time_mean_s);
+      cs.per_run_compute_max_s.push_back(rr.compute_time_max_s);
+    }
+    if (progress) progress(k + 1, o.runs);
+  }
+  for (int side = 0; side < 2; ++side) {
+    ComparisonSide& cs = *sides[side];
+    cs.rmse_attitude_deg = sample_stats(rmse[side]);
+    cs.collision_rate_percent = 100.0 * cs.collisions / static_cast<double>(cs.runs);
+    cs.compute_mean_s = cs.compute_calls > 0 ? sum[side] / static_cast<double>(cs.compute_calls) : 0.0;
+  }
+  std::ostringstream msg;
+  if (rep.planner.collisions > 0 || rep.planner.arrivals < rep.planner.runs) {
+    rep.status = ScenarioStatus::kPartial;
+    msg << "planner: " << rep.planner.collisions << " collisions, " << rep.planner.arrivals << "/" << rep.planner.runs
+        << " arrivals; ";
+  }
+  msg << "governor: " << rep.governor.collisions << " collisions, " << rep.governor.arrivals << "/"
+      << rep.governor.runs << " arrivals, " << rep.governor.governor_failed_solves << " failed solves";
+  rep.message = msg.str();
+  return rep;
+}
+
 }  // namespace ftmr

@@ -309,4 +309,52 @@ double route_min_clearance(const Waypoint& start, const std::vector<Waypoint>& w
 /// Sum of the leg lengths of start -> waypoints[0] -> ... (m).
 double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoints) noexcept;
 
+// ------------------------------------------------------------------------- scenario III: Table 4
+
+/// Planner vs reference governor (paper ref. [26]) on the same waypoints, N noisy runs each
+/// (Nam et al. Section 5.3, Table 4). Run k of both sides uses noise seed noise_seed + k.
+struct GovernorComparisonOptions {
+  WaypointScenarioOptions base = scenario3_options();  ///< route, obstacles, dt, duration
+  VirtualControl law = VirtualControl::kPD;            ///< Fig. 22: PD
+  int runs = 25;                                       ///< >= 1 (paper: 25)
+  std::uint64_t noise_seed = 1;
+  double position_noise_sd = 0.01;                     ///< m (paper: 0.01 m)
+  double position_noise_period = 0.01;                 ///< s (code: 10 ms)
+  ReferenceGovernorOptions governor;                   ///< defaults: 10 ms period and horizon
+  double governor_filter_wn = 20.0;                    ///< rad/s, see ScenarioRunOptions
+  /// End a run at its first collision (the collision rate only needs the first one).
+  bool stop_on_collision = true;
+  /// s after arrival in the safe zone at which a run ends (>= 0).
+  double stop_after_arrival = 5.0;
+  void validate() const;
+};
+
+struct ComparisonSide {
+  int runs = 0, collisions = 0, arrivals = 0, crashes = 0;
+  double collision_rate_percent = 0;
+  SampleStats rmse_attitude_deg;        ///< per-run tracking RMSE (loop.rmse_attitude_rad)
+  double compute_mean_s = 0;            ///< mean over every call of every run
+  double compute_worst_s = 0;           ///< worst call over all runs
+  long compute_calls = 0;
+  long governor_failed_solves = 0;
+  std::vector<WaypointSide> per_run;
+  std::vector<double> per_run_compute_mean_s, per_run_compute_max_s;
+};
+
+struct [[nodiscard]] GovernorComparisonReport {
+  ScenarioStatus status = ScenarioStatus::kOk;
+  std::string message;
+  ComparisonSide planner, governor;
+};
+
+GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const GovernorComparisonOptions& options,
+                                                 const std::function<void(int, int)>& progress = {});
+
+/// Paper Table 4: collision rate %, attitude RMSE deg, mean and worst execution time s.
+struct Table4Row {
+  const char* name;
+  double collision_percent, rmse_deg, mean_s, worst_s;
+};
+std::array<Table4Row, 2> paper_table4() noexcept;
+
 }  // namespace ftmr
