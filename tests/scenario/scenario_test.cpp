@@ -460,3 +460,159 @@ TEST_CASE("Early stops (arrival + T, first collision) equal a run of the shorter
   ro.stop_after_arrival = -1;
   CHECK_THROWS_WITH(run_scenario(paper_airframe(), x0, ro), Catch::Contains("stop_after_arrival"));
 }
+
+// ------------------------------------------------------------------------- reference governor
+
+namespace {
+State governor_test_state() {
+  // A spinning, slightly tilted fault state (paper frame): yaw rate near the PE value 4.9 rad/s
+  // (reference-implementation.md), moving at 1 m/s in x.
+  State x = State::Zero();
+  x(kZ) = 3.0;
+  x(kVx) = 1.0;
+  x(kPhi) = 0.2;
+  x(kTheta) = 0.05;
+  x(kPsi) = 0.7;
+  x(kP) = 0.3;
+  x(kQ) = -0.2;
+  x(kR) = 4.9;
+  return x;
+}
+}  // namespace
+
+TEST_CASE("governor: projection respects its constraint set (hand bounds)", "[scenario][governor]") {
+  const QuadFaultModel q = paper_model();
+  const State x = governor_test_state();
+  for (GovernorInputSet set : {GovernorInputSet::kExactRotorLimits, GovernorInputSet::kCodeBox}) {
+    ReferenceGovernorOptions o;
+    o.input_set = set;
+    ReferenceGovernor g(q, o, {{10.0, 10.0}});
+    for (double phi_star : {0.0, 0.35, 0.7}) {
+      const GovernorProjection p = g.project(x, phi_star, 3.0);
+      REQUIRE(p.report.status == GovernorStatus::kOk);
+      const double mg = q.m * q.g, l = q.l, Fb = q.Fmax;
+      if (set == GovernorInputSet::kCodeBox) {
+        // Hand bounds of the coded set: m g <= u_f <= 2 m g, 0 <= u_p <= l m g (m g = 12.576 N).
+        CHECK(p.u_f >= mg - 1e-9);
+        CHECK(p.u_f <= 2 * mg + 1e-9);
+        CHECK(p.u_p >= -1e-12);
+        CHECK(p.u_p <= l * mg + 1e-12);
+      } else {
+        // Eq. (5) inverted by hand: F2 = u_p / l, F1 + F3 = u_f - F2, F3 - F1 = u_q / l; each in [0, F̄].
+        const double F2 = p.u_p / l, F1 = 0.5 * (p.u_f - F2 - p.u_q / l), F3 = 0.5 * (p.u_f - F2 + p.u_q / l);
+        for (double F : {F1, F2, F3}) {
+          CHECK(F >= -1e-9);
+          CHECK(F <= Fb + 1e-9);
+        }
+        CHECK(std::abs(F1 - p.F[0]) < 1e-9);
+      }
+      CHECK(governor_input_admissible(q, set, p.u_f, p.u_p, p.u_q, 1e-9));
+      // Optimality on a coarse grid of the same box (independent search): no grid point of the
+      // admissible set gives a lower objective than the solver (tolerance 1e-6 relative).
+      double best = std::numeric_limits<double>::infinity();
+      const int n = 12;
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j)
+          for (int k = 0; k <= n; ++k) {
+            double uf, up, uq;
+            if (set == GovernorInputSet::kCodeBox) {
+              uf = mg + mg * i / n;
+              up = l * mg * j / n;
+              uq = -2 * l * Fb + 4 * l * Fb * k / n;
+            } else {
+              const double F1g = Fb * i / n, F2g = Fb * j / n, F3g = Fb * k / n;
+              uf = F1g + F2g + F3g;
+              up = l * F2g;
+              uq = l * (F3g - F1g);
+            }
+            const GovernorOneStep y = governor_one_step(q, x, uf, up, uq, o.horizon);
+            const double J = (y.phi1 - phi_star) * (y.phi1 - phi_star) + y.theta1 * y.theta1 +
+                             (y.z1 - 3.0) * (y.z1 - 3.0);
+            best = std::fmin(best, J);
+          }
+      CHECK(p.objective <= best * (1 + 1e-6) + 1e-15);
+    }
+  }
+}
+
+TEST_CASE("governor: the roll choice minimises the predicted distance (grid search)", "[scenario][governor]") {
+  const QuadFaultModel q = paper_model();
+  ReferenceGovernorOptions o;
+  State x = governor_test_state();
+  for (GovernorMethod method : {GovernorMethod::kSlsqp, GovernorMethod::kCobyla}) {
+    o.method = method;
+    ReferenceGovernor g(q, o, {{0.0, 0.0}});
+    // Several targets around the vehicle: the best roll is at either bound or (target nearly
+    // along the thrust direction) interior.
+    for (const Waypoint& w : {Waypoint{10, 0}, Waypoint{-10, 0}, Waypoint{0, 10}, Waypoint{0, -10},
+                              Waypoint{0.01, -0.0002}}) {
+      const RollChoice c = g.choose_roll(x, w);
+      REQUIRE(c.report.status == GovernorStatus::kOk);
+      CHECK(c.phi_star >= o.roll_min);
+      CHECK(c.phi_star <= o.roll_max);
+      // Independent grid search over [0, 40 deg] in 0.01 deg steps of the same prediction.
+      double best = std::numeric_limits<double>::infinity();
+      for (int i = 0; i <= 4000; ++i)
+        best = std::fmin(best, governor_predicted_distance_sq(q, x, w, o.roll_max * i / 4000.0, o.horizon));
+      const double d0 = governor_predicted_distance_sq(q, x, w, c.phi_star, o.horizon);
+      CHECK(d0 <= best + 1e-12 * (1 + best));
+      // Neighbouring roll values (+-0.5 deg, clipped to the interval) do not do better.
+      for (double dphi : {-0.5 * kDeg, 0.5 * kDeg}) {
+        const double phi = std::clamp(c.phi_star + dphi, o.roll_min, o.roll_max);
+        CHECK(d0 <= governor_predicted_distance_sq(q, x, w, phi, o.horizon) + 1e-12);
+      }
+    }
+  }
+  // The prediction itself, by hand at zero velocity and phi = 0: a level vehicle with no
+  // horizontal thrust stays put, so the predicted distance is |p - w|^2 = 3^2 + 4^2 = 25.
+  x(kVx) = 0;
+  x(kX) = 0;
+  x(kY) = 0;
+  CHECK(governor_predicted_distance_sq(q, x, {3.0, 4.0}, 0.0, 0.01) == Approx(25.0).epsilon(1e-12));
+}
+
+TEST_CASE("governor: invalid options name the key", "[scenario][governor]") {
+  ReferenceGovernorOptions o;
+  o.roll_max = 2.0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ReferenceGovernorOptions.roll_max"));
+  o = ReferenceGovernorOptions{};
+  o.period = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ReferenceGovernorOptions.period"));
+  CHECK_THROWS_WITH(ReferenceGovernor(paper_model(), ReferenceGovernorOptions{}, {}),
+                    Catch::Contains("waypoints"));
+}
+
+TEST_CASE("governor comparison: short scenario III, deterministic for a fixed noise seed", "[scenario][governor]") {
+  GovernorComparisonOptions o;
+  o.runs = 2;
+  o.base.duration = 20.0;  // short: timing / completion only, not Table 4's figures
+  const GovernorComparisonReport a = run_governor_comparison(paper_airframe(), o);
+  for (const ComparisonSide* s : {&a.planner, &a.governor}) {
+    CHECK(s->runs == 2);
+    CHECK(std::isfinite(s->rmse_attitude_deg.mean));
+    CHECK(s->rmse_attitude_deg.mean > 0);
+    CHECK(std::isfinite(s->compute_mean_s));
+    CHECK(s->compute_calls > 0);
+    CHECK(s->compute_worst_s >= s->compute_mean_s);
+    CHECK(std::isfinite(s->collision_rate_percent));
+  }
+  // 20 s at 5 ms: the planner is called at every sample (4001), the governor every 10 ms (2001).
+  CHECK(a.planner.per_run_compute_mean_s.size() == 2);
+  CHECK(a.governor.compute_calls == 2 * 2001);
+  CHECK(a.governor.governor_failed_solves == 0);
+  // Determinism: the same seed gives the same trajectories (timings differ, they are measured).
+  const GovernorComparisonReport b = run_governor_comparison(paper_airframe(), o);
+  for (int side = 0; side < 2; ++side) {
+    const ComparisonSide& x = side ? a.governor : a.planner;
+    const ComparisonSide& y = side ? b.governor : b.planner;
+    for (size_t k = 0; k < 2; ++k) {
+      CHECK(same(x.per_run[k].figures, y.per_run[k].figures));
+      CHECK(x.per_run[k].final_distance_m == y.per_run[k].final_distance_m);
+    }
+  }
+  // The noise matters: a different seed changes the flown trajectory (noise enters the
+  // planner's and the governor's measured position).
+  o.noise_seed = 99;
+  const GovernorComparisonReport c = run_governor_comparison(paper_airframe(), o);
+  CHECK(c.governor.per_run[0].final_distance_m != a.governor.per_run[0].final_distance_m);
+}
