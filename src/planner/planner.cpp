@@ -64,6 +64,8 @@ void PlannerOptions::validate() const {
   if (!fin(psmp_leg_time)) bad("psmp_leg_time", "finite (<= 0 = fastest)", psmp_leg_time);
   if (!fin(heading_tolerance) || !(heading_tolerance >= 0 && heading_tolerance < kPi))
     bad("heading_tolerance", "0 <= tol < pi", heading_tolerance);
+  if (!fin(lookahead_distance) || !(lookahead_distance >= 0))
+    bad("lookahead_distance", "finite >= 0", lookahead_distance);
 }
 
 Planner::Planner(const QuadFaultModel& model, const PlannerOptions& options) : q_(model), opt_(options) {
@@ -84,6 +86,8 @@ void Planner::reset() noexcept {
   wp_ = 0;
   replans_ = 0;
   last_replan_ = -1e300;
+  route_started_ = false;
+  wp_min_dist_ = 1e300;
 }
 
 double Planner::goal_distance(const State& x) const noexcept {
@@ -134,11 +138,31 @@ PlanReport Planner::replan(double t, const State& x, double phi_ddot0) noexcept 
 
 bool Planner::design_leg(double t, const State& x) noexcept {
   const Waypoint& w = opt_.waypoints[static_cast<size_t>(wp_)];
+  if (!route_started_) {
+    seg_x0_ = x(kX);
+    seg_y0_ = x(kY);
+    route_started_ = true;
+  }
+  // Aim point: look-ahead L along the segment S0 -> W from the projection of the position,
+  // clamped at W; the design point keeps the distance |W - x| (for (34)) in the aim direction.
+  double ax = w.x, ay = w.y;
+  const double dwx = w.x - x(kX), dwy = w.y - x(kY), dw = std::hypot(dwx, dwy);
+  const double sx = w.x - seg_x0_, sy = w.y - seg_y0_, sl = std::hypot(sx, sy);
+  if (opt_.lookahead_distance > 0 && sl > 1e-9 && dw > 1e-9) {
+    const double ux = sx / sl, uy = sy / sl;
+    const double along = (x(kX) - seg_x0_) * ux + (x(kY) - seg_y0_) * uy;
+    const double s = std::min(std::max(along, 0.0) + opt_.lookahead_distance, sl);
+    const double tx = seg_x0_ + s * ux - x(kX), ty = seg_y0_ + s * uy - x(kY), tl = std::hypot(tx, ty);
+    if (tl > 1e-9) {
+      ax = x(kX) + dw * tx / tl;
+      ay = x(kY) + dw * ty / tl;
+    }
+  }
   // Final leg: duration >= m / k_t, so the (F.7) mean speed is <= (k_t/m) d and the drag coast
   // after stopping (speed * m / k_t <= d) ends near the goal instead of overshooting it.
   double leg_time = opt_.psmp_leg_time;
   if (wp_ == opt_.num_waypoints - 1) leg_time = std::max(leg_time, q_.m / q_.kt);
-  PsmpPlan p = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), w.x, w.y, t, leg_time,
+  PsmpPlan p = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), ax, ay, t, leg_time,
                            opt_.amplitude_fraction);
   if (!p) return false;
   // Start at once if the yaw is already close to the desired psi(t_p) (avoids waiting one orbit).
@@ -148,6 +172,7 @@ bool Planner::design_leg(double t, const State& x) noexcept {
   next_boundary_ = p.t_p + 2 * kPi / std::abs(p.omega);
   leg_x0_ = x(kX);
   leg_y0_ = x(kY);
+  wp_min_dist_ = dw;
   ++replans_;
   return true;
 }
@@ -200,6 +225,10 @@ PlannerOutput Planner::step(double t, const State& x) noexcept {
       break;
     }
     case PlannerPhase::kPsmp: {
+      {
+        const Waypoint& w = opt_.waypoints[static_cast<size_t>(wp_)];
+        wp_min_dist_ = std::min(wp_min_dist_, std::hypot(w.x - x(kX), w.y - x(kY)));
+      }
       if (t >= next_boundary_ || t < psmp_.t_p) {
         // Period end (phi_d = phi_PE, phi_d' = 0) or still waiting for t_p: events may act here.
         bool redo = false;
@@ -213,7 +242,10 @@ PlannerOutput Planner::step(double t, const State& x) noexcept {
         }
         if (t >= next_boundary_) {
           const Waypoint& w = opt_.waypoints[static_cast<size_t>(wp_)];
-          if (!last && std::hypot(w.x - x(kX), w.y - x(kY)) <= opt_.switching_radius) {
+          if (!last && ((opt_.switch_on_closest_approach && wp_min_dist_ <= opt_.switching_radius) ||
+                        std::hypot(w.x - x(kX), w.y - x(kY)) <= opt_.switching_radius)) {
+            seg_x0_ = w.x;  // next segment starts at the reached waypoint
+            seg_y0_ = w.y;
             ++wp_;
             redo = true;
           }

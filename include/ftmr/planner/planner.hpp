@@ -11,7 +11,8 @@
 //  * PSMP: at every end of a PSMP period (phi_d = phi_PE, phi_d' = 0 there, so re-planning
 //    keeps phi_d continuous) t_p and a are re-designed from the measured position and yaw if
 //    replan_every_orbit, or if the position deviates from the planned mean path by more than
-//    eps_position, or a waypoint was reached.
+//    eps_position, or a waypoint was reached (distance at the period end, or with
+//    switch_on_closest_approach the closest approach since the leg was designed, <= switching_radius).
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
 
@@ -63,6 +64,24 @@ struct PlannerOptions {
   /// an orbit after t_p) and is accepted again at every re-design, so the route is flown with a
   /// bias: default 0 (exact eq. (34)); scenario III collides with 0.35 rad.
   double heading_tolerance = 0.0;
+  /// m, >= 0: each PSMP leg aims at the point this far ahead of the vehicle's projection onto
+  /// the current route segment (previous waypoint, or the position at the first PSMP leg, ->
+  /// current waypoint; clamped at the waypoint) instead of at the waypoint itself, so the
+  /// re-design at every period end steers back onto the line (pure pursuit). The amplitude (34)
+  /// still uses the distance to the waypoint. 0 = aim at the waypoint (eq. (34) as printed).
+  /// Motivation: the realised PSMP mean-velocity direction differs from (F.7) by up to ~20 deg
+  /// in the first periods of a leg (yaw-rate lag I_z/k_r, see tests/planner/psmp_direction_test).
+  /// Measured (simulate-scenario III, PD/SMC/BSC, with switch_on_closest_approach): L = 2.5 m
+  /// lowers the RMS lateral deviation from the route 0.85/0.84/1.11 m -> 0.61/0.71/0.73 m and
+  /// raises the min obstacle clearance 1.02/1.21/0.55 m -> 1.13/1.24/0.99 m. Default 0 keeps
+  /// eq. (34) as printed (tests/scenario relies on the unaided route's bias).
+  double lookahead_distance = 0.0;
+  /// An intermediate waypoint counts as reached when the closest approach since its leg was
+  /// designed (tracked at every step) is <= switching_radius, not only the distance at a PSMP
+  /// period end; the switch still happens at the next period end (phi_d continuous). false =
+  /// check only at period ends (a vehicle can pass within 1.5 m between two period ends,
+  /// miss the switch and loop back).
+  bool switch_on_closest_approach = false;
 
   void validate() const;
 };
@@ -133,6 +152,9 @@ class Planner {
   double last_replan_ = -1e300;
   double next_boundary_ = 0;      ///< s, next PSMP period end
   double leg_x0_ = 0, leg_y0_ = 0;  ///< m, position at t_p of the current leg
+  double seg_x0_ = 0, seg_y0_ = 0;  ///< m, start of the current route segment
+  double wp_min_dist_ = 1e300;      ///< m, closest approach to the current waypoint this leg
+  bool route_started_ = false;      ///< seg_x0_, seg_y0_ set (first PSMP leg designed)
   int wp_ = 0;
   int replans_ = 0;
   bool certified_ = true;
