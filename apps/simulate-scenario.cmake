@@ -46,3 +46,16 @@ if(FTMR_BUILD_TESTS AND TARGET simulate-scenario)
   set_tests_properties(simulate-scenario:III_PD_rrtstar PROPERTIES
     PASS_REGULAR_EXPRESSION "\"collided\": false,[^}]*\"inside_at_end\": true")
 endif()
+
+if(FTMR_BUILD_TESTS AND TARGET simulate-scenario)
+  # Scenario III planner vs reference governor (Table 4), 2 short runs: the table is printed as
+  # JSON with finite figures (no timing value is checked: machine-dependent).
+  add_test(NAME simulate-scenario:III_compare_governor
+    COMMAND simulate-scenario --scenario III --compare-governor --runs 2 --noise-seed 3 --duration 20 --json)
+  set_tests_properties(simulate-scenario:III_compare_governor PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"governor\": {[^}]*\"compute_calls\": 4002"
+    FAIL_REGULAR_EXPRESSION "null|NaN")
+  add_test(NAME simulate-scenario:bad_governor_set
+    COMMAND simulate-scenario --scenario III --compare-governor --governor-set foo)
+  set_tests_properties(simulate-scenario:bad_governor_set PROPERTIES PASS_REGULAR_EXPRESSION "error: --governor-set")
+endif()

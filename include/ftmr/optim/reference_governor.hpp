@@ -28,6 +28,10 @@
 //                 constrained there, bounded here by |u_q| <= 2 l F̄ to keep the box compact;
 //       kExactRotorLimits (default): 0 <= F_i <= F̄ (i = 1..3, F4 = 0) with u = A F of eq. (5),
 //                 solved directly in F (a box), so both sets are boxes (no NLopt constraints).
+//     Which set the authors used: the coded box (reference-implementation.md); the default here
+//     is the exact rotor set. Both solves have bound constraints only, so the NLopt 2.7.1 SLSQP
+//     defect worked around in maxmin_1d_nlopt.cpp (an iterate on an inequality boundary never
+//     recorded as feasible, PR #514) cannot arise.
 //     The projected roll command is phi1; phi1_dot = p1 + q1 s_phi t_theta + r c_phi t_theta.
 //
 // NLopt (LD_SLSQP default, or LN_COBYLA) stays private to the .cpp. The NLopt objects are
