@@ -488,6 +488,13 @@ WaypointScenarioOptions scenario3_options(double inflation) {
   // Heading tolerance stays at the planner default 0 (exact eq. (34)): this route keeps only
   // 1.6-2 m from obstacles 7 and 9, and an accepted yaw error delta makes a leg of L = 14 m drift
   // L sin(delta) sideways (4.8 m at 20 deg); see PlannerOptions::heading_tolerance.
+  // Cross-track control for the obstacle field: aim 2.5 m ahead on the route segment and switch
+  // waypoints on the closest approach (PlannerOptions::lookahead_distance,
+  // switch_on_closest_approach; the yaw-rate lag turns the PSMP mean force ~4 deg right, see
+  // tests/planner/psmp_direction_test.cpp). Measured on this route (PD/SMC/BSC): max deviation
+  // 2.12/1.73/2.55 m -> 1.51/1.89/1.99 m, min clearance 1.02/1.21/0.55 m -> 1.13/1.24/0.99 m.
+  o.planner_base.lookahead_distance = 2.5;
+  o.planner_base.switch_on_closest_approach = true;
   o.duration = 200.0;
   o.dt = 5e-3;  // code: 5 ms
   return o;

@@ -275,6 +275,8 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
   WaypointScenarioOptions biased = o;
   biased.controllers = {VirtualControl::kPD};
   biased.planner_base.heading_tolerance = 0.35;
+  biased.planner_base.lookahead_distance = 0.0;          // aim at the waypoint itself
+  biased.planner_base.switch_on_closest_approach = false;
   const WaypointReport rb = run_waypoint_scenario(paper_airframe(), biased);
   CHECK(rb.controllers[0].planner.collided);
 }
