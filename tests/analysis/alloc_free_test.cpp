@@ -1,5 +1,8 @@
-// The hot paths documented as allocation-free really do not allocate (global operator new counted).
+// The hot paths documented as allocation-free really do not allocate (operator new and malloc
+// counted, tests/support/alloc_counter.hpp).
 #include <catch2/catch.hpp>
+
+#include "alloc_counter.hpp"
 #include <cstdlib>
 #include <Eigen/Core>
 #include <vector>
@@ -9,27 +12,6 @@
 #include "ftmr/analysis/min_thrust.hpp"
 #include "ftmr/analysis/worst_case_torque.hpp"
 
-namespace {
-long g_allocations = 0;
-}
-
-// Eigen allocates through std::malloc (aligned_malloc), not operator new: the test executable is
-// linked with -Wl,--wrap=malloc (tests/analysis/CMakeLists.txt), which routes every malloc call
-// of the statically linked ftmr libraries through this counter.
-extern "C" void* __real_malloc(std::size_t n);
-extern "C" void* __wrap_malloc(std::size_t n) {
-  ++g_allocations;
-  return __real_malloc(n);
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = __real_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace ftmr;
 using namespace ftmr::analysis;
 
@@ -38,7 +20,7 @@ TEST_CASE("min_vertical_thrust(W, j) and min_norm_nonnegative_allocation do not 
   AllocMap M = W.topRows<3>().rightCols(5);
   const AllocTarget q = Vec3(0.003, -0.007, 0.005);
   const MinThrustOptions o;
-  const long before = g_allocations;
+  const long before = ftmr::test::allocation_count();
   double sink = 0;
   for (int k = 0; k < 10; ++k) {
     const MinThrustReport r = min_vertical_thrust(W, 1, o);  // finite case: message "ok" (SSO)
@@ -46,18 +28,18 @@ TEST_CASE("min_vertical_thrust(W, j) and min_norm_nonnegative_allocation do not 
     const MinNormAllocation a = min_norm_nonnegative_allocation(M, q);
     sink += *a.norm;
   }
-  CHECK(g_allocations == before);
+  CHECK(ftmr::test::allocation_count() == before);
   CHECK(sink > 0);
   // The counter itself works: a std::vector and a heap Eigen matrix are counted.
-  const long b2 = g_allocations;
+  const long b2 = ftmr::test::allocation_count();
   std::vector<double> big(1000, 1.0);
-  const long b3 = g_allocations;
+  const long b3 = ftmr::test::allocation_count();
   CHECK(big.size() == 1000);
   CHECK(b3 > b2);
-  const long b4 = g_allocations;
+  const long b4 = ftmr::test::allocation_count();
   Eigen::MatrixXd heap = Eigen::MatrixXd::Ones(40, 40);
   asm volatile("" : : "g"(heap.data()) : "memory");  // keep the allocation observable
-  const long b5 = g_allocations;
+  const long b5 = ftmr::test::allocation_count();
   CHECK(heap.sum() == 1600.0);
   CHECK(b5 > b4);
 }

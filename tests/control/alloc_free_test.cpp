@@ -1,8 +1,10 @@
 // NdiFtc::compute is a real-time step (brief: noexcept, no heap allocation, no virtual dispatch):
 // checked at compile time (noexcept, not polymorphic) and at run time by counting every
 // malloc / operator new of the test executable (Eigen allocates through malloc; the executable
-// is linked with -Wl,--wrap=malloc, tests/control/CMakeLists.txt).
+// is linked with -Wl,--wrap=malloc, tests/support/alloc_counter.hpp).
 #include <catch2/catch.hpp>
+
+#include "alloc_counter.hpp"
 
 #include <cstdlib>
 #include <new>
@@ -13,23 +15,6 @@
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe_io.hpp"
 
-namespace {
-long g_allocations = 0;
-}
-
-extern "C" void* __real_malloc(std::size_t n);
-extern "C" void* __wrap_malloc(std::size_t n) {
-  ++g_allocations;
-  return __real_malloc(n);
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = __real_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace ftmr;
 
@@ -59,7 +44,7 @@ TEST_CASE("NdiFtc::compute does not allocate (PD, SMC, BSC; ok, singular and inv
       AttitudeReference ref;
       ref.phi = 0.35;
       ref.z = 3.1;
-      const long before = g_allocations;
+      const long before = ftmr::test::allocation_count();
       double sink = 0;
       int ok = 0;
       for (int k = 0; k < 100; ++k) {
@@ -70,7 +55,7 @@ TEST_CASE("NdiFtc::compute does not allocate (PD, SMC, BSC; ok, singular and inv
         sink += ftc.compute(singular, ref, 1e-3).u[0];
         sink += ftc.compute(invalid, ref, 1e-3).u[0];
       }
-      const long after = g_allocations;  // before INFO (its message allocates)
+      const long after = ftmr::test::allocation_count();  // before INFO (its message allocates)
       INFO(to_string(law) << ", failed rotor " << failed);
       CHECK(after == before);
       CHECK(ok == 100);
@@ -78,12 +63,12 @@ TEST_CASE("NdiFtc::compute does not allocate (PD, SMC, BSC; ok, singular and inv
     }
   }
   // The counter itself can fail: a std::vector and a heap Eigen matrix are counted.
-  const long b0 = g_allocations;
+  const long b0 = ftmr::test::allocation_count();
   std::vector<double> v(1000, 1.0);
   asm volatile("" : : "g"(v.data()) : "memory");
-  const long b1 = g_allocations;
+  const long b1 = ftmr::test::allocation_count();
   Eigen::MatrixXd heap = Eigen::MatrixXd::Ones(40, 40);
   asm volatile("" : : "g"(heap.data()) : "memory");
   CHECK(b1 > b0);
-  CHECK(g_allocations > b1);
+  CHECK(ftmr::test::allocation_count() > b1);
 }

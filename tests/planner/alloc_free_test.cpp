@@ -1,8 +1,10 @@
 // Planner::step / Planner::replan are real-time calls (brief: noexcept, no heap allocation, no
 // virtual dispatch): checked at compile time (noexcept, not polymorphic) and at run time by
 // counting every malloc / operator new of the test executable while a planner flies a simulated
-// ASMP -> PE hold -> PSMP sequence (linked with -Wl,--wrap=malloc, tests/planner/CMakeLists.txt).
+// ASMP -> PE hold -> PSMP sequence (linked with -Wl,--wrap=malloc, tests/support/alloc_counter.hpp).
 #include <catch2/catch.hpp>
+
+#include "alloc_counter.hpp"
 
 #include <cstdlib>
 #include <new>
@@ -14,23 +16,6 @@
 #include "ftmr/sim/dynamics.hpp"
 #include "test_fixtures.hpp"
 
-namespace {
-long g_allocations = 0;
-}
-
-extern "C" void* __real_malloc(std::size_t n);
-extern "C" void* __wrap_malloc(std::size_t n) {
-  ++g_allocations;
-  return __real_malloc(n);
-}
-
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = __real_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace ftmr;
 
@@ -45,10 +30,10 @@ static_assert(noexcept(reference_inverse_dynamics(std::declval<const QuadFaultMo
 
 TEST_CASE("Planner step and re-plans allocate nothing", "[planner][realtime]") {
   {  // the counter sees heap allocations (so the check below can fail)
-    const long c0 = g_allocations;
+    const long c0 = ftmr::test::allocation_count();
     int* volatile i = new int(3);  // volatile: the new/delete pair cannot be elided
     delete i;
-    REQUIRE(g_allocations - c0 >= 1);
+    REQUIRE(ftmr::test::allocation_count() - c0 >= 1);
   }
   const QuadFaultModel q = test::table1_model();
   for (double horizon : {1.0, 0.0}) {  // fixed, and minimal certified (search at every re-plan)
@@ -64,7 +49,7 @@ TEST_CASE("Planner step and re-plans allocate nothing", "[planner][realtime]") {
     x(kPhi) = 0.2;
     const double dt = 2e-3;
     int replans = 0, psmp_steps = 0;
-    const long before = g_allocations;
+    const long before = ftmr::test::allocation_count();
     for (int k = 0; k < 4000; ++k) {  // 8 s: ASMP, hold, PSMP legs with re-plans
       const PlannerOutput out = planner.step(k * dt, x);
       replans += out.replanned ? 1 : 0;
@@ -75,7 +60,7 @@ TEST_CASE("Planner step and re-plans allocate nothing", "[planner][realtime]") {
       w << q.l * F(1), q.l * (F(2) - F(0)), q.b * (F(0) - F(1) + F(2)), 0, 0, F.sum();
       x = rk4_step(pl, x, w, dt);
     }
-    const long allocations = g_allocations - before;
+    const long allocations = ftmr::test::allocation_count() - before;
     INFO("horizon " << horizon << ": re-plans " << replans << ", PSMP steps " << psmp_steps);
     CHECK(allocations == 0);
     CHECK(replans >= 2);      // the loop did exercise re-planning ...

@@ -1,3 +1,4 @@
 ftmr_add_test(NAME test_sim
-  SOURCES dynamics_test.cpp simulator_test.cpp recorder_test.cpp alloc_counter.cpp
-  LIBS ftmr::sim)
+  SOURCES dynamics_test.cpp simulator_test.cpp recorder_test.cpp
+  LIBS ftmr::sim
+  ALLOC_COUNTER)
