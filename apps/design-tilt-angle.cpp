@@ -40,6 +40,7 @@
 #include "ftmr/analysis/tilt_sweep.hpp"
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/constants.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -48,7 +49,6 @@ using namespace ftmr::analysis;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 double deg(double rad) { return rad * 180.0 / kPi; }
 double rad(double d) { return d * kPi / 180.0; }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -17,7 +18,6 @@ void require_positive(const char* key, double v) {
   }
 }
 
-constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 

@@ -9,12 +9,11 @@
 #include "detail.hpp"
 #include "ftmr/analysis/symmetric_hexagon.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr::analysis {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kHalfPi = kPi / 2;
 double deg(double rad) { return rad * 180.0 / kPi; }
 
 /// Everything evaluated at one angle, reused by the grid and the refinements.

@@ -13,6 +13,7 @@
 
 #include "detail.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -23,7 +24,6 @@ using EVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxE, 1>;
 using ZMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
 using PinvMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, 4>;
 using SquareMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRotors, kMaxRotors>;
-constexpr double kPi = 3.14159265358979323846;
 
 /// Lawson-Hanson NNLS: x = argmin ||E x - f||, x >= 0 (Lawson & Hanson 1974, Alg. 23.10).
 /// Returns the residual norm ||E x - f||. Bounded sizes: no heap allocation.

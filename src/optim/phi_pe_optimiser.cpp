@@ -5,11 +5,11 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr {
 namespace {
 
-constexpr double kHalfPi = 1.57079632679489661923;
 
 std::string num(double v) {
   std::ostringstream os;

@@ -9,11 +9,11 @@
 
 #include "ftmr/planner/inverse_dynamics.hpp"
 #include "ftmr/planner/psmp.hpp"
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
   std::ostringstream os;

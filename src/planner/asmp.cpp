@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Polynomial helpers in tau = t - t0.
 inline double poly_phi(const std::array<double, 6>& a, double s) noexcept {

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 bool model_ok(const QuadFaultModel& q) noexcept {
   auto pos = [](double v) { return std::isfinite(v) && v > 0; };

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double wrap_pi(double x) noexcept {
   x = std::fmod(x + kPi, 2 * kPi);

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "ftmr/core/constants.hpp"
 
 namespace ftmr {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 double wrap_2pi(double x) noexcept {
   x = std::fmod(x, 2 * kPi);
   return x < 0 ? x + 2 * kPi : x;
