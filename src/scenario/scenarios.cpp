@@ -98,6 +98,26 @@ HoverMonteCarloSide summarise(std::vector<RunFigures> runs, const std::vector<in
   return s;
 }
 
+
+WaypointSide waypoint_side(const ScenarioRunReport& r) {
+  WaypointSide s;
+  s.figures = figures_of(r);
+  s.arrival_time_s = r.arrival_time_s;
+  s.final_distance_m = r.final_distance_m;
+  s.min_distance_m = r.min_distance_m;
+  s.inside_at_end = r.inside_at_end;
+  s.replans = r.planner_replans;
+  s.collided = r.collided;
+  s.collision_time_s = r.collision_time_s;
+  s.collision_obstacle = r.collision_obstacle;
+  s.min_clearance_m = r.min_clearance_m;
+  s.t_end_s = r.loop.t_end_s;
+  s.final_phase = r.final_phase;
+  return s;
+}
+
+}  // namespace
+
 GridMeans grid_means(const std::vector<const RunFigures*>& v, double duration) {
   GridMeans m;
   m.n = static_cast<int>(v.size());
@@ -120,8 +140,6 @@ GridMeans grid_means(const std::vector<const RunFigures*>& v, double duration) {
   m.frac_att_err_le_45deg = le45 / n;
   return m;
 }
-
-}  // namespace
 
 const char* to_string(GainPreset p) noexcept { return p == GainPreset::kPaper ? "paper" : "code"; }
 
@@ -412,22 +430,6 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const WaypointSce
   o.validate();
   WaypointReport rep;
   const ClosedLoopOptions loop = loop_options(o.dt, o.duration, 0.0, std::numeric_limits<double>::infinity(), 1e-9);
-  auto side_of = [](const ScenarioRunReport& r) {
-    WaypointSide s;
-    s.figures = figures_of(r);
-    s.arrival_time_s = r.arrival_time_s;
-    s.final_distance_m = r.final_distance_m;
-    s.min_distance_m = r.min_distance_m;
-    s.inside_at_end = r.inside_at_end;
-    s.replans = r.planner_replans;
-    s.collided = r.collided;
-    s.collision_time_s = r.collision_time_s;
-    s.collision_obstacle = r.collision_obstacle;
-    s.min_clearance_m = r.min_clearance_m;
-    s.t_end_s = r.loop.t_end_s;
-    s.final_phase = r.final_phase;
-    return s;
-  };
   int failures = 0;
   for (VirtualControl law : o.controllers) {
     WaypointController wc;
@@ -453,7 +455,7 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const WaypointSce
     Recorder* rec = recorders ? recorders(law, true) : nullptr;
     ro.stop_after_arrival = o.stop_after_arrival;  // ClosedLoopHooks::stop: one simulation
     const ScenarioRunReport r = run_scenario(airframe, o.x0, ro, rec);
-    wc.planner = side_of(r);
+    wc.planner = waypoint_side(r);
     if (!r.inside_at_end || r.loop.crash_time_s || r.collided) ++failures;
     if (o.run_standalone) {
       ScenarioRunOptions rs = ro;
@@ -461,7 +463,7 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const WaypointSce
       rs.loop = loop;
       rs.stop_after_arrival = std::numeric_limits<double>::infinity();  // as before: full duration
       Recorder* rec2 = recorders ? recorders(law, false) : nullptr;
-      wc.standalone = side_of(run_scenario(airframe, o.x0, rs, rec2));
+      wc.standalone = waypoint_side(run_scenario(airframe, o.x0, rs, rec2));
     }
     rep.controllers.push_back(std::move(wc));
   }
@@ -648,19 +650,7 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
       r.noise_seed = o.noise_seed + static_cast<std::uint64_t>(k);
       const ScenarioRunReport rr = run_scenario(airframe, b.x0, r);
       ComparisonSide& cs = *sides[side];
-      WaypointSide ws;
-      ws.figures = figures_of(rr);
-      ws.arrival_time_s = rr.arrival_time_s;
-      ws.final_distance_m = rr.final_distance_m;
-      ws.min_distance_m = rr.min_distance_m;
-      ws.inside_at_end = rr.inside_at_end;
-      ws.replans = rr.planner_replans;
-      ws.collided = rr.collided;
-      ws.collision_time_s = rr.collision_time_s;
-      ws.collision_obstacle = rr.collision_obstacle;
-      ws.min_clearance_m = rr.min_clearance_m;
-      ws.t_end_s = rr.loop.t_end_s;
-      ws.final_phase = rr.final_phase;
+      const WaypointSide ws = waypoint_side(rr);
       cs.per_run.push_back(ws);
       ++cs.runs;
       cs.collisions += rr.collided ? 1 : 0;

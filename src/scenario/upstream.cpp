@@ -52,26 +52,10 @@ void best_into(RunFigures* b, const RunFigures& f, bool first) {
 }
 
 GridMeans means(const std::vector<RunFigures>& v, double duration) {
-  GridMeans m;
-  m.n = static_cast<int>(v.size());
-  if (v.empty()) return m;
-  int le45 = 0;
-  for (const RunFigures& f : v) {
-    m.att_err_max_deg += f.max_attitude_error_rad / kScenarioDeg;
-    m.alt_err_abs_m += std::abs(f.alt_err_signed_m);
-    m.sat_excess_max_N += f.sat_excess_max_N;
-    m.sat_time_s += f.sat_time_s;
-    if (f.max_attitude_error_rad <= 0.25 * M_PI + 1e-12) ++le45;
-    if (f.crash_attitude || f.crash_ground) ++m.n_crash;
-  }
-  const double n = static_cast<double>(v.size());
-  m.att_err_max_deg /= n;
-  m.alt_err_abs_m /= n;
-  m.sat_excess_max_N /= n;
-  m.sat_time_s /= n;
-  m.sat_time_percent = m.sat_time_s / duration * 100.0;
-  m.frac_att_err_le_45deg = le45 / n;
-  return m;
+  std::vector<const RunFigures*> ptrs;
+  ptrs.reserve(v.size());
+  for (const RunFigures& f : v) ptrs.push_back(&f);
+  return grid_means(ptrs, duration);
 }
 
 /// Lattice index of an angle (rad) on their -40:1:40 deg grid, or -1.

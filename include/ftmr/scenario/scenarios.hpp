@@ -170,6 +170,9 @@ struct GridMeans {
   int n = 0;
 };
 
+/// Means of the figures of `runs` (a run of `duration` s each); all zero if `runs` is empty.
+GridMeans grid_means(const std::vector<const RunFigures*>& runs, double duration);
+
 struct GridController {
   VirtualControl law = VirtualControl::kPD;
   std::vector<GridCell> cells;       ///< row-major: i_phi * n + i_theta
