@@ -12,16 +12,12 @@
 #include <optional>
 #include <sstream>
 #include <toml++/toml.h>
+#include "ftmr/core/format.hpp"
 
 namespace ftmr {
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return format_number(v); }
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {

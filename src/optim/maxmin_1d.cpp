@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <vector>
+#include "ftmr/core/format.hpp"
 
 namespace ftmr {
 namespace {
@@ -13,12 +14,7 @@ bool fail(std::string* why, const std::string& msg) {
   if (why) *why = msg;
   return false;
 }
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_number(v); }
 }  // namespace
 
 bool MaxMin1dProblem::IsValid(std::string* why) const {

@@ -6,17 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/format.hpp"
 
 namespace ftmr {
 namespace {
 
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_number(v); }
 
 MaxMin1dProblem margin_problem(const QuadFaultModel& q, const PeRange& range) {
   MaxMin1dProblem p;

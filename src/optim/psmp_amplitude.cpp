@@ -10,17 +10,13 @@
 #include "ftmr/planner/inverse_dynamics.hpp"
 #include "ftmr/planner/psmp.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/format.hpp"
 
 namespace ftmr {
 namespace {
 
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return format_number(v); }
 
 }  // namespace
 
