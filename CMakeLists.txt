@@ -32,6 +32,7 @@ find_package(CGAL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Threads REQUIRED)
+find_package(tinyxml2 REQUIRED)  # SVG/XML validity checks in tests (and the SDF importer)
 
 # Warnings for our own targets (PRIVATE).
 add_library(ftmr_warnings INTERFACE)

@@ -1,6 +1,6 @@
 # ftmr-report: JSON summary of every airframe preset (effectiveness, conditioning, single failures).
 add_executable(ftmr-report ${CMAKE_CURRENT_SOURCE_DIR}/ftmr-report.cpp)
-target_link_libraries(ftmr-report PRIVATE ftmr::core CLI11::CLI11 nlohmann_json::nlohmann_json ftmr_warnings)
+target_link_libraries(ftmr-report PRIVATE ftmr::io ftmr_warnings)
 target_compile_definitions(ftmr-report PRIVATE FTMR_DATA_DIR="${FTMR_DATA_DIR}")
 
 if(FTMR_BUILD_TESTS)

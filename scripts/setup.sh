@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev coinor-libipopt-dev libnlopt-dev libnlopt-cxx-dev libcgal-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   catch2 libbenchmark-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtbb-dev
-  gnuplot-nox
+  gnuplot-nox libtinyxml2-dev
 )
 
 missing=()

@@ -7,6 +7,7 @@ add_library(ftmr_analysis
   worst_case_torque.cpp
   symmetric_hexagon.cpp
   tilt_sweep.cpp
+  tilt_design.cpp
   # --- sources of the "design" helper (attainable torque set) go below this line ---
   attainable_set.cpp
 )

@@ -6,6 +6,7 @@ add_library(ftmr_optim
   maxmin_1d_nlopt.cpp
   phi_pe_optimiser.cpp
   psmp_amplitude.cpp
+  failed_quad_study.cpp
   reference_governor.cpp
 )
 add_library(ftmr::optim ALIAS ftmr_optim)

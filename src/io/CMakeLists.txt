@@ -1,0 +1,18 @@
+# ftmr_io: everything between the library and a user: atomic file writes, checked stdout,
+# escaping for gnuplot/CSV/XML, SVG plots through gnuplot without a shell, the CLI edge
+# (exit codes, parsing, 1-based rotor numbers), and the JSON/CSV/text form of every report.
+# It sits above every other module. nlohmann_json is private (reports leave as text); CLI11 is
+# public (header-only, used by the apps).
+add_library(ftmr_io
+  output.cpp
+  escape.cpp
+  gnuplot.cpp
+  cli.cpp
+  tilt_design_io.cpp
+  airframe_report_io.cpp
+  failed_quad_study_io.cpp
+)
+add_library(ftmr::io ALIAS ftmr_io)
+target_include_directories(ftmr_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ftmr_io PUBLIC ftmr::analysis ftmr::optim CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json ftmr_warnings)
+target_compile_features(ftmr_io PUBLIC cxx_std_17)

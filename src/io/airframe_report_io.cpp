@@ -1,0 +1,80 @@
+#include "ftmr/io/airframe_report_io.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace ftmr::io {
+
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json matrix_json(const Eigen::MatrixXd& M) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(number_or_null(M(i, j)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json vector_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(number_or_null(v[i]));
+  return a;
+}
+
+json hover_json(const ftmr::HoverCheck& h) {
+  json j;
+  j["status"] = ftmr::to_string(h.status);
+  j["reason"] = h.reason;
+  j["command"] = h.status == ftmr::HoverStatus::kAttainable ? vector_json(h.command) : json(nullptr);
+  j["residual"] = number_or_null(h.residual);
+  return j;
+}
+
+json report_json(const ftmr::AirframeReport& r) {
+  json j;
+  j["name"] = r.name;
+  j["source"] = r.source;
+  j["num_rotors"] = r.num_rotors;
+  j["hover_weight_N"] = r.weight;
+  j["effectiveness_rows"] = {"tau_x", "tau_y", "tau_z", "f_x", "f_y", "f_z"};
+  j["effectiveness"] = matrix_json(r.effectiveness);
+  j["hover_map_singular_values"] = vector_json(r.singular_values);
+  j["hover_map_rank"] = r.rank_hover_map;
+  if (r.condition_number_defined) {
+    j["hover_map_condition_number"] = number_or_null(r.condition_number);
+  } else {
+    j["hover_map_condition_number"] = nullptr;
+    j["hover_map_condition_number_reason"] = "hover map is rank deficient";
+  }
+  j["nominal_hover"] = hover_json(r.nominal_hover);
+  json fails = json::array();
+  for (const auto& c : r.single_failures) {
+    json f;
+    f["failed_rotor"] = c.failed_rotor;
+    f["rank_hover_map"] = c.rank_hover_map;
+    f["rank_torque_map"] = c.rank_torque_map;
+    f["min_singular_value"] = number_or_null(c.min_singular_value);
+    f["hover"] = hover_json(c.hover);
+    fails.push_back(f);
+  }
+  j["single_failures"] = fails;
+  return j;
+}
+
+}  // namespace
+
+std::string airframe_reports_json(const std::string& dir, const std::vector<AirframeReport>& reports) {
+  json doc;
+  doc["airframes_dir"] = dir;
+  doc["airframes"] = json::array();
+  for (const auto& r : reports) doc["airframes"].push_back(report_json(r));
+  return doc.dump(2) + "\n";
+}
+
+}  // namespace ftmr::io

@@ -1,0 +1,87 @@
+#include "ftmr/io/cli.hpp"
+
+#include <algorithm>
+#include <iostream>
+#include <new>
+
+#include "ftmr/core/airframe_io.hpp"
+#include "ftmr/io/output.hpp"
+
+namespace ftmr::io {
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, std::string_view prog) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    app.exit(e);
+    return kExitOk;
+  } catch (const CLI::CallForAllHelp& e) {
+    app.exit(e);
+    return kExitOk;
+  } catch (const CLI::CallForVersion& e) {
+    app.exit(e);
+    return kExitOk;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << prog << ": " << e.what() << "\n(run with --help for usage)\n";
+    return kExitBadInput;
+  }
+  return std::nullopt;
+}
+
+int run_cli(std::string_view prog, const std::function<int()>& body) {
+  int rc = kExitRuntimeError;
+  try {
+    rc = body();
+    check_stdout();
+    return rc;
+  } catch (const std::invalid_argument& e) {  // BadInput, AirframeError, library validation
+    std::cerr << prog << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const IoError& e) {
+    std::cerr << prog << ": error: " << e.what() << "\n";
+  } catch (const std::bad_alloc&) {
+    std::cerr << prog << ": error: out of memory (reduce the problem size)\n";
+  } catch (const std::exception& e) {
+    std::cerr << prog << ": internal error: " << e.what() << "\n";
+  }
+  return kExitRuntimeError;
+}
+
+Airframe load_airframe_arg(const std::string& path, std::string_view flag) {
+  try {
+    return load_airframe(path);
+  } catch (const AirframeError& e) {
+    throw BadInput(std::string(flag) + ": " + e.what());
+  }
+}
+
+int rotor_from_cli(long long one_based, int num_rotors, std::string_view flag) {
+  if (one_based < 1 || one_based > num_rotors)
+    throw BadInput(std::string(flag) + ": unknown rotor " + std::to_string(one_based) +
+                   ": the airframe has rotors 1.." + std::to_string(num_rotors));
+  return static_cast<int>(one_based - 1);
+}
+
+std::vector<int> rotors_from_cli(std::string_view list, int num_rotors, std::string_view flag) {
+  std::vector<int> out;
+  size_t start = 0;
+  const std::string text(list);
+  while (true) {
+    const size_t end = text.find(',', start);
+    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const bool digits = !item.empty() && item.size() <= 9 &&
+                        std::all_of(item.begin(), item.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits)
+      throw BadInput(std::string(flag) + ": expected comma-separated rotor numbers 1.." + std::to_string(num_rotors) +
+                     ", got \"" + text + "\"");
+    out.push_back(rotor_from_cli(std::stoll(item), num_rotors, flag));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  std::sort(out.begin(), out.end());
+  if (std::adjacent_find(out.begin(), out.end()) != out.end())
+    throw BadInput(std::string(flag) + ": rotor listed twice in \"" + text + "\"");
+  return out;
+}
+
+}  // namespace ftmr::io

@@ -1,0 +1,7 @@
+ftmr_add_test(NAME test_io
+  SOURCES
+    output_test.cpp
+    escape_test.cpp
+    gnuplot_test.cpp
+    cli_test.cpp
+  LIBS ftmr::io tinyxml2::tinyxml2)

@@ -1,0 +1,52 @@
+// The CLI edge: rotor numbers (1-based outside, 0-based inside) and exit-code mapping.
+#include <catch2/catch.hpp>
+#include <stdexcept>
+
+#include "ftmr/io/cli.hpp"
+#include "ftmr/io/output.hpp"
+
+using namespace ftmr::io;
+
+TEST_CASE("rotors_from_cli converts 1-based lists", "[io][cli]") {
+  CHECK(rotors_from_cli("2,5", 6, "--failed") == std::vector<int>{1, 4});
+  CHECK(rotors_from_cli("5,2", 6, "--failed") == std::vector<int>{1, 4});
+  CHECK(rotor_from_cli(4, 4, "--failed-rotor") == 3);
+  CHECK(rotor_to_cli(3) == 4);
+  for (const char* bad : {"0", "7", "a", "2,2", "", "1,,2", "-1", "99999999999", "1.5", " 1"}) {
+    INFO(bad);
+    CHECK_THROWS_AS(rotors_from_cli(bad, 6, "--failed"), BadInput);
+  }
+  CHECK_THROWS_WITH(rotors_from_cli("7", 6, "--failed"), Catch::Contains("--failed") && Catch::Contains("1..6"));
+}
+
+TEST_CASE("run_cli maps exceptions to exit codes 2 and 1", "[io][cli]") {
+  CHECK(run_cli("t", [] { return 0; }) == kExitOk);
+  CHECK(run_cli("t", []() -> int { throw BadInput("--x: bad"); }) == kExitBadInput);
+  CHECK(run_cli("t", []() -> int { throw std::invalid_argument("airframe.toml:3: mass: must be > 0"); }) == kExitBadInput);
+  CHECK(run_cli("t", []() -> int { throw IoError("out.json: write failed"); }) == kExitRuntimeError);
+  CHECK(run_cli("t", []() -> int { throw std::runtime_error("solver"); }) == kExitRuntimeError);
+  CHECK(run_cli("t", []() -> int { throw std::bad_alloc(); }) == kExitRuntimeError);
+}
+
+TEST_CASE("parse_command_line: parse errors exit 2, --help exits 0", "[io][cli]") {
+  {
+    CLI::App app{"t"};
+    int v = 0;
+    app.add_option("--n", v);
+    const char* argv[] = {"t", "--n", "notanumber"};
+    CHECK(parse_command_line(app, 3, const_cast<char**>(argv), "t") == kExitBadInput);
+  }
+  {
+    CLI::App app{"t"};
+    const char* argv[] = {"t", "--help"};
+    CHECK(parse_command_line(app, 2, const_cast<char**>(argv), "t") == kExitOk);
+  }
+  {
+    CLI::App app{"t"};
+    int v = 0;
+    app.add_option("--n", v);
+    const char* argv[] = {"t", "--n", "3"};
+    CHECK_FALSE(parse_command_line(app, 3, const_cast<char**>(argv), "t").has_value());
+    CHECK(v == 3);
+  }
+}
