@@ -64,7 +64,6 @@ int run(const Cli& cli) {
   o.psmp.margin = r.margin;
   o.psmp.distance = r.distance;
   o.psmp.travel_time = r.travel_time;
-  if (!cli.out_dir.empty()) ftmr::io::ensure_directory(cli.out_dir, "--out");
 
   const auto report = ftmr::study_failed_quadrotor(airframe, o, [](const char* line) { std::cerr << line << "\n"; });
   const std::string who = "--airframe " + r.airframe_file + " (--failed-rotor " + std::to_string(r.failed_rotor) + ")";
@@ -80,6 +79,7 @@ int run(const Cli& cli) {
   }
   std::optional<ftmr::io::SweepFiles> files;
   if (!cli.out_dir.empty()) {
+    ftmr::io::ensure_directory(cli.out_dir, "--out");  // only once the study succeeded
     files = ftmr::io::write_failed_quad_sweep(cli.out_dir, report, cli.plot);
     std::cerr << "wrote " << files->csv << "\n";
     if (!files->svg.empty()) std::cerr << "wrote " << files->svg << "\n";

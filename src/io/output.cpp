@@ -33,7 +33,7 @@ void write_file_atomic(const fs::path& target, std::string_view bytes) {
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(target, ec);
   if (!ec && fs::exists(st) && !fs::is_regular_file(st))
-    throw IoError(where + ": exists and is not a regular file; refusing to replace it");
+    throw BadInput(where + ": exists and is not a regular file; refusing to replace it");
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
 
   TempFile tmp;
@@ -67,7 +67,7 @@ void ensure_directory(const fs::path& dir, std::string_view flag) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw IoError(std::string(flag) + ": cannot create directory " + dir.string() +
+    throw BadInput(std::string(flag) + ": cannot create directory " + dir.string() +
                   (ec ? ": " + ec.message() : std::string(": exists and is not a directory")));
 }
 

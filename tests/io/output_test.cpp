@@ -59,14 +59,14 @@ TEST_CASE("write_file_atomic writes, replaces, and leaves only the target", "[io
 TEST_CASE("write_file_atomic refuses a target that is not a regular file", "[io][output]") {
   const fs::path d = fresh_dir("refuse");
   fs::create_directory(d / "sub");
-  CHECK_THROWS_AS(write_file_atomic(d / "sub", "x"), IoError);
+  CHECK_THROWS_AS(write_file_atomic(d / "sub", "x"), ftmr::io::BadInput);
   CHECK(fs::is_directory(d / "sub"));
   REQUIRE(::mkfifo((d / "fifo").c_str(), 0600) == 0);
   CHECK_THROWS_WITH(write_file_atomic(d / "fifo", "x"), Catch::Contains("not a regular file"));
   CHECK(fs::is_fifo(d / "fifo"));
   write_file_atomic(d / "real", "r");
   fs::create_symlink(d / "real", d / "link");
-  CHECK_THROWS_AS(write_file_atomic(d / "link", "x"), IoError);
+  CHECK_THROWS_AS(write_file_atomic(d / "link", "x"), ftmr::io::BadInput);
   CHECK(fs::is_symlink(d / "link"));
   CHECK(slurp(d / "real") == "r");
   CHECK(entries(d) == 4);  // sub, fifo, real, link: no temporary left
@@ -108,6 +108,7 @@ TEST_CASE("ensure_directory creates parents and rejects a file", "[io][output]")
   ftmr::io::ensure_directory(d / "a" / "b", "--out");
   CHECK(fs::is_directory(d / "a" / "b"));
   write_file_atomic(d / "f", "x");
+  CHECK_THROWS_AS(ftmr::io::ensure_directory(d / "f", "--out"), ftmr::io::BadInput);
   CHECK_THROWS_WITH(ftmr::io::ensure_directory(d / "f", "--out"), Catch::StartsWith("--out: cannot create directory"));
   fs::remove_all(d);
 }

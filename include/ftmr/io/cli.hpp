@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ftmr/core/airframe.hpp"
+#include "ftmr/io/errors.hpp"
 
 namespace ftmr::io {
 
@@ -19,12 +20,6 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitRuntimeError = 1;
 inline constexpr int kExitBadInput = 2;
 
-/// Bad input named at the CLI edge (a flag and its violated condition): exit code 2.
-/// Library configuration errors (std::invalid_argument, AirframeError) map to 2 as well.
-class BadInput : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 /// Parses the command line. Returns std::nullopt to go on, or the exit code to return:
 /// 0 after --help, 2 after a parse error (message on stderr, prefixed with `prog`).

@@ -2,32 +2,27 @@
 // Output integrity for every CLI: one atomic file writer, one checked stdout writer.
 //
 // write_file_atomic(target, bytes):
-//   * refuses a target that exists and is not a regular file (device node, directory, FIFO,
-//     symlink): an --out of /dev/full or a symlink is never replaced;
+//   * refuses (BadInput) a target that exists and is not a regular file (device node, directory,
+//     FIFO, symlink): an --out of /dev/full or a symlink is never replaced;
 //   * writes into a temporary created with mkstemp next to the target (unique per process and
 //     call, so concurrent runs with the same --out never share one), checks every write(2)
 //     (ENOSPC, EIO), fsyncs, sets mode 0644, then renames over the target;
 //   * removes the temporary on every failure path; the target is either the old file or the
 //     complete new one, never partial.
-// Failures throw IoError naming the target path and the OS reason.
+// Other failures throw IoError naming the target path and the OS reason.
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 
-namespace ftmr::io {
+#include "ftmr/io/errors.hpp"
 
-/// A file-system or stream failure at run time (exit code 1 at the CLI).
-class IoError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace ftmr::io {
 
 /// Writes `bytes` to `target` atomically (see the file comment). Throws IoError.
 void write_file_atomic(const std::filesystem::path& target, std::string_view bytes);
 
-/// Creates `dir` (and parents) if missing; throws IoError if it cannot be created or exists
-/// and is not a directory. `flag` (e.g. "--out") prefixes the message.
+/// Creates `dir` (and parents) if missing; throws BadInput (the user's path is unusable) if it
+/// cannot be created or exists and is not a directory. `flag` (e.g. "--out") prefixes the message.
 void ensure_directory(const std::filesystem::path& dir, std::string_view flag);
 
 /// Writes `bytes` to standard output and flushes; throws IoError when the write or the flush

@@ -1,0 +1,228 @@
+// The contract every CLI keeps (README "The CLIs"): bad input -> exit 2 with a message naming the
+// flag or file/key/condition; run-time failure (lost stdout, unwritable target) -> exit 1; no
+// output file left behind; JSON parses. The CLIs are started without a shell (posix_spawn with an
+// argument vector), stdout/stderr captured in files, or stdout sent to /dev/full or closed.
+#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <spawn.h>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <tinyxml2.h>
+#include <unistd.h>
+#include <vector>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+enum class Stdout { kCapture, kDevFull, kClosed };
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ftmr_cli_contract_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Result run(const std::string& exe, const std::vector<std::string>& args, Stdout mode = Stdout::kCapture) {
+  static int counter = 0;
+  const fs::path d = scratch("run" + std::to_string(counter++));
+  const std::string out = (d / "out").string(), err = (d / "err").string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (mode == Stdout::kCapture) posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (mode == Stdout::kDevFull) posix_spawn_file_actions_addopen(&fa, 1, "/dev/full", O_WRONLY, 0);
+  if (mode == Stdout::kClosed) posix_spawn_file_actions_addclose(&fa, 1);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  Result r;
+  if (::posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) return r;
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+const std::string kAf = std::string(FTMR_DATA_DIR) + "/airframes/";
+const std::string kBad = std::string(FTMR_SOURCE_DIR) + "/tests/core/bad_airframes/";
+
+struct Case {
+  std::string exe;
+  std::vector<std::string> args;
+  int code;
+  std::string message;  ///< substring expected on stderr
+};
+
+}  // namespace
+
+TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in --out", "[apps][contract]") {
+  const std::string tilt = FTMR_DESIGN_TILT_ANGLE_EXE, phipe = FTMR_OPTIMISE_PHIPE_EXE, rep = FTMR_REPORT_EXE;
+  const fs::path out = scratch("out_should_stay_empty");
+  const std::string o = (out / "x").string();
+  const std::vector<Case> cases = {
+      // parse errors (CLI11's own exit codes 104-114 are not used)
+      {rep, {"--no-such-flag"}, 2, "no-such-flag"},
+      {tilt, {"--airframe"}, 2, "--airframe"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--qmax", "abc"}, 2, "--qmax"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--failed-rotor", "x"}, 2, "--failed-rotor"},
+      // files
+      {rep, {"--airframes", kBad}, 2, "bad_airframes"},
+      {rep, {"--airframes", (out / "none").string()}, 2, "not a readable directory"},
+      {tilt, {"--airframe", kBad + "negative_mass.toml", "--out", o}, 2, "--airframe: "},
+      {tilt, {"--airframe", FTMR_DATA_DIR, "--out", o}, 2, "--airframe: "},
+      {phipe, {"--airframe", kAf + "no_such_file.toml", "--out", o}, 2, "--airframe: "},
+      // flag values
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--qmax", "-1", "--out", o}, 2, "--qmax: expected"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--qmax", "nan", "--out", o}, 2, "--qmax"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--step", "0", "--out", o}, 2, "--step"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--step", "0.0001", "--out", o}, 2, "at most 1e5 grid points"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--theta-min", "100", "--theta-max", "90", "--out", o}, 2, "--theta-min"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--failed", "7", "--out", o}, 2, "--failed: unknown rotor 7"},
+      {tilt, {"--airframe", kAf + "hexacopter_paper.toml", "--plot"}, 2, "--plot"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--failed-rotor", "0", "--out", o}, 2, "--failed-rotor: unknown rotor 0"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--phi0", "95", "--out", o}, 2, "--phi0"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--margin", "-1", "--out", o}, 2, "--margin"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--travel-time", "0", "--out", o}, 2, "--travel-time"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--solver", "cplex", "--out", o}, 2, "--solver"},
+      {phipe, {"--airframe", kAf + "hexacopter_paper.toml", "--out", o}, 2, "not a symmetric quadrotor"},
+      {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--phi-pe", "70", "--out", o}, 2, "--phi-pe: expected within"},
+  };
+  for (const Case& c : cases) {
+    std::string line = fs::path(c.exe).filename().string();
+    for (const auto& a : c.args) line += " " + a;
+    INFO(line);
+    const Result r = run(c.exe, c.args);
+    INFO("stderr: " << r.err);
+    CHECK(r.code == c.code);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK(r.err.find("terminate called") == std::string::npos);
+    CHECK(fs::is_empty(out));  // --out was never created or stays empty: no partial output
+    if (fs::exists(out / "x")) CHECK(fs::is_empty(out / "x"));
+  }
+}
+
+TEST_CASE("every CLI: lost standard output is exit 1 with a message", "[apps][contract]") {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> runs = {
+      {FTMR_REPORT_EXE, {}},
+      {FTMR_DESIGN_TILT_ANGLE_EXE, {"--airframe", kAf + "hexacopter_paper.toml", "--step", "10", "--json"}},
+      {FTMR_OPTIMISE_PHIPE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--solver", "nlopt", "--json"}},
+  };
+  for (const auto& [exe, args] : runs) {
+    for (Stdout mode : {Stdout::kDevFull, Stdout::kClosed}) {
+      INFO(exe << (mode == Stdout::kDevFull ? " > /dev/full" : " >&-"));
+      const Result r = run(exe, args, mode);
+      INFO("stderr: " << r.err);
+      CHECK(r.code == 1);
+      CHECK(r.err.find("standard output: write failed") != std::string::npos);
+    }
+    const Result ok = run(exe, args);  // the same run with a working stdout succeeds
+    CHECK(ok.code == 0);
+  }
+}
+
+TEST_CASE("ftmr-report --out never replaces what is not a regular file", "[apps][contract]") {
+  const Result dev = run(FTMR_REPORT_EXE, {"--out", "/dev/full"});
+  CHECK(dev.code == 2);
+  CHECK(dev.err.find("/dev/full: exists and is not a regular file") != std::string::npos);
+  CHECK(fs::is_character_file("/dev/full"));
+  const fs::path d = scratch("report_dir_target");
+  const Result dir = run(FTMR_REPORT_EXE, {"--out", d.string()});
+  CHECK(dir.code == 2);
+  CHECK(fs::is_directory(d));
+  const Result missing = run(FTMR_REPORT_EXE, {"--out", (d / "no" / "r.json").string()});
+  CHECK(missing.code == 1);
+  CHECK(missing.err.find((d / "no" / "r.json").string()) != std::string::npos);
+}
+
+TEST_CASE("ftmr-report JSON parses and carries every preset", "[apps][contract]") {
+  const Result r = run(FTMR_REPORT_EXE, {});
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.at("airframes").is_array());
+  // data/airframes/ ships 8 presets (README "Layout"); each has a 6-row effectiveness matrix.
+  CHECK(j["airframes"].size() == 8);
+  for (const auto& a : j["airframes"]) {
+    CHECK(a.at("effectiveness").size() == 6);
+    CHECK(a.at("single_failures").size() == a.at("num_rotors").get<size_t>());
+  }
+}
+
+TEST_CASE("optimise-phiPE JSON parses and the optimum matches the Table 1 figure", "[apps][contract]") {
+  const fs::path d = scratch("phipe_json");
+  const Result r = run(FTMR_OPTIMISE_PHIPE_EXE,
+                       {"--airframe", kAf + "quadrotor_paper.toml", "--json", "--plot", "--out", d.string()});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  // Independent computation: the margin optimum of Table 1 with R4 lost is 56.7247 deg, 2.2309 N
+  // (tests/optim/phi_pe_optimiser_test.cpp finds it by a dense grid search over pe_sweep).
+  CHECK(j.at("phi_pe_opt_deg").get<double>() == Approx(56.7247).margin(1e-3));
+  CHECK(j.at("saturation_margin_N").get<double>() == Approx(2.2309).margin(1e-3));
+  CHECK(j.at("failed_rotor").get<int>() == 4);
+  CHECK(j.at("solvers_agree").get<bool>());
+  CHECK(j.at("files").at("csv").get<std::string>() == (d / "phi_pe_sweep.csv").string());
+  CHECK(fs::exists(d / "phi_pe_sweep.csv"));
+  CHECK(fs::exists(d / "phi_pe_sweep.svg"));
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(d)) n += e.is_regular_file();
+  CHECK(n == 2);  // no temporaries, no script left behind
+}
+
+TEST_CASE("plots with a hostile airframe name and --out path run nothing and write valid SVG", "[apps][contract]") {
+  const fs::path d = scratch("hostile");
+  const fs::path marker = d / "pwned";
+  // The preset with its name replaced by shell and gnuplot metacharacters.
+  std::string toml = slurp(kAf + "hexacopter_paper.toml");
+  const size_t a = toml.find("name = \""), b = toml.find('\n', a);
+  REQUIRE(a != std::string::npos);
+  const std::string hostile = "hexa\\\"'; system('touch " + marker.string() + "'); `touch " + marker.string() + "` $(id) <b>&";
+  toml.replace(a, b - a, "name = \"" + hostile + "\"");
+  const fs::path af = d / "hostile.toml";
+  std::ofstream(af) << toml;
+  const fs::path out = d / ("o'; touch " + marker.string() + "; '\"");
+  const Result t = run(FTMR_DESIGN_TILT_ANGLE_EXE, {"--airframe", af.string(), "--step", "5", "--plot", "--out", out.string(), "--json"});
+  INFO(t.err);
+  REQUIRE(t.code == 0);
+  CHECK(nlohmann::json::parse(t.out).at("airframe").at("name").get<std::string>().find("system(") != std::string::npos);
+  for (const char* f : {"f_theta.svg", "min_thrust.svg", "thrust_loss.svg", "attainable_radius.svg"}) {
+    INFO(f);
+    const std::string svg = slurp(out / f);
+    tinyxml2::XMLDocument doc;
+    REQUIRE(doc.Parse(svg.c_str(), svg.size()) == tinyxml2::XML_SUCCESS);
+  }
+  const fs::path out2 = d / "phipe'; touch x; '";
+  const Result p = run(FTMR_OPTIMISE_PHIPE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--solver", "nlopt", "--plot",
+                                                  "--out", out2.string(), "--json"});
+  INFO(p.err);
+  REQUIRE(p.code == 0);
+  const std::string svg = slurp(out2 / "phi_pe_sweep.svg");
+  tinyxml2::XMLDocument doc;
+  CHECK(doc.Parse(svg.c_str(), svg.size()) == tinyxml2::XML_SUCCESS);
+  CHECK_FALSE(fs::exists(marker));
+  CHECK_FALSE(fs::exists("x"));
+}
