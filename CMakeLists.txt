@@ -20,6 +20,11 @@ endif()
 option(FTMR_WERROR "Treat warnings as errors" OFF)
 option(FTMR_BUILD_TESTS "Build Catch2 tests" ON)
 option(FTMR_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
+option(FTMR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (any report aborts)" OFF)
+if(FTMR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 enable_testing()
 

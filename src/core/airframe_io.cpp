@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <optional>
@@ -280,6 +281,17 @@ Airframe parse_airframe(std::string_view toml_text, std::string_view source_name
 }
 
 Airframe load_airframe(const std::string& path) {
+  // Only regular files of bounded size: a directory, a device (/dev/zero) or a FIFO is refused
+  // before anything is read.
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw AirframeError(path + ": cannot open airframe file for reading: no such file");
+  if (!std::filesystem::is_regular_file(st)) throw AirframeError(path + ": not a regular file (an airframe is a TOML file)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw AirframeError(path + ": cannot read its size: " + ec.message());
+  if (size > kMaxAirframeFileBytes)
+    throw AirframeError(path + ": " + std::to_string(size) + " bytes; an airframe file is at most " +
+                        std::to_string(kMaxAirframeFileBytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw AirframeError(path + ": cannot open airframe file for reading");
   std::ostringstream buf;

@@ -329,3 +329,15 @@ TEST_CASE("is_valid names the field and the offending value", "[airframe]") {
   CHECK_FALSE(is_valid(b, &why));
   CHECK(why.rfind("body.inertia: must be positive definite", 0) == 0);
 }
+
+TEST_CASE("load_airframe refuses directories, devices and oversized files before reading", "[airframe_io][bad]") {
+  CHECK_THAT(load_error(FTMR_DATA_DIR), Catch::Contains("not a regular file"));
+  CHECK_THAT(load_error("/dev/zero"), Catch::Contains("/dev/zero: not a regular file"));
+  const fs::path big = fs::temp_directory_path() / "ftmr_big_airframe.toml";
+  {
+    std::ofstream f(big);
+    f << "# padding\n" << std::string(kMaxAirframeFileBytes, '#') << "\n";
+  }
+  CHECK_THAT(load_error(big.string()), Catch::Contains("an airframe file is at most 1048576 bytes"));
+  fs::remove(big);
+}

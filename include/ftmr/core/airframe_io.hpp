@@ -37,7 +37,11 @@ class AirframeError : public std::invalid_argument {
 /// Parses and validates TOML text. `source_name` is used in error messages (e.g. the path).
 Airframe parse_airframe(std::string_view toml_text, std::string_view source_name);
 
-/// Reads, parses and validates a file. Throws AirframeError (also for an unreadable file).
+/// Largest airframe file load_airframe reads (1 MiB; the presets are < 4 KiB).
+inline constexpr unsigned long long kMaxAirframeFileBytes = 1ull << 20;
+
+/// Reads, parses and validates a regular file of at most kMaxAirframeFileBytes. Throws
+/// AirframeError (also for an unreadable, non-regular or oversized file).
 Airframe load_airframe(const std::string& path);
 
 }  // namespace ftmr
