@@ -1,5 +1,5 @@
 // design-tilt-angle: choose the uniform rotor tilt of a multirotor for single-rotor-failure
-// tolerance (Giribet et al., Sec. III, Example 2, Figs. 4-6, with the fixes of paper-notes).
+// tolerance (Giribet et al., Sec. III, Example 2, Figs. 4-6, with the corrections of docs/papers.md H1-H12).
 //
 // For every tilt theta on a grid (paper convention: theta = 90 deg is the vertical rotor,
 // tilt-from-vertical = 90 deg - theta; core/conventions.hpp) the airframe's rotor axes are set to
@@ -8,12 +8,12 @@
 //           u = B~^+ [q; v] stays >= 0 for every ||q|| <= q_max (eq. (11))
 //   f       worst-case min-norm non-negative allocation effort [command units] (Fig. 4)
 //   margin  positive-kernel LP margin t* (Theorem 2; 0 = not fault tolerant)
-//   loss    vertical-thrust loss 1 - sin(theta) (Fig. 6, paper-notes item 8)
+//   loss    vertical-thrust loss 1 - sin(theta) (Fig. 6, docs/papers.md H8)
 //   radius  largest torque ball [N m] around 0 attainable at hover thrust m g with the full
 //           command box (attainable_set.hpp)
 // and recommends: the theta minimising the failure-case v_min on the branch adjacent to 90 deg
-// (paper: 73 deg, paper-notes item 11), the theta minimising f (item 10), and the design angle:
-// the theta closest to 90 deg with v_min <= m g after any single failure (item 12).
+// (paper: 73 deg, docs/papers.md H11), the theta minimising f (docs/papers.md H10), and the design angle:
+// the theta closest to 90 deg with v_min <= m g after any single failure (docs/papers.md H12).
 //
 // Output: a table (or one JSON object with --json) on stdout, progress on stderr, CSV and SVG
 // plots in --out. Exit codes: 0 ok, 2 bad configuration (flag or airframe file), 1 runtime error.

@@ -361,12 +361,12 @@ int run(const Cli& cli) {
                 {"omega_p", "rad/s"}, {"u_f", "N"}, {"u_p", "N m"}, {"thrusts", "N"},
                 {"time_ms", "ms (wall clock)"}, {"*_s", "s"}, {"*_m", "m"}, {"*_N", "N"}};
   j["notes"] = {
-      "phi_pe_range_deg is exact (0 <= F_i <= F_max at the PE, paper-notes item 2); "
+      "phi_pe_range_deg is exact (0 <= F_i <= F_max at the PE, docs/papers.md Q2); "
       "phi_pe_range_paper_deg is eq. (29) line 1",
       "asmp_min_horizon_s: certified by eq. (29) (sufficient, conservative); "
       "asmp_inverse_dynamics_horizon_s: first horizon whose zero-error NDI thrusts stay in [0, F_max]",
-      "psmp amplitude_max: corrected bound (35) (paper-notes item 10); travel time from the "
-      "first-order mean speed (F.7), optimistic in closed loop (paper-notes item 11)"};
+      "psmp amplitude_max: corrected bound (35) (docs/papers.md Q10); travel time from the "
+      "first-order mean speed (F.7), optimistic in closed loop (docs/papers.md Q11)"};
   if (!cli.out_dir.empty()) j["files"] = write_outputs(cli, q, opt);
 
   if (cli.json_out) {

@@ -328,7 +328,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
   // Adjacent to vertical: the branch contains pi/2, or it is the branch nearest to pi/2 on its
   // side (below / above) with no finite-v_min angle between it and pi/2 outside the sweep either
   // (checked on an extension grid of the same step). Branches farther out lie beyond a blow-up of
-  // v_min (a singular angle): the degenerate branches of paper-notes item 11.
+  // v_min (a singular angle): the degenerate branches of docs/papers.md H11.
   int contains = -1, below = -1, above = -1;
   for (int b = 0; b < static_cast<int>(rep.branches.size()); ++b) {
     const Branch& br = rep.branches[static_cast<size_t>(b)];
@@ -356,7 +356,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
                                                 : "between vertical and the mirrored singular angle, above 90 deg");
     else if ((b == below && closer_outside_below) || (b == above && closer_outside_above))
       l << "a branch closer to vertical exists outside the swept range";
-    else l << "beyond a singular angle (degenerate branch toward flat rotors, paper-notes item 11)";
+    else l << "beyond a singular angle (degenerate branch toward flat rotors, docs/papers.md H11)";
     br.label = l.str();
   }
 
@@ -435,7 +435,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
     }
     r.note = r.found ? std::string("argmin of the worst-case torque effort f (max over analysed failures, ") +
                            to_string(ev.wc.variant) + "), " + (refined ? "golden-section refined" : "grid point") +
-                           "; differs from the min-thrust optimum (paper-notes item 10)"
+                           "; differs from the min-thrust optimum (docs/papers.md H10)"
                      : "f is unbounded at every swept angle";
     rep.min_worst_case_torque = r;
   } else {
@@ -466,7 +466,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
       std::ostringstream n;
       n.precision(6);
       n << "angle closest to 90 deg with failure-case v_min <= m g = " << ev.weight << " N (bisection-refined)";
-      if (d.branch && !d.branch->adjacent_to_vertical) n << "; WARNING: on a degenerate branch (paper-notes item 11)";
+      if (d.branch && !d.branch->adjacent_to_vertical) n << "; WARNING: on a degenerate branch (docs/papers.md H11)";
       d.note = n.str();
       double umax = 0;
       bool within = true;
@@ -507,7 +507,7 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
       }
       if (mt.found || !all_rank_deficient)
         m << " (pseudo-inverse allocation cannot stay non-negative at hover for every ||q|| <= " << o.q_max
-          << " N m; paper-notes item 12)";
+          << " N m; docs/papers.md H12)";
       rep.message = m.str();
       d.note = rep.message;
     }

@@ -145,7 +145,7 @@ PaperFrameState to_paper_frame(const QuadFaultModel& model, const State& x) noex
 Vec3 output_rates(const PaperFrameState& X) noexcept {
   const double sf = std::sin(X.phi), cf = std::cos(X.phi), tt = std::tan(X.theta);
   return Vec3(X.p + X.q * sf * tt + X.r * cf * tt,  // eq. (10) row 1
-              X.q * cf - X.r * sf,                  // row 2 (paper-notes item 1)
+              X.q * cf - X.r * sf,                  // row 2 (docs/papers.md Q1)
               X.v_z);                               // row 3
 }
 

@@ -252,7 +252,7 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
   // Line 2: bar u_p <= l F_max.
   f.line2 = f.u_p_max;
   f.line2_limit = q.l * q.Fmax;
-  // Line 3: on [t_c2, T] (deceleration phase), underline r clamped at 0 (paper-notes item 6).
+  // Line 3: on [t_c2, T] (deceleration phase), underline r clamped at 0 (docs/papers.md Q6).
   const double rl = std::max(std::min(r_low(f.tc.tc2), r_low(tr.T)), 0.0);
   f.r_low_tc2 = std::max(r_low(f.tc.tc2), 0.0);
   const double phi_min_B = roll_min_on(tr, e, f.tc.tc2, tr.T);

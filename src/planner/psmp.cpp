@@ -62,8 +62,8 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   }
   const double dx = x_d - x, dy = y_d - y;
   p.distance = std::hypot(dx, dy);
-  p.heading = std::atan2(dy, dx);  // item 8: atan2, not atan
-  // t_p: psi(t_p) = heading + pi/2 (mod 2 pi) with psi advancing at psi_dot_PE (item 8).
+  p.heading = std::atan2(dy, dx);  // docs/papers.md Q8: atan2, not atan
+  // t_p: psi(t_p) = heading + pi/2 (mod 2 pi) with psi advancing at psi_dot_PE (docs/papers.md Q8).
   const double w_pe = pe.psi_dot, Tpe = 2 * kPi / std::abs(w_pe);
   const double dpsi = w_pe > 0 ? wrap_2pi(p.heading + 0.5 * kPi - psi) : wrap_2pi(psi - p.heading - 0.5 * kPi);
   double tp = t0 + dpsi / std::abs(w_pe);

@@ -171,7 +171,7 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
         ref.z = z_ref;
         break;
       case ReferenceSource::kStandalonePosition: {
-        // reference-implementation.md: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
+        // docs/authors-code.md A9: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
         // theta_d = K[(x_d - x) cos psi + (y_d - y) sin psi].
         const double ex = goal.x - xm(kX), ey = goal.y - xm(kY);
         const double s = std::sin(xm(kPsi)), c = std::cos(xm(kPsi));

@@ -1,5 +1,5 @@
-// Comparison of a scenario I-2 grid with the authors' grids (shared/data/upstream_grid.json,
-// layout in shared/data/README.md): grids[ctrl].standalone[metric][i_phi][i_theta] and
+// Comparison of a scenario I-2 grid with the authors' grids (data/reference/upstream_grid.json,
+// layout in data/reference/README.md): grids[ctrl].standalone[metric][i_phi][i_theta] and
 // grids[ctrl].planner["0"|"20"|"40"|"60"][metric][i_phi][i_theta], phi0 = (-40 + i_phi) deg,
 // theta0 = (-40 + i_theta) deg.
 #include <cmath>

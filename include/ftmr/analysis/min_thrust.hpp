@@ -61,7 +61,7 @@ MinThrustReport min_vertical_thrust(const WrenchMap& W, int failed_rotor, const 
 MinThrustReport min_vertical_thrust(const Airframe& airframe, std::optional<int> failed_rotor,
                                     const MinThrustOptions& options = {});
 
-/// Fraction of vertical thrust lost by tilting every rotor to theta [rad] (paper-notes item 8):
+/// Fraction of vertical thrust lost by tilting every rotor to theta [rad] (docs/papers.md H8):
 /// 1 - sin(theta). theta = pi/2 (vertical) gives 0; 73 deg gives 0.0437.
 double thrust_loss(double theta);
 

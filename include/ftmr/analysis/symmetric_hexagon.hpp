@@ -1,7 +1,7 @@
 #pragma once
 // Closed forms of Giribet et al. for the symmetric hexagon: rotor i (1-based) at
 // l (cos a_i, sin a_i, 0), a_i = (i-1) 60 deg, rotors 1,3,5 CW (s = +1), 2,4,6 CCW (s = -1),
-// axis e_i = -cos(theta) d_i + sin(theta) z (paper-notes item 1), T_i = k_f u_i,
+// axis e_i = -cos(theta) d_i + sin(theta) z (docs/papers.md H1), T_i = k_f u_i,
 // reaction torque s_i k_t u_i e_i. Used as cross-checks of the numeric analysis; the library
 // itself never relies on them.
 #include "ftmr/core/airframe.hpp"
@@ -33,7 +33,7 @@ double eq5_alpha(const HexagonParams& p, double theta);
 Eigen::Matrix<double, 5, 1> eq45_kernel_vector(const HexagonParams& p, double theta, double w4);
 
 /// Singular angle theta_s in (0, pi/2): tan(theta_s) = k_t / (sqrt(3) l k_f) (alpha = 1,
-/// Remark 2 with paper-notes item 9); pi - theta_s is its mirror.
+/// Remark 2 with docs/papers.md H9); pi - theta_s is its mirror.
 double singular_angle(const HexagonParams& p);
 
 /// Remark 1: ||c_i|| = 1/(6 s) sqrt(((s^2 (l^2 k_f^2 + 4 k_t^2) + k_t^2 c^2) / (l^2 k_f^2 k_t^2 s^2 + k_t^4 c^2)).

@@ -13,8 +13,8 @@
 // lost rotor, so a run with t_fail > 0 differs from t_fail = 0 only if the reference source
 // uses it (no healthy pre-failure controller is implemented).
 //
-// Metrics over the samples with metrics_start <= t_k <= metrics_end (reference-implementation.md
-// "Scenario I metric", upstream_grid.json definitions):
+// Metrics over the samples with metrics_start <= t_k <= metrics_end (docs/authors-code.md
+// A3 and A12, data/reference/README.md metric definitions):
 //   rmse_attitude  = sqrt(mean_k (e_phi^2 + e_theta^2))                   rad
 //   max_attitude_error = max_k (|e_phi| + |e_theta|)  (1-norm, includes t = 0)   rad
 //   max_altitude_error = max_k |e_z|                                        m
@@ -39,13 +39,13 @@ class Recorder;
 
 struct ClosedLoopOptions {
   double duration = 5.0;     ///< s, simulated time; > 0
-  double dt = 1e-3;          ///< s, simulator and controller step (reference-impl.: 1 ms); > 0
+  double dt = 1e-3;          ///< s, simulator and controller step (authors' code: 1 ms, docs/authors-code.md A11); > 0
   int failed_rotor = 3;      ///< airframe rotor index that fails (paper: R4 = index 3)
   double t_fail = 0.0;       ///< s, failure time; >= 0
   double metrics_start = 0.0;  ///< s, window start; >= 0
   double metrics_end = std::numeric_limits<double>::infinity();  ///< s, window end; > start
   /// N, a step counts as saturated if its excess is > this (1e-9 N ignores the round-off at the
-  /// 0 N bound of level three-rotor hover; shared/data/README.md caveats); >= 0
+  /// 0 N bound of level three-rotor hover; data/reference/README.md caveats); >= 0
   double excess_threshold = 1e-9;
   double crash_angle = 1.5707963267948966;  ///< rad, |phi| or |theta| limit (90 deg); > 0
   double ground_z = 0.0;                    ///< m, crash if z <= ground_z

@@ -4,7 +4,7 @@
 //
 // Reduced subsystem (9), X = [phi theta p q r z v_z] in P, input u = [u_f u_p u_q]:
 //   X_dot = f(X) + h(X) u,   u_r = b (u_f - 2 u_p / l)                         (eq. (6))
-// Outputs y = [phi theta z], y_dot = L(X) (eq. (10), paper-notes item 1):
+// Outputs y = [phi theta z], y_dot = L(X) (eq. (10), docs/papers.md Q1):
 //   phi_dot   = p + q sin(phi) tan(theta) + r cos(phi) tan(theta)
 //   theta_dot = q cos(phi) - r sin(phi)            (the print has sin(theta): erratum)
 //   z_dot     = v_z
@@ -14,8 +14,8 @@
 // Table A.6) is one of, per output j with e = y_d - y, e_dot = y_d_dot - y_dot:
 //   PD : nu = y_d_ddot + K_D e_dot + K_P e
 //   SMC: nu = y_d_ddot + lambda e_dot + K sw(s),
-//        paper (Table A.6):         s = e_dot + lambda e, sw = sign
-//        authors' code (ref.-impl.): s = e + lambda e_dot, sw = tanh(s / boundary_layer)
+//        paper (Table A.6):                      s = e_dot + lambda e, sw = sign
+//        authors' code (docs/authors-code.md A7): s = e + lambda e_dot, sw = tanh(s / boundary_layer)
 //   BSC: command-filtered backstepping (Table A.6 "nu = y^_d_ddot + K e^_dot + e"):
 //        alpha = y_d_dot + c1 e                 virtual (velocity) control
 //        alpha_c, alpha_c_dot from the filter  alpha_c = omega / (s + omega) alpha
@@ -46,7 +46,7 @@ using Vec4 = Eigen::Vector4d;
 // ---------------------------------------------------------------- gains (options structs)
 
 /// PD virtual control, Table A.6 row 1. Defaults: Table 2 (K_P,phi theta = K_D,phi theta = 10,
-/// K_P,z = 10, K_D,z = 1), identical to the authors' code (reference-implementation.md).
+/// K_P,z = 10, K_D,z = 1), identical to the authors' code (docs/authors-code.md A6).
 struct PdGains {
   double kp_attitude = 10.0;  ///< 1/s^2, K_P for phi and theta; > 0
   double kd_attitude = 10.0;  ///< 1/s,   K_D for phi and theta; > 0
@@ -57,7 +57,7 @@ struct PdGains {
 
 enum class SmcSurface {
   kPaper,  ///< s = e_dot + lambda e (Table A.6)
-  kCode,   ///< s = e + lambda e_dot (authors' Simulink code, reference-implementation.md)
+  kCode,   ///< s = e + lambda e_dot (authors' Simulink code, docs/authors-code.md A7)
 };
 enum class SmcSwitch {
   kSign,  ///< sign(s), sign(0) = 0 (Table A.6)
@@ -88,7 +88,7 @@ struct SmcGains {
 };
 
 /// Command-filtered backstepping, Table A.6 row 3. K: Table 2 (K_BSC = 4 attitude, 1 altitude).
-/// c1 = 22 and the filter 100/(s + 100) are from the authors' code (reference-implementation.md;
+/// c1 = 22 and the filter 100/(s + 100) are from the authors' code (docs/authors-code.md A8;
 /// not in the paper). The filter state lives in NdiFtc, not here.
 struct BscGains {
   double k_attitude = 4.0;      ///< 1/s, K_BSC,phi theta; > 0

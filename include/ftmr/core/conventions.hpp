@@ -19,7 +19,7 @@
 //
 // Wrench ordering: [tau_x, tau_y, tau_z, f_x, f_y, f_z] in B, per command unit.
 //
-// Uniform tilt (Giribet et al., eq. (2) and paper-notes item 1): rotor axis
+// Uniform tilt (Giribet et al., eq. (2) and docs/papers.md H1): rotor axis
 //   a_i(theta) = -cos(theta) * d_i + sin(theta) * z_B,
 // with d_i the unit horizontal arm direction of rotor i. theta = pi/2 is the vertical rotor;
 // theta < pi/2 leans the rotor axis toward the body z-axis (its top points inward).

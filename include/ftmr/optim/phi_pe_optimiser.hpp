@@ -10,7 +10,7 @@
 //
 //   phi* = argmax M(phi)   subject to  phi_min <= phi <= phi_max,
 //
-// [phi_min, phi_max] the exact allowable range (pe_phi_range, paper-notes item 2). M is a
+// [phi_min, phi_max] the exact allowable range (pe_phi_range, docs/papers.md Q2). M is a
 // max-min, non-smooth where two thrusts cross, so it is solved in epigraph form
 // (optim/maxmin_1d.hpp): maximise s s.t. s <= F_i, s <= F_max - F_i, by Ipopt (exact first and
 // second derivatives, pe_thrust_jet) and/or NLopt, which must agree to agreement_tolerance.

@@ -18,8 +18,8 @@
 //   M_PSMP(a) = min over tau in [0, periods * 2 pi/|omega|] and i = 1..3 of min(F_i, F_max - F_i).
 //
 // Objective (psmp_amplitude):
-//  * a_bound  = the largest a > 0 with  a <= A35(a), A35 = corrected bound (35) (paper-notes
-//    item 10, planner psmp_amplitude_bound) evaluated at the PSMP means of that a; found by a scan
+//  * a_bound  = the largest a > 0 with  a <= A35(a), A35 = corrected bound (35)
+//    (docs/papers.md Q10, planner psmp_amplitude_bound) evaluated at the PSMP means of that a; found by a scan
 //    of a in (0, phi_PE] and bisection on A35(a) - a.
 //  * a_margin = sup { a in (0, a_bound] : M_PSMP(a') >= margin for every a' in (0, a] }, the
 //    fastest amplitude that keeps `margin` newtons from both thrust limits along the whole
@@ -29,7 +29,7 @@
 //  * With a required travel time T: a_opt = a_required = 2 k_t cos^2(phi_PE) distance / (m g T)
 //    (eq. (34) with t_f - t_p = T), the smallest amplitude that arrives in time by (F.7), i.e. the
 //    most margin; status kTooSlow if a_required > a_margin.
-// (F.7) is first order in a: closed-loop speeds can be noticeably lower (paper-notes item 11).
+// (F.7) is first order in a: closed-loop speeds can be noticeably lower (docs/papers.md Q11).
 #include <array>
 #include <optional>
 #include <string>

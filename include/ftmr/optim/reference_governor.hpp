@@ -1,7 +1,7 @@
 #pragma once
 // Reference-governor baseline of Nam et al. Section 5.3 (Table 4/5, their ref. [26]), implemented
-// as described in reference-implementation.md "The reference-governor baseline as coded", with
-// the authors' phi/theta swap in the prediction model corrected. Offline/baseline component.
+// as the authors coded it (docs/authors-code.md A16), with
+// the authors' phi/theta swap in the prediction model corrected (docs/authors-code.md A17). Offline/baseline component.
 //
 // Every governor period (default 10 ms) two small NLopt solves with a one-step horizon h
 // (default 10 ms) on the faulty-quadrotor model (QuadFaultModel, paper frame P, state xp in P):
@@ -28,7 +28,7 @@
 //                 constrained there, bounded here by |u_q| <= 2 l F̄ to keep the box compact;
 //       kExactRotorLimits (default): 0 <= F_i <= F̄ (i = 1..3, F4 = 0) with u = A F of eq. (5),
 //                 solved directly in F (a box), so both sets are boxes (no NLopt constraints).
-//     Which set the authors used: the coded box (reference-implementation.md); the default here
+//     Which set the authors used: the coded box (docs/authors-code.md A16); the default here
 //     is the exact rotor set. Both solves have bound constraints only, so the NLopt 2.7.1 SLSQP
 //     defect worked around in maxmin_1d_nlopt.cpp (an iterate on an inequality boundary never
 //     recorded as feasible, PR #514) cannot arise.

@@ -1,6 +1,6 @@
 #pragma once
 // Inverse dynamics of an attitude/altitude reference (Nam et al. eqs. (2), (3), (5), (6); the
-// NDI law (12) with zero tracking error, paper-notes item 7): the inputs u = [u_f u_p u_q] and
+// NDI law (12) with zero tracking error, docs/papers.md Q7): the inputs u = [u_f u_p u_q] and
 // rotor thrusts F1..F3 (F4 = 0, paper frame P of planner/quad_fault_model.hpp) that make the
 // vehicle follow (phi, theta, z) and their first two derivatives exactly, given the yaw rate r
 // (r is not an output of (9): callers integrate r_dot along the reference).

@@ -9,7 +9,7 @@
 //   q_dot = 0 (p = 0)                            =>  u_q = 0, i.e. F1 = F3
 //   v_z_dot = 0                                  =>  u_f = m g / cos(phi_PE)
 //   r_dot = 0, eq. (6)                           =>  k_r r_PE = b (u_f - 2 u_p / l)   (B.1)-(B.4)
-// (B.4) is solved in the cancellation-free form (paper-notes item 4)
+// (B.4) is solved in the cancellation-free form (docs/papers.md Q4)
 //   r_PE = sgn(b) * 2 c / (k + sqrt(k^2 + 4 a c)),  a = 2 (I_z - I_y) tan(phi)/l, k = k_r/|b|,
 //   c = m g / cos(phi),
 // which equals eq. (21) for phi != 0 and b m g / k_r at phi = 0 without a branch.
@@ -60,14 +60,14 @@ double pe_yaw_rate(const QuadFaultModel& q, double phi) noexcept;
 
 /// PE for phi_PE (rad), theta_PE = 0. Status kInfeasible if the vehicle cannot hover on three
 /// rotors (2 F_max < m g, k_r <= 0 or b == 0) or if a rotor thrust leaves [0, F_max] at the PE
-/// (paper-notes item 2); kInvalidInput if phi is not finite or |phi| >= pi/2.
+/// (docs/papers.md Q2); kInvalidInput if phi is not finite or |phi| >= pi/2.
 PeriodicEquilibrium periodic_equilibrium(const QuadFaultModel& q, double phi_pe) noexcept;
 
 /// Allowable phi_PE range.
 struct [[nodiscard]] PeRange {
   PlanStatus status = PlanStatus::kInvalidInput;
   const char* message = "";
-  /// Exact range (paper-notes item 2): the connected set of phi in [0, pi/2) containing 0 on
+  /// Exact range (docs/papers.md Q2): the connected set of phi in [0, pi/2) containing 0 on
   /// which 0 <= F_i <= F_max (i = 1..3) holds at the PE; ends found by bisection to 1e-14 rad.
   double phi_min = 0, phi_max = 0;
   /// true if no further feasible phi exists in (phi_max, pi/2) (checked on a 4000-point grid).

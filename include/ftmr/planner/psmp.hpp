@@ -1,11 +1,11 @@
 #pragma once
 // Position Stabilizing Motion Planner (PSMP), Nam et al. Section 4.2, eqs. (30)-(35),
-// Propositions 3-4, Appendices F-G, with paper-notes items 8-10.
+// Propositions 3-4, Appendices F-G, with docs/papers.md Q8-Q10.
 //
 //   phi_d(t) = phi_PE                                      t < t_p
 //            = phi_PE + a [cos(omega_p (t - t_p)) - 1]      t >= t_p          (30), (33)
 //   theta_d = 0, z_d = const.
-// Mean over one period T_PSMP = 2 pi/|omega_p| (Definition 2 with the 1/T factor, item 9):
+// Mean over one period T_PSMP = 2 pi/|omega_p| (Definition 2 with the 1/T factor, docs/papers.md Q9):
 //   phi_PSMP = phi_PE - a;  r_PSMP = r_PE(phi_PSMP) (eq. (21)), psi_dot_PSMP by eq. (20).
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/reference.hpp"
@@ -19,12 +19,12 @@ struct [[nodiscard]] PsmpPlan {
   double phi_pe = 0;        ///< rad
   double a = 0;             ///< rad, amplitude of (33)
   double omega = 0;         ///< rad/s, omega_p = psi_dot_PSMP (signed like r_PE), eq. (34)
-  double t_p = 0;           ///< s, switching time, eq. (34) with atan2 and psi_dot_PE (item 8)
+  double t_p = 0;           ///< s, switching time, eq. (34) with atan2 and psi_dot_PE (docs/papers.md Q8)
   double heading = 0;       ///< rad, atan2(y_d - y, x_d - x): desired mean direction
   double phi_psmp = 0;      ///< rad, phi_PE - a
   double r_psmp = 0;        ///< rad/s
   double psi_dot_psmp = 0;  ///< rad/s
-  double a_max = 0;         ///< rad, bound (35) with the corrected sign (item 10)
+  double a_max = 0;         ///< rad, bound (35) with the corrected sign (docs/papers.md Q10)
   double a_max_printed = 0; ///< rad, (35) as printed (beta2 - I_x psi_dot^2); +inf shown as 0 if <= 0
   double mean_speed = 0;    ///< m/s, (F.7): m g a / (2 k_t cos^2 phi_PE)
   double distance = 0;      ///< m, |(x_d, y_d) - (x, y)| at planning time
@@ -47,9 +47,9 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 /// Designs a PSMP leg from time t0 at position (x, y) with yaw psi, flying at the PE `pe`
 /// toward (x_d, y_d):
 ///   heading = atan2(y_d - y, x_d - x); psi(t) = psi + psi_dot_PE (t - t0) until t_p;
-///   t_p = earliest time >= t_earliest with psi(t_p) = heading + pi/2 (mod 2 pi)   (34, item 8);
+///   t_p = earliest time >= t_earliest with psi(t_p) = heading + pi/2 (mod 2 pi)   (34, docs/papers.md Q8);
 ///   a   = 2 k_t cos^2(phi_PE) d / (m g duration)  (34 with t_f - t_p = duration), then
-///   a   = min(a, amplitude_fraction * a_max)       (35, item 10), a_max at phi_PSMP = phi_PE - a
+///   a   = min(a, amplitude_fraction * a_max)       (35, docs/papers.md Q10), a_max at phi_PSMP = phi_PE - a
 ///         (eight fixed-point passes, since psi_dot_PSMP depends on a).
 /// duration <= 0 means "as fast as allowed": a = amplitude_fraction * a_max.
 /// kInfeasible if the bound is <= 0 or the PSMP mean state is infeasible.

@@ -16,7 +16,7 @@ struct QuadFaultModel {
   double m = 0;      ///< kg
   double g = 0;      ///< m/s^2
   double l = 0;      ///< m, rotor arm
-  /// m, torque/thrust ratio (Table 1 "b"; paper-notes item 12), SIGNED so that eq. (4)-(6)
+  /// m, torque/thrust ratio (Table 1 "b"; docs/papers.md Q12), SIGNED so that eq. (4)-(6)
   /// u_r = b (F1 - F2 + F3 - F4) holds in ftmr's spin convention: b > 0 when R1/R3 spin CW
   /// (the paper's case), b < 0 when the lost rotor spins CW (mirror image: r_PE < 0).
   double b = 0;

@@ -2,7 +2,7 @@
 // One closed-loop scenario run of Nam et al. Section 5: a faulty quadrotor (rotor `failed_rotor`
 // lost at t_fail) under the NDI FTC (control/ndi_ftc.hpp) with one of two reference sources:
 //
-//  * stand-alone FTC (reference-implementation.md "Plant and controllers as coded"):
+//  * stand-alone FTC (docs/authors-code.md A9):
 //      hover:          phi_d = theta_d = 0, z_d = z_ref
 //      position law:   phi_d   = K [(x_d - x) sin psi - (y_d - y) cos psi]          (rad, K in rad/m)
 //                      theta_d = K [(x_d - x) cos psi + (y_d - y) sin psi],  K = 0.1
@@ -15,7 +15,7 @@
 //      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor_filter_wn,
 //    integrated by semi-implicit Euler at the loop step dt, phi_f(0) = phi(0), phi_f'(0) = 0;
 //    theta_d = 0 (and derivatives 0), z_d = z_ref constant.
-// Position noise (scenario III, reference-implementation.md): N(0, position_noise_sd) on the
+// Position noise (scenario III, docs/authors-code.md A15): N(0, position_noise_sd) on the
 // measured x, y, z seen by the reference source only (planner / governor / position law; the
 // FTC and the bookkeeping use the clean state), a new draw every position_noise_period s
 // (piecewise constant), from std::mt19937_64(noise_seed).
@@ -49,7 +49,7 @@ namespace ftmr {
 class Recorder;
 
 /// Axis-aligned rectangle [x_min, x_min + width] x [y_min, y_min + height] in W (m), extruded
-/// vertically (reference-implementation.md, scenario III).
+/// vertically (docs/authors-code.md A13, scenario III).
 struct Obstacle {
   double x_min = 0, y_min = 0, width = 0, height = 0;
 };

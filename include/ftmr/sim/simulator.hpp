@@ -6,8 +6,8 @@
 //             = clamp(u_i, command_min_i, command_max_i) otherwise
 //   wrench_B  = W applied          (W = effectiveness(airframe), 6 x n, core/effectiveness.hpp)
 //   x(t + dt) = rk4_step(plant, x(t), wrench_B, dt)   (sim/dynamics.hpp)
-// Saturation bookkeeping (reference-implementation.md: "largest excess of a commanded rotor
-// value outside [min, max], before clipping"):
+// Saturation bookkeeping (as the authors' code, docs/authors-code.md A3: the largest excess of a
+// commanded rotor value outside [min, max], before clipping):
 //   excess = max over healthy rotors i of max(0, u_i - command_max_i, command_min_i - u_i)
 // in command units (N for the quadrotor preset). Saturation time = sum of dt over steps with
 // excess > 0. Failed rotors do not count toward the excess (their command has no effect).
