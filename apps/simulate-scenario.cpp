@@ -101,7 +101,7 @@ const Table3Row* table3_row(VirtualControl law) {
   return nullptr;
 }
 
-// reference-implementation.md "Grid (I-2) means": authors' means over 81 x 81 (deg, %).
+// docs/authors-code.md A19 (grid I-2 means): authors' means over 81 x 81 (deg, %).
 struct AuthorsGrid {
   double sa_att, pl_att, sa_sat_pct, pl_sat_pct;
 };
@@ -143,7 +143,7 @@ struct Cli {
   std::uint64_t seed = 1;
   double grid_step_deg = 1.0;
   double grid_range_deg = 40.0;
-  std::string upstream = std::string(FTMR_DATA_DIR) + "/../../shared/data/upstream_grid.json";
+  std::string upstream = std::string(FTMR_DATA_DIR) + "/reference/upstream_grid.json";
   std::string out;
   bool as_json = false;
   std::string gains = "paper";
@@ -156,7 +156,7 @@ struct Cli {
   double phi_pe_deg = 40.0;
   double asmp_horizon = -1;  // < 0: scenario default
   int record_every = 10;     // II, III time series: keep every k-th step
-  double heading_tol_deg = -1;  // < 0: scenario default (II: planner default 20 deg; III: 0)
+  double heading_tol_deg = -1;  // < 0: scenario default (II and III: 0, PlannerOptions default)
   std::string waypoints = "authors";  // III: authors | rrtstar
   std::uint32_t rrt_seed = 1;
   double rrt_inflation = kScenario3PlanningInflation;
@@ -315,7 +315,7 @@ int run(const Cli& c) {
     j["upstream"] = {{"path", c.upstream}, {"status", to_string(up.status)}, {"message", up.message},
                      {"cells", up.cells}};
     text << "Scenario I-2 (" << r.n << " x " << r.n << ", step " << c.grid_step_deg
-         << " deg): means, stand-alone -> planner best   [authors' 81x81 means, reference-implementation.md]\n";
+         << " deg): means, stand-alone -> planner best   [authors' 81x81 means, docs/authors-code.md A19]\n";
     for (const GridController& g : r.controllers) {
       const AuthorsGrid a = authors_grid(g.law);
       json cj;
@@ -619,7 +619,8 @@ int main(int argc, char** argv) {
   app.add_option("--grid-step", c.grid_step_deg, "scenario I-2: grid step (deg)")->capture_default_str();
   app.add_option("--grid-range", c.grid_range_deg, "scenario I-2: phi0, theta0 in [-range, range] (deg)")
       ->capture_default_str();
-  app.add_option("--upstream", c.upstream, "scenario I-2: the authors' upstream_grid.json (skipped if absent)")
+  app.add_option("--upstream", c.upstream, "scenario I-2: the authors' grids to compare with (default: the shipped "
+                 "data/reference/upstream_grid.json; the comparison is skipped with a message if the file is absent)")
       ->capture_default_str();
   app.add_option("--out", c.out, "directory for CSV / time series / summary JSON (none if empty)");
   app.add_flag("--json", c.as_json, "JSON summary on stdout (default: a text table)");
@@ -642,7 +643,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--heading-tol", c.heading_tol_deg,
                  "II, III: PSMP heading tolerance (deg) at a leg start (PlannerOptions::heading_tolerance); "
-                 "< 0 = scenario default (II: planner default 20 deg, III: 0)")
+                 "< 0 = scenario default (II and III: 0, the PlannerOptions default: exact eq. (34))")
       ->capture_default_str();
   app.add_option("--waypoints", c.waypoints,
                  "III: authors (the authors' precomputed RRT* list) | rrtstar (plan with OMPL RRT* here)")
@@ -651,7 +652,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--rrt-inflation", c.rrt_inflation,
                  "III --waypoints rrtstar: planning inflation around every obstacle (m; vehicle 0.2 + PE orbit "
-                 "0.34 + measured tracking deviation 1.33, see kScenario3PlanningInflation)")
+                 "radius 0.2016 + largest tracking deviation seen 1.33 = 1.73, rounded up; see "
+                 "kScenario3PlanningInflation)")
       ->capture_default_str();
   app.add_option("--rrt-iterations", c.rrt_iterations, "III --waypoints rrtstar: RRT* iterations (the termination rule)")
       ->capture_default_str();

@@ -340,7 +340,7 @@ GridReport run_grid(const Airframe& airframe, const GridOptions& o, const std::f
           ro.planner = hover_planner(rep.phi_pe[p], o.asmp_horizon, o.replanning);
           gc.planner.push_back(figures_of(run_scenario(airframe, x0, ro)));
         }
-        // Elementwise best (FTMP_Simulation_Results.m, shared/data/README.md summary_notes).
+        // Elementwise best (FTMP_Simulation_Results.m, data/reference/README.md).
         RunFigures b = gc.planner[0];
         gc.best_att_index = 0;
         bool all_crashed = gc.planner[0].crash_time_s.has_value();
@@ -481,9 +481,9 @@ WaypointScenarioOptions scenario2_options() { return WaypointScenarioOptions{}; 
 
 WaypointScenarioOptions scenario3_options(double inflation) {
   WaypointScenarioOptions o;
-  // reference-implementation.md: the authors' RRT* waypoints (0,0) -> ... -> (40,44).
+  // docs/authors-code.md A14: the authors' RRT* waypoints (0,0) -> ... -> (40,44).
   o.waypoints = {{2.95, 9.56}, {2.59, 24.14}, {15.81, 27.95}, {29.88, 27.92}, {34, 36}, {40, 44}};
-  // The ten drawn obstacles [x_min, y_min, width, height] (m).
+  // The ten drawn obstacles [x_min, y_min, width, height] (m), docs/authors-code.md A13.
   o.obstacles = {{0, 35, 8, 5},   {10, 10, 7, 6}, {10, 0, 4, 8},  {19, 14, 7, 6}, {8, 17, 9, 7},
                  {10, 36, 7, 9},  {19, 30, 8, 5}, {20, 22, 12, 4}, {38, 20, 5, 6}, {36, 30, 5, 6}};
   o.obstacle_inflation = inflation;
@@ -493,8 +493,7 @@ WaypointScenarioOptions scenario3_options(double inflation) {
   // Cross-track control for the obstacle field: aim 2.5 m ahead on the route segment and switch
   // waypoints on the closest approach (PlannerOptions::lookahead_distance,
   // switch_on_closest_approach; the yaw-rate lag turns the PSMP mean force ~4 deg right, see
-  // tests/planner/psmp_direction_test.cpp). Measured on this route (PD/SMC/BSC): max deviation
-  // 2.12/1.73/2.55 m -> 1.51/1.89/1.99 m, min clearance 1.02/1.21/0.55 m -> 1.13/1.24/0.99 m.
+  // tests/planner/psmp_direction_test.cpp). Effect measured on this route: docs/results.md.
   o.planner_base.lookahead_distance = 2.5;
   o.planner_base.switch_on_closest_approach = true;
   o.duration = 200.0;

@@ -30,7 +30,7 @@
 //              (only defined when 0 is in T(v)).
 //
 // Cost: m 2^(m-1) candidates (80 for a hexacopter with one failure, 192 nominal, 24 576 for
-// m = 12) plus one 3-D hull: tens of microseconds for a hexacopter.
+// m = 12) plus one 3-D hull (measured times: docs/results.md).
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // Tilt-angle sweep and design recommendations (Giribet et al. Sec. III-C/D, Example 2, Figs. 4-6;
-// paper-notes items 8, 10, 11, 12), for any airframe: every rotor axis is set to
+// docs/papers.md H8, H10, H11, H12), for any airframe: every rotor axis is set to
 // a_i(theta) = -cos(theta) d_i + sin(theta) z_B (core::with_uniform_tilt), theta in radians.
 #include <optional>
 #include <string>
@@ -23,7 +23,7 @@ struct TiltSweepOptions {
   /// worst_case.q_max). Default 0.01 (Example 2). Finite and > 0. For the kTorqueAndThrust
   /// variant a worst_case.thrust <= 0 means "use m g".
   double q_max = 0.01;
-  bool compute_worst_case_torque = true;  ///< f(theta) is the expensive part (~1 ms per theta and rotor)
+  bool compute_worst_case_torque = true;  ///< f(theta): one global NLopt search per theta and rotor, the expensive part
   PositiveKernelOptions kernel;
   MinThrustOptions min_thrust;            ///< q_max ignored (see q_max)
   WorstCaseTorqueOptions worst_case;      ///< q_max ignored (see q_max)
@@ -86,7 +86,7 @@ struct Recommendation {
 
 enum class SweepStatus {
   kOk,                 ///< a design angle exists and hover commands stay <= command_max there
-  kNoAngleWorks,       ///< no swept angle gives v_min <= m g for every single failure (paper-notes item 12)
+  kNoAngleWorks,       ///< no swept angle gives v_min <= m g for every single failure (docs/papers.md H12)
   kExceedsCommandMax,  ///< a design angle exists but the worst-case hover command exceeds command_max there
 };
 const char* to_string(SweepStatus s);

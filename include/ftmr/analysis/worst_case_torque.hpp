@@ -1,5 +1,5 @@
 #pragma once
-// Worst-case torque allocation effort f (Giribet et al. Sec. III-C, Fig. 4; paper-notes item 7).
+// Worst-case torque allocation effort f (Giribet et al. Sec. III-C, Fig. 4; docs/papers.md H7).
 //
 // For failed rotor j, with A~_j the 3 x (n-1) torque map (per command unit):
 //   g(q) = min ||u||_2  s.t.  A~_j u = q,  u >= 0                         (kTorqueOnly)
@@ -65,8 +65,8 @@ struct WorstCaseTorqueOptions {
   double thrust = 0.0;
   GlobalMethod global_method = GlobalMethod::kDirectL;
   /// Objective evaluations for the global stage (>= 10) and the local Nelder-Mead refinement
-  /// (>= 0). Defaults 300 + 150 (+ 6 axis probes): ~0.35 ms per call on the 5-rotor hexagon, and
-  /// within 1 % of (never below) a 20k-point sphere sampling in the tests.
+  /// (>= 0). Defaults 300 + 150 (+ 6 axis probes); with them the tests find f within 1 % of, and
+  /// never below, a 20k-point sphere sampling. Measured time per call: docs/results.md.
   int global_evaluations = 300;
   int local_evaluations = 150;
   /// Seed for NLopt's random numbers (MLSL; set with nlopt_srand, which is process-global, so do

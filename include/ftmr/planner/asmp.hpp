@@ -1,6 +1,6 @@
 #pragma once
 // Attitude Stabilizing Motion Planner (ASMP), Nam et al. Section 4.1, eqs. (24)-(29),
-// Propositions 1-2, Lemma 2, Appendices C-E, with paper-notes items 5-7.
+// Propositions 1-2, Lemma 2, Appendices C-E, with docs/papers.md Q5-Q7.
 //
 // Reference: theta_a = 0, z_d = z(t0), and the quintic (25)
 //   phi_a(t) = sum_k a_k tau^k, tau = t - t0 in [0, T],
@@ -39,7 +39,7 @@ struct AsmpTrajectory {
 AsmpTrajectory make_asmp(double t0, double T, const RollInitial& init, double phi_pe) noexcept;
 
 /// Critical times of Definition 1 (28), relative to t0 (s), found in closed form for any
-/// initial rate/acceleration (paper-notes item 6): phi_a'' is a cubic in tau, so
+/// initial rate/acceleration (docs/papers.md Q6): phi_a'' is a cubic in tau, so
 ///   t_c1 = argmax phi_a'' and t_c3 = argmin phi_a'' over [0, T] (endpoints or roots of the
 ///   quadratic phi_a'''), t_c2 = first zero of phi_a'' in (0, T) where it turns negative
 ///   (closed-form cubic roots); t_c2 = 0 if phi_a''(0) < 0 already, t_c2 = T if phi_a'' never
@@ -60,7 +60,7 @@ struct [[nodiscard]] AsmpFeasibility {
   double u_r_max = 0, u_r_min = 0;  ///< N m, bar u_r, underline u_r of Lemma 2 (|b| used)
   double u_p_max = 0;               ///< N m, bar u_p of Lemma 2
   double r_max = 0;                 ///< rad/s, sup of bar r(t) (aligned with sign(b))
-  double r_low_tc2 = 0;             ///< rad/s, underline r at t_c2, clamped at 0 (item 6)
+  double r_low_tc2 = 0;             ///< rad/s, underline r at t_c2, clamped at 0 (docs/papers.md Q6)
   /// Left-hand sides of the three lines of (29) and their limits (feasible iff all hold):
   double line1 = 0, line1_limit = 0;  ///< phi_max <= acos(m g / (2 F_max))
   double line2 = 0, line2_limit = 0;  ///< I_x((I_z-I_y)/I_x r_max^2 tan(phi_max) + phi''(tc1)) <= l F_max
@@ -74,7 +74,7 @@ struct [[nodiscard]] AsmpFeasibility {
 ///  * yaw-rate bounds solve (D.1) from the actual initial yaw rate r0 (rad/s):
 ///      r(t) bounds = u/k_r + (r0 - u/k_r) exp(-k_r (t - t0)/I_z), u = bar u_r or underline u_r;
 ///  * max|phi_a|, min|phi_a| and max phi_a are the true extrema of the quintic (not phi_PE);
-///  * a negative lower bound on r is clamped at 0 before squaring (item 6);
+///  * a negative lower bound on r is clamped at 0 before squaring (docs/papers.md Q6);
 ///  * line 3 uses min over [t_c2, T] of underline r^2 and of tan(phi_a), and if phi_a < 0
 ///    before t_c2 also requires (I_z-I_y)/I_x r_max^2 tan(min phi_a) + min phi_a'' >= 0 there.
 /// Status kOk if all lines hold, kInfeasible (message names the line) otherwise.
@@ -103,16 +103,15 @@ struct HorizonSearch {
 /// The certified set is NOT an interval in general (e.g. phi0 = -10 deg -> phi_PE = 30 deg from
 /// rest is certified only for T in [1.66, 2.06] s): a 16-point grid misses it, so the
 /// grid stays fine (120 points, ratio 1.055) and no monotone bisection over [T_min, T_max] is used.
-/// Cost: ~60 certificate evaluations, ~22 us on the development machine (bm_planner,
-/// BM_ReplanMinimalHorizon) - above the 2 us re-plan budget. noexcept and allocation free, but
-/// the REAL-TIME PATH is a fixed horizon (PlannerOptions::asmp_horizon > 0: one make_asmp +
-/// one certificate, ~0.8 us per re-plan); asmp_horizon <= 0 runs this search at every ASMP re-plan
-/// (event-triggered, not per step).
+/// Cost: about 60 certificate evaluations (bm_planner BM_ReplanMinimalHorizon; measured times in
+/// docs/results.md). noexcept and allocation free, but the REAL-TIME PATH is a fixed horizon
+/// (PlannerOptions::asmp_horizon > 0: one make_asmp + one certificate per re-plan);
+/// asmp_horizon <= 0 runs this search at every ASMP re-plan (event-triggered, not per step).
 AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
                                       double phi_pe, double r0,
                                       const HorizonSearch& search = HorizonSearch{}) noexcept;
 
-/// Inverse dynamics of the reference alone (paper-notes item 7): the rotor thrusts the NDI law
+/// Inverse dynamics of the reference alone (docs/papers.md Q7): the rotor thrusts the NDI law
 /// (12) needs to track (phi_a, theta = 0, z const) with zero tracking error, from
 /// reference_inverse_dynamics() (planner/inverse_dynamics.hpp), with the yaw rate integrated by
 /// RK4 from r0 along r' of that function (step <= dt), thrusts checked at every step.

@@ -5,7 +5,7 @@
 // Phases: kAsmp (quintic (25)/(27) toward phi_PE), kPeHold (phi_d = phi_PE for hold_time and
 // until |phi - phi_PE| + |theta| <= eps_pe), kPsmp (sinusoid (33)/(34)/(35) toward the current
 // waypoint), kArrived (phi_d = phi_PE: the vehicle orbits the PE circle inside the safe zone).
-// Event-triggered re-planning (Algorithm 1, paper-notes item 11):
+// Event-triggered re-planning (Algorithm 1, docs/papers.md Q11):
 //  * attitude error |phi - phi_d| + |theta| > eps_attitude -> new ASMP from the current state
 //    (continuous in phi, phi_dot; phi_ddot taken from the previous reference);
 //  * PSMP: at every end of a PSMP period (phi_d = phi_PE, phi_d' = 0 there, so re-planning
@@ -35,9 +35,10 @@ struct Waypoint {
 struct PlannerOptions {
   double phi_pe = 0.6981317007977318;  ///< rad, phi_PE (default 40 deg); must be PE-feasible
   /// s, ASMP horizon T^A; <= 0 selects the minimal certified horizon (eq. (29)) at every ASMP
-  /// (re)plan, falling back to asmp_horizon_fallback when no horizon is certified. Real-time
-  /// budget: a fixed horizon re-plans in ~0.8 us, the minimal-horizon search in ~22 us
-  /// (minimal_certified_horizon); both are event-triggered, step() itself is ~20 ns.
+  /// (re)plan, falling back to asmp_horizon_fallback when no horizon is certified. A fixed
+  /// horizon costs one certificate per re-plan, the minimal-horizon search about 60
+  /// (minimal_certified_horizon); both run only at event-triggered re-plans, not in every
+  /// step(). Measured timings: docs/results.md (planner).
   double asmp_horizon = 1.0;
   double asmp_horizon_fallback = 2.0;  ///< s, > 0
   HorizonSearch horizon_search;        ///< search used when asmp_horizon <= 0
@@ -62,19 +63,18 @@ struct PlannerOptions {
   /// starts at once instead of waiting up to one PE orbit for exact alignment (eq. (34)).
   /// An accepted yaw error delta turns the mean velocity by delta (the PSMP dip is centred half
   /// an orbit after t_p) and is accepted again at every re-design, so the route is flown with a
-  /// bias: default 0 (exact eq. (34)); scenario III collides with 0.35 rad.
+  /// bias: default 0 (exact eq. (34)). With 0.35 rad (and no look-ahead) the authors' scenario III
+  /// route touches an obstacle (tests/scenario/scenario_test.cpp).
   double heading_tolerance = 0.0;
   /// m, >= 0: each PSMP leg aims at the point this far ahead of the vehicle's projection onto
   /// the current route segment (previous waypoint, or the position at the first PSMP leg, ->
   /// current waypoint; clamped at the waypoint) instead of at the waypoint itself, so the
   /// re-design at every period end steers back onto the line (pure pursuit). The amplitude (34)
   /// still uses the distance to the waypoint. 0 = aim at the waypoint (eq. (34) as printed).
-  /// Motivation: the realised PSMP mean-velocity direction differs from (F.7) by up to ~20 deg
-  /// in the first periods of a leg (yaw-rate lag I_z/k_r, see tests/planner/psmp_direction_test).
-  /// Measured (simulate-scenario III, PD/SMC/BSC, with switch_on_closest_approach): L = 2.5 m
-  /// lowers the RMS lateral deviation from the route 0.85/0.84/1.11 m -> 0.61/0.71/0.73 m and
-  /// raises the min obstacle clearance 1.02/1.21/0.55 m -> 1.13/1.24/0.99 m. Default 0 keeps
-  /// eq. (34) as printed (tests/scenario relies on the unaided route's bias).
+  /// Motivation: in the first periods of a leg the realised PSMP mean-velocity direction differs
+  /// from the (F.7) prediction because the yaw rate lags (time constant I_z/k_r, see
+  /// tests/planner/psmp_direction_test.cpp). Effect on scenario III: docs/results.md (planner).
+  /// Default 0 keeps eq. (34) as printed (tests/scenario relies on the unaided route's bias).
   double lookahead_distance = 0.0;
   /// An intermediate waypoint counts as reached when the closest approach since its leg was
   /// designed (tracked at every step) is <= switching_radius, not only the distance at a PSMP

@@ -1,11 +1,11 @@
 #pragma once
 // The simulation scenarios of Nam et al. Section 5 as set up in the authors' released code
-// (reference-implementation.md "Scenario set-ups as coded"), each for a list of FTC laws,
+// (docs/authors-code.md A11), each for a list of FTC laws,
 // stand-alone and with the planner:
 //   I    hover Monte Carlo: phi0 ~ N(20 deg, 10 deg), theta0 = 0, rates 0, z = 3 m, 100 runs,
 //        1 ms, 10 s; RMSE of [phi - phi_ref, theta] over a window (Table 3, "scenario I");
 //   I-2  initial-condition grid phi0, theta0 in [-40, 40] deg, 10 ms, 15 s, planner with the
-//        best of phi_PE in {0, 20, 40, 60} deg per cell (Figs. 14-19, shared/data/README.md);
+//        best of phi_PE in {0, 20, 40, 60} deg per cell (Figs. 14-19, data/reference/README.md);
 //   II   waypoint: level at (0, 0, 3), goal (25, -10), safe zone 2 m (Table 3 "scenario II",
 //        Figs. 20-21);
 //   III  obstacle field with the authors' RRT* waypoints and collision checks (Fig. 22, Table 4).
@@ -54,7 +54,7 @@ struct HoverMonteCarloOptions {
   double dt = 1e-3;                         ///< s (code: 1 ms)
   double duration = 10.0;                   ///< s (code: 10 s)
   /// s, RMSE window [metrics_start, metrics_end] from the failure (t = 0): the paper's Table 3
-  /// values are "a window of about 6 s" (reference-implementation.md); default [0, 6].
+  /// values are "a window of about 6 s" (docs/authors-code.md A12); default [0, 6].
   double metrics_start = 0.0, metrics_end = 6.0;
   double phi_pe = 40 * kScenarioDeg;        ///< rad (code: 40 deg)
   /// s, ASMP horizon; <= 0 = minimal certified horizon of eq. (29) (code: fixed 1 s).
@@ -136,7 +136,7 @@ struct GridOptions {
   double asmp_horizon = 1.0;         ///< s (code: 1 s); <= 0 = minimal certified (29)
   bool replanning = false;           ///< Algorithm 1 eps_2 re-planning (code: none)
   /// N, a step counts toward sat_time if its excess is > this. 1e-9 removes the round-off at
-  /// the 0 N bound (shared/data/README.md caveat); 0 reproduces the authors' "any excess".
+  /// the 0 N bound (data/reference/README.md, caveats); 0 reproduces the authors' "any excess".
   double excess_threshold = 1e-9;
   std::vector<VirtualControl> controllers{VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
   GainPreset gains = GainPreset::kPaper;
@@ -194,7 +194,7 @@ struct [[nodiscard]] GridReport {
 GridReport run_grid(const Airframe& airframe, const GridOptions& options,
                     const std::function<void(long, long)>& progress = {});
 
-/// Comparison with the authors' grids (shared/data/upstream_grid.json) at the same cells.
+/// Comparison with the authors' grids (data/reference/upstream_grid.json) at the same cells.
 struct UpstreamSideComparison {
   GridMeans theirs, ours;
 };
@@ -214,7 +214,7 @@ struct [[nodiscard]] UpstreamComparison {
   explicit operator bool() const noexcept { return status == UpstreamStatus::kOk; }
 };
 
-/// Reads `path` (upstream_grid.json layout of shared/data/README.md) and averages their values
+/// Reads `path` (upstream_grid.json layout of data/reference/README.md) and averages their values
 /// over the cells of `grid` whose (phi0, theta0) are on their 1-deg lattice. A missing or
 /// malformed file is a status (not an exception). Their sat_time is "any excess > 0".
 UpstreamComparison compare_with_upstream(const GridReport& grid, const GridOptions& options,
@@ -273,25 +273,26 @@ WaypointReport run_waypoint_scenario(
     const Airframe& airframe, const WaypointScenarioOptions& options,
     const std::function<Recorder*(VirtualControl, bool with_planner)>& recorders = {});
 
-/// Scenario II defaults (goal (25, -10) at z = 3, reference-implementation.md).
+/// Scenario II defaults (goal (25, -10) at z = 3, docs/authors-code.md A11).
 WaypointScenarioOptions scenario2_options();
 /// Scenario III: start (0, 0, 3) level, the authors' RRT* waypoints to (40, 44), the ten drawn
-/// obstacles of reference-implementation.md, inflation `inflation` (m), 5 ms step, 200 s, and
-/// planner_base.heading_tolerance = 0 (every PSMP leg starts at the exact yaw of eq. (34); the
-/// planner default 0.35 rad biases the flight direction by up to 20 deg and the vehicle touches
-/// obstacles 7 / 9, see scenarios.cpp).
+/// obstacles of docs/authors-code.md A13, inflation `inflation` (m), 5 ms step, 200 s,
+/// planner_base.lookahead_distance = 2.5 m and switch_on_closest_approach = true; the heading
+/// tolerance stays at the PlannerOptions default 0 (every PSMP leg starts at the exact yaw of
+/// eq. (34)). A tolerance of 0.35 rad would let each leg's mean direction be off by up to
+/// 0.35 rad (20 deg), and on this route the vehicle then touches an obstacle (scenario III test).
 WaypointScenarioOptions scenario3_options(double inflation = 0.2);
 
 /// Scenario III with waypoints planned by RRT* (the paper plans them with RRT*; the authors'
 /// code flies a precomputed list). Planning inflation (m) around every raw obstacle, the sum of
-///   0.20 m  vehicle radius (the collision check's inflation, scenario3_options),
-///   0.34 m  PE orbit radius g tan(phi_PE) / psi_dot_PE^2 (eq. (19), phi_PE = 40 deg,
-///           psi_dot_PE = 4.894 rad/s): the PSMP flies the mean path with this circle on top,
-///   1.33 m  largest tracking deviation measured with PD (seeds 1-5, planning inflation 1.5 m:
-///           route clearance 1.63 m, flown clearance down to 0.30 m; the waypoint switch at
-///           1.5 m (L1) cuts corners),
-/// = 1.87 m, rounded up to 2.0 m. With 2.0 m, RRT* takes the wider corridors (route ~79 m
-/// instead of ~70 m) and the flown PD clearance is >= 2.77 m (seeds 1-5).
+///   0.20 m   vehicle radius (the collision check's inflation, scenario3_options),
+///   0.2016 m PE orbit radius g tan(phi_PE) / psi_dot_PE^2 (eq. (19), phi_PE = 40 deg, heading
+///            rate psi_dot_PE = r_PE / cos(phi_PE) = 4.8944 / 0.7660 = 6.389 rad/s): the PSMP
+///            flies the mean path with this circle on top,
+///   1.33 m   largest deviation from the commanded route seen in closed loop with PD (RRT* seeds
+///            1-5 at a planning inflation of 1.5 m; the waypoint switch at 1.5 m (L1) cuts
+///            corners; docs/results.md, scenario),
+/// = 1.73 m, rounded up to 2.0 m.
 inline constexpr double kScenario3PlanningInflation = 2.0;
 
 /// RRT* problem of scenario III: box [-5, 50]^2 m, the ten obstacles of scenario3_options grown
