@@ -38,7 +38,7 @@ double margin_by_enumeration(const TorqueMap& A) {
 }  // namespace
 
 TEST_CASE("eq. (2): effectiveness of the tilted preset equals the printed A(theta)", "[analysis][kernel]") {
-  // Source: Giribet et al. eq. (2), tilt convention of paper-notes item 1 (conventions.hpp).
+  // Source: Giribet et al. eq. (2), tilt convention of docs/papers.md H1 (conventions.hpp).
   for (double deg : {30.0, 60.0, 73.0, 85.0, 100.0, 130.0}) {
     const Airframe a = hexacopter(rad(deg));
     const TorqueMap A = torque_map(a, -1);

@@ -1,4 +1,4 @@
-// Minimum vertical thrust, eqs. (6)-(11), Lemmas 3-4, Remark 1, thrust loss (paper-notes item 8).
+// Minimum vertical thrust, eqs. (6)-(11), Lemmas 3-4, Remark 1, thrust loss (docs/papers.md H8).
 #include "ftmr/analysis/min_thrust.hpp"
 
 #include <Eigen/QR>
@@ -47,7 +47,7 @@ TEST_CASE("Lemma 3 closed form equals the numeric nominal minimum thrust", "[ana
 
 TEST_CASE("Lemma 4: numeric N equals the printed N for a failure of rotor 1", "[analysis][thrust]") {
   // The printed N (proof of Lemma 4) lists the healthy rotors 2..6 in order. With the tilt
-  // convention of paper-notes item 1 it matches entry by entry (no mirroring needed).
+  // convention of docs/papers.md H1 it matches entry by entry (no mirroring needed).
   for (double deg : {20.0, 35.0, 55.0, 60.0, 73.0, 80.0, 88.0, 100.0, 125.0}) {
     const double th = rad(deg);
     const MinThrustReport r = min_vertical_thrust(hexacopter(th), 0, MinThrustOptions{});
@@ -92,7 +92,7 @@ TEST_CASE("Lemma 4 symmetry, perturbed hexagon, and the non-negativity it guaran
 }
 
 TEST_CASE("theta = 90 deg and the singular angle give kUnbounded, never NaN", "[analysis][thrust]") {
-  // Lemma 4 proof / paper-notes item 6: n of the opposite rotor vanishes at 90 deg, n of the
+  // Lemma 4 proof / docs/papers.md H6: n of the opposite rotor vanishes at 90 deg, n of the
   // neighbours at |tan theta| = k_t / (sqrt3 l k_f).
   const MinThrustReport v = min_vertical_thrust(hexacopter(kPi / 2), 0);
   INFO(v.message);
@@ -121,7 +121,7 @@ TEST_CASE("theta = 90 deg and the singular angle give kUnbounded, never NaN", "[
 }
 
 TEST_CASE("thrust loss and hover command check", "[analysis][thrust]") {
-  // paper-notes item 8: 1 - sin(73 deg) = 1 - 0.9563048 = 0.0436952 (Fig. 6 "about 5 %").
+  // docs/papers.md H8: 1 - sin(73 deg) = 1 - 0.9563048 = 0.0436952 (Fig. 6 "about 5 %").
   CHECK(thrust_loss(rad(73)) == Approx(0.0436952).margin(1e-7));
   CHECK(thrust_loss(kPi / 2) == 0.0);
   // Hover at m g = 13.72 N, theta = 73 deg, failure of rotor 0, q_max = 0.01: the worst-case

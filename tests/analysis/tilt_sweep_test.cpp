@@ -1,4 +1,4 @@
-// Tilt sweep and recommendations (Example 2, Figs. 4-6, paper-notes items 8, 10-12).
+// Tilt sweep and recommendations (Example 2, Figs. 4-6, docs/papers.md H8, H10-H12).
 #include "ftmr/analysis/tilt_sweep.hpp"
 
 #include <catch2/catch.hpp>
@@ -53,11 +53,11 @@ TEST_CASE("default sweep of the paper hexacopter: Example 2", "[analysis][sweep]
   CHECK(r.min_failure_thrust.branch->adjacent_to_vertical);
   CHECK(r.min_failure_thrust.branch->upper == Approx(kPi / 2).margin(1e-6));
   CHECK(r.min_failure_thrust.theta < kPi / 2);  // tie with the mirror is broken toward < 90 deg
-  // Fig. 6 / paper-notes item 8: thrust loss there about 4-5 %.
+  // Fig. 6 / docs/papers.md H8: thrust loss there about 4-5 %.
   const double loss = thrust_loss(r.min_failure_thrust.theta);
   CHECK(loss > 0.04);
   CHECK(loss < 0.05);
-  // f minimiser close to but not equal to the thrust minimiser (paper-notes item 10).
+  // f minimiser close to but not equal to the thrust minimiser (docs/papers.md H10).
   REQUIRE(r.min_worst_case_torque.found);
   CHECK(r.min_worst_case_torque.theta == Approx(rad(72.5)).margin(rad(3)));  // Fig. 4: minimum near 73 deg
   CHECK(r.min_worst_case_torque.theta < kPi / 2);
@@ -87,7 +87,7 @@ TEST_CASE("sweep through the singular angle: two branches below 90 deg, the dege
   INFO(r.message);
   check_no_nan(r);
   CHECK_FALSE(r.min_worst_case_torque.found);
-  // Remark 2 (paper-notes item 9): theta_s = atan(k_t / (sqrt3 l k_f)) = 47.44 deg. The numeric
+  // Remark 2 (docs/papers.md H9): theta_s = atan(k_t / (sqrt3 l k_f)) = 47.44 deg. The numeric
   // detection (golden section on the LP margin) must agree with the closed form.
   REQUIRE(r.singular_angles.size() == 2);
   CHECK(r.singular_angles[0] == Approx(singular_angle(table1())).margin(1e-6));
@@ -97,7 +97,7 @@ TEST_CASE("sweep through the singular angle: two branches below 90 deg, the dege
   CHECK(r.branches[1].adjacent_to_vertical);        // (47.4, 90) deg
   CHECK(r.branches[2].adjacent_to_vertical);        // (90, 120) deg
   CHECK(r.branches[0].label.find("degenerate") != std::string::npos);
-  // paper-notes item 11: below theta_s the bound keeps falling toward flat rotors, lower than the
+  // docs/papers.md H11: below theta_s the bound keeps falling toward flat rotors, lower than the
   // interior optimum; the recommendation must still come from the branch next to vertical.
   double low = 1e300;
   for (const TiltSample& s : r.samples)
@@ -112,8 +112,8 @@ TEST_CASE("sweep through the singular angle: two branches below 90 deg, the dege
       CHECK(*r.min_failure_thrust.value <= *s.worst_min_thrust * (1 + 1e-12));
 }
 
-TEST_CASE("realistic torque/thrust ratio: no angle works (paper-notes item 12)", "[analysis][sweep]") {
-  // Same hexagon with a typical propeller ratio c = 0.016 m (RotorS firefly, airframes.md) and
+TEST_CASE("realistic torque/thrust ratio: no angle works (docs/papers.md H12)", "[analysis][sweep]") {
+  // Same hexagon with a typical propeller ratio c = 0.016 m (RotorS firefly, data/airframes/rotors_firefly.toml) and
   // q_max = 0.05 N m over practical tilts 10..170 deg: the failure-case v_min exceeds m g everywhere.
   Airframe a = hexacopter_preset();
   for (Rotor& rot : a.rotors) rot.moment_ratio = 0.016;

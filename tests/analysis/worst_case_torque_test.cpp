@@ -1,4 +1,4 @@
-// Worst-case torque effort f (Fig. 4, paper-notes item 7) and its inner problem g(q).
+// Worst-case torque effort f (Fig. 4, docs/papers.md H7) and its inner problem g(q).
 #include "ftmr/analysis/worst_case_torque.hpp"
 
 #include <Eigen/QR>

@@ -1,6 +1,6 @@
 // End-to-end tests of the design-tilt-angle CLI (apps/design-tilt-angle.cpp): runs the built
 // executable on the paper's hexacopter preset and checks its JSON against Giribet et al.
-// (Example 2, Figs. 5-6, Sec. III-A) and paper-notes; bad input must exit non-zero with a message
+// (Example 2, Figs. 5-6, Sec. III-A) and docs/papers.md (H items); bad input must exit non-zero with a message
 // naming the flag/file and leave no partial output.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -84,7 +84,7 @@ TEST_CASE("design-tilt-angle: paper hexacopter, default sweep", "[apps][design-t
   CHECK(tm > 72.0);
   CHECK(tm < 74.5);
   CHECK(j["min_thrust_branch"].get<std::string>().find("between the singular angle and vertical") != std::string::npos);
-  // Fig. 6 / paper-notes item 8: loss = 1 - sin(theta) = 4.4 % at 73 deg (paper: "5 %").
+  // Fig. 6 / docs/papers.md H8: loss = 1 - sin(theta) = 4.4 % at 73 deg (paper: "5 %").
   const double loss = j["thrust_loss_at_theta_min_thrust"].get<double>();
   CHECK(loss == Approx(1.0 - std::sin(tm * kPi / 180.0)).epsilon(1e-9));
   CHECK(loss > 0.04);
@@ -264,7 +264,7 @@ TEST_CASE("design-tilt-angle: a quadrotor gets a labelled 'no angle works', not 
 }
 
 TEST_CASE("design-tilt-angle: realistic torque/thrust ratio says that no swept angle works", "[apps][design-tilt-angle]") {
-  // RotorS firefly preset: k_t/k_f = 0.016 m (paper-notes item 12). Over the default 60..120 deg
+  // RotorS firefly preset: k_t/k_f = 0.016 m (docs/papers.md H12). Over the default 60..120 deg
   // the failure-case v_min exceeds m g everywhere; the least-bad angle lies at the range edge.
   const Run r = run(std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/rotors_firefly.toml' --json --step 2");
   INFO(r.err);
@@ -289,15 +289,17 @@ TEST_CASE("design-tilt-angle: plots have labelled axes with units, without gnupl
     REQUIRE(r.code == 0);
     CHECK(r.err.find("sweeping") != std::string::npos);
     CHECK(json::parse(r.out).is_object());
-    if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
-      const std::string v = slurp(dir / "min_thrust.svg"), f = slurp(dir / "f_theta.svg"),
-                        l = slurp(dir / "thrust_loss.svg");
-      for (const std::string* s : {&v, &f, &l}) CHECK(s->find("theta [deg]") != std::string::npos);
-      CHECK(v.find("[N]") != std::string::npos);
-      CHECK(f.find("[command units]") != std::string::npos);
-      CHECK(l.find("thrust loss [%]") != std::string::npos);
-      CHECK(v.find("hexacopter_paper") != std::string::npos);  // '_' escaped, not a subscript
-    }
+    // gnuplot-nox is one of the packages scripts/setup.sh installs: without it the plot checks
+    // below could not run, so its absence is a failure here (the no-gnuplot path is the next block).
+    INFO("gnuplot on PATH (package gnuplot-nox, scripts/setup.sh)");
+    REQUIRE(std::system("command -v gnuplot > /dev/null 2>&1") == 0);
+    const std::string v = slurp(dir / "min_thrust.svg"), f = slurp(dir / "f_theta.svg"),
+                      l = slurp(dir / "thrust_loss.svg");
+    for (const std::string* s : {&v, &f, &l}) CHECK(s->find("theta [deg]") != std::string::npos);
+    CHECK(v.find("[N]") != std::string::npos);
+    CHECK(f.find("[command units]") != std::string::npos);
+    CHECK(l.find("thrust loss [%]") != std::string::npos);
+    CHECK(v.find("hexacopter_paper") != std::string::npos);  // '_' escaped, not a subscript
   }
   {  // PATH without gnuplot: a message on stderr, exit 0, curves.csv but no SVG.
     const fs::path dir = scratch("noplot");

@@ -66,7 +66,7 @@ double second_order_response(double kp, double kd, double e0, double ed0, double
 
 TEST_CASE("scenario I stand-alone: each FTC stabilises phi0 = 20 deg without crash", "[control][closed_loop]") {
   // Paper Section 5.1 / Table 3 scenario I: fault state phi0 ~ N(20 deg, 10 deg), theta0 = 0, level
-  // reference phi_d = theta_d = 0, z_d = 3 m (reference-implementation.md: 1 ms step, 10 s).
+  // reference phi_d = theta_d = 0, z_d = 3 m (docs/authors-code.md A11: 1 ms step, 10 s).
   // Paper Table 3 (mean over 100 MC runs, ~6 s window): PD 7.34 deg, SMC 6.80 deg, BSC 6.36 deg.
   // Here one run at the mean phi0 = 20 deg; RMSE over [0, 6] s is printed for comparison only.
   const Airframe a = paper_quad();
@@ -166,7 +166,7 @@ TEST_CASE("tracking a smooth quintic reference (ASMP-like, 20 -> 40 deg in 1 s) 
 TEST_CASE("planner ASMP (eq. 25-27) to phi_PE = 40 deg reaches the periodic equilibrium", "[control][closed_loop]") {
   // Reference: planner make_asmp (rest-to-rest from the fault state, T = 1 s as in the authors'
   // code), theta_d = 0, z_d = z0. Oracle: the authors' stored PE yaw rate for phi_PE = 40 deg,
-  // r_PE = 4.8944 rad/s (reference-implementation.md list for 0, 10, ..., 70 deg), and
+  // r_PE = 4.8944 rad/s (docs/authors-code.md A18, list for 0, 10, ..., 70 deg), and
   // q_PE = r_PE tan(phi_PE) (eq. (18)); cross-checked with the planner's eq. (21) root.
   const Airframe a = paper_quad();
   const AsmpTrajectory traj = make_asmp(0.0, 1.0, RollInitial{20 * kDeg, 0, 0}, 40 * kDeg);
@@ -331,41 +331,54 @@ TEST_CASE("crash detection: falling to the ground and options validation", "[con
                     Catch::Contains("reference"));
 }
 
-TEST_CASE("scenario I Monte Carlo (100 runs, phi0 ~ N(20 deg, 10 deg), seed 1)", "[.][mc][control]") {
-  // Hidden (run with "[mc]"): prints the mean RMSE over [0, 6] s to compare with Table 3 scenario I
-  // (stand-alone PD 7.34 deg, SMC 6.80 deg, BSC 6.36 deg). Deterministic: std::mt19937 seed 1.
+TEST_CASE("scenario I Monte Carlo (100 runs, phi0 ~ N(20 deg, 10 deg), seed 1) reproduces Table 3",
+          "[control][closed_loop][mc]") {
+  // Paper Table 3, scenario I, stand-alone FTC (docs/authors-code.md A20): mean attitude RMSE
+  // PD 7.34 deg, SMC 6.80 deg, BSC 6.36 deg over a window of about 6 s (A12), 100 runs,
+  // phi0 ~ N(20 deg, 10 deg), theta0 = 0, 1 ms, 10 s (A11). The SMC row is the authors' code
+  // variant (s = e + lambda e_dot, tanh, A7); the paper's sign law is flown too but has no row.
+  // Our draws (std::mt19937 seed 1) are not the authors', and the window is only "about" 6 s:
+  // the means must agree within 15 %, about three standard errors of a 100-run mean (per-run sd
+  // ~3 deg, printed below).
   const Airframe a = paper_quad();
   struct Case {
     const char* name;
     NdiFtcOptions o;
+    double table3_deg;  ///< < 0: no Table 3 row
   };
   std::vector<Case> cases;
   NdiFtcOptions o;
-  cases.push_back({"PD", o});
+  cases.push_back({"PD", o, 7.34});
   o.law = VirtualControl::kSMC;
-  cases.push_back({"SMC paper sign", o});
+  cases.push_back({"SMC paper sign", o, -1});
   o.smc = SmcGains::reference_code();
-  cases.push_back({"SMC code tanh", o});
+  cases.push_back({"SMC code tanh", o, 6.80});
   o.law = VirtualControl::kBSC;
-  cases.push_back({"BSC", o});
+  cases.push_back({"BSC", o, 6.36});
   for (const Case& c : cases) {
     std::mt19937 rng(1);
     std::normal_distribution<double> phi0(20.0, 10.0);
-    double sum = 0, sum_sat = 0, sum_exc = 0;
+    double sum = 0, sum2 = 0, sum_sat = 0, sum_exc = 0;
     int crashes = 0;
     for (int run = 0; run < 100; ++run) {
       ClosedLoopOptions lo;
       lo.duration = 10.0;
       lo.metrics_end = 6.0;
       const ClosedLoopReport r = run_closed_loop(a, c.o, fault_state(phi0(rng) * kDeg, 0), constant_reference(level(3.0)), lo);
-      sum += r.rmse_attitude_rad / kDeg;
+      const double rmse = r.rmse_attitude_rad / kDeg;
+      sum += rmse;
+      sum2 += rmse * rmse;
       sum_sat += r.sat_time_s;
       sum_exc += r.sat_excess_max_N;
       crashes += r.crash_time_s ? 1 : 0;
     }
-    std::printf("[MC scenario I, %-14s] mean RMSE [0,6] s %.3f deg, mean sat time %.3f s, mean max excess %.3f N, crashes %d/100\n",
-                c.name, sum / 100, sum_sat / 100, sum_exc / 100, crashes);
-    CHECK(crashes == 0);
+    const double mean = sum / 100, sd = std::sqrt(std::fmax(0.0, (sum2 - 100 * mean * mean) / 99));
+    std::printf("[MC scenario I, %-14s] mean RMSE [0,6] s %.3f deg (sd %.3f, std. error %.3f), mean sat time "
+                "%.3f s, mean max excess %.3f N, crashes %d/100\n",
+                c.name, mean, sd, sd / 10, sum_sat / 100, sum_exc / 100, crashes);
+    INFO(c.name << ": mean RMSE " << mean << " deg, Table 3 " << c.table3_deg << " deg");
+    CHECK(crashes == 0);  // every run is counted in Table 3's mean
+    if (c.table3_deg > 0) CHECK(mean == Approx(c.table3_deg).epsilon(0.15));
   }
 }
 

@@ -115,7 +115,7 @@ TEST_CASE("tilted hexacopter reproduces Giribet et al. eq. (2)", "[effectiveness
     // Torque rows = A(theta) of eq. (2) (commands u in % PWM: A = k_t E J + k_f H).
     CHECK(max_abs_diff(torque_rows(W), giribet_eq2(th, l, kf, kt)) < 1e-15);
     // Force rows, f = k_f E u: f_z = k_f sin(theta); lateral force eq. (12) with the missing k_f
-    // restored (paper-notes item 4): [f_x; f_y] = -cos(theta) k_f M u.
+    // restored (docs/papers.md H4): [f_x; f_y] = -cos(theta) k_f M u.
     const double c = std::cos(th), s = std::sin(th), c3 = std::cos(M_PI / 3), s3 = std::sin(M_PI / 3);
     Eigen::Matrix<double, 2, 6> M;
     M << 1, c3, -c3, -1, -c3, c3, 0, s3, s3, 0, -s3, -s3;
@@ -205,7 +205,8 @@ TEST_CASE("quadrotor_paper_x preset: quad-X by hand and the 45 deg rotation of e
 }
 
 TEST_CASE("perturbed geometry: continuous change and reported rank", "[effectiveness][report]") {
-  // PX4 lesson (airframes.md): a slightly asymmetric geometry must change the matrix and its
+  // PX4 lesson (PX4 PR #28589: an allocation fine for the ideal symmetric geometry can be
+  // near-singular for a slightly asymmetric real one): a slightly asymmetric geometry must change the matrix and its
   // singular values continuously, and conditioning must be reported. Degenerate start: all four
   // rotors on the body x axis -> tau_x row is zero -> the 4 x 4 hover map has rank 3.
   Airframe a;

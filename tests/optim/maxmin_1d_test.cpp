@@ -74,7 +74,7 @@ void check_all_solvers(const MaxMin1dProblem& p, double x_expected, double v_exp
   CHECK(ip.x == Approx(x_expected).margin(tol));
   CHECK(ip.value == Approx(v_expected).margin(tol));
   CHECK(ip.iterations > 0);
-  CHECK(ip.time_ms >= 0.0);
+  CHECK(ip.time_ms > 0.0);  // the solve is timed (maxmin_1d.hpp time_ms; an Ipopt solve lasts >> 1 ns)
 
   o.ipopt_hessian = IpoptHessian::kLimitedMemory;
   const MaxMin1dResult ipl = maximise_min_ipopt(p, o);

@@ -71,7 +71,7 @@ void require_free(const PathReport& r, const RrtStarOptions& o) {
   }
 }
 
-/// reference-implementation.md, scenario III: the ten drawn obstacles, start (0, 0), goal (40, 44).
+/// docs/authors-code.md A13, A11 (scenario III): the ten drawn obstacles, start (0, 0), goal (40, 44).
 RrtStarOptions scenario3_map() {
   RrtStarOptions o;
   o.x_min = -5;
@@ -197,7 +197,7 @@ TEST_CASE("same seed gives the same path, another seed another tree", "[pathplan
   CHECK(c.raw_length_m != a.raw_length_m);
 }
 
-TEST_CASE("scenario III map (reference-implementation.md) is solvable with a 1.5 m inflation", "[pathplan]") {
+TEST_CASE("scenario III map (docs/authors-code.md A13) is solvable with a 1.5 m inflation", "[pathplan]") {
   const RrtStarOptions o = scenario3_map();
   const PathReport r = plan_rrt_star(o);
   INFO(r.message);
@@ -205,7 +205,7 @@ TEST_CASE("scenario III map (reference-implementation.md) is solvable with a 1.5
   require_free(r, o);
   // Straight-line distance |(40, 44)| = 59.46 m is a lower bound; the map forces a detour.
   CHECK(r.length_m > std::hypot(40.0, 44.0));
-  // The authors' route (reference-implementation.md) is 9.99 + 14.58 + 13.76 + 14.07 + 9.07 +
+  // The authors' route (docs/authors-code.md A14) is 9.99 + 14.58 + 13.76 + 14.07 + 9.07 +
   // 10.0 = 71.5 m (hand sums of the segment lengths); RRT* + shortcutting should not be much
   // longer (a larger inflation can force a wider detour: allow 15 %).
   CHECK(r.length_m < 1.15 * 71.5);

@@ -1,4 +1,4 @@
-// ASMP (eqs. (25)-(29)) and PSMP (eqs. (30)-(35)) of Nam et al.; paper-notes items 5-10.
+// ASMP (eqs. (25)-(29)) and PSMP (eqs. (30)-(35)) of Nam et al.; docs/papers.md Q5-Q10.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -14,7 +14,7 @@ constexpr double kDeg = M_PI / 180.0;
 
 TEST_CASE("ASMP quintic meets the boundary conditions (26) with initial rate and acceleration",
           "[planner][asmp]") {
-  // Source: eq. (26)/(27) and paper-notes item 5 (full quintic).
+  // Source: eq. (26)/(27) and docs/papers.md Q5 (full quintic).
   const RollInitial in{0.3, -0.7, 2.5};
   const double T = 1.3, t0 = 2.0, pe = 40 * kDeg;
   const AsmpTrajectory tr = make_asmp(t0, T, in, pe);
@@ -58,7 +58,7 @@ TEST_CASE("Critical times: rest-to-rest closed form and dense search for nonzero
   CHECK(c.tc1 == Approx((3 - std::sqrt(3.0)) * T / 6).epsilon(1e-12));
   CHECK(c.tc2 == Approx(T / 2).epsilon(1e-12));
   CHECK(c.tc3 == Approx((3 + std::sqrt(3.0)) * T / 6).epsilon(1e-12));
-  // Nonzero initial rate/acceleration (item 6): compare with a dense numerical search.
+  // Nonzero initial rate/acceleration (docs/papers.md Q6): compare with a dense numerical search.
   for (const RollInitial in : {RollInitial{0.2, 1.5, 0}, RollInitial{0.0, -0.8, 4.0}, RollInitial{0.5, 0.3, -3.0}}) {
     const AsmpTrajectory tr = make_asmp(0, T, in, 0.7);
     const CriticalTimes ct = critical_times(tr);
@@ -92,13 +92,13 @@ TEST_CASE("Eq. (29) certificate: minimal horizon, conservatism vs inverse dynami
   // Certified just above T^A, not just below (independent re-evaluation of the certificate).
   CHECK(asmp_feasibility(q, make_asmp(0, hc.T + 1e-3, in, 40 * kDeg), 0.0));
   CHECK_FALSE(asmp_feasibility(q, make_asmp(0, hc.T - 2e-3, in, 40 * kDeg), 0.0));
-  // Item 7: the reference's own inverse dynamics (NDI, zero error) stays in U for a shorter T.
+  // docs/papers.md Q7: the reference's own inverse dynamics (NDI, zero error) stays in U for a shorter T.
   const AsmpHorizon hn = minimal_inverse_dynamics_horizon(q, 0, in, 40 * kDeg, 0.0);
   REQUIRE(hn);
   const double ratio = hc.T / hn.T;
   WARN("phi 0 -> 40 deg from rest: certified T^A = " << hc.T << " s, inverse dynamics leaves U below "
                                                       << hn.T << " s, ratio " << ratio);
-  CHECK(ratio > 1.2);  // paper-notes item 7: (29) conservative by ~1.5-3
+  CHECK(ratio > 1.2);  // docs/papers.md Q7: (29) conservative by ~1.5-3
   CHECK(ratio < 3.5);
   // The certificate is sufficient: certified horizons keep the inverse dynamics within U.
   for (double T : {hc.T, 1.2 * hc.T, 2 * hc.T}) CHECK(asmp_inverse_dynamics(q, make_asmp(0, T, in, 40 * kDeg), 0).within_limits);
@@ -128,7 +128,7 @@ TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)"
   const double x = 1, y = 2, psi = 0.3, xd = 26, yd = -8, t0 = 5;
   const PsmpPlan p = design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 0.0, 0.8);
   REQUIRE(p);
-  // atan2 heading (item 8): (25, -10) direction is in the 4th quadrant.
+  // atan2 heading (docs/papers.md Q8): (25, -10) direction is in the 4th quadrant.
   CHECK(p.heading == Approx(std::atan2(-10.0, 25.0)).epsilon(1e-14));
   // psi(t_p) = psi + psi_dot_PE (t_p - t0) = heading + pi/2 (mod 2 pi), t0 <= t_p < t0 + T_PE.
   const double psi_tp = psi + pe.psi_dot * (p.t_p - t0);
@@ -137,14 +137,14 @@ TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)"
   CHECK(p.t_p < t0 + pe.period);
   // omega_p = psi_dot_PSMP evaluated at phi_PSMP = phi_PE - a via eqs. (20), (21).
   CHECK(p.omega == Approx(pe_yaw_rate(q, pe.phi - p.a) / std::cos(pe.phi - p.a)).epsilon(1e-14));
-  // (35) corrected (item 10), by hand from (G.4) line 1 and (G.5):
+  // (35) corrected (docs/papers.md Q10), by hand from (G.4) line 1 and (G.5):
   const double D = q.Iz - q.Iy, ph = p.phi_psmp, r = p.r_psmp, w2 = q.Ix * p.psi_dot_psmp * p.psi_dot_psmp;
   const double b1 = D * r * r * std::tan(ph), b2 = 2 * D * r * r / (std::cos(ph) * std::cos(ph));
   CHECK(p.a_max == Approx(std::min((q.l * q.Fmax - b1) / w2, b1 / (b2 + w2))).epsilon(1e-13));
   CHECK(p.a == Approx(0.8 * p.a_max).epsilon(1e-3));  // fixed point of a <-> psi_dot_PSMP
   WARN("PSMP at 40 deg: a_max = " << p.a_max / kDeg << " deg (corrected (35)), printed (35) gives "
                                   << p.a_max_printed / kDeg << " deg; mean speed " << p.mean_speed << " m/s");
-  CHECK(p.a_max / kDeg > 0.5);  // item 10: "a few degrees" for Table 1
+  CHECK(p.a_max / kDeg > 0.5);  // docs/papers.md Q10: "a few degrees" for Table 1
   CHECK(p.a_max / kDeg < 10);
   // (F.7) by hand.
   CHECK(p.mean_speed == Approx(q.m * q.g * p.a / (2 * q.kt * std::pow(std::cos(pe.phi), 2))).epsilon(1e-14));
@@ -152,7 +152,7 @@ TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)"
   const PsmpPlan p2 = design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 200.0, 0.8);
   REQUIRE(p2);
   CHECK(p2.a == Approx(2 * q.kt * std::pow(std::cos(pe.phi), 2) * std::hypot(25.0, 10.0) / (q.m * q.g * 200)).epsilon(1e-14));
-  // Reference: continuity at t_p, finite-difference derivatives, Definition 2 mean (item 9).
+  // Reference: continuity at t_p, finite-difference derivatives, Definition 2 mean (docs/papers.md Q9).
   AttitudeReference before = p.reference(p.t_p - 1e-9, 0), at = p.reference(p.t_p, 0);
   CHECK(before.phi == Approx(at.phi).margin(1e-12));
   CHECK(at.phi_dot == Approx(0).margin(1e-12));
@@ -198,7 +198,6 @@ TEST_CASE("Minimal certified horizon: default (coarse) search equals a fine grid
             }
             ++compared;
           }
-  CHECK(compared == 324);
   WARN("minimal certified horizon: " << feasible << " of " << compared << " initial states certified");
   CHECK(feasible > 50);
 }

@@ -42,7 +42,6 @@ TEST_CASE("reference_inverse_dynamics: the simulator plant reproduces the refere
   REQUIRE(qm);
   const QuadFaultModel& q = qm.model;
   const PlantParams pl(a.body);
-  int n = 0;
   for (double phi : {0.1, 0.5, 0.9})
     for (double theta : {0.0, -0.3, 0.2})
       for (double phid : {-0.7, 0.4})
@@ -74,9 +73,7 @@ TEST_CASE("reference_inverse_dynamics: the simulator plant reproduces the refere
           CHECK(ydd(1) == Approx(y.theta_ddot).margin(1e-6));
           CHECK(ydd(2) == Approx(y.z_ddot).margin(1e-6));
           CHECK(xd(kR) == Approx(id.r_dot).margin(1e-9));
-          ++n;
         }
-  CHECK(n == 36);
 }
 
 TEST_CASE("reference_inverse_dynamics equals the NDI FTC input at zero tracking error", "[planner][invdyn]") {

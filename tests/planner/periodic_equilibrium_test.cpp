@@ -1,8 +1,9 @@
-// Periodic equilibrium, eqs. (18)-(21), Appendix B of Nam et al.; paper-notes items 2-4.
+// Periodic equilibrium, eqs. (18)-(21), Appendix B of Nam et al.; docs/papers.md Q2-Q4.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
 
+#include "ftmr/core/airframe_io.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/sim/simulator.hpp"
 #include "test_fixtures.hpp"
@@ -22,7 +23,7 @@ double r_eq21_printed(const QuadFaultModel& q, double phi) {
 }  // namespace
 
 TEST_CASE("PE yaw rates reproduce the authors' stored values (g = 9.81)", "[planner][pe]") {
-  // reference-implementation.md: r_PE for phi_PE = 0, 10, ..., 70 deg (authors' MATLAB data).
+  // docs/authors-code.md A18: r_PE for phi_PE = 0, 10, ..., 70 deg (authors' MATLAB data).
   // They are r_PE (body yaw rate, eq. (21)), not psi_dot_PE; g = 9.81 reproduces all eight to
   // 4 decimals (g = 9.80665 gives 4.1488 at phi = 0, which does not).
   const double stored[8] = {4.1502, 4.1357, 4.2457, 4.4893, 4.8944, 5.5134, 6.4337, 7.7916};
@@ -80,6 +81,25 @@ TEST_CASE("PE inputs and thrusts are consistent with eqs. (5), (6), (B.3)", "[pl
     const double w = std::abs(pe.psi_dot), x = q.kt / (q.m * w);
     CHECK(pe.radius_drag == Approx(pe.radius / std::sqrt(1 + x * x)).epsilon(1e-13));
   }
+}
+
+TEST_CASE("PE orbit radius at phi_PE = 40 deg uses the heading rate (0.2016 m, shipped preset)", "[planner][pe]") {
+  // Eqs. (19)-(20) by hand with the authors' stored r_PE(40 deg) = 4.8944 rad/s (docs/authors-code.md
+  // A18): psi_dot_PE = r_PE / cos(phi_PE) = 6.389 rad/s, R = g tan(phi_PE) / psi_dot_PE^2 = 0.2016 m
+  // (the term of kScenario3PlanningInflation, scenarios.hpp). With the body yaw rate r_PE in place
+  // of psi_dot_PE one would get 0.3436 m instead.
+  const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
+  const QuadFaultModelResult qm = quad_fault_model(a, 3);
+  REQUIRE(qm);
+  const double phi = 40 * kDeg, r_stored = 4.8944, g = 9.81;
+  const PeriodicEquilibrium pe = periodic_equilibrium(qm.model, phi);
+  REQUIRE(pe);
+  const double psi_dot = r_stored / std::cos(phi);
+  CHECK(pe.psi_dot == Approx(psi_dot).epsilon(2e-5));  // stored r_PE has 5 significant digits
+  CHECK(pe.radius == Approx(g * std::tan(phi) / (psi_dot * psi_dot)).epsilon(5e-5));
+  CHECK(pe.radius == Approx(0.2016).margin(5e-5));
+  CHECK(std::abs(pe.radius - g * std::tan(phi) / (r_stored * r_stored)) > 0.1);
+  CHECK(pe.radius_drag < pe.radius);  // docs/papers.md Q3
 }
 
 TEST_CASE("Allowable phi_PE range: exact 0 <= F_i <= F_max vs eq. (29)", "[planner][pe]") {
@@ -159,7 +179,7 @@ TEST_CASE("Open-loop simulation at the PE: constant attitude, circle of the drag
   CHECK(max_dz < 1e-8);
   CHECK(rmin == Approx(pe.radius_drag).epsilon(1e-7));
   CHECK(rmax == Approx(pe.radius_drag).epsilon(1e-7));
-  // Eq. (19) (no drag) is off by the predicted ~0.19 % (paper-notes item 3): resolved here.
+  // Eq. (19) (no drag) is off by the predicted ~0.19 % (docs/papers.md Q3): resolved here.
   CHECK(std::abs(rmax - pe.radius) > 1e-3 * pe.radius);
   // Period: yaw advances by psi_dot per second.
   CHECK(sim.state()(kPsi) == Approx(w * steps * so.dt).epsilon(1e-8));

@@ -118,7 +118,7 @@ TEST_CASE("Closed loop: ASMP -> PE hold -> PSMP reaches the safe zone of scenari
 }
 
 TEST_CASE("Closed loop: waypoint list (scenario III path of the authors)", "[planner][closed_loop]") {
-  // reference-implementation.md: the authors' RRT* waypoints for scenario III.
+  // docs/authors-code.md A14: the authors' RRT* waypoints for scenario III.
   PlannerOptions opt;
   opt.phi_pe = 40 * kDeg;
   const double wp[6][2] = {{2.95, 9.56}, {2.59, 24.14}, {15.81, 27.95}, {29.88, 27.92}, {34, 36}, {40, 44}};

@@ -63,7 +63,7 @@ double route_distance(double x, double y, const Waypoint* r, int n) {
   return best;
 }
 
-/// Scenario-III-like route (the authors' first four waypoints, reference-implementation.md)
+/// Scenario-III-like route (the authors' first four waypoints, docs/authors-code.md A14)
 /// flown with the PD NDI FTC, fault at t = 0 from hover at (0, 0, 3). Deviation measured from
 /// the first PSMP step until arrival.
 RouteRun fly_route(double lookahead, bool closest) {
@@ -142,9 +142,12 @@ TEST_CASE("Planner look-ahead and closest-approach switching keep the route tigh
   // waypoints 1-4. Both runs must arrive; with lookahead 2.5 m + closest-approach switching the
   // RMS deviation from the route must be lower than with eq. (34) aimed at the waypoints
   // (measured in scenario III: 0.85 -> 0.61 m for PD), and the max deviation stays below the
-  // 1.6 m route clearance of scenario III plus the 0.34 m PE orbit radius (route clearance from
-  // simulate-scenario, radius eq. (19)).
+  // 1.6 m route clearance of scenario III plus the PE orbit radius at phi_PE = 40 deg (route
+  // clearance from simulate-scenario; radius eq. (19) with the heading rate psi_dot_PE = 0.2016 m,
+  // periodic_equilibrium_test.cpp).
   const RouteRun base = fly_route(0.0, false), la = fly_route(2.5, true);
+  const PeriodicEquilibrium pe40 = periodic_equilibrium(test::table1_model(), 40 * kDeg);
+  REQUIRE(pe40);
   WARN("route deviation: waypoint aim max " << base.max_dev << " m rms " << base.rms_dev << " m arrival "
                                             << base.t_arrive << " s; look-ahead max " << la.max_dev << " m rms "
                                             << la.rms_dev << " m arrival " << la.t_arrive << " s");
@@ -153,7 +156,7 @@ TEST_CASE("Planner look-ahead and closest-approach switching keep the route tigh
   CHECK(base.t_arrive > 0);
   CHECK(la.t_arrive > 0);
   CHECK(la.rms_dev < base.rms_dev);
-  CHECK(la.max_dev < 1.6 + 0.34);
+  CHECK(la.max_dev < 1.6 + pe40.radius);
 }
 
 TEST_CASE("PlannerOptions.lookahead_distance is validated", "[planner][options]") {

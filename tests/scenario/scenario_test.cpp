@@ -2,8 +2,9 @@
 // Every expected value names its source. Airframe: data/airframes/quadrotor_paper.toml (Table 1).
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <fstream>
+#include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/scenario/scenarios.hpp"
@@ -25,8 +26,8 @@ QuadFaultModel paper_model() {
   return r.model;
 }
 
-/// The authors' grid (shared/data/README.md): $REPO/../shared/data/upstream_grid.json.
-std::string upstream_path() { return std::string(FTMR_DATA_DIR) + "/../../shared/data/upstream_grid.json"; }
+/// The authors' grids, shipped in the repository (provenance and layout: data/reference/README.md).
+std::string upstream_path() { return std::string(FTMR_DATA_DIR) + "/reference/upstream_grid.json"; }
 
 bool same(const RunFigures& a, const RunFigures& b) {
   return a.rmse_attitude_rad == b.rmse_attitude_rad && a.rmse_target_rad == b.rmse_target_rad &&
@@ -69,7 +70,7 @@ TEST_CASE("fault_state: Euler angles in the paper frame, also for an X airframe"
 }
 
 TEST_CASE("point_in_obstacle: hand cases on the rectangle [10, 14] x [0, 8]", "[scenario][run]") {
-  const Obstacle o{10, 0, 4, 8};  // reference-implementation.md obstacle [10, 0, 4, 8]
+  const Obstacle o{10, 0, 4, 8};  // docs/authors-code.md A13 obstacle [10, 0, 4, 8]
   CHECK(point_in_obstacle(o, 12, 4, 0));      // interior
   CHECK(point_in_obstacle(o, 10, 0, 0));      // corner belongs to the closed set
   CHECK_FALSE(point_in_obstacle(o, 9.9, 4, 0));
@@ -109,8 +110,20 @@ TEST_CASE("Scenario I draws: phi0 ~ N(20 deg, 10 deg) from the seed", "[scenario
   const SampleStats s = sample_stats(hover_initial_rolls(o));
   CHECK(s.mean / kDeg == Approx(20.0).margin(4 * 10 / std::sqrt(20000.0)));
   CHECK(s.sd / kDeg == Approx(10.0).epsilon(0.02));
+  // The documented recipe (scenarios.hpp, hover_initial_rolls): phi0_k = mean + sd n_k, n_k the
+  // k-th draw of std::normal_distribution<double>(0, 1) on std::mt19937_64(seed), recomputed here;
+  // so fewer runs give a prefix of the same sequence.
+  const std::vector<double> many = hover_initial_rolls(o);
   o.runs = 50;
-  CHECK(hover_initial_rolls(o) == hover_initial_rolls(o));
+  const std::vector<double> draws = hover_initial_rolls(o);
+  REQUIRE(draws.size() == 50);
+  std::mt19937_64 gen(o.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (size_t k = 0; k < draws.size(); ++k) {
+    const double expected = o.phi0_mean + o.phi0_sd * normal(gen);
+    CHECK(draws[k] == expected);
+    CHECK(many[k] == expected);
+  }
   HoverMonteCarloOptions o2 = o;
   o2.seed = 8;
   CHECK(hover_initial_rolls(o) != hover_initial_rolls(o2));
@@ -216,7 +229,8 @@ TEST_CASE("Proposition 2: a certified ASMP is tracked without leaving [0, F_max]
 TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, SMC, BSC)", "[scenario][II]") {
   // Propositions 3-4 + Algorithm 1 (re-planning at every PSMP period): the PSMP legs end
   // inside the safe zone (paper Figs. 20-21: every FTC with the planner reaches (25, -10)).
-  // Start level at rest at (0, 0, 3) (reference-implementation.md), safe zone radius 2 m.
+  // Start level at rest at (0, 0, 3) (ftmr's scenario II start; the authors start from a pre-failure
+  // flight, docs/authors-code.md A10), goal (25, -10), safe zone radius 2 m (A11).
   WaypointScenarioOptions o = scenario2_options();
   o.duration = 90.0;
   o.stop_after_arrival = 10.0;  // stays inside for 10 s after arrival
@@ -246,7 +260,7 @@ TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, S
 }
 
 TEST_CASE("Scenario III: the planner reaches the safe zone without touching an obstacle", "[scenario][III]") {
-  // reference-implementation.md scenario III: the authors' waypoints and obstacles; paper
+  // docs/authors-code.md A13, A14 (scenario III): the authors' waypoints and obstacles; paper
   // Table 4: 0 % collisions with the proposed planner. Checked: bookkeeping (clearance >= 0, a
   // collision iff some sample lies within the inflation, i.e. min clearance <= inflation),
   // arrival in the safe zone around (40, 44), and no collision with the 0.2 m inflation (vehicle
@@ -263,7 +277,9 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
     CHECK_FALSE(p.figures.crash_time_s);
     REQUIRE(p.arrival_time_s);
     CHECK(p.inside_at_end);
-    CHECK(p.min_clearance_m >= 0);
+    // min over the samples of the distance to the nearest obstacle (run.hpp): finite once a
+    // sample has been checked against the obstacles (it starts at +inf).
+    CHECK(std::isfinite(p.min_clearance_m));
     CHECK(p.collided == (p.min_clearance_m <= o.obstacle_inflation));
     CHECK_FALSE(p.collided);
     WARN("scenario III " << to_string(c.law) << " + planner: arrival " << *p.arrival_time_s
@@ -300,7 +316,7 @@ TEST_CASE("route_min_clearance / route_length: hand cases", "[scenario][III]") {
 TEST_CASE("Scenario III with RRT* waypoints (seed 1, planning inflation 2 m): PD reaches the safe zone",
           "[scenario][III][rrtstar]") {
   // The paper's Scenario III plans the waypoints with RRT*; here OMPL RRT* (pathplan) on the
-  // obstacles of reference-implementation.md grown by kScenario3PlanningInflation (derivation in
+  // obstacles of docs/authors-code.md A13 grown by kScenario3PlanningInflation (derivation in
   // scenarios.hpp), then the closed loop as with the authors' waypoints. Checked: the planned
   // route keeps the planning inflation from every raw obstacle (exact Euclidean clearance of the
   // polyline >= L_inf clearance >= inflation, rrt_star.hpp guarantee), a moderate waypoint count,
@@ -313,7 +329,7 @@ TEST_CASE("Scenario III with RRT* waypoints (seed 1, planning inflation 2 m): PD
   o.waypoints = waypoints_from_path(path);
   REQUIRE(o.waypoints.size() >= 2);
   CHECK(o.waypoints.size() <= 12);
-  CHECK(o.waypoints.back().x == 40.0);  // the exact goal (reference-implementation.md)
+  CHECK(o.waypoints.back().x == 40.0);  // the exact goal (docs/authors-code.md A11)
   CHECK(o.waypoints.back().y == 44.0);
   const Waypoint start{o.x0(kX), o.x0(kY)};
   CHECK(route_min_clearance(start, o.waypoints, o.obstacles) >= kScenario3PlanningInflation - 1e-9);
@@ -344,12 +360,12 @@ TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude 
   for (const GridController& c : g.controllers) {
     INFO(to_string(c.law));
     REQUIRE(c.cells.size() == 81);
-    // Figs. 14/16 and the authors' 81 x 81 means (reference-implementation.md): with the planner
+    // Figs. 14/16 and the authors' 81 x 81 means (docs/authors-code.md A19): with the planner
     // the mean max attitude error roughly halves (PD 43.1 -> 20.8 deg, SMC 41.6 -> 20.5,
     // BSC 41.3 -> 20.3).
     CHECK(c.planner_best.att_err_max_deg < c.standalone.att_err_max_deg);
     // Stand-alone: the error includes t = 0, so every cell is >= |phi0| + |theta0|
-    // (upstream_grid.json metric definition, shared/data/README.md).
+    // (upstream_grid.json metric definition, data/reference/README.md).
     for (const GridCell& cell : c.cells) {
       CHECK(cell.standalone.max_attitude_error_rad >= std::abs(cell.phi0) + std::abs(cell.theta0) - 1e-12);
       // Planner reference starts at phi0, so its initial error is |theta0| only.
@@ -358,23 +374,18 @@ TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude 
     WARN(to_string(c.law) << ": stand-alone " << c.standalone.att_err_max_deg << " deg -> planner "
                           << c.planner_best.att_err_max_deg << " deg (authors' 81x81: see above)");
   }
-  // Comparison with the authors' data at the same 81 cells.
-  std::ifstream probe(upstream_path());
-  if (!probe) {
-    WARN("upstream_grid.json not found at " << upstream_path() << ": comparison skipped");
-    const UpstreamComparison up = compare_with_upstream(g, o, upstream_path());
-    CHECK(up.status == UpstreamStatus::kFileMissing);
-    return;
-  }
+  // Comparison with the authors' data at the same 81 cells. The file ships with the repository
+  // (data/reference/upstream_grid.json): a missing or unreadable file fails the test.
   const UpstreamComparison up = compare_with_upstream(g, o, upstream_path());
-  REQUIRE(up);
+  INFO(upstream_path() << ": " << to_string(up.status) << ", " << up.message);
+  REQUIRE(up.status == UpstreamStatus::kOk);
   CHECK(up.cells == 81);
   for (const UpstreamControllerComparison& c : up.controllers) {
     WARN(to_string(c.law) << " theirs | ours: stand-alone " << c.standalone.theirs.att_err_max_deg << " | "
                           << c.standalone.ours.att_err_max_deg << " deg, planner " << c.planner_best.theirs.att_err_max_deg
                           << " | " << c.planner_best.ours.att_err_max_deg << " deg");
     if (c.law == VirtualControl::kPD || c.law == VirtualControl::kSMC) {
-      // PD and SMC (code variant) are fully specified by Table 2 + reference-implementation.md,
+      // PD and SMC (code variant) are fully specified by Table 2 + docs/authors-code.md A2-A7,
       // so an independent implementation of the same plant and law must agree with the
       // authors' Simulink output (upstream_grid.json) up to integrator/sampling details:
       // within 1 deg in the means and 0.05 N in the mean saturation excess.
@@ -468,7 +479,7 @@ TEST_CASE("Early stops (arrival + T, first collision) equal a run of the shorter
 namespace {
 State governor_test_state() {
   // A spinning, slightly tilted fault state (paper frame): yaw rate near the PE value 4.9 rad/s
-  // (reference-implementation.md), moving at 1 m/s in x.
+  // (docs/authors-code.md A18), moving at 1 m/s in x.
   State x = State::Zero();
   x(kZ) = 3.0;
   x(kVx) = 1.0;

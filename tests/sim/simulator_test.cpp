@@ -71,10 +71,8 @@ TEST_CASE("hexacopter hover with equal commands stays put", "[sim][simulator]") 
 
 TEST_CASE("quadrotor preset file equals the Table 1 factory and hovers", "[sim][simulator]") {
   const std::string path = std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml";
-  if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " does not exist yet");
-    return;
-  }
+  INFO("shipped preset " << path);
+  REQUIRE(std::filesystem::exists(path));
   const Airframe a = load_airframe(path);
   const Airframe f = test::paper_quadrotor();
   Simulator sa(a), sf(f);
@@ -84,7 +82,7 @@ TEST_CASE("quadrotor preset file equals the Table 1 factory and hovers", "[sim][
   CHECK((sa.plant().inertia() - f.body.inertia).norm() < 1e-15);
   CHECK(sa.plant().drag_translational() == f.body.drag_translational);
   CHECK(sa.plant().drag_yaw() == f.body.drag_yaw);
-  // command_max = F-bar = m g (reference-implementation.md; the file stores 12.57642 N).
+  // command_max = F-bar = m g (docs/authors-code.md A2; the file stores 12.57642 N).
   CHECK(sa.command_max()(0) == Approx(f.weight()).epsilon(1e-9));
   // Hover as in the factory case (eq. (4): F_i = m g/4 cancels every torque).
   sa.reset(hover_state(3.0));
@@ -99,10 +97,8 @@ TEST_CASE("hexacopter preset, upright and uniformly tilted, hovers with equal co
   // reaction torques sum_i s_i c T a_i = -c T cos(th) sum_i s_i d_i + c T sin(th) (sum_i s_i) z = 0
   // (alternating s_i: d_0 + d_120 + d_240 = d_60 + d_180 + d_300 = 0). So u = m g/(6 k_f sin th) hovers.
   const std::string path = std::string(FTMR_DATA_DIR) + "/airframes/hexacopter_paper.toml";
-  if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " does not exist yet");
-    return;
-  }
+  INFO("shipped preset " << path);
+  REQUIRE(std::filesystem::exists(path));
   const Airframe upright = load_airframe(path);
   for (double th : {M_PI / 2, 73.0 * M_PI / 180.0}) {
     const Airframe a = with_uniform_tilt(upright, th);
@@ -181,7 +177,7 @@ TEST_CASE("three-rotor level spin converges to the stored r_PE at phi_PE = 0", "
   // R4 failed, F1 = F3 = m g/2, F2 = 0: eq. (4) gives u_f = m g, u_p = l F2 = 0,
   // u_q = l(F3 - F1) = 0, u_r = b(F1 - F2 + F3) = b m g. Eq. (3) from rest: level hover with
   // r(t) = (b m g/k_r)(1 - e^{-k_r t/I_z}). The authors' stored PE yaw rate for phi_PE = 0 is
-  // 4.1502 rad/s (reference-implementation.md), = b m g / k_r.
+  // 4.1502 rad/s (docs/authors-code.md A18), = b m g / k_r.
   const Airframe a = test::paper_quadrotor();
   Simulator sim(a);
   sim.reset(hover_state(3.0));
