@@ -30,8 +30,8 @@
 
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
+#include "ftmr/core/state.hpp"
 #include "ftmr/planner/reference.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 

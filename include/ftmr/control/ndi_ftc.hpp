@@ -25,7 +25,7 @@
 //        nu then lacks the y_d_ddot feed-forward.
 // f includes the exact Euler term (I_x - I_y) p q / I_z in r_dot (zero for I_x = I_y, eq. (3)).
 //
-// Frames: the State is in the airframe body frame B (sim/state.hpp); P = B rotated about z_B by
+// Frames: the State is in the airframe body frame B (core/state.hpp); P = B rotated about z_B by
 // QuadFaultModel::yaw_offset. The controller converts the state to P (Euler angles of
 // R_WP = R_WB Rz(yaw_offset), rates R_PB w_B). AttitudeReference is in P.
 // Saturation is NOT applied: the reported thrusts are the commanded ones (the plant clips).
@@ -35,9 +35,9 @@
 #include <Eigen/Core>
 
 #include "ftmr/core/eigen_types.hpp"
+#include "ftmr/core/state.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
 #include "ftmr/planner/reference.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 

@@ -41,9 +41,9 @@
 #include <memory>
 #include <vector>
 
+#include "ftmr/core/state.hpp"
 #include "ftmr/planner/planner.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 

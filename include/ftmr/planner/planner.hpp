@@ -16,12 +16,12 @@
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
 
+#include "ftmr/core/state.hpp"
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/psmp.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
 #include "ftmr/planner/reference.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 

@@ -40,9 +40,9 @@
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
+#include "ftmr/core/state.hpp"
 #include "ftmr/optim/reference_governor.hpp"
 #include "ftmr/planner/planner.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 
@@ -132,7 +132,7 @@ struct [[nodiscard]] ScenarioRunReport {
   double min_clearance_m = 0;  ///< m, min over samples of the distance to the nearest raw obstacle
 };
 
-/// Runs one scenario from x0 (frame B, sim/state.hpp) at t = 0. `recorder` (4 rotors) receives
+/// Runs one scenario from x0 (frame B, core/state.hpp) at t = 0. `recorder` (4 rotors) receives
 /// every step if non-null. Throws std::invalid_argument for bad options or an airframe the
 /// simulator / quad_fault_model() / Planner reject.
 ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0,

@@ -2,7 +2,7 @@
 // Rigid-body multirotor dynamics: eq. (1)-(3) of Nam et al., generalised to a full body wrench
 // and a full (symmetric positive definite) inertia.
 //
-// State (sim/state.hpp): x = [x y z | v_x v_y v_z | phi theta psi | p q r]
+// State (core/state.hpp): x = [x y z | v_x v_y v_z | phi theta psi | p q r]
 //   p_WB_W = [x y z]          m,     CoM position in W (z up)
 //   v_WB_W = [v_x v_y v_z]    m/s,   CoM velocity in W
 //   [phi theta psi]           rad,   ZYX Euler angles of R_WB = Rz(psi) Ry(theta) Rx(phi), eq. (1)
@@ -21,7 +21,7 @@
 // E(phi, theta) is singular at cos(theta) = 0 (gimbal lock); the derivative is then not finite.
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/core/eigen_types.hpp"
-#include "ftmr/sim/state.hpp"
+#include "ftmr/core/state.hpp"
 
 namespace ftmr {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ftmr/core/eigen_types.hpp"
-#include "ftmr/sim/state.hpp"
+#include "ftmr/core/state.hpp"
 
 namespace ftmr {
 
@@ -21,7 +21,7 @@ class Simulator;
 
 struct Sample {
   double t = 0.0;              ///< s
-  State x = State::Zero();     ///< state at t (sim/state.hpp)
+  State x = State::Zero();     ///< state at t (core/state.hpp)
   RotorVec commanded;          ///< pre-clip command of the step ending at t
   RotorVec applied;            ///< applied rotor values of that step
   double excess = 0.0;         ///< saturation excess of that step (command units)

@@ -16,8 +16,8 @@
 
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/core/eigen_types.hpp"
+#include "ftmr/core/state.hpp"
 #include "ftmr/sim/dynamics.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 
