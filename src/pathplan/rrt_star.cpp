@@ -67,12 +67,12 @@ class SeededSimplifier : public og::PathSimplifier {
 };
 
 /// True if (x, y) is strictly inside r grown by m on every side (L_inf distance < m).
-bool inside_grown(const PlanRect& r, double x, double y, double m) noexcept {
+bool inside_grown(const Obstacle& r, double x, double y, double m) noexcept {
   return x > r.x_min - m && x < r.x_min + r.width + m && y > r.y_min - m && y < r.y_min + r.height + m;
 }
 
-std::vector<PlanPoint> points_of(const og::PathGeometric& p) {
-  std::vector<PlanPoint> v;
+std::vector<Waypoint> points_of(const og::PathGeometric& p) {
+  std::vector<Waypoint> v;
   v.reserve(p.getStateCount());
   for (std::size_t i = 0; i < p.getStateCount(); ++i) {
     const auto* s = p.getState(i)->as<ob::RealVectorStateSpace::StateType>();
@@ -81,7 +81,7 @@ std::vector<PlanPoint> points_of(const og::PathGeometric& p) {
   return v;
 }
 
-double length_of(const std::vector<PlanPoint>& v) noexcept {
+double length_of(const std::vector<Waypoint>& v) noexcept {
   double L = 0;
   for (std::size_t i = 1; i < v.size(); ++i) L += std::hypot(v[i].x - v[i - 1].x, v[i].y - v[i - 1].y);
   return L;
@@ -103,7 +103,7 @@ std::string RrtStarOptions::invalid_reason() const {
   const auto fin = [](double v) { return std::isfinite(v); };
   if (!(fin(x_min) && fin(x_max) && x_min < x_max)) return fail("x_max", "finite and > x_min (m)", x_max);
   if (!(fin(y_min) && fin(y_max) && y_min < y_max)) return fail("y_max", "finite and > y_min (m)", y_max);
-  for (const PlanRect& r : obstacles) {
+  for (const Obstacle& r : obstacles) {
     if (!(fin(r.x_min) && fin(r.y_min))) return fail("obstacles.x_min/y_min", "finite (m)", r.x_min);
     if (!(fin(r.width) && r.width > 0)) return fail("obstacles.width", "finite and > 0 (m)", r.width);
     if (!(fin(r.height) && r.height > 0)) return fail("obstacles.height", "finite and > 0 (m)", r.height);
@@ -137,15 +137,15 @@ PathReport plan_rrt_star(const RrtStarOptions& o) {
   // Sample spacing h <= collision_resolution; the validity margin inflation + h/2 makes every
   // accepted straight motion free of the obstacles grown by `inflation` (rrt_star.hpp).
   const double margin = o.inflation + 0.5 * o.collision_resolution;
-  const std::vector<PlanRect> rects = o.obstacles;
+  const std::vector<Obstacle> rects = o.obstacles;
   const double bx0 = o.x_min, bx1 = o.x_max, by0 = o.y_min, by1 = o.y_max;
   auto free_point = [rects, margin, bx0, bx1, by0, by1](double x, double y) {
     if (!(x >= bx0 && x <= bx1 && y >= by0 && y <= by1)) return false;
-    for (const PlanRect& r : rects)
+    for (const Obstacle& r : rects)
       if (inside_grown(r, x, y, margin)) return false;
     return true;
   };
-  const auto where = [](const PlanPoint& p) {
+  const auto where = [](const Waypoint& p) {
     std::ostringstream s;
     s << "(" << p.x << ", " << p.y << ")";
     return s.str();
@@ -250,7 +250,7 @@ PathReport plan_rrt_star(const RrtStarOptions& o) {
   rep.planning_time_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.waypoints = points_of(path);
   rep.length_m = length_of(rep.waypoints);
-  const PlanPoint& e = rep.waypoints.back();
+  const Waypoint& e = rep.waypoints.back();
   rep.distance_to_goal_m = std::hypot(e.x - o.goal.x, e.y - o.goal.y);
 
   std::ostringstream msg;

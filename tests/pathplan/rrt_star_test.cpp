@@ -16,7 +16,7 @@ namespace {
 
 /// True if some point of the segment a + t (b - a), t in [0, 1], is strictly inside
 /// R = (x0 - m, x1 + m) x (y0 - m, y1 + m) (Liang-Barsky: intersect the open slabs in t).
-bool segment_hits(const PlanPoint& a, const PlanPoint& b, const PlanRect& r, double m) {
+bool segment_hits(const Waypoint& a, const Waypoint& b, const Obstacle& r, double m) {
   double t0 = 0, t1 = 1;
   const double d[2] = {b.x - a.x, b.y - a.y};
   const double p[2] = {a.x, a.y};
@@ -36,7 +36,7 @@ bool segment_hits(const PlanPoint& a, const PlanPoint& b, const PlanRect& r, dou
 
 /// Min over the path of the L_inf distance to any raw rectangle, by dense sampling (1 mm): the
 /// clearance printed for information; the pass/fail check is segment_hits.
-double path_clearance(const std::vector<PlanPoint>& w, const std::vector<PlanRect>& rects) {
+double path_clearance(const std::vector<Waypoint>& w, const std::vector<Obstacle>& rects) {
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 1; i < w.size(); ++i) {
     const double L = std::hypot(w[i].x - w[i - 1].x, w[i].y - w[i - 1].y);
@@ -44,7 +44,7 @@ double path_clearance(const std::vector<PlanPoint>& w, const std::vector<PlanRec
     for (int k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) / n;
       const double x = w[i - 1].x + t * (w[i].x - w[i - 1].x), y = w[i - 1].y + t * (w[i].y - w[i - 1].y);
-      for (const PlanRect& r : rects) {
+      for (const Obstacle& r : rects) {
         const double dx = std::max({r.x_min - x, 0.0, x - r.x_min - r.width});
         const double dy = std::max({r.y_min - y, 0.0, y - r.y_min - r.height});
         best = std::min(best, std::max(dx, dy));
@@ -63,7 +63,7 @@ void require_free(const PathReport& r, const RrtStarOptions& o) {
       INFO("segment " << i << " obstacle " << k);
       CHECK_FALSE(segment_hits(r.waypoints[i - 1], r.waypoints[i], o.obstacles[k], o.inflation));
     }
-  for (const PlanPoint& p : r.waypoints) {
+  for (const Waypoint& p : r.waypoints) {
     CHECK(p.x >= o.x_min);
     CHECK(p.x <= o.x_max);
     CHECK(p.y >= o.y_min);
@@ -93,7 +93,7 @@ RrtStarOptions scenario3_map() {
 
 TEST_CASE("independent segment check agrees with hand cases", "[pathplan]") {
   // Hand geometry: unit square [0,1]^2, no inflation.
-  const PlanRect sq{0, 0, 1, 1};
+  const Obstacle sq{0, 0, 1, 1};
   CHECK(segment_hits({-1, 0.5}, {2, 0.5}, sq, 0));        // straight through the middle
   CHECK_FALSE(segment_hits({-1, 1.0}, {2, 1.0}, sq, 0));  // along the top edge: not strictly inside
   CHECK_FALSE(segment_hits({-1, 1.5}, {2, 1.5}, sq, 0));  // above
@@ -139,8 +139,8 @@ TEST_CASE("wall with a gap: the path passes through the gap", "[pathplan]") {
   // crossing x = 4.5 and check its y there (hand geometry of the two rectangles + inflation).
   bool crossed = false;
   for (size_t i = 1; i < r.waypoints.size(); ++i) {
-    const PlanPoint& a = r.waypoints[i - 1];
-    const PlanPoint& b = r.waypoints[i];
+    const Waypoint& a = r.waypoints[i - 1];
+    const Waypoint& b = r.waypoints[i];
     if ((a.x - 4.5) * (b.x - 4.5) <= 0 && a.x != b.x) {
       const double y = a.y + (4.5 - a.x) / (b.x - a.x) * (b.y - a.y);
       CHECK(y >= 4.7 - 1e-9);

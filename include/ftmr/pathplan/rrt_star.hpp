@@ -22,23 +22,16 @@
 #include <string>
 #include <vector>
 
+#include "ftmr/core/geometry2d.hpp"
+
 namespace ftmr {
-
-struct PlanPoint {
-  double x = 0, y = 0;  ///< m, world frame
-};
-
-/// [x_min, x_min + width] x [y_min, y_min + height] (m).
-struct PlanRect {
-  double x_min = 0, y_min = 0, width = 0, height = 0;
-};
 
 struct RrtStarOptions {
   double x_min = 0, x_max = 10, y_min = 0, y_max = 10;  ///< m, workspace box, x_min < x_max, y_min < y_max
-  std::vector<PlanRect> obstacles;    ///< width, height > 0
+  std::vector<Obstacle> obstacles;    ///< width, height > 0
   double inflation = 0.0;             ///< m, >= 0, grown on every side of every obstacle
-  PlanPoint start{0, 0};              ///< m, inside the box and outside the grown obstacles
-  PlanPoint goal{10, 10};             ///< m, inside the box and outside the grown obstacles
+  Waypoint start{0, 0};               ///< m, inside the box and outside the grown obstacles
+  Waypoint goal{10, 10};              ///< m, inside the box and outside the grown obstacles
   double goal_tolerance = 0.1;        ///< m, > 0: a tree vertex this close to `goal` solves
   double range = 3.0;                 ///< m, > 0: RRT* maximum edge length (OMPL setRange)
   double goal_bias = 0.05;            ///< [0, 1]: probability of sampling the goal (OMPL default)
@@ -68,7 +61,7 @@ struct [[nodiscard]] PathReport {
   std::string message;
   /// m, start first; the last is the goal itself when kSolved (the exact goal replaces the tree
   /// vertex if the joining segment is collision-free) or the closest vertex when kApproximate.
-  std::vector<PlanPoint> waypoints;
+  std::vector<Waypoint> waypoints;
   double length_m = 0;                ///< sum of the segment lengths (0 if no path)
   double raw_length_m = 0;            ///< before simplification
   int raw_waypoints = 0;              ///< before simplification

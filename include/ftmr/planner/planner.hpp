@@ -16,6 +16,7 @@
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
 
+#include "ftmr/core/geometry2d.hpp"
 #include "ftmr/core/state.hpp"
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
@@ -26,10 +27,6 @@
 namespace ftmr {
 
 inline constexpr int kMaxWaypoints = 32;
-
-struct Waypoint {
-  double x = 0, y = 0;  ///< m, world frame
-};
 
 /// Planner configuration. validate() throws std::invalid_argument naming the field.
 struct PlannerOptions {

@@ -40,6 +40,7 @@
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
+#include "ftmr/core/geometry2d.hpp"
 #include "ftmr/core/state.hpp"
 #include "ftmr/optim/reference_governor.hpp"
 #include "ftmr/planner/planner.hpp"
@@ -47,12 +48,6 @@
 namespace ftmr {
 
 class Recorder;
-
-/// Axis-aligned rectangle [x_min, x_min + width] x [y_min, y_min + height] in W (m), extruded
-/// vertically (reference-implementation.md, scenario III).
-struct Obstacle {
-  double x_min = 0, y_min = 0, width = 0, height = 0;
-};
 
 /// True if the point (x, y) lies in `o` grown by `inflation` >= 0 on every side (a rectangle
 /// with square corners: conservative by at most (sqrt 2 - 1) inflation at the corners).
