@@ -6,7 +6,6 @@
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/optim/phi_pe_optimiser.hpp"
 #include "ftmr/optim/psmp_amplitude.hpp"
-#include "ftmr/optim/reference_governor.hpp"
 
 namespace {
 
@@ -55,31 +54,5 @@ void BM_PsmpAmplitude(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PsmpAmplitude)->Unit(benchmark::kMillisecond);
-
-/// One reference-governor period (both NLopt solves, reference_governor.hpp) from a spinning
-/// fault state (yaw rate 4.9 rad/s, near r_PE), target 10 m away; the yaw advances every call so
-/// the roll choice alternates between the bounds as in flight.
-void BM_GovernorStep(benchmark::State& state, ftmr::GovernorInputSet set, ftmr::GovernorMethod m) {
-  const ftmr::QuadFaultModel q = table1();
-  ftmr::ReferenceGovernorOptions o;
-  o.input_set = set;
-  o.method = m;
-  ftmr::ReferenceGovernor g(q, o, {{10.0, 10.0}});
-  ftmr::State x = ftmr::State::Zero();
-  x(ftmr::kZ) = 3.0;
-  x(ftmr::kPhi) = 0.2;
-  x(ftmr::kR) = 4.9;
-  for (auto _ : state) {
-    x(ftmr::kPsi) += 0.049;
-    const ftmr::GovernorOutput out = g.step(x, 3.0);
-    benchmark::DoNotOptimize(out.phi_cmd);
-  }
-}
-BENCHMARK_CAPTURE(BM_GovernorStep, exact_slsqp, ftmr::GovernorInputSet::kExactRotorLimits, ftmr::GovernorMethod::kSlsqp)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_GovernorStep, code_slsqp, ftmr::GovernorInputSet::kCodeBox, ftmr::GovernorMethod::kSlsqp)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_GovernorStep, exact_cobyla, ftmr::GovernorInputSet::kExactRotorLimits, ftmr::GovernorMethod::kCobyla)
-    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

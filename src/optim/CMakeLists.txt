@@ -6,7 +6,6 @@ add_library(ftmr_optim
   maxmin_1d_nlopt.cpp
   phi_pe_optimiser.cpp
   psmp_amplitude.cpp
-  reference_governor.cpp
 )
 add_library(ftmr::optim ALIAS ftmr_optim)
 target_link_libraries(ftmr_optim PUBLIC ftmr::planner PRIVATE NLopt::nlopt PkgConfig::IPOPT ftmr_warnings)

@@ -9,7 +9,7 @@
 //                      (first and second derivatives of the reference set to 0, as in the code)
 //  * the real-time Planner (planner/planner.hpp, Algorithm 1): ASMP -> PE hold -> PSMP legs
 //    toward the waypoints -> PE hold inside the safe zone.
-//  * the reference-governor baseline (optim/reference_governor.hpp, paper ref. [26]) on the
+//  * the reference-governor baseline (baselines/reference_governor.hpp, paper ref. [26]) on the
 //    same route (planner.waypoints): every governor period it returns a roll command phi_c;
 //    phi_d, phi_dot_d, phi_ddot_d are the output of a critically damped second-order filter
 //      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor_filter_wn,
@@ -37,12 +37,12 @@
 #include <string>
 #include <vector>
 
+#include "ftmr/baselines/reference_governor.hpp"
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/core/geometry2d.hpp"
 #include "ftmr/core/state.hpp"
-#include "ftmr/optim/reference_governor.hpp"
 #include "ftmr/planner/planner.hpp"
 
 namespace ftmr {

@@ -1,5 +1,5 @@
 // Reference-governor baseline (reference_governor.hpp): NLopt C API, objects created once.
-#include "ftmr/optim/reference_governor.hpp"
+#include "ftmr/baselines/reference_governor.hpp"
 
 #include <nlopt.h>
 
