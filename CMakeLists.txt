@@ -2,13 +2,18 @@ cmake_minimum_required(VERSION 3.20)
 project(ftmr VERSION 0.1.0 LANGUAGES CXX)
 
 # ftmr: design and verification of fault-tolerant multirotors.
-# Targets are split only where a third-party dependency enters:
-#   ftmr_core     Eigen (+ toml++ privately). Folders core/ (airframe model, loader, effectiveness),
-#                 sim/ (simulator), planner/ (PE, ASMP/PSMP), control/ (NDI FTC); aliases
-#                 ftmr::sim, ftmr::planner, ftmr::control name the same target.
-#   ftmr_analysis core + CGAL/NLopt (private): fault-tolerance analysis of any airframe
-#   ftmr_optim    core + NLopt/Ipopt (private): offline optimisation (phi_PE, PSMP amplitude)
-#   ftmr_scenario core + nlohmann_json/threads (private): the paper's simulation scenarios
+# One static library per module, ftmr_<module> (alias ftmr::<module>), from include/ftmr/<module>
+# and src/<module> (ftmr_add_module, cmake/FtmrModule.cmake). A module sees only the headers of
+# the modules it links, so the compiler enforces this graph (tests/boundaries checks it):
+#   ftmr_core      Eigen (+ toml++ private): conventions, State, 2-D geometry, airframe, loader
+#   ftmr_sim       core: dynamics, simulator, recorder
+#   ftmr_planner   sim: fault model, periodic equilibrium, ASMP/PSMP, real-time planner
+#   ftmr_control   planner: NDI FTC, closed-loop runner
+#   ftmr_analysis  core (+ CGAL, NLopt private): fault-tolerance analysis of any airframe
+#   ftmr_optim     planner (+ NLopt, Ipopt private): offline phi_PE / PSMP-amplitude optimisation
+#   ftmr_baselines planner (+ NLopt private): the reference-governor baseline
+#   ftmr_pathplan  core (+ OMPL private): RRT* routes around obstacles
+#   ftmr_scenario  control, baselines, pathplan (+ nlohmann_json, threads private): the scenarios
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -39,6 +44,9 @@ target_compile_options(ftmr_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL
 
 # Where the shipped data lives (tests and apps locate presets through this).
 set(FTMR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(FtmrModule)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -1,7 +1,7 @@
-# ---- control: NDI fault-tolerant controller (PD/SMC/BSC) and the offline closed-loop runner.
-# Eigen only, so its sources are part of ftmr_core; ftmr::control names it.
-target_sources(ftmr_core PRIVATE
-  ndi_ftc.cpp
-  closed_loop.cpp
-)
-add_library(ftmr::control ALIAS ftmr_core)
+# ftmr_control: NDI fault-tolerant controller (PD/SMC/BSC) and the offline closed-loop runner
+# (Eigen only; the planner's reference and fault model, the simulator through ftmr::planner).
+ftmr_add_module(NAME control
+  SOURCES
+    ndi_ftc.cpp
+    closed_loop.cpp
+  DEPS ftmr::planner)

@@ -2,8 +2,8 @@
 # is the only OMPL translation unit; OMPL has no imported target (variables only,
 # shared/notes/dependencies.md), its headers are private and SYSTEM (no warnings from them).
 find_package(ompl REQUIRED)
-add_library(ftmr_pathplan rrt_star.cpp)
-add_library(ftmr::pathplan ALIAS ftmr_pathplan)
+ftmr_add_module(NAME pathplan
+  SOURCES rrt_star.cpp
+  DEPS ftmr::core
+  PRIVATE_DEPS ${OMPL_LIBRARIES})
 target_include_directories(ftmr_pathplan SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(ftmr_pathplan PUBLIC ftmr::core PRIVATE ${OMPL_LIBRARIES} ftmr_warnings)
-target_compile_features(ftmr_pathplan PUBLIC cxx_std_17)

@@ -1,16 +1,14 @@
 # ftmr_scenario: the simulation scenarios of Nam et al. Section 5 (I hover Monte Carlo, I-2
 # initial-condition grid + comparison with the authors' data, II waypoint, III obstacles) on top
-# of the closed-loop runner (ftmr::baselines PUBLIC: run.hpp holds ReferenceGovernorOptions, the
-# governor baseline of scenario III; NLopt stays private to ftmr_baselines); scenario III can plan its waypoints with RRT* (ftmr::pathplan, PUBLIC:
-# scenarios.hpp returns its PathReport; OMPL itself stays private to ftmr_pathplan). nlohmann_json
-# (header only) is private to upstream.cpp.
-add_library(ftmr_scenario
-  run.cpp
-  scenarios.cpp
-  upstream.cpp
-)
-add_library(ftmr::scenario ALIAS ftmr_scenario)
-target_link_libraries(ftmr_scenario
-  PUBLIC ftmr::core ftmr::pathplan ftmr::baselines
-  PRIVATE ftmr_warnings nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_features(ftmr_scenario PUBLIC cxx_std_17)
+# of the closed-loop runner (ftmr::control, which brings planner, sim and core); ftmr::baselines
+# PUBLIC: run.hpp holds ReferenceGovernorOptions, the governor baseline of scenario III (NLopt
+# stays private to ftmr_baselines); scenario III can plan its waypoints with RRT* (ftmr::pathplan,
+# PUBLIC: scenarios.hpp returns its PathReport; OMPL itself stays private to ftmr_pathplan).
+# nlohmann_json (header only) is private to upstream.cpp.
+ftmr_add_module(NAME scenario
+  SOURCES
+    run.cpp
+    scenarios.cpp
+    upstream.cpp
+  DEPS ftmr::control ftmr::baselines ftmr::pathplan
+  PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)

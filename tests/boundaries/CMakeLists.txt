@@ -1,0 +1,60 @@
+# The module graph is enforced by the include roots of cmake/FtmrModule.cmake. Each test compiles
+# (-fsyntax-only, check_include.cmake) a probe file with the include directories a module offers
+# to its own sources and to whoever links it (INTERFACE_INCLUDE_DIRECTORIES, transitive).
+
+# ftmr_boundary_test(<module> PASS|FAIL <header>): the probe includes <header>.
+function(ftmr_boundary_test mod expect header)
+  string(MAKE_C_IDENTIFIER "${mod}_${header}" id)
+  set(probe ${CMAKE_CURRENT_BINARY_DIR}/probe_${id}.cpp)
+  file(CONFIGURE OUTPUT ${probe} CONTENT "#include \"${header}\"\n")
+  if(expect STREQUAL "FAIL")
+    set(verb rejects)
+  else()
+    set(verb accepts)
+  endif()
+  add_test(NAME boundaries:${mod}:${verb}:${header}
+    COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER}
+            "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:ftmr_${mod},INTERFACE_INCLUDE_DIRECTORIES>,|>"
+            -DPROBE=${probe} -DHEADER=${header} -DEXPECT=${expect}
+            -DSOURCE_INCLUDE=${PROJECT_SOURCE_DIR}/include
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_include.cmake)
+endfunction()
+
+# ftmr_boundary_headers(<module>): every public header of the module compiles in its context (a
+# header only tests include would otherwise escape the check the library build makes).
+function(ftmr_boundary_headers mod)
+  file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR}/include CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/include/ftmr/${mod}/*.hpp)
+  set(content "")
+  foreach(h IN LISTS headers)
+    string(APPEND content "#include \"${h}\"\n")
+  endforeach()
+  set(probe ${CMAKE_CURRENT_BINARY_DIR}/probe_${mod}_headers.cpp)
+  file(CONFIGURE OUTPUT ${probe} CONTENT "${content}")
+  add_test(NAME boundaries:${mod}:own_headers
+    COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER}
+            "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:ftmr_${mod},INTERFACE_INCLUDE_DIRECTORIES>,|>"
+            -DPROBE=${probe} -DHEADER=ftmr/${mod}/*.hpp -DEXPECT=PASS
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_include.cmake)
+endfunction()
+
+foreach(mod core sim planner control analysis optim baselines pathplan scenario)
+  ftmr_boundary_headers(${mod})
+endforeach()
+
+# The order core <- sim <- planner <- control <- scenario: downward includes resolve ...
+ftmr_boundary_test(planner PASS ftmr/sim/simulator.hpp)
+ftmr_boundary_test(control PASS ftmr/planner/planner.hpp)
+ftmr_boundary_test(scenario PASS ftmr/baselines/reference_governor.hpp)
+ftmr_boundary_test(scenario PASS ftmr/pathplan/rrt_star.hpp)
+# ... upward and sideways ones do not.
+ftmr_boundary_test(planner FAIL ftmr/scenario/run.hpp)
+ftmr_boundary_test(planner FAIL ftmr/control/ndi_ftc.hpp)
+ftmr_boundary_test(sim FAIL ftmr/planner/planner.hpp)
+ftmr_boundary_test(core FAIL ftmr/sim/dynamics.hpp)
+ftmr_boundary_test(control FAIL ftmr/scenario/run.hpp)
+ftmr_boundary_test(analysis FAIL ftmr/planner/planner.hpp)
+ftmr_boundary_test(optim FAIL ftmr/baselines/reference_governor.hpp)
+ftmr_boundary_test(baselines FAIL ftmr/optim/phi_pe_optimiser.hpp)
+ftmr_boundary_test(pathplan FAIL ftmr/scenario/scenarios.hpp)
+ftmr_boundary_test(pathplan FAIL ftmr/planner/planner.hpp)
