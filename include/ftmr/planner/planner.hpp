@@ -16,20 +16,17 @@
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
 
+#include "ftmr/core/geometry2d.hpp"
+#include "ftmr/core/state.hpp"
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/psmp.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
 #include "ftmr/planner/reference.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 
 inline constexpr int kMaxWaypoints = 32;
-
-struct Waypoint {
-  double x = 0, y = 0;  ///< m, world frame
-};
 
 /// Planner configuration. validate() throws std::invalid_argument naming the field.
 struct PlannerOptions {
