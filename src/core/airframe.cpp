@@ -1,6 +1,7 @@
 #include "ftmr/core/airframe.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -58,6 +59,55 @@ bool is_valid(const Airframe& a, std::string* why) {
     }
   }
   return true;
+}
+
+Plausibility check_plausibility(const Airframe& a) {
+  Plausibility p;
+  auto num = [](double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+  };
+  auto range = [&](const std::string& key, double v, double lo, double hi, const char* unit) {
+    if (!(v >= lo && v <= hi))
+      p.errors.push_back(key + ": " + num(v) + " " + unit + " is outside the plausible range [" + num(lo) + ", " +
+                         num(hi) + "] " + unit + " for a multirotor");
+  };
+  const Body& b = a.body;
+  range("body.mass", b.mass, 1e-3, 1e4, "kg");
+  range("body.gravity", b.gravity, 0.1, 100.0, "m/s^2");
+  range("body.drag_translational", b.drag_translational, 0.0, 1e3, "N s/m");
+  range("body.drag_yaw", b.drag_yaw, 0.0, 1e3, "N m s/rad");
+  Eigen::SelfAdjointEigenSolver<Mat3> es(b.inertia);
+  const Vec3 I = es.eigenvalues();  // ascending
+  for (int k = 0; k < 3; ++k) range("body.inertia", I[k], 1e-9, 1e5, "kg m^2 (principal moment)");
+  if (I[0] + I[1] < I[2] * (1 - 1e-9))
+    p.errors.push_back("body.inertia: principal moments " + num(I[0]) + ", " + num(I[1]) + ", " + num(I[2]) +
+                       " kg m^2 violate I_a + I_b >= I_c (no rigid body has them)");
+  double up = 0;
+  for (int i = 0; i < a.num_rotors(); ++i) {
+    const Rotor& r = a.rotors[static_cast<size_t>(i)];
+    const std::string at = "rotors[" + std::to_string(i) + "].";
+    range(at + "position", r.position_B.norm(), 0.0, 100.0, "m (distance from the centre of mass)");
+    const double fmax = r.thrust_coefficient * r.command_max;
+    range(at + "thrust_coefficient * command_max", fmax, 1e-5, 1e6, "N");
+    range(at + "moment_ratio", r.moment_ratio, 0.0, 10.0, "m");
+    if (r.moment_ratio > 1.0)
+      p.warnings.push_back(at + "moment_ratio: " + num(r.moment_ratio) + " m is unusually large (propellers: 0.005-0.07 m)");
+    if (r.axis_B.z() < 0)
+      p.warnings.push_back(at + "axis: points down (z = " + num(r.axis_B.z()) +
+                           ") in the z-up body frame; PX4 data are FRD and must be converted");
+    up += std::max(0.0, r.axis_B.z()) * std::max(0.0, fmax);
+    for (int j = 0; j < i; ++j)
+      if ((a.rotors[static_cast<size_t>(j)].position_B - r.position_B).norm() < 1e-3)
+        p.errors.push_back(at + "position: same as rotors[" + std::to_string(j) + "] (within 1 mm): duplicated rotor");
+  }
+  if (!(up > 0)) p.errors.push_back("rotors: no rotor has an upward thrust component");
+  else if (up < a.weight())
+    p.warnings.push_back("rotors: total upward thrust " + num(up) + " N is below the weight m g = " + num(a.weight()) +
+                         " N: the vehicle cannot hover even with every rotor at full thrust");
+  return p;
 }
 
 RotorMask all_rotors(int n) { return n >= 32 ? ~RotorMask{0} : (rotor_bit(n) - 1); }

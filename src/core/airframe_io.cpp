@@ -261,6 +261,8 @@ Airframe read_airframe(const Reader& r, const toml::table& root) {
   // Final gate: the model-level checks (airframe.hpp) must agree.
   std::string why;
   if (!is_valid(a, &why)) throw AirframeError(r.file() + ": " + why);
+  const Plausibility plausible = check_plausibility(a);
+  if (!plausible.errors.empty()) throw AirframeError(r.file() + ": " + plausible.errors.front());
   return a;
 }
 

@@ -49,7 +49,9 @@ int run_cli(std::string_view prog, const std::function<int()>& body) {
 
 Airframe load_airframe_arg(const std::string& path, std::string_view flag) {
   try {
-    return load_airframe(path);
+    Airframe a = load_airframe(path);
+    for (const std::string& w : check_plausibility(a).warnings) std::cerr << "warning: " << path << ": " << w << "\n";
+    return a;
   } catch (const AirframeError& e) {
     throw BadInput(std::string(flag) + ": " + e.what());
   }

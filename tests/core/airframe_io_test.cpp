@@ -183,6 +183,13 @@ TEST_CASE("malformed airframe corpus: each file is rejected with file, key, line
       {"wrong_type_position.toml", {"rotors[0].position", "expected an array, got float", "position = 0.2"}},
       {"missing_name.toml", {"name", "required key is missing", ""}},
       {"syntax_error.toml", {"TOML syntax error", "", ""}},
+      // Plausibility gate (core/airframe.hpp check_plausibility): valid numbers, meaningless model.
+      {"implausible_tiny_mass.toml", {"body.mass", "outside the plausible range [0.001, 10000] kg", ""}},
+      {"implausible_tiny_inertia.toml", {"body.inertia", "outside the plausible range [1e-09, 100000] kg m^2", ""}},
+      {"implausible_moment_ratio.toml", {"rotors[0].moment_ratio", "outside the plausible range [0, 10] m", ""}},
+      {"implausible_inertia_triangle.toml", {"body.inertia", "violate I_a + I_b >= I_c", ""}},
+      {"implausible_duplicated_rotor.toml", {"rotors[1].position", "same as rotors[0] (within 1 mm): duplicated rotor", ""}},
+      {"implausible_all_axes_down.toml", {"rotors", "no rotor has an upward thrust component", ""}},
   };
   const fs::path dir = fs::path(FTMR_TEST_DIR) / "bad_airframes";
   int files = 0;
@@ -340,4 +347,26 @@ TEST_CASE("load_airframe refuses directories, devices and oversized files before
   }
   CHECK_THAT(load_error(big.string()), Catch::Contains("an airframe file is at most 1048576 bytes"));
   fs::remove(big);
+}
+
+TEST_CASE("plausibility: every preset passes without warnings, unusual models warn", "[airframe][plausibility]") {
+  for (const auto& e : fs::directory_iterator(fs::path(FTMR_DATA_DIR) / "airframes")) {
+    INFO(e.path().string());
+    const Plausibility p = check_plausibility(load_airframe(e.path().string()));
+    CHECK(p.errors.empty());
+    CHECK(p.warnings.empty());
+  }
+  Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
+  a.rotors[2].axis_B = -a.rotors[2].axis_B;  // one pusher pointing down: unusual, not meaningless
+  const Plausibility down = check_plausibility(a);
+  CHECK(down.errors.empty());
+  REQUIRE(down.warnings.size() == 1);
+  CHECK_THAT(down.warnings[0], Catch::Contains("rotors[2].axis: points down"));
+  // good_control: 4 rotors x 5 N = 20 N upward; a 3 kg body (29.4 N) cannot hover.
+  a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
+  a.body.mass = 3.0;
+  const Plausibility heavy = check_plausibility(a);
+  CHECK(heavy.errors.empty());
+  REQUIRE(heavy.warnings.size() == 1);
+  CHECK_THAT(heavy.warnings[0], Catch::Contains("total upward thrust 20 N is below the weight"));
 }
