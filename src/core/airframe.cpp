@@ -83,8 +83,8 @@ Plausibility check_plausibility(const Airframe& a) {
   const Vec3 I = es.eigenvalues();  // ascending
   for (int k = 0; k < 3; ++k) range("body.inertia", I[k], 1e-9, 1e5, "kg m^2 (principal moment)");
   if (I[0] + I[1] < I[2] * (1 - 1e-9))
-    p.errors.push_back("body.inertia: principal moments " + num(I[0]) + ", " + num(I[1]) + ", " + num(I[2]) +
-                       " kg m^2 violate I_a + I_b >= I_c (no rigid body has them)");
+    p.warnings.push_back("body.inertia: principal moments " + num(I[0]) + ", " + num(I[1]) + ", " + num(I[2]) +
+                         " kg m^2 violate I_a + I_b >= I_c (no rigid body has them; kept as given)");
   double up = 0;
   for (int i = 0; i < a.num_rotors(); ++i) {
     const Rotor& r = a.rotors[static_cast<size_t>(i)];

@@ -187,7 +187,6 @@ TEST_CASE("malformed airframe corpus: each file is rejected with file, key, line
       {"implausible_tiny_mass.toml", {"body.mass", "outside the plausible range [0.001, 10000] kg", ""}},
       {"implausible_tiny_inertia.toml", {"body.inertia", "outside the plausible range [1e-09, 100000] kg m^2", ""}},
       {"implausible_moment_ratio.toml", {"rotors[0].moment_ratio", "outside the plausible range [0, 10] m", ""}},
-      {"implausible_inertia_triangle.toml", {"body.inertia", "violate I_a + I_b >= I_c", ""}},
       {"implausible_duplicated_rotor.toml", {"rotors[1].position", "same as rotors[0] (within 1 mm): duplicated rotor", ""}},
       {"implausible_all_axes_down.toml", {"rotors", "no rotor has an upward thrust component", ""}},
   };
@@ -354,7 +353,13 @@ TEST_CASE("plausibility: every preset passes without warnings, unusual models wa
     INFO(e.path().string());
     const Plausibility p = check_plausibility(load_airframe(e.path().string()));
     CHECK(p.errors.empty());
-    CHECK(p.warnings.empty());
+    if (e.path().filename() == "rotors_firefly.toml") {
+      // RotorS firefly.xacro inertia 0.0347563, 0.0458929, 0.0977 kg m^2: 0.0806 < 0.0977.
+      REQUIRE(p.warnings.size() == 1);
+      CHECK_THAT(p.warnings[0], Catch::Contains("violate I_a + I_b >= I_c"));
+    } else {
+      CHECK(p.warnings.empty());
+    }
   }
   Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
   a.rotors[2].axis_B = -a.rotors[2].axis_B;  // one pusher pointing down: unusual, not meaningless

@@ -51,13 +51,14 @@ bool is_valid(const Airframe& airframe, std::string* why);
 
 /// Plausibility gate for a multirotor (on top of is_valid). The ranges, in SI units:
 ///   errors (the model is meaningless): mass outside [1e-3, 1e4] kg; gravity outside [0.1, 100]
-///   m/s^2; a principal moment of inertia outside [1e-9, 1e5] kg m^2 or violating the rigid-body
-///   triangle inequality I_a + I_b >= I_c; a drag coefficient above 1e3; a rotor farther than
+///   m/s^2; a principal moment of inertia outside [1e-9, 1e5] kg m^2; a drag coefficient above 1e3; a rotor farther than
 ///   100 m from the centre of mass; a thrust limit k_i command_max_i outside [1e-5, 1e6] N; a
 ///   moment ratio above 10 m; two rotors at the same position (within 1 mm); no rotor with an
 ///   upward thrust component;
 ///   warnings (unusual, not wrong): a thrust axis pointing down (z-up body frame: check the
-///   FRD->FLU conversion), a moment ratio above 1 m, total upward thrust below m g.
+///   FRD->FLU conversion), a moment ratio above 1 m, total upward thrust below m g, principal
+///   moments violating the rigid-body triangle inequality I_a + I_b >= I_c (the RotorS firefly
+///   model's published inertia does: 0.0348 + 0.0459 < 0.0977 kg m^2).
 struct Plausibility {
   std::vector<std::string> errors;    ///< "<key>: <value> <condition>"
   std::vector<std::string> warnings;
