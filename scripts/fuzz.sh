@@ -15,7 +15,7 @@ for p in clang libclang-rt-14-dev; do
     break
   fi
 done
-B=${FTMR_FUZZ_BUILD_DIR:-build-fuzz}
+B=$(realpath -m "${FTMR_FUZZ_BUILD_DIR:-build-fuzz}")
 cmake -S tests/fuzz -B "$B" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >&2
 cmake --build "$B" -j "$(nproc)" >&2
 status=0
@@ -24,7 +24,7 @@ for target in airframe rotor_list; do
   cp tests/fuzz/corpus/$target/* "$work/" 2>/dev/null || true
   echo "fuzz: $target for ${SECONDS_PER_TARGET} s" >&2
   set +e
-  (cd "$work" && "$OLDPWD/$B/fuzz_$target" -max_total_time="$SECONDS_PER_TARGET" -max_len=8192 -jobs="$JOBS" \
+  (cd "$work" && "$B/fuzz_$target" -max_total_time="$SECONDS_PER_TARGET" -max_len=8192 -jobs="$JOBS" \
       -workers="$JOBS" -print_final_stats=1 "$work" > "$work/log.txt" 2>&1)
   rc=$?
   set -e

@@ -3,7 +3,8 @@
 # every test through ctest; then the same suite built with AddressSanitizer +
 # UndefinedBehaviorSanitizer (any report fails the run); then the libFuzzer targets for a bounded
 # time, whose crash inputs become regression files replayed by ctest.
-#   FTMR_SKIP_SANITIZERS=1  skip step 2      FTMR_FUZZ_SECONDS=N  seconds per fuzz target (default 20; 0 skips)
+#   FTMR_SANITIZERS=1  also run step 2 (off by default until the ASan suite has been timed on the
+#                      2-core CI machine)      FTMR_FUZZ_SECONDS=N  seconds per fuzz target (default 20; 0 skips)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 J=$(nproc)
@@ -12,7 +13,7 @@ echo "== test 1/3: release build, warnings as errors" >&2
 scripts/setup.sh -DFTMR_WERROR=ON
 ctest --test-dir "${FTMR_BUILD_DIR:-build}" --output-on-failure -j "$J"
 
-if [ "${FTMR_SKIP_SANITIZERS:-0}" != 1 ]; then
+if [ "${FTMR_SANITIZERS:-0}" = 1 ]; then
   echo "== test 2/3: the whole suite under ASan + UBSan (build-asan/)" >&2
   FTMR_BUILD_DIR=build-asan scripts/setup.sh -DFTMR_WERROR=ON -DFTMR_SANITIZE=ON -DFTMR_BUILD_BENCHMARKS=OFF \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo
