@@ -64,7 +64,7 @@ void BM_GovernorStep(benchmark::State& state, ftmr::GovernorInputSet set, ftmr::
   ftmr::ReferenceGovernorOptions o;
   o.input_set = set;
   o.method = m;
-  ftmr::ReferenceGovernor g(q, o, {{10.0, 10.0}});
+  ftmr::ReferenceGovernor g(q, o, {{10.0, 10.0}}, 1.5);
   ftmr::State x = ftmr::State::Zero();
   x(ftmr::kZ) = 3.0;
   x(ftmr::kPhi) = 0.2;

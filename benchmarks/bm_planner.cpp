@@ -77,7 +77,7 @@ BENCHMARK(BM_Replan);
 
 static void BM_ReplanMinimalHorizon(benchmark::State& st) {  // horizon search by (29)
   PlannerOptions o = opts();
-  o.asmp_horizon = 0;
+  o.asmp_horizon = std::nullopt;  // minimal certified
   Planner pl(table1(), o);
   State x = State::Zero();
   x(kZ) = 10;

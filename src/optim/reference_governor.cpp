@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace ftmr {
@@ -113,8 +114,6 @@ void ReferenceGovernorOptions::validate() const {
     bad("weight_altitude", "finite and >= 0 (1/m^2)", weight_altitude);
   if (!(std::isfinite(xtol) && xtol > 0)) bad("xtol", "finite and > 0", xtol);
   if (!(max_evaluations >= 1)) bad("max_evaluations", ">= 1", max_evaluations);
-  if (!(std::isfinite(switching_radius) && switching_radius > 0))
-    bad("switching_radius", "finite and > 0 (m)", switching_radius);
 }
 
 GovernorOneStep governor_one_step(const QuadFaultModel& m, const State& xp, double u_f, double u_p, double u_q,
@@ -160,6 +159,7 @@ struct ReferenceGovernor::Impl {
   QuadFaultModel model;
   ReferenceGovernorOptions opt;
   std::vector<Waypoint> waypoints;
+  double switching_radius = 0;  ///< m, L1 distance at which a waypoint counts as reached
   int index = 0;
   nlopt_opt roll = nullptr, proj = nullptr;
   int evals = 0;
@@ -219,16 +219,20 @@ struct ReferenceGovernor::Impl {
 };
 
 ReferenceGovernor::ReferenceGovernor(const QuadFaultModel& model, const ReferenceGovernorOptions& options,
-                                     std::vector<Waypoint> waypoints)
+                                     std::vector<Waypoint> waypoints, double switching_radius)
     : impl_(std::make_unique<Impl>()) {
   options.validate();
   if (waypoints.empty()) throw std::invalid_argument("ReferenceGovernor.waypoints: expected >= 1 waypoint, got 0");
+  if (!(std::isfinite(switching_radius) && switching_radius > 0))
+    throw std::invalid_argument("ReferenceGovernor.switching_radius: expected finite and > 0 (m), got " +
+                                std::to_string(switching_radius));
   if (!(model.m > 0 && model.Ix > 0 && model.Iy > 0 && model.l > 0 && model.Fmax > 0))
     throw std::invalid_argument("ReferenceGovernor.model: expected m, Ix, Iy, l, Fmax > 0");
   Impl& s = *impl_;
   s.model = model;
   s.opt = options;
   s.waypoints = std::move(waypoints);
+  s.switching_radius = switching_radius;
   const nlopt_algorithm alg = options.method == GovernorMethod::kSlsqp ? NLOPT_LD_SLSQP : NLOPT_LN_COBYLA;
   s.roll = nlopt_create(alg, 1);
   s.proj = nlopt_create(alg, 3);
@@ -336,7 +340,7 @@ GovernorOutput ReferenceGovernor::step(const State& xp, double z_d) noexcept {
   const int last = static_cast<int>(s.waypoints.size()) - 1;
   while (s.index < last) {
     const Waypoint& w = s.waypoints[static_cast<size_t>(s.index)];
-    if (std::abs(w.x - xp(kX)) + std::abs(w.y - xp(kY)) > s.opt.switching_radius) break;
+    if (std::abs(w.x - xp(kX)) + std::abs(w.y - xp(kY)) > s.switching_radius) break;
     ++s.index;
   }
   GovernorOutput o;

@@ -38,7 +38,8 @@ const char* to_string(PlannerPhase p) noexcept {
 void PlannerOptions::validate() const {
   auto fin = [](double v) { return std::isfinite(v); };
   if (!fin(phi_pe) || !(std::abs(phi_pe) < 0.5 * kPi)) bad("phi_pe", "finite |phi_pe| < pi/2", phi_pe);
-  if (!fin(asmp_horizon)) bad("asmp_horizon", "finite (<= 0 = minimal certified)", asmp_horizon);
+  if (asmp_horizon && !(fin(*asmp_horizon) && *asmp_horizon > 0))
+    bad("asmp_horizon", "finite and > 0 (s; std::nullopt = minimal certified)", *asmp_horizon);
   if (!fin(asmp_horizon_fallback) || !(asmp_horizon_fallback > 0))
     bad("asmp_horizon_fallback", "> 0", asmp_horizon_fallback);
   const HorizonSearch& h = horizon_search;
@@ -103,9 +104,9 @@ PlanReport Planner::replan(double t, const State& x, double phi_ddot0) noexcept 
   // Eq. (2): phi_dot = p + (q sin(phi) + r cos(phi)) tan(theta).
   in.phi_dot = x(kP) + (x(kQ) * std::sin(x(kPhi)) + x(kR) * std::cos(x(kPhi))) * std::tan(x(kTheta));
   in.phi_ddot = std::isfinite(phi_ddot0) ? phi_ddot0 : 0.0;
-  double T = opt_.asmp_horizon;
+  double T = opt_.asmp_horizon.value_or(0.0);
   const char* msg = "";
-  if (!(T > 0)) {
+  if (!opt_.asmp_horizon) {
     const AsmpHorizon h = minimal_certified_horizon(q_, t, in, opt_.phi_pe, x(kR), opt_.horizon_search);
     if (h) {
       T = h.T;

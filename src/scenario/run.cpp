@@ -49,31 +49,28 @@ void ScenarioRunOptions::validate() const {
   std::string why;
   if (!controller.IsValid(&why)) throw std::invalid_argument("ScenarioRunOptions.controller." + why);
   if (!loop.IsValid(&why)) throw std::invalid_argument("ScenarioRunOptions.loop." + why);
-  if (reference == ReferenceSource::kPlanner) planner.validate();
+  planner.validate();  // the route of every source
   if (reference == ReferenceSource::kGovernor) {
-    governor.validate();
-    if (planner.num_waypoints < 1) bad("planner.num_waypoints", ">= 1 (the governor's route)", planner.num_waypoints);
+    governor.options.validate();
+    if (!has_route()) bad("planner.num_waypoints", ">= 1 (the governor's route)", planner.num_waypoints);
   }
-  if (!(std::isfinite(governor_filter_wn) && governor_filter_wn > 0))
-    bad("governor_filter_wn", "finite and > 0 (rad/s)", governor_filter_wn);
-  if (!(std::isfinite(position_noise_sd) && position_noise_sd >= 0))
-    bad("position_noise_sd", "finite and >= 0 (m)", position_noise_sd);
-  if (!(std::isfinite(position_noise_period) && position_noise_period > 0))
-    bad("position_noise_period", "finite and > 0 (s)", position_noise_period);
-  if (!(std::isfinite(goal.x) && std::isfinite(goal.y))) bad("goal", "finite coordinates (m)", goal.x);
-  if (!(std::isfinite(safe_zone_radius) && safe_zone_radius > 0))
-    bad("safe_zone_radius", "finite and > 0 (m)", safe_zone_radius);
+  if (reference == ReferenceSource::kStandalonePosition && !has_route())
+    bad("planner.num_waypoints", ">= 1 (the position law's goal)", planner.num_waypoints);
+  if (!(std::isfinite(governor.filter_wn) && governor.filter_wn > 0))
+    bad("governor.filter_wn", "finite and > 0 (rad/s)", governor.filter_wn);
+  if (!(std::isfinite(noise.sd) && noise.sd >= 0)) bad("noise.sd", "finite and >= 0 (m)", noise.sd);
+  if (!(std::isfinite(noise.period) && noise.period > 0)) bad("noise.period", "finite and > 0 (s)", noise.period);
   if (!(std::isfinite(position_gain) && position_gain > 0))
     bad("position_gain", "finite and > 0 (rad/m)", position_gain);
   if (std::isinf(z_ref)) bad("z_ref", "finite or NaN (= z(0)) (m)", z_ref);
-  if (!(std::isfinite(obstacle_inflation) && obstacle_inflation >= 0))
-    bad("obstacle_inflation", "finite and >= 0 (m)", obstacle_inflation);
-  if (!(stop_after_arrival >= 0)) bad("stop_after_arrival", ">= 0 (s; +inf = never)", stop_after_arrival);
-  for (size_t i = 0; i < obstacles.size(); ++i) {
-    const Obstacle& o = obstacles[i];
+  if (!(std::isfinite(field.inflation) && field.inflation >= 0))
+    bad("field.inflation", "finite and >= 0 (m)", field.inflation);
+  if (!(stop.after_arrival >= 0)) bad("stop.after_arrival", ">= 0 (s; +inf = never)", stop.after_arrival);
+  for (size_t i = 0; i < field.obstacles.size(); ++i) {
+    const Obstacle& o = field.obstacles[i];
     if (!(std::isfinite(o.x_min) && std::isfinite(o.y_min) && std::isfinite(o.width) &&
           std::isfinite(o.height) && o.width > 0 && o.height > 0))
-      bad("obstacles", "finite x_min, y_min and width, height > 0 (m) at index", static_cast<double>(i));
+      bad("field.obstacles", "finite x_min, y_min and width, height > 0 (m) at index", static_cast<double>(i));
   }
 }
 
@@ -103,7 +100,207 @@ State fault_state(const QuadFaultModel& model, double phi0, double theta0, doubl
   return x;
 }
 
-ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The reference source of a run: position noise on the measured state, then the stand-alone
+/// law, the Planner or the governor (with its roll-command filter). Times the planner /
+/// governor calls. Called once per sample with the state in the paper frame P.
+class ReferenceSourceRun {
+ public:
+  ReferenceSourceRun(const QuadFaultModel& model, const ScenarioRunOptions& o, const State& x0, double z_ref,
+                     ScenarioRunReport& rep)
+      : model_(model), o_(o), rep_(rep), z_ref_(z_ref), t_eps_(1e-9 * o.loop.dt), noise_rng_(o.noise.seed),
+        phi_f_(x0(kPhi)) {
+    if (o.reference == ReferenceSource::kPlanner) planner_.emplace(model, o.planner);  // throws
+    if (o.reference == ReferenceSource::kGovernor)
+      governor_.emplace(model, o.governor.options,
+                        std::vector<Waypoint>(o.planner.waypoints.begin(),
+                                              o.planner.waypoints.begin() + o.planner.num_waypoints),
+                        o.planner.switching_radius);
+  }
+
+  AttitudeReference operator()(double t, const State& xp) {
+    State xm = xp;  // measured state seen by the reference source
+    if (o_.noise.sd > 0) {
+      if (t >= next_noise_t_ - t_eps_) {
+        for (int i = 0; i < 3; ++i) noise_xyz_(i) = o_.noise.sd * noise_(noise_rng_);
+        next_noise_t_ += o_.noise.period;
+        while (next_noise_t_ <= t + t_eps_) next_noise_t_ += o_.noise.period;
+      }
+      xm(kX) += noise_xyz_(0);
+      xm(kY) += noise_xyz_(1);
+      xm(kZ) += noise_xyz_(2);
+    }
+    AttitudeReference ref;
+    switch (o_.reference) {
+      case ReferenceSource::kStandaloneHover:
+        ref.z = z_ref_;
+        break;
+      case ReferenceSource::kStandalonePosition: {
+        // reference-implementation.md: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
+        // theta_d = K[(x_d - x) cos psi + (y_d - y) sin psi].
+        const Waypoint& goal = o_.planner.waypoints[static_cast<size_t>(o_.planner.num_waypoints - 1)];
+        const double ex = goal.x - xm(kX), ey = goal.y - xm(kY);
+        const double s = std::sin(xm(kPsi)), c = std::cos(xm(kPsi));
+        ref.phi = o_.position_gain * (ex * s - ey * c);
+        ref.theta = o_.position_gain * (ex * c + ey * s);
+        ref.z = z_ref_;
+        break;
+      }
+      case ReferenceSource::kPlanner: {
+        const auto c0 = Clock::now();
+        const PlannerOutput out = planner_->step(t, xm);
+        timed(std::chrono::duration<double>(Clock::now() - c0).count());
+        ref = out.ref;
+        if (out.status != PlanStatus::kOk) ++rep_.planner_infeasible_samples;
+        if (!first_plan_seen_) {
+          first_plan_seen_ = true;
+          rep_.initial_asmp_horizon_s = planner_->asmp().T;
+          rep_.initial_asmp_certified = asmp_feasibility(model_, planner_->asmp(), xm(kR)).status == PlanStatus::kOk;
+        }
+        break;
+      }
+      case ReferenceSource::kGovernor: {
+        if (t >= next_governor_t_ - t_eps_) {
+          const auto c0 = Clock::now();
+          const GovernorOutput g = governor_->step(xm, z_ref_);
+          timed(std::chrono::duration<double>(Clock::now() - c0).count());
+          if (g.status != GovernorStatus::kOk) ++rep_.governor_failed_solves;
+          phi_cmd_ = g.phi_cmd;
+          next_governor_t_ += o_.governor.options.period;
+          while (next_governor_t_ <= t + t_eps_) next_governor_t_ += o_.governor.options.period;
+        }
+        // Second-order filter (semi-implicit Euler over the time since the last sample).
+        const double wn = o_.governor.filter_wn;
+        const double h = governor_started_ ? t - last_t_ : 0.0;
+        governor_started_ = true;
+        last_t_ = t;
+        double acc = wn * wn * (phi_cmd_ - phi_f_) - 2 * wn * phi_f_dot_;
+        if (h > 0) {
+          phi_f_dot_ += h * acc;
+          phi_f_ += h * phi_f_dot_;
+          acc = wn * wn * (phi_cmd_ - phi_f_) - 2 * wn * phi_f_dot_;
+        }
+        ref.phi = phi_f_;
+        ref.phi_dot = phi_f_dot_;
+        ref.phi_ddot = acc;
+        ref.z = z_ref_;
+        break;
+      }
+    }
+    return ref;
+  }
+
+  /// Planner figures and the mean computation time, at the end of the run.
+  void finish() {
+    if (planner_) {
+      rep_.planner_replans = planner_->replan_count();
+      rep_.final_phase = planner_->phase();
+    }
+    rep_.compute_time_mean_s = rep_.compute_calls > 0 ? compute_sum_ / static_cast<double>(rep_.compute_calls) : 0.0;
+  }
+
+ private:
+  void timed(double dt_c) {
+    ++rep_.compute_calls;
+    compute_sum_ += dt_c;
+    rep_.compute_time_max_s = std::fmax(rep_.compute_time_max_s, dt_c);
+  }
+
+  const QuadFaultModel& model_;
+  const ScenarioRunOptions& o_;
+  ScenarioRunReport& rep_;
+  const double z_ref_, t_eps_;
+  std::optional<Planner> planner_;
+  std::optional<ReferenceGovernor> governor_;
+  bool first_plan_seen_ = false;
+  std::mt19937_64 noise_rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  Vec3 noise_xyz_ = Vec3::Zero();
+  double next_noise_t_ = 0.0, next_governor_t_ = 0.0;
+  double phi_cmd_ = 0.0, phi_f_, phi_f_dot_ = 0.0, last_t_ = 0.0;
+  bool governor_started_ = false;
+  double compute_sum_ = 0.0;
+};
+
+/// The scenario metrics of a run (file comment of run.hpp): target RMSE and altitude error in
+/// the metrics window, goal distance and arrival, obstacle clearance and collisions. Sees every
+/// sample (t_k, x_k in P, reference at t_k); writes into the report.
+class RunBookkeeping {
+ public:
+  RunBookkeeping(const ScenarioRunOptions& o, ScenarioRunReport& rep) : o_(o), rep_(rep), t_eps_(1e-9 * o.loop.dt) {
+    if (o.has_route()) goal_ = o.planner.waypoints[static_cast<size_t>(o.planner.num_waypoints - 1)];
+  }
+
+  void observe(double t, const State& xp, const AttitudeReference& ref) {
+    const bool in_window = t >= o_.loop.metrics_start - t_eps_ && t <= o_.loop.metrics_end + t_eps_;
+    if (in_window) {
+      double phi_t = 0, theta_t = 0;
+      if (o_.reference == ReferenceSource::kPlanner) phi_t = o_.planner.phi_pe;
+      if (o_.reference == ReferenceSource::kStandalonePosition) phi_t = ref.phi, theta_t = ref.theta;
+      const double a = phi_t - xp(kPhi), b = theta_t - xp(kTheta);
+      target_sq_ += a * a + b * b;
+      ++target_n_;
+      const double ez = ref.z - xp(kZ);
+      if (std::abs(ez) > alt_abs_max_) {
+        alt_abs_max_ = std::abs(ez);
+        rep_.alt_err_signed_m = ez;
+      }
+    }
+    if (o_.has_route()) {
+      const double d = std::hypot(goal_.x - xp(kX), goal_.y - xp(kY));
+      last_dist_ = d;
+      min_dist_ = std::fmin(min_dist_, d);
+      if (d <= o_.planner.safe_zone_radius && !rep_.arrival_time_s) rep_.arrival_time_s = t;
+    }
+    for (size_t i = 0; i < o_.field.obstacles.size(); ++i) {
+      const Obstacle& ob = o_.field.obstacles[i];
+      min_clear_ = std::fmin(min_clear_, rect_distance(ob, xp(kX), xp(kY)));
+      if (!rep_.collided && point_in_obstacle(ob, xp(kX), xp(kY), o_.field.inflation)) {
+        rep_.collided = true;
+        rep_.collision_time_s = t;
+        rep_.collision_obstacle = static_cast<int>(i);
+      }
+    }
+  }
+
+  /// The early stops of RunStops at sample t (after observe() of the same sample).
+  bool stop(double t) const {
+    if (o_.stop.on_collision && rep_.collided) return true;
+    return o_.has_route() && std::isfinite(o_.stop.after_arrival) && rep_.arrival_time_s &&
+           t >= *rep_.arrival_time_s + o_.stop.after_arrival - 0.5 * o_.loop.dt;
+  }
+  bool needs_stop_hook() const {
+    return o_.stop.on_collision || (o_.has_route() && std::isfinite(o_.stop.after_arrival));
+  }
+
+  void finish() {
+    rep_.final_distance_m = o_.has_route() ? last_dist_ : 0.0;
+    rep_.min_distance_m = o_.has_route() ? min_dist_ : 0.0;
+    rep_.inside_at_end = o_.has_route() && last_dist_ <= o_.planner.safe_zone_radius;
+    rep_.min_clearance_m = o_.field.obstacles.empty() ? 0.0 : min_clear_;
+    if (alt_abs_max_ < 0) rep_.alt_err_signed_m = 0;
+    rep_.rmse_target_rad = target_n_ > 0 ? std::sqrt(target_sq_ / static_cast<double>(target_n_)) : 0.0;
+  }
+
+ private:
+  const ScenarioRunOptions& o_;
+  ScenarioRunReport& rep_;
+  const double t_eps_;
+  Waypoint goal_;
+  double alt_abs_max_ = -1;
+  double target_sq_ = 0;
+  long target_n_ = 0;
+  double min_dist_ = std::numeric_limits<double>::infinity();
+  double last_dist_ = 0;
+  double min_clear_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace
+
+ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
                                Recorder* recorder) {
   options.validate();
   if (!x0.allFinite()) throw std::invalid_argument("x0: expected a finite state, got a non-finite entry");
@@ -115,177 +312,23 @@ ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0, const 
   ScenarioRunReport rep;
   rep.reference = options.reference;
   const double z_ref = std::isnan(options.z_ref) ? x0(kZ) : options.z_ref;
-
-  std::optional<Planner> planner;
-  if (options.reference == ReferenceSource::kPlanner) planner.emplace(model, options.planner);  // throws
-
-  std::optional<ReferenceGovernor> governor;
-  if (options.reference == ReferenceSource::kGovernor)
-    governor.emplace(model, options.governor,
-                     std::vector<Waypoint>(options.planner.waypoints.begin(),
-                                           options.planner.waypoints.begin() + options.planner.num_waypoints));
-
-  Waypoint goal = options.goal;
-  if ((planner || governor) && options.planner.num_waypoints > 0)
-    goal = options.planner.waypoints[static_cast<size_t>(options.planner.num_waypoints - 1)];
-
-  // Per-sample bookkeeping (the reference function is called once per sample t_k).
-  const double t_eps = 1e-9 * options.loop.dt;
-  double alt_abs_max = -1;
-  double target_sq = 0;
-  long target_n = 0;
-  double min_dist = std::numeric_limits<double>::infinity();
-  double last_dist = 0;
-  double min_clear = std::numeric_limits<double>::infinity();
-  bool first_plan_seen = false;
-  bool collided = false;
-  const ClosedLoopOptions loop = options.loop;
-
-  // Position noise (piecewise constant) and the governor's command filter.
-  std::mt19937_64 noise_rng(options.noise_seed);
-  std::normal_distribution<double> noise(0.0, 1.0);
-  Vec3 noise_xyz = Vec3::Zero();
-  double next_noise_t = 0.0;
-  double next_governor_t = 0.0;
-  double phi_cmd = 0.0, phi_f = x0(kPhi), phi_f_dot = 0.0, last_t = 0.0;
-  bool governor_started = false;
-  double compute_sum = 0.0;
-  using Clock = std::chrono::steady_clock;
-
-  ReferenceFn ref_fn = [&](double t, const State& x) -> AttitudeReference {
+  ReferenceSourceRun source(model, options, x0, z_ref, rep);
+  RunBookkeeping book(options, rep);
+  // Both see every sample t_k (the closed loop calls the reference once per sample).
+  const ReferenceFn ref_fn = [&](double t, const State& x) {
     const State xp = state_in_paper_frame(model, x);
-    State xm = xp;  // measured state seen by the reference source
-    if (options.position_noise_sd > 0) {
-      if (t >= next_noise_t - t_eps) {
-        for (int i = 0; i < 3; ++i) noise_xyz(i) = options.position_noise_sd * noise(noise_rng);
-        next_noise_t += options.position_noise_period;
-        while (next_noise_t <= t + t_eps) next_noise_t += options.position_noise_period;
-      }
-      xm(kX) += noise_xyz(0);
-      xm(kY) += noise_xyz(1);
-      xm(kZ) += noise_xyz(2);
-    }
-    AttitudeReference ref;
-    switch (options.reference) {
-      case ReferenceSource::kStandaloneHover:
-        ref.z = z_ref;
-        break;
-      case ReferenceSource::kStandalonePosition: {
-        // reference-implementation.md: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
-        // theta_d = K[(x_d - x) cos psi + (y_d - y) sin psi].
-        const double ex = goal.x - xm(kX), ey = goal.y - xm(kY);
-        const double s = std::sin(xm(kPsi)), c = std::cos(xm(kPsi));
-        ref.phi = options.position_gain * (ex * s - ey * c);
-        ref.theta = options.position_gain * (ex * c + ey * s);
-        ref.z = z_ref;
-        break;
-      }
-      case ReferenceSource::kPlanner: {
-        const auto c0 = Clock::now();
-        const PlannerOutput out = planner->step(t, xm);
-        const double dt_c = std::chrono::duration<double>(Clock::now() - c0).count();
-        ++rep.compute_calls;
-        compute_sum += dt_c;
-        rep.compute_time_max_s = std::fmax(rep.compute_time_max_s, dt_c);
-        ref = out.ref;
-        if (out.status != PlanStatus::kOk) ++rep.planner_infeasible_samples;
-        if (!first_plan_seen) {
-          first_plan_seen = true;
-          rep.initial_asmp_horizon_s = planner->asmp().T;
-          rep.initial_asmp_certified = asmp_feasibility(model, planner->asmp(), xm(kR)).status == PlanStatus::kOk;
-        }
-        break;
-      }
-      case ReferenceSource::kGovernor: {
-        if (t >= next_governor_t - t_eps) {
-          const auto c0 = Clock::now();
-          const GovernorOutput g = governor->step(xm, z_ref);
-          const double dt_c = std::chrono::duration<double>(Clock::now() - c0).count();
-          ++rep.compute_calls;
-          compute_sum += dt_c;
-          rep.compute_time_max_s = std::fmax(rep.compute_time_max_s, dt_c);
-          if (g.status != GovernorStatus::kOk) ++rep.governor_failed_solves;
-          phi_cmd = g.phi_cmd;
-          next_governor_t += options.governor.period;
-          while (next_governor_t <= t + t_eps) next_governor_t += options.governor.period;
-        }
-        // Second-order filter (semi-implicit Euler over the time since the last sample).
-        const double wn = options.governor_filter_wn;
-        const double h = governor_started ? t - last_t : 0.0;
-        governor_started = true;
-        last_t = t;
-        double acc = wn * wn * (phi_cmd - phi_f) - 2 * wn * phi_f_dot;
-        if (h > 0) {
-          phi_f_dot += h * acc;
-          phi_f += h * phi_f_dot;
-          acc = wn * wn * (phi_cmd - phi_f) - 2 * wn * phi_f_dot;
-        }
-        ref.phi = phi_f;
-        ref.phi_dot = phi_f_dot;
-        ref.phi_ddot = acc;
-        ref.z = z_ref;
-        break;
-      }
-    }
-    const bool in_window = t >= loop.metrics_start - t_eps && t <= loop.metrics_end + t_eps;
-    if (in_window) {
-      double phi_t = 0, theta_t = 0;
-      if (options.reference == ReferenceSource::kPlanner) phi_t = options.planner.phi_pe;
-      if (options.reference == ReferenceSource::kStandalonePosition) phi_t = ref.phi, theta_t = ref.theta;
-      const double a = phi_t - xp(kPhi), b = theta_t - xp(kTheta);
-      target_sq += a * a + b * b;
-      ++target_n;
-      const double ez = ref.z - xp(kZ);
-      if (std::abs(ez) > alt_abs_max) {
-        alt_abs_max = std::abs(ez);
-        rep.alt_err_signed_m = ez;
-      }
-    }
-    if (options.track_goal) {
-      const double d = std::hypot(goal.x - xp(kX), goal.y - xp(kY));
-      last_dist = d;
-      min_dist = std::fmin(min_dist, d);
-      if (d <= options.safe_zone_radius && !rep.arrival_time_s) rep.arrival_time_s = t;
-    }
-    if (!options.obstacles.empty()) {
-      for (size_t i = 0; i < options.obstacles.size(); ++i) {
-        const Obstacle& o = options.obstacles[i];
-        min_clear = std::fmin(min_clear, rect_distance(o, xp(kX), xp(kY)));
-        if (!collided && point_in_obstacle(o, xp(kX), xp(kY), options.obstacle_inflation)) {
-          collided = true;
-          rep.collided = true;
-          rep.collision_time_s = t;
-          rep.collision_obstacle = static_cast<int>(i);
-        }
-      }
-    }
+    const AttitudeReference ref = source(t, xp);
+    book.observe(t, xp, ref);
     return ref;
   };
-
-  // Early stop at the sample where the bookkeeping above (run by ref_fn for the same sample)
-  // records the first collision, or stop_after_arrival after the arrival (nearest step).
   ClosedLoopHooks hooks;
   hooks.recorder = recorder;
-  const bool stop_arrival = options.track_goal && std::isfinite(options.stop_after_arrival);
-  if (options.stop_on_collision || stop_arrival) {
-    hooks.stop = [&](double t, const State&) {
-      if (options.stop_on_collision && collided) return true;
-      return stop_arrival && rep.arrival_time_s &&
-             t >= *rep.arrival_time_s + options.stop_after_arrival - 0.5 * loop.dt;
-    };
-  }
-  rep.loop = run_closed_loop(airframe, options.controller, x0, ref_fn, loop, hooks);
-  rep.final_distance_m = options.track_goal ? last_dist : 0.0;
-  rep.min_distance_m = options.track_goal ? min_dist : 0.0;
-  rep.inside_at_end = options.track_goal && last_dist <= options.safe_zone_radius;
-  rep.min_clearance_m = options.obstacles.empty() ? 0.0 : min_clear;
-  if (planner) {
-    rep.planner_replans = planner->replan_count();
-    rep.final_phase = planner->phase();
-  }
-  rep.compute_time_mean_s = rep.compute_calls > 0 ? compute_sum / static_cast<double>(rep.compute_calls) : 0.0;
-  if (alt_abs_max < 0) rep.alt_err_signed_m = 0;
-  rep.rmse_target_rad = target_n > 0 ? std::sqrt(target_sq / static_cast<double>(target_n)) : 0.0;
+  // Early stop at the sample where the bookkeeping records the first collision, or
+  // stop.after_arrival after the arrival (nearest step).
+  if (book.needs_stop_hook()) hooks.stop = [&](double t, const State&) { return book.stop(t); };
+  rep.loop = run_closed_loop(airframe, options.controller, x0, ref_fn, options.loop, hooks);
+  source.finish();
+  book.finish();
   return rep;
 }
 

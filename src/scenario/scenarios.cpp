@@ -15,12 +15,6 @@
 namespace ftmr {
 namespace {
 
-[[noreturn]] void bad(const char* where, const char* key, const char* cond, double got) {
-  std::ostringstream s;
-  s << where << "." << key << ": expected " << cond << ", got " << got;
-  throw std::invalid_argument(s.str());
-}
-
 /// Runs fn(i) for i in [0, n) on `threads` threads (the caller included); every result is
 /// written by index, so the outcome does not depend on the thread count. The first exception
 /// is rethrown after all threads have stopped. `progress(done, n)` runs on the calling thread.
@@ -55,28 +49,16 @@ void parallel_for(long n, int threads, const Fn& fn, const std::function<void(lo
   if (progress) progress(done.load(), n);
 }
 
-/// eps_2 = this when re-planning is off: never triggered (|phi - phi_d| + |theta| < pi).
-constexpr double kNoReplan = 1e6;
-
-ClosedLoopOptions loop_options(double dt, double duration, double w0, double w1, double thr) {
-  ClosedLoopOptions l;
-  l.dt = dt;
-  l.duration = duration;
-  l.failed_rotor = 3;  // paper: R4
-  l.t_fail = 0.0;      // the run starts at the fault state
-  l.metrics_start = w0;
-  l.metrics_end = w1;
-  l.excess_threshold = thr;
-  return l;
+/// The fault model of spec.loop.failed_rotor; std::invalid_argument naming the airframe.
+QuadFaultModel fault_model(const Airframe& airframe, const ScenarioSpec& spec) {
+  const QuadFaultModelResult qm = quad_fault_model(airframe, spec.loop.failed_rotor);
+  if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
+    throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
+  return qm.model;
 }
 
-PlannerOptions hover_planner(double phi_pe, double horizon, bool replanning) {
-  PlannerOptions p;
-  p.phi_pe = phi_pe;
-  p.asmp_horizon = horizon;
-  p.num_waypoints = 0;
-  if (!replanning) p.eps_attitude = kNoReplan;
-  return p;
+void say(const ScenarioHooks& hooks, const std::string& line) {
+  if (hooks.progress) hooks.progress(line);
 }
 
 HoverMonteCarloSide summarise(std::vector<RunFigures> runs, const std::vector<int>& uncertified) {
@@ -183,36 +165,10 @@ RunFigures figures_of(const ScenarioRunReport& r) {
   return f;
 }
 
-std::array<Table3Row, 3> paper_table3() noexcept {
-  // Nam et al. Table 3 (deg).
-  return {{{VirtualControl::kPD, 7.3386, 5.7271, 94.6234, 0.8243},
-           {VirtualControl::kSMC, 6.7956, 5.7275, 7.1902, 0.6731},
-           {VirtualControl::kBSC, 6.3579, 5.7648, 3.5616, 0.1973}}};
-}
-
 // ------------------------------------------------------------------------- scenario I
 
-void HoverMonteCarloOptions::validate() const {
-  const char* w = "HoverMonteCarloOptions";
-  if (runs < 1) bad(w, "runs", ">= 1", runs);
-  if (!std::isfinite(phi0_mean)) bad(w, "phi0_mean", "finite (rad)", phi0_mean);
-  if (!(std::isfinite(phi0_sd) && phi0_sd >= 0)) bad(w, "phi0_sd", "finite and >= 0 (rad)", phi0_sd);
-  if (!std::isfinite(theta0)) bad(w, "theta0", "finite (rad)", theta0);
-  if (!(std::isfinite(z0) && z0 > 0)) bad(w, "z0", "finite and > 0 (m)", z0);
-  if (!(std::isfinite(dt) && dt > 0)) bad(w, "dt", "finite and > 0 (s)", dt);
-  if (!(std::isfinite(duration) && duration >= dt)) bad(w, "duration", "finite and >= dt (s)", duration);
-  if (!(std::isfinite(metrics_start) && metrics_start >= 0)) bad(w, "metrics_start", "finite and >= 0 (s)", metrics_start);
-  if (!(metrics_end > metrics_start)) bad(w, "metrics_end", "> metrics_start (s)", metrics_end);
-  if (!(std::isfinite(phi_pe) && std::abs(phi_pe) < 0.5 * M_PI)) bad(w, "phi_pe", "finite, |phi_pe| < pi/2 (rad)", phi_pe);
-  if (!std::isfinite(asmp_horizon)) bad(w, "asmp_horizon", "finite (s; <= 0 = certified)", asmp_horizon);
-  if (controllers.empty()) bad(w, "controllers", "at least one law", 0);
-  if (!(std::isfinite(excess_threshold) && excess_threshold >= 0))
-    bad(w, "excess_threshold", "finite and >= 0 (N)", excess_threshold);
-  if (threads < 1) bad(w, "threads", ">= 1", threads);
-}
-
-std::vector<double> hover_initial_rolls(const HoverMonteCarloOptions& o) {
-  o.validate();
+std::vector<double> hover_initial_rolls(const MonteCarloSpec& o) {
+  if (o.runs < 1) throw std::invalid_argument("MonteCarloSpec.runs: expected >= 1, got " + std::to_string(o.runs));
   std::mt19937_64 gen(o.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> v;
@@ -221,45 +177,52 @@ std::vector<double> hover_initial_rolls(const HoverMonteCarloOptions& o) {
   return v;
 }
 
-HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const HoverMonteCarloOptions& o) {
-  o.validate();
-  const QuadFaultModelResult qm = quad_fault_model(airframe, 3);
-  if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
-    throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
+HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const ScenarioSpec& spec,
+                                            const ScenarioHooks& hooks) {
+  spec.validate();
+  const MonteCarloSpec& o = spec.monte_carlo;
+  const QuadFaultModel model = fault_model(airframe, spec);
+  const PlannerOptions planner = planner_options(spec, spec.planner.phi_pe);
   // Validate the planner configuration once (throws "phi_pe: ..." if not PE-feasible).
-  { Planner check(qm.model, hover_planner(o.phi_pe, o.asmp_horizon, o.replanning)); }
+  { Planner check(model, planner); }
+  say(hooks, "scenario " + spec.name + ": " + std::to_string(o.runs) + " runs x " +
+                 std::to_string(spec.controllers.size()) + " controllers x 2 ...");
 
   HoverMonteCarloReport rep;
   rep.phi0_rad = hover_initial_rolls(o);
 
-  const size_t nc = o.controllers.size();
+  const size_t nc = spec.controllers.size();
   const long nr = o.runs;
   std::vector<RunFigures> sa(nc * static_cast<size_t>(nr)), pl(sa.size());
   std::vector<int> uncert(sa.size(), 0);
-  const ClosedLoopOptions loop = loop_options(o.dt, o.duration, o.metrics_start, o.metrics_end, o.excess_threshold);
-  parallel_for(static_cast<long>(nc) * nr, o.threads, [&](long k) {
+  parallel_for(static_cast<long>(nc) * nr, hooks.threads, [&](long k) {
     const size_t c = static_cast<size_t>(k / nr);
     const size_t i = static_cast<size_t>(k % nr);
-    const State x0 = fault_state(qm.model, rep.phi0_rad[i], o.theta0, o.z0);
+    const State x0 = fault_state(model, rep.phi0_rad[i], o.theta0, spec.x0(kZ));
     ScenarioRunOptions ro;
-    ro.controller = controller_options(o.controllers[c], o.gains);
-    ro.loop = loop;
+    ro.controller = controller_options(spec.controllers[c], spec.gains);
+    ro.loop = spec.loop;
     ro.reference = ReferenceSource::kStandaloneHover;
-    sa[static_cast<size_t>(k)] = figures_of(run_scenario(airframe, x0, ro));
+    sa[static_cast<size_t>(k)] = figures_of(simulate_run(airframe, x0, ro));
     ro.reference = ReferenceSource::kPlanner;
-    ro.planner = hover_planner(o.phi_pe, o.asmp_horizon, o.replanning);
-    const ScenarioRunReport r = run_scenario(airframe, x0, ro);
+    ro.planner = planner;
+    const ScenarioRunReport r = simulate_run(airframe, x0, ro);
     pl[static_cast<size_t>(k)] = figures_of(r);
     uncert[static_cast<size_t>(k)] = r.initial_asmp_certified ? 0 : 1;
   });
   int crashed = 0;
   for (size_t c = 0; c < nc; ++c) {
     HoverMonteCarloController hc;
-    hc.law = o.controllers[c];
+    hc.law = spec.controllers[c];
     const auto b = static_cast<std::ptrdiff_t>(c * static_cast<size_t>(nr));
     hc.standalone = summarise(std::vector<RunFigures>(sa.begin() + b, sa.begin() + b + nr), {});
     hc.planner = summarise(std::vector<RunFigures>(pl.begin() + b, pl.begin() + b + nr),
                            std::vector<int>(uncert.begin() + b, uncert.begin() + b + nr));
+    if (spec.paper == PaperFigures::kTable3ScenarioI)
+      if (const auto t = paper_table3(hc.law)) {
+        hc.paper_standalone_rmse_deg = t->scen1_standalone;
+        hc.paper_planner_rmse_deg = t->scen1_planner;
+      }
     crashed += hc.standalone.crashed + hc.planner.crashed;
     rep.controllers.push_back(std::move(hc));
   }
@@ -274,71 +237,63 @@ HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const Hove
 
 // ------------------------------------------------------------------------- scenario I-2
 
-int grid_count(const GridOptions& o) noexcept {
+int grid_count(const GridSpec& o) noexcept {
   if (!(o.step > 0) || !(o.hi >= o.lo)) return 0;
   return static_cast<int>(std::floor((o.hi - o.lo) / o.step + 1e-9)) + 1;
 }
 
-void GridOptions::validate() const {
-  const char* w = "GridOptions";
-  if (!(std::isfinite(lo) && std::abs(lo) < 0.5 * M_PI)) bad(w, "lo", "finite, |lo| < pi/2 (rad)", lo);
-  if (!(std::isfinite(hi) && std::abs(hi) < 0.5 * M_PI && hi >= lo)) bad(w, "hi", "finite, >= lo, |hi| < pi/2 (rad)", hi);
-  if (!(std::isfinite(step) && step > 0)) bad(w, "step", "finite and > 0 (rad)", step);
-  if (!(std::isfinite(z0) && z0 > 0)) bad(w, "z0", "finite and > 0 (m)", z0);
-  if (!(std::isfinite(dt) && dt > 0)) bad(w, "dt", "finite and > 0 (s)", dt);
-  if (!(std::isfinite(duration) && duration >= dt)) bad(w, "duration", "finite and >= dt (s)", duration);
-  if (phi_pe.empty()) bad(w, "phi_pe", "at least one candidate", 0);
-  for (double p : phi_pe)
-    if (!(std::isfinite(p) && std::abs(p) < 0.5 * M_PI)) bad(w, "phi_pe", "finite, |phi_pe| < pi/2 (rad)", p);
-  if (!std::isfinite(asmp_horizon)) bad(w, "asmp_horizon", "finite (s)", asmp_horizon);
-  if (!(std::isfinite(excess_threshold) && excess_threshold >= 0))
-    bad(w, "excess_threshold", "finite and >= 0 (N)", excess_threshold);
-  if (controllers.empty()) bad(w, "controllers", "at least one law", 0);
-  if (threads < 1) bad(w, "threads", ">= 1", threads);
-}
-
-GridReport run_grid(const Airframe& airframe, const GridOptions& o, const std::function<void(long, long)>& progress) {
-  o.validate();
-  const QuadFaultModelResult qm = quad_fault_model(airframe, 3);
-  if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
-    throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
+GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks) {
+  spec.validate();
+  const GridSpec& o = spec.grid;
+  const QuadFaultModel model = fault_model(airframe, spec);
   GridReport rep;
   rep.n = grid_count(o);
   for (int i = 0; i < rep.n; ++i) rep.values.push_back(o.lo + i * o.step);
+  std::vector<PlannerOptions> planners;
   for (double p : o.phi_pe) {
     try {
-      Planner check(qm.model, hover_planner(p, o.asmp_horizon, o.replanning));
+      const PlannerOptions po = planner_options(spec, p);
+      Planner check(model, po);
       rep.phi_pe.push_back(p);
+      planners.push_back(po);
     } catch (const std::invalid_argument&) {
       rep.phi_pe_rejected.push_back(p);
     }
   }
   if (rep.phi_pe.empty())
-    throw std::invalid_argument("GridOptions.phi_pe: expected at least one PE-feasible candidate, got none");
+    throw std::invalid_argument("ScenarioSpec.grid.phi_pe: expected at least one PE-feasible candidate, got none");
   const size_t np = rep.phi_pe.size();
   const long cells = static_cast<long>(rep.n) * rep.n;
-  const size_t nc = o.controllers.size();
+  const size_t nc = spec.controllers.size();
+  say(hooks, "scenario " + spec.name + ": " + std::to_string(rep.n) + " x " + std::to_string(rep.n) + " cells x " +
+                 std::to_string(nc) + " controllers x (1 + " + std::to_string(o.phi_pe.size()) + ") runs");
   std::vector<GridCell> all(nc * static_cast<size_t>(cells));
-  const ClosedLoopOptions loop = loop_options(o.dt, o.duration, 0.0, std::numeric_limits<double>::infinity(),
-                                              o.excess_threshold);
+  long last_pct = -1;
+  const std::function<void(long, long)> progress = [&](long done, long total) {
+    const long pct = done * 100 / std::max(1L, total);
+    if (pct / 5 != last_pct / 5) {
+      say(hooks, "  " + std::to_string(pct) + " % (" + std::to_string(done) + "/" + std::to_string(total) + ")");
+      last_pct = pct;
+    }
+  };
   parallel_for(
-      static_cast<long>(nc) * cells, o.threads,
+      static_cast<long>(nc) * cells, hooks.threads,
       [&](long k) {
         const size_t c = static_cast<size_t>(k / cells);
         const long cell = k % cells;
         GridCell& gc = all[static_cast<size_t>(k)];
         gc.phi0 = rep.values[static_cast<size_t>(cell / rep.n)];
         gc.theta0 = rep.values[static_cast<size_t>(cell % rep.n)];
-        const State x0 = fault_state(qm.model, gc.phi0, gc.theta0, o.z0);
+        const State x0 = fault_state(model, gc.phi0, gc.theta0, spec.x0(kZ));
         ScenarioRunOptions ro;
-        ro.controller = controller_options(o.controllers[c], o.gains);
-        ro.loop = loop;
+        ro.controller = controller_options(spec.controllers[c], spec.gains);
+        ro.loop = spec.loop;
         ro.reference = ReferenceSource::kStandaloneHover;
-        gc.standalone = figures_of(run_scenario(airframe, x0, ro));
+        gc.standalone = figures_of(simulate_run(airframe, x0, ro));
         ro.reference = ReferenceSource::kPlanner;
         for (size_t p = 0; p < np; ++p) {
-          ro.planner = hover_planner(rep.phi_pe[p], o.asmp_horizon, o.replanning);
-          gc.planner.push_back(figures_of(run_scenario(airframe, x0, ro)));
+          ro.planner = planners[p];
+          gc.planner.push_back(figures_of(simulate_run(airframe, x0, ro)));
         }
         // Elementwise best (FTMP_Simulation_Results.m, shared/data/README.md summary_notes).
         RunFigures b = gc.planner[0];
@@ -364,12 +319,13 @@ GridReport run_grid(const Airframe& airframe, const GridOptions& o, const std::f
         }
         gc.planner_best = b;
       },
-      progress ? std::function<void(long, long)>(progress) : std::function<void(long, long)>());
+      hooks.progress ? progress : std::function<void(long, long)>());
 
   int crashed = 0;
   for (size_t c = 0; c < nc; ++c) {
     GridController g;
-    g.law = o.controllers[c];
+    g.law = spec.controllers[c];
+    if (spec.paper == PaperFigures::kAuthorsGrid) g.authors = authors_grid_means(g.law);
     const auto b = static_cast<std::ptrdiff_t>(c * static_cast<size_t>(cells));
     g.cells.assign(all.begin() + b, all.begin() + b + cells);
     std::vector<const RunFigures*> sa, best;
@@ -379,9 +335,9 @@ GridReport run_grid(const Airframe& airframe, const GridOptions& o, const std::f
       best.push_back(&gc.planner_best);
       for (size_t p = 0; p < np; ++p) per[p].push_back(&gc.planner[p]);
     }
-    g.standalone = grid_means(sa, o.duration);
-    g.planner_best = grid_means(best, o.duration);
-    for (size_t p = 0; p < np; ++p) g.planner.push_back(grid_means(per[p], o.duration));
+    g.standalone = grid_means(sa, spec.loop.duration);
+    g.planner_best = grid_means(best, spec.loop.duration);
+    for (size_t p = 0; p < np; ++p) g.planner.push_back(grid_means(per[p], spec.loop.duration));
     crashed += g.standalone.n_crash + g.planner_best.n_crash;
     rep.controllers.push_back(std::move(g));
   }
@@ -402,68 +358,41 @@ GridReport run_grid(const Airframe& airframe, const GridOptions& o, const std::f
 
 // ------------------------------------------------------------------------- scenario II / III
 
-WaypointScenarioOptions::WaypointScenarioOptions() { x0(kZ) = 3.0; }
-
-void WaypointScenarioOptions::validate() const {
-  const char* w = "WaypointScenarioOptions";
-  if (!x0.allFinite()) bad(w, "x0", "a finite state", 0);
-  if (!(x0(kZ) > 0)) bad(w, "x0.z", "> 0 (m)", x0(kZ));
-  if (waypoints.empty() || waypoints.size() > static_cast<size_t>(kMaxWaypoints))
-    bad(w, "waypoints", "1 .. 32 waypoints", static_cast<double>(waypoints.size()));
-  for (const Waypoint& p : waypoints)
-    if (!(std::isfinite(p.x) && std::isfinite(p.y))) bad(w, "waypoints", "finite coordinates (m)", p.x);
-  if (!(std::isfinite(safe_zone_radius) && safe_zone_radius > 0)) bad(w, "safe_zone_radius", "> 0 (m)", safe_zone_radius);
-  if (!(std::isfinite(switching_radius) && switching_radius > 0)) bad(w, "switching_radius", "> 0 (m)", switching_radius);
-  if (!(std::isfinite(dt) && dt > 0)) bad(w, "dt", "finite and > 0 (s)", dt);
-  if (!(std::isfinite(duration) && duration >= dt)) bad(w, "duration", "finite and >= dt (s)", duration);
-  if (!(std::isfinite(phi_pe) && std::abs(phi_pe) < 0.5 * M_PI)) bad(w, "phi_pe", "finite, |phi_pe| < pi/2 (rad)", phi_pe);
-  if (!std::isfinite(asmp_horizon)) bad(w, "asmp_horizon", "finite (s)", asmp_horizon);
-  if (!(std::isfinite(position_gain) && position_gain > 0)) bad(w, "position_gain", "> 0 (rad/m)", position_gain);
-  if (!(stop_after_arrival >= 0)) bad(w, "stop_after_arrival", ">= 0 (s)", stop_after_arrival);
-  if (!(std::isfinite(obstacle_inflation) && obstacle_inflation >= 0))
-    bad(w, "obstacle_inflation", "finite and >= 0 (m)", obstacle_inflation);
-  if (controllers.empty()) bad(w, "controllers", "at least one law", 0);
-}
-
-WaypointReport run_waypoint_scenario(const Airframe& airframe, const WaypointScenarioOptions& o,
-                                     const std::function<Recorder*(VirtualControl, bool)>& recorders) {
-  o.validate();
+WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks) {
+  spec.validate();
+  if (spec.planner.num_waypoints < 1)
+    throw std::invalid_argument("ScenarioSpec.planner.waypoints: expected at least one waypoint, got none");
+  const WaypointSpec& o = spec.waypoint;
+  say(hooks, "scenario " + spec.name + ": " + std::to_string(spec.controllers.size()) + " controllers ...");
   WaypointReport rep;
-  const ClosedLoopOptions loop = loop_options(o.dt, o.duration, 0.0, std::numeric_limits<double>::infinity(), 1e-9);
   int failures = 0;
-  for (VirtualControl law : o.controllers) {
+  for (VirtualControl law : spec.controllers) {
     WaypointController wc;
     wc.law = law;
+    if (spec.paper == PaperFigures::kTable3ScenarioII)
+      if (const auto t = paper_table3(law)) {
+        wc.paper_standalone_rmse_deg = t->scen2_standalone;
+        wc.paper_planner_rmse_deg = t->scen2_planner;
+      }
     ScenarioRunOptions ro;
-    ro.controller = controller_options(law, o.gains);
-    ro.loop = loop;
-    ro.goal = o.waypoints.back();
-    ro.track_goal = true;
-    ro.safe_zone_radius = o.safe_zone_radius;
+    ro.controller = controller_options(law, spec.gains);
+    ro.loop = spec.loop;
+    ro.planner = planner_options(spec, spec.planner.phi_pe);  // the route and the planner
     ro.position_gain = o.position_gain;
-    ro.obstacles = o.obstacles;
-    ro.obstacle_inflation = o.obstacle_inflation;
+    ro.field = o.field;
     // With planner.
     ro.reference = ReferenceSource::kPlanner;
-    ro.planner = o.planner_base;
-    ro.planner.phi_pe = o.phi_pe;
-    ro.planner.asmp_horizon = o.asmp_horizon;
-    ro.planner.num_waypoints = static_cast<int>(o.waypoints.size());
-    for (size_t i = 0; i < o.waypoints.size(); ++i) ro.planner.waypoints[i] = o.waypoints[i];
-    ro.planner.safe_zone_radius = o.safe_zone_radius;
-    ro.planner.switching_radius = o.switching_radius;
-    Recorder* rec = recorders ? recorders(law, true) : nullptr;
-    ro.stop_after_arrival = o.stop_after_arrival;  // ClosedLoopHooks::stop: one simulation
-    const ScenarioRunReport r = run_scenario(airframe, o.x0, ro, rec);
+    ro.stop.after_arrival = o.stop_after_arrival;  // ClosedLoopHooks::stop: one simulation
+    Recorder* rec = hooks.recorders ? hooks.recorders(law, true) : nullptr;
+    const ScenarioRunReport r = simulate_run(airframe, spec.x0, ro, rec);
     wc.planner = waypoint_side(r);
     if (!r.inside_at_end || r.loop.crash_time_s || r.collided) ++failures;
     if (o.run_standalone) {
       ScenarioRunOptions rs = ro;
       rs.reference = ReferenceSource::kStandalonePosition;
-      rs.loop = loop;
-      rs.stop_after_arrival = std::numeric_limits<double>::infinity();  // as before: full duration
-      Recorder* rec2 = recorders ? recorders(law, false) : nullptr;
-      wc.standalone = waypoint_side(run_scenario(airframe, o.x0, rs, rec2));
+      rs.stop.after_arrival = std::numeric_limits<double>::infinity();  // full duration
+      Recorder* rec2 = hooks.recorders ? hooks.recorders(law, false) : nullptr;
+      wc.standalone = waypoint_side(simulate_run(airframe, spec.x0, rs, rec2));
     }
     rep.controllers.push_back(std::move(wc));
   }
@@ -477,47 +406,17 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const WaypointSce
   return rep;
 }
 
-WaypointScenarioOptions scenario2_options() { return WaypointScenarioOptions{}; }
-
-WaypointScenarioOptions scenario3_options(double inflation) {
-  WaypointScenarioOptions o;
-  // reference-implementation.md: the authors' RRT* waypoints (0,0) -> ... -> (40,44).
-  o.waypoints = {{2.95, 9.56}, {2.59, 24.14}, {15.81, 27.95}, {29.88, 27.92}, {34, 36}, {40, 44}};
-  // The ten drawn obstacles [x_min, y_min, width, height] (m).
-  o.obstacles = {{0, 35, 8, 5},   {10, 10, 7, 6}, {10, 0, 4, 8},  {19, 14, 7, 6}, {8, 17, 9, 7},
-                 {10, 36, 7, 9},  {19, 30, 8, 5}, {20, 22, 12, 4}, {38, 20, 5, 6}, {36, 30, 5, 6}};
-  o.obstacle_inflation = inflation;
-  // Heading tolerance stays at the planner default 0 (exact eq. (34)): this route keeps only
-  // 1.6-2 m from obstacles 7 and 9, and an accepted yaw error delta makes a leg of L = 14 m drift
-  // L sin(delta) sideways (4.8 m at 20 deg); see PlannerOptions::heading_tolerance.
-  // Cross-track control for the obstacle field: aim 2.5 m ahead on the route segment and switch
-  // waypoints on the closest approach (PlannerOptions::lookahead_distance,
-  // switch_on_closest_approach; the yaw-rate lag turns the PSMP mean force ~4 deg right, see
-  // tests/planner/psmp_direction_test.cpp). Measured on this route (PD/SMC/BSC): max deviation
-  // 2.12/1.73/2.55 m -> 1.51/1.89/1.99 m, min clearance 1.02/1.21/0.55 m -> 1.13/1.24/0.99 m.
-  o.planner_base.lookahead_distance = 2.5;
-  o.planner_base.switch_on_closest_approach = true;
-  o.duration = 200.0;
-  o.dt = 5e-3;  // code: 5 ms
-  return o;
-}
-
-RrtStarOptions scenario3_rrt_problem(std::uint32_t seed, double planning_inflation) {
-  const WaypointScenarioOptions s3 = scenario3_options();
-  RrtStarOptions o;
-  o.x_min = -5;
-  o.x_max = 50;
-  o.y_min = -5;
-  o.y_max = 50;
-  for (const Obstacle& b : s3.obstacles) o.obstacles.push_back({b.x_min, b.y_min, b.width, b.height});
-  o.inflation = planning_inflation;
-  o.start = {s3.x0(kX), s3.x0(kY)};
-  o.goal = {s3.waypoints.back().x, s3.waypoints.back().y};
-  o.goal_tolerance = 0.5;
-  o.range = 5.0;
-  o.max_iterations = 3000;
-  o.seed = seed;
-  o.simplify = true;
+RrtStarOptions rrt_star_problem(const ScenarioSpec& spec) {
+  if (!spec.waypoint.rrt_star)
+    throw std::invalid_argument("ScenarioSpec.waypoint.rrt_star: expected an RRT* problem ([rrt_star] table), got none");
+  if (spec.planner.num_waypoints < 1)
+    throw std::invalid_argument("ScenarioSpec.planner.waypoints: expected a goal (the last waypoint), got none");
+  RrtStarOptions o = *spec.waypoint.rrt_star;
+  o.obstacles.clear();
+  for (const Obstacle& b : spec.waypoint.field.obstacles) o.obstacles.push_back({b.x_min, b.y_min, b.width, b.height});
+  o.start = {spec.x0(kX), spec.x0(kY)};
+  const Waypoint& goal = spec.planner.waypoints[static_cast<size_t>(spec.planner.num_waypoints - 1)];
+  o.goal = {goal.x, goal.y};
   return o;
 }
 
@@ -592,52 +491,24 @@ double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoint
 
 // ------------------------------------------------------------------------- scenario III: Table 4
 
-void GovernorComparisonOptions::validate() const {
-  const char* w = "GovernorComparisonOptions";
-  base.validate();
-  governor.validate();
-  if (!(runs >= 1)) bad(w, "runs", ">= 1", runs);
-  if (!(std::isfinite(position_noise_sd) && position_noise_sd >= 0))
-    bad(w, "position_noise_sd", "finite and >= 0 (m)", position_noise_sd);
-  if (!(std::isfinite(position_noise_period) && position_noise_period > 0))
-    bad(w, "position_noise_period", "finite and > 0 (s)", position_noise_period);
-  if (!(std::isfinite(governor_filter_wn) && governor_filter_wn > 0))
-    bad(w, "governor_filter_wn", "finite and > 0 (rad/s)", governor_filter_wn);
-  if (!(stop_after_arrival >= 0)) bad(w, "stop_after_arrival", ">= 0 (s)", stop_after_arrival);
-}
-
-std::array<Table4Row, 2> paper_table4() noexcept {
-  // Nam et al. Table 4.
-  return {{{"proposed motion planner", 0.0, 0.0136, 2.6141e-6, 1.2e-3},
-           {"reference governor", 75.0, 0.0974, 4.068e-3, 0.21}}};
-}
-
-GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const GovernorComparisonOptions& o,
-                                                 const std::function<void(int, int)>& progress) {
-  o.validate();
-  const WaypointScenarioOptions& b = o.base;
+GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,
+                                                 const ScenarioHooks& hooks) {
+  spec.validate();
+  if (!spec.governor_comparison)
+    throw std::invalid_argument(
+        "ScenarioSpec.governor_comparison: expected a comparison ([governor_comparison] table), got none");
+  const GovernorComparisonSpec& o = *spec.governor_comparison;
+  if (spec.planner.num_waypoints < 1)
+    throw std::invalid_argument("ScenarioSpec.planner.waypoints: expected at least one waypoint, got none");
   ScenarioRunOptions ro;
-  ro.controller = controller_options(o.law, b.gains);
-  ro.loop = loop_options(b.dt, b.duration, 0.0, std::numeric_limits<double>::infinity(), 1e-9);
-  ro.goal = b.waypoints.back();
-  ro.track_goal = true;
-  ro.safe_zone_radius = b.safe_zone_radius;
-  ro.obstacles = b.obstacles;
-  ro.obstacle_inflation = b.obstacle_inflation;
-  ro.stop_on_collision = o.stop_on_collision;
-  ro.stop_after_arrival = o.stop_after_arrival;
-  ro.planner = b.planner_base;
-  ro.planner.phi_pe = b.phi_pe;
-  ro.planner.asmp_horizon = b.asmp_horizon;
-  ro.planner.num_waypoints = static_cast<int>(b.waypoints.size());
-  for (size_t i = 0; i < b.waypoints.size(); ++i) ro.planner.waypoints[i] = b.waypoints[i];
-  ro.planner.safe_zone_radius = b.safe_zone_radius;
-  ro.planner.switching_radius = b.switching_radius;
+  ro.controller = controller_options(o.law, spec.gains);
+  ro.loop = spec.loop;
+  ro.planner = planner_options(spec, spec.planner.phi_pe);  // the route of both sides
+  ro.field = spec.waypoint.field;
+  ro.stop = o.stop;
   ro.governor = o.governor;
-  ro.governor.switching_radius = b.switching_radius;
-  ro.governor_filter_wn = o.governor_filter_wn;
-  ro.position_noise_sd = o.position_noise_sd;
-  ro.position_noise_period = o.position_noise_period;
+  ro.noise = o.noise;
+  say(hooks, "scenario " + spec.name + ": planner vs reference governor, " + std::to_string(o.runs) + " runs each ...");
 
   GovernorComparisonReport rep;
   std::vector<double> rmse[2];
@@ -647,8 +518,8 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
     for (int side = 0; side < 2; ++side) {
       ScenarioRunOptions r = ro;
       r.reference = side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor;
-      r.noise_seed = o.noise_seed + static_cast<std::uint64_t>(k);
-      const ScenarioRunReport rr = run_scenario(airframe, b.x0, r);
+      r.noise.seed = o.noise.seed + static_cast<std::uint64_t>(k);
+      const ScenarioRunReport rr = simulate_run(airframe, spec.x0, r);
       ComparisonSide& cs = *sides[side];
       const WaypointSide ws = waypoint_side(rr);
       cs.per_run.push_back(ws);
@@ -664,13 +535,14 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
       cs.per_run_compute_mean_s.push_back(rr.compute_time_mean_s);
       cs.per_run_compute_max_s.push_back(rr.compute_time_max_s);
     }
-    if (progress) progress(k + 1, o.runs);
+    say(hooks, "  run " + std::to_string(k + 1) + "/" + std::to_string(o.runs));
   }
   for (int side = 0; side < 2; ++side) {
     ComparisonSide& cs = *sides[side];
     cs.rmse_attitude_deg = sample_stats(rmse[side]);
     cs.collision_rate_percent = 100.0 * cs.collisions / static_cast<double>(cs.runs);
     cs.compute_mean_s = cs.compute_calls > 0 ? sum[side] / static_cast<double>(cs.compute_calls) : 0.0;
+    if (spec.paper == PaperFigures::kTable4) cs.paper = paper_table4()[static_cast<size_t>(side)];
   }
   std::ostringstream msg;
   if (rep.planner.collisions > 0 || rep.planner.arrivals < rep.planner.runs) {

@@ -85,7 +85,7 @@ const char* to_string(UpstreamStatus s) noexcept {
   return "?";
 }
 
-UpstreamComparison compare_with_upstream(const GridReport& grid, const GridOptions& options, const std::string& path) {
+UpstreamComparison compare_with_upstream(const GridReport& grid, double duration, const std::string& path) {
   UpstreamComparison cmp;
   std::ifstream in(path);
   if (!in) {
@@ -168,7 +168,7 @@ UpstreamComparison compare_with_upstream(const GridReport& grid, const GridOptio
       cmp.message = "upstream file '" + path + "': grids." + name + " is not an 81 x 81 grid of numbers";
       return cmp;
     }
-    const double T = options.duration;
+    const double T = duration;
     cc.standalone.theirs = means(th_sa, T);
     cc.standalone.ours = means(our_sa, T);
     cc.planner_best.theirs = means(th_best, T);

@@ -8,6 +8,8 @@
 
 #include <cstdlib>
 #include <new>
+#include <optional>
+#include <string>
 #include <type_traits>
 
 #include "ftmr/control/ndi_ftc.hpp"
@@ -36,7 +38,8 @@ TEST_CASE("Planner step and re-plans allocate nothing", "[planner][realtime]") {
     REQUIRE(ftmr::test::allocation_count() - c0 >= 1);
   }
   const QuadFaultModel q = test::table1_model();
-  for (double horizon : {1.0, 0.0}) {  // fixed, and minimal certified (search at every re-plan)
+  for (std::optional<double> horizon : {std::optional<double>(1.0), std::optional<double>()}) {
+    // fixed, and minimal certified (search at every re-plan)
     PlannerOptions o;
     o.asmp_horizon = horizon;
     o.waypoints[0] = {25, -10};
@@ -61,7 +64,7 @@ TEST_CASE("Planner step and re-plans allocate nothing", "[planner][realtime]") {
       x = rk4_step(pl, x, w, dt);
     }
     const long allocations = ftmr::test::allocation_count() - before;
-    INFO("horizon " << horizon << ": re-plans " << replans << ", PSMP steps " << psmp_steps);
+    INFO("horizon " << (horizon ? std::to_string(*horizon) + " s" : std::string("minimal certified")) << ": re-plans " << replans << ", PSMP steps " << psmp_steps);
     CHECK(allocations == 0);
     CHECK(replans >= 2);      // the loop did exercise re-planning ...
     CHECK(psmp_steps > 100);  // ... and the PSMP phase

@@ -91,7 +91,7 @@ TEST_CASE("Closed loop: ASMP -> PE hold -> PSMP reaches the safe zone of scenari
   // Scenario II of Nam et al. (goal (25, -10)), fault at rest at z = 10 m, phi0 = 10 deg.
   PlannerOptions opt;
   opt.phi_pe = 40 * kDeg;
-  opt.asmp_horizon = 0;  // minimal certified (29)
+  opt.asmp_horizon = std::nullopt;  // minimal certified (29)
   opt.waypoints[0] = {25, -10};
   opt.num_waypoints = 1;
   opt.safe_zone_radius = 2.0;

@@ -72,7 +72,7 @@ RouteRun fly_route(double lookahead, bool closest) {
   REQUIRE(qm);
   const Waypoint route[] = {{0, 0}, {2.95, 9.56}, {2.59, 24.14}, {15.81, 27.95}, {29.88, 27.92}};
   PlannerOptions opt;
-  opt.asmp_horizon = 0;  // minimal certified, as scenario III
+  opt.asmp_horizon = std::nullopt;  // minimal certified, as scenario III
   opt.num_waypoints = 4;
   for (int i = 0; i < 4; ++i) opt.waypoints[static_cast<size_t>(i)] = route[i + 1];
   opt.lookahead_distance = lookahead;

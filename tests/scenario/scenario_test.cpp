@@ -6,7 +6,8 @@
 #include <stdexcept>
 
 #include "ftmr/core/airframe_io.hpp"
-#include "ftmr/scenario/scenarios.hpp"
+#include "ftmr/scenario/scenario.hpp"
+#include "ftmr/scenario/scenario_file.hpp"
 
 using namespace ftmr;
 
@@ -23,6 +24,22 @@ QuadFaultModel paper_model() {
   const QuadFaultModelResult r = quad_fault_model(paper_airframe(), 3);
   REQUIRE(r);
   return r.model;
+}
+
+/// A shipped scenario file (data/scenarios/<name>.toml).
+ScenarioSpec shipped(const std::string& name) {
+  return load_scenario_file(std::string(FTMR_DATA_DIR) + "/scenarios/" + name + ".toml");
+}
+
+ScenarioHooks threads(int n) {
+  ScenarioHooks h;
+  h.threads = n;
+  return h;
+}
+
+/// The route of a spec (PlannerOptions::waypoints).
+std::vector<Waypoint> route_of(const ScenarioSpec& s) {
+  return {s.planner.waypoints.begin(), s.planner.waypoints.begin() + s.planner.num_waypoints};
 }
 
 /// The authors' grid (shared/data/README.md): $REPO/../shared/data/upstream_grid.json.
@@ -78,23 +95,36 @@ TEST_CASE("point_in_obstacle: hand cases on the rectangle [10, 14] x [0, 8]", "[
 }
 
 TEST_CASE("Options are validated with the key named", "[scenario][options]") {
-  HoverMonteCarloOptions h;
-  h.runs = 0;
-  CHECK_THROWS_WITH(run_hover_monte_carlo(paper_airframe(), h), Catch::Contains("runs"));
-  GridOptions g;
-  g.step = 0;
-  CHECK_THROWS_WITH(run_grid(paper_airframe(), g), Catch::Contains("step"));
-  WaypointScenarioOptions w;
-  w.waypoints.clear();
-  CHECK_THROWS_WITH(run_waypoint_scenario(paper_airframe(), w), Catch::Contains("waypoints"));
+  ScenarioSpec h = shipped("I");
+  h.monte_carlo.runs = 0;
+  CHECK_THROWS_WITH(run_scenario(h, paper_airframe()), Catch::Contains("ScenarioSpec.monte_carlo.runs"));
+  ScenarioSpec g = shipped("I-2");
+  g.grid.step = 0;
+  CHECK_THROWS_WITH(run_scenario(g, paper_airframe()), Catch::Contains("ScenarioSpec.grid.step"));
+  ScenarioSpec w = shipped("II");
+  w.planner.num_waypoints = 0;
+  CHECK_THROWS_WITH(run_scenario(w, paper_airframe()), Catch::Contains("num_waypoints"));
+  ScenarioSpec f = shipped("III");
+  f.waypoint.field.obstacles[2].width = 0;
+  CHECK_THROWS_WITH(run_scenario(f, paper_airframe()), Catch::Contains("ScenarioSpec.waypoint.field.obstacles[2]"));
+  f = shipped("III");
+  f.planner.asmp_horizon = -1.0;  // an explicit horizon must be > 0 (unset = minimal certified)
+  CHECK_THROWS_WITH(run_scenario(f, paper_airframe()), Catch::Contains("asmp_horizon"));
+  f = shipped("II");
+  f.compare_governor = true;  // II has no [governor_comparison]
+  CHECK_THROWS_WITH(run_scenario(f, paper_airframe()), Catch::Contains("governor_comparison"));
   ScenarioRunOptions r;
   r.position_gain = -1;
-  CHECK_THROWS_WITH(run_scenario(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
+  CHECK_THROWS_WITH(simulate_run(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
                     Catch::Contains("position_gain"));
+  r = ScenarioRunOptions{};
+  r.reference = ReferenceSource::kStandalonePosition;  // needs a route (its goal)
+  CHECK_THROWS_WITH(simulate_run(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
+                    Catch::Contains("planner.num_waypoints"));
   r = ScenarioRunOptions{};
   r.reference = ReferenceSource::kPlanner;
   r.planner.phi_pe = 70 * kDeg;  // outside the exact PE range (planner test: F1 > F_max)
-  CHECK_THROWS_WITH(run_scenario(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
+  CHECK_THROWS_WITH(simulate_run(paper_airframe(), fault_state(paper_model(), 0, 0, 3), r),
                     Catch::Contains("phi_pe"));
 }
 
@@ -103,7 +133,9 @@ TEST_CASE("Options are validated with the key named", "[scenario][options]") {
 TEST_CASE("Scenario I draws: phi0 ~ N(20 deg, 10 deg) from the seed", "[scenario][I]") {
   // Paper Sec. 5.1: mean 20 deg, sd 10 deg. For n = 20000 draws the sample mean has standard
   // error 10/sqrt(n) = 0.071 deg (check within 4 of them) and the sample sd is within 2 %.
-  HoverMonteCarloOptions o;
+  MonteCarloSpec o = shipped("I").monte_carlo;
+  REQUIRE(o.phi0_mean == 20 * kDeg);
+  REQUIRE(o.phi0_sd == 10 * kDeg);
   o.runs = 20000;
   o.seed = 7;
   const SampleStats s = sample_stats(hover_initial_rolls(o));
@@ -111,29 +143,28 @@ TEST_CASE("Scenario I draws: phi0 ~ N(20 deg, 10 deg) from the seed", "[scenario
   CHECK(s.sd / kDeg == Approx(10.0).epsilon(0.02));
   o.runs = 50;
   CHECK(hover_initial_rolls(o) == hover_initial_rolls(o));
-  HoverMonteCarloOptions o2 = o;
+  MonteCarloSpec o2 = o;
   o2.seed = 8;
   CHECK(hover_initial_rolls(o) != hover_initial_rolls(o2));
 }
 
 TEST_CASE("Scenario I: same seed -> identical output, different seed -> different", "[scenario][I]") {
-  HoverMonteCarloOptions o;
-  o.runs = 4;
-  o.duration = 2.0;
-  o.metrics_end = 2.0;
+  ScenarioSpec o = shipped("I");
+  o.monte_carlo.runs = 4;
+  o.loop.duration = 2.0;
+  o.loop.metrics_end = 2.0;
   o.controllers = {VirtualControl::kPD, VirtualControl::kBSC};
-  o.seed = 42;
-  o.threads = 1;
-  const HoverMonteCarloReport a = run_hover_monte_carlo(paper_airframe(), o);
-  o.threads = 2;  // thread count must not change anything
-  const HoverMonteCarloReport b = run_hover_monte_carlo(paper_airframe(), o);
-  o.seed = 43;
-  const HoverMonteCarloReport c = run_hover_monte_carlo(paper_airframe(), o);
+  o.monte_carlo.seed = 42;
+  const HoverMonteCarloReport a = run_hover_monte_carlo(paper_airframe(), o, threads(1));
+  // thread count must not change anything
+  const HoverMonteCarloReport b = run_hover_monte_carlo(paper_airframe(), o, threads(2));
+  o.monte_carlo.seed = 43;
+  const HoverMonteCarloReport c = run_hover_monte_carlo(paper_airframe(), o, threads(2));
   REQUIRE(a.controllers.size() == 2);
   CHECK(a.phi0_rad == b.phi0_rad);
   CHECK(a.phi0_rad != c.phi0_rad);
   for (size_t k = 0; k < 2; ++k)
-    for (int i = 0; i < o.runs; ++i) {
+    for (int i = 0; i < o.monte_carlo.runs; ++i) {
       CHECK(same(a.controllers[k].standalone.runs[static_cast<size_t>(i)], b.controllers[k].standalone.runs[static_cast<size_t>(i)]));
       CHECK(same(a.controllers[k].planner.runs[static_cast<size_t>(i)], b.controllers[k].planner.runs[static_cast<size_t>(i)]));
     }
@@ -165,13 +196,13 @@ TEST_CASE("Proposition 2: a certified ASMP is tracked without leaving [0, F_max]
         ro.controller = controller_options(law, preset);
         ro.reference = ReferenceSource::kPlanner;
         ro.planner.phi_pe = 40 * kDeg;
-        ro.planner.asmp_horizon = 0.0;      // minimal certified, chosen by the Planner
+        ro.planner.asmp_horizon = std::nullopt;  // minimal certified, chosen by the Planner
         ro.planner.eps_attitude = 1e6;      // one ASMP, no re-planning
         ro.loop.dt = 1e-3;
         ro.loop.duration = h.T + 1.0;
         ro.loop.metrics_end = h.T;          // the ASMP phase only
         ro.loop.excess_threshold = 0.0;
-        const ScenarioRunReport r = run_scenario(paper_airframe(), fault_state(q, phi0, 0, 3), ro);
+        const ScenarioRunReport r = simulate_run(paper_airframe(), fault_state(q, phi0, 0, 3), ro);
         INFO(to_string(law) << " (" << to_string(preset) << ") phi0 = " << phi0_deg << " deg, T = " << h.T);
         CHECK(r.initial_asmp_certified);
         CHECK(r.initial_asmp_horizon_s == Approx(h.T).margin(1e-12));
@@ -206,7 +237,7 @@ TEST_CASE("Proposition 2: a certified ASMP is tracked without leaving [0, F_max]
   ro.loop.duration = 1.3;
   ro.loop.metrics_end = 0.3;
   ro.loop.excess_threshold = 0.0;
-  const ScenarioRunReport r = run_scenario(paper_airframe(), fault_state(q, phi0, 0, 3), ro);
+  const ScenarioRunReport r = simulate_run(paper_airframe(), fault_state(q, phi0, 0, 3), ro);
   CHECK_FALSE(r.initial_asmp_certified);
   CHECK(r.loop.sat_excess_max_N > 0.5 * id.max_excess);
 }
@@ -217,9 +248,9 @@ TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, S
   // Propositions 3-4 + Algorithm 1 (re-planning at every PSMP period): the PSMP legs end
   // inside the safe zone (paper Figs. 20-21: every FTC with the planner reaches (25, -10)).
   // Start level at rest at (0, 0, 3) (reference-implementation.md), safe zone radius 2 m.
-  WaypointScenarioOptions o = scenario2_options();
-  o.duration = 90.0;
-  o.stop_after_arrival = 10.0;  // stays inside for 10 s after arrival
+  ScenarioSpec o = shipped("II");
+  o.loop.duration = 90.0;
+  o.waypoint.stop_after_arrival = 10.0;  // stays inside for 10 s after arrival
   const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
   REQUIRE(r.controllers.size() == 3);
   for (const WaypointController& c : r.controllers) {
@@ -227,10 +258,10 @@ TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, S
     const WaypointSide& p = c.planner;
     CHECK_FALSE(p.figures.crash_time_s);
     REQUIRE(p.arrival_time_s);
-    CHECK(*p.arrival_time_s < o.duration);
-    CHECK(p.final_distance_m <= o.safe_zone_radius);
+    CHECK(*p.arrival_time_s < o.loop.duration);
+    CHECK(p.final_distance_m <= o.planner.safe_zone_radius);
     CHECK(p.inside_at_end);
-    CHECK(p.t_end_s == Approx(*p.arrival_time_s + 10.0).margin(2 * o.dt));
+    CHECK(p.t_end_s == Approx(*p.arrival_time_s + 10.0).margin(2 * o.loop.dt));
     // Straight-line lower bound on the travel time: 26.9 m at the fastest PSMP mean speed; the
     // arrival cannot be earlier than the ASMP + hold (>= 1 s) plus a positive flight time.
     CHECK(*p.arrival_time_s > 2.0);
@@ -251,9 +282,10 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
   // collision iff some sample lies within the inflation, i.e. min clearance <= inflation),
   // arrival in the safe zone around (40, 44), and no collision with the 0.2 m inflation (vehicle
   // arm l = 0.1 m, Table 1, plus margin) for every FTC.
-  WaypointScenarioOptions o = scenario3_options(0.2);
-  o.run_standalone = false;
-  o.stop_after_arrival = 2.0;
+  ScenarioSpec o = shipped("III");
+  REQUIRE(o.waypoint.field.inflation == 0.2);
+  o.waypoint.run_standalone = false;
+  o.waypoint.stop_after_arrival = 2.0;
   const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
   REQUIRE(r.controllers.size() == 3);
   for (const WaypointController& c : r.controllers) {
@@ -264,7 +296,7 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
     REQUIRE(p.arrival_time_s);
     CHECK(p.inside_at_end);
     CHECK(p.min_clearance_m >= 0);
-    CHECK(p.collided == (p.min_clearance_m <= o.obstacle_inflation));
+    CHECK(p.collided == (p.min_clearance_m <= o.waypoint.field.inflation));
     CHECK_FALSE(p.collided);
     WARN("scenario III " << to_string(c.law) << " + planner: arrival " << *p.arrival_time_s
                          << " s, min clearance " << p.min_clearance_m << " m");
@@ -272,11 +304,11 @@ TEST_CASE("Scenario III: the planner reaches the safe zone without touching an o
   // The bookkeeping can report a collision: a heading tolerance of 0.35 rad (the planner's
   // earlier default) flies the route with a direction bias and touches an obstacle (PD:
   // obstacle 9 at ~73 s).
-  WaypointScenarioOptions biased = o;
+  ScenarioSpec biased = o;
   biased.controllers = {VirtualControl::kPD};
-  biased.planner_base.heading_tolerance = 0.35;
-  biased.planner_base.lookahead_distance = 0.0;          // aim at the waypoint itself
-  biased.planner_base.switch_on_closest_approach = false;
+  biased.planner.heading_tolerance = 0.35;
+  biased.planner.lookahead_distance = 0.0;          // aim at the waypoint itself
+  biased.planner.switch_on_closest_approach = false;
   const WaypointReport rb = run_waypoint_scenario(paper_airframe(), biased);
   CHECK(rb.controllers[0].planner.collided);
 }
@@ -300,43 +332,53 @@ TEST_CASE("route_min_clearance / route_length: hand cases", "[scenario][III]") {
 TEST_CASE("Scenario III with RRT* waypoints (seed 1, planning inflation 2 m): PD reaches the safe zone",
           "[scenario][III][rrtstar]") {
   // The paper's Scenario III plans the waypoints with RRT*; here OMPL RRT* (pathplan) on the
-  // obstacles of reference-implementation.md grown by kScenario3PlanningInflation (derivation in
-  // scenarios.hpp), then the closed loop as with the authors' waypoints. Checked: the planned
+  // obstacles of reference-implementation.md grown by the planning inflation of
+  // data/scenarios/III.toml [rrt_star] (derivation there), then the closed loop as with the authors' waypoints. Checked: the planned
   // route keeps the planning inflation from every raw obstacle (exact Euclidean clearance of the
   // polyline >= L_inf clearance >= inflation, rrt_star.hpp guarantee), a moderate waypoint count,
   // and for PD: arrival in the safe zone, no crash, no collision with the 0.2 m vehicle
   // inflation (paper Table 4: 0 % collisions).
-  const PathReport path = plan_rrt_star(scenario3_rrt_problem(1));
+  ScenarioSpec o = shipped("III");
+  REQUIRE(o.waypoint.rrt_star);
+  REQUIRE(o.waypoint.rrt_star->seed == 1);
+  const double planning_inflation = o.waypoint.rrt_star->inflation;
+  REQUIRE(planning_inflation == 2.0);
+  o.waypoint.plan_route = true;
+  o.controllers = {VirtualControl::kPD};
+  o.waypoint.run_standalone = false;
+  o.waypoint.stop_after_arrival = 2.0;
+  const ScenarioReport rep = run_scenario(o, paper_airframe());
+  REQUIRE(rep.route);
+  REQUIRE(rep.route->rrt);
+  const PathReport& path = *rep.route->rrt;
   INFO(path.message);
   REQUIRE(path.status == PathStatus::kSolved);
-  WaypointScenarioOptions o = scenario3_options(0.2);
-  o.waypoints = waypoints_from_path(path);
-  REQUIRE(o.waypoints.size() >= 2);
-  CHECK(o.waypoints.size() <= 12);
-  CHECK(o.waypoints.back().x == 40.0);  // the exact goal (reference-implementation.md)
-  CHECK(o.waypoints.back().y == 44.0);
+  const std::vector<Waypoint> route = route_of(rep.spec);  // the flown route: the planned one
+  REQUIRE(route.size() == path.waypoints.size() - 1);
+  REQUIRE(route.size() >= 2);
+  CHECK(route.size() <= 12);
+  CHECK(route.back().x == 40.0);  // the exact goal (reference-implementation.md)
+  CHECK(route.back().y == 44.0);
   const Waypoint start{o.x0(kX), o.x0(kY)};
-  CHECK(route_min_clearance(start, o.waypoints, o.obstacles) >= kScenario3PlanningInflation - 1e-9);
-  CHECK(route_length(start, o.waypoints) == Approx(path.length_m).epsilon(1e-12));
-  o.controllers = {VirtualControl::kPD};
-  o.run_standalone = false;
-  o.stop_after_arrival = 2.0;
-  const WaypointReport r = run_waypoint_scenario(paper_airframe(), o);
-  const WaypointSide& p = r.controllers.at(0).planner;
+  CHECK(route_min_clearance(start, route, o.waypoint.field.obstacles) >= planning_inflation - 1e-9);
+  CHECK(route_length(start, route) == Approx(path.length_m).epsilon(1e-12));
+  CHECK(rep.route->length_m == route_length(start, route));
+  REQUIRE(rep.waypoint);
+  const WaypointSide& p = rep.waypoint->controllers.at(0).planner;
   INFO("collided " << p.collided << " (obstacle " << p.collision_obstacle << "), min clearance " << p.min_clearance_m);
   CHECK_FALSE(p.figures.crash_time_s);
   REQUIRE(p.arrival_time_s);
   CHECK(p.inside_at_end);
   CHECK_FALSE(p.collided);
-  CHECK(p.min_clearance_m > o.obstacle_inflation);
-  WARN("scenario III RRT* (" << o.waypoints.size() << " waypoints, " << path.length_m << " m, "
+  CHECK(p.min_clearance_m > o.waypoint.field.inflation);
+  WARN("scenario III RRT* (" << route.size() << " waypoints, " << path.length_m << " m, "
                              << path.planning_time_ms << " ms) + PD planner: arrival " << *p.arrival_time_s
                              << " s, min clearance " << p.min_clearance_m << " m");
 }
 
 TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude error", "[scenario][I-2]") {
-  GridOptions o;
-  o.step = 10 * kDeg;  // 9 x 9 cells of the authors' -40:1:40 grid
+  ScenarioSpec o = shipped("I-2");
+  o.grid.step = 10 * kDeg;  // 9 x 9 cells of the authors' -40:1:40 grid
   o.gains = GainPreset::kCode;  // the authors' SMC surface/switch (upstream data were made with it)
   const GridReport g = run_grid(paper_airframe(), o);
   REQUIRE(g.n == 9);
@@ -362,11 +404,11 @@ TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude 
   std::ifstream probe(upstream_path());
   if (!probe) {
     WARN("upstream_grid.json not found at " << upstream_path() << ": comparison skipped");
-    const UpstreamComparison up = compare_with_upstream(g, o, upstream_path());
+    const UpstreamComparison up = compare_with_upstream(g, o.loop.duration, upstream_path());
     CHECK(up.status == UpstreamStatus::kFileMissing);
     return;
   }
-  const UpstreamComparison up = compare_with_upstream(g, o, upstream_path());
+  const UpstreamComparison up = compare_with_upstream(g, o.loop.duration, upstream_path());
   REQUIRE(up);
   CHECK(up.cells == 81);
   for (const UpstreamControllerComparison& c : up.controllers) {
@@ -387,17 +429,15 @@ TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude 
 
 TEST_CASE("Scenario I-2: results do not depend on the thread count, a missing upstream file is a status",
           "[scenario][I-2]") {
-  GridOptions o;
-  o.lo = -20 * kDeg;
-  o.hi = 20 * kDeg;
-  o.step = 20 * kDeg;
-  o.duration = 3.0;
+  ScenarioSpec o = shipped("I-2");
+  o.grid.lo = -20 * kDeg;
+  o.grid.hi = 20 * kDeg;
+  o.grid.step = 20 * kDeg;
+  o.loop.duration = 3.0;
   o.controllers = {VirtualControl::kBSC};
-  o.phi_pe = {20 * kDeg, 40 * kDeg};
-  o.threads = 1;
-  const GridReport a = run_grid(paper_airframe(), o);
-  o.threads = 2;
-  const GridReport b = run_grid(paper_airframe(), o);
+  o.grid.phi_pe = {20 * kDeg, 40 * kDeg};
+  const GridReport a = run_grid(paper_airframe(), o, threads(1));
+  const GridReport b = run_grid(paper_airframe(), o, threads(2));
   REQUIRE(a.controllers[0].cells.size() == 9);
   for (size_t i = 0; i < 9; ++i) {
     CHECK(same(a.controllers[0].cells[i].standalone, b.controllers[0].cells[i].standalone));
@@ -407,7 +447,7 @@ TEST_CASE("Scenario I-2: results do not depend on the thread count, a missing up
   for (const GridCell& c : a.controllers[0].cells)
     CHECK(c.planner_best.max_attitude_error_rad ==
           std::fmin(c.planner[0].max_attitude_error_rad, c.planner[1].max_attitude_error_rad));
-  const UpstreamComparison up = compare_with_upstream(a, o, "/nonexistent/upstream_grid.json");
+  const UpstreamComparison up = compare_with_upstream(a, o.loop.duration, "/nonexistent/upstream_grid.json");
   CHECK(up.status == UpstreamStatus::kFileMissing);
   CHECK_THAT(up.message, Catch::Contains("/nonexistent/upstream_grid.json"));
 }
@@ -420,21 +460,19 @@ TEST_CASE("Early stops (arrival + T, first collision) equal a run of the shorter
   ro.reference = ReferenceSource::kPlanner;
   ro.planner.num_waypoints = 1;
   ro.planner.waypoints[0] = {6.0, 0.0};
-  ro.planner.asmp_horizon = 0.0;
-  ro.goal = {6.0, 0.0};
-  ro.track_goal = true;
+  ro.planner.asmp_horizon = std::nullopt;
   ro.loop.dt = 2e-3;
   ro.loop.duration = 60.0;
-  ro.stop_after_arrival = 1.5;
+  ro.stop.after_arrival = 1.5;
   const State x0 = fault_state(q, 0, 0, 3);
-  const ScenarioRunReport a = run_scenario(paper_airframe(), x0, ro);
+  const ScenarioRunReport a = simulate_run(paper_airframe(), x0, ro);
   REQUIRE(a.arrival_time_s);
   CHECK(a.loop.stopped_early);
   CHECK(a.loop.t_end_s == Approx(*a.arrival_time_s + 1.5).margin(0.5 * ro.loop.dt));
   ScenarioRunOptions rs = ro;
-  rs.stop_after_arrival = std::numeric_limits<double>::infinity();
+  rs.stop.after_arrival = std::numeric_limits<double>::infinity();
   rs.loop.duration = a.loop.t_end_s;
-  const ScenarioRunReport b = run_scenario(paper_airframe(), x0, rs);
+  const ScenarioRunReport b = simulate_run(paper_airframe(), x0, rs);
   CHECK_FALSE(b.loop.stopped_early);
   CHECK(b.loop.steps == a.loop.steps);
   CHECK(b.loop.final_state == a.loop.final_state);
@@ -445,22 +483,22 @@ TEST_CASE("Early stops (arrival + T, first collision) equal a run of the shorter
   // Collision stop: an obstacle across the route (x in [3, 4]) is hit on the way.
   ScenarioRunOptions rc = rs;
   rc.loop.duration = 60.0;
-  rc.obstacles = {{3.0, -5.0, 1.0, 10.0}};
-  rc.stop_on_collision = true;
-  const ScenarioRunReport c = run_scenario(paper_airframe(), x0, rc);
+  rc.field.obstacles = {{3.0, -5.0, 1.0, 10.0}};
+  rc.stop.on_collision = true;
+  const ScenarioRunReport c = simulate_run(paper_airframe(), x0, rc);
   REQUIRE(c.collided);
   REQUIRE(c.collision_time_s);
   CHECK(c.loop.stopped_early);
   CHECK(c.loop.t_end_s == *c.collision_time_s);
-  rc.stop_on_collision = false;
+  rc.stop.on_collision = false;
   rc.loop.duration = *c.collision_time_s;
-  const ScenarioRunReport d = run_scenario(paper_airframe(), x0, rc);
+  const ScenarioRunReport d = simulate_run(paper_airframe(), x0, rc);
   CHECK(d.loop.steps == c.loop.steps);
   CHECK(d.loop.final_state == c.loop.final_state);
   CHECK(d.collision_time_s == c.collision_time_s);
   CHECK(d.min_clearance_m == c.min_clearance_m);
-  ro.stop_after_arrival = -1;
-  CHECK_THROWS_WITH(run_scenario(paper_airframe(), x0, ro), Catch::Contains("stop_after_arrival"));
+  ro.stop.after_arrival = -1;
+  CHECK_THROWS_WITH(simulate_run(paper_airframe(), x0, ro), Catch::Contains("stop.after_arrival"));
 }
 
 // ------------------------------------------------------------------------- reference governor
@@ -488,7 +526,7 @@ TEST_CASE("governor: projection respects its constraint set (hand bounds)", "[sc
   for (GovernorInputSet set : {GovernorInputSet::kExactRotorLimits, GovernorInputSet::kCodeBox}) {
     ReferenceGovernorOptions o;
     o.input_set = set;
-    ReferenceGovernor g(q, o, {{10.0, 10.0}});
+    ReferenceGovernor g(q, o, {{10.0, 10.0}}, 1.5);
     for (double phi_star : {0.0, 0.35, 0.7}) {
       const GovernorProjection p = g.project(x, phi_star, 3.0);
       REQUIRE(p.report.status == GovernorStatus::kOk);
@@ -543,7 +581,7 @@ TEST_CASE("governor: the roll choice minimises the predicted distance (grid sear
   State x = governor_test_state();
   for (GovernorMethod method : {GovernorMethod::kSlsqp, GovernorMethod::kCobyla}) {
     o.method = method;
-    ReferenceGovernor g(q, o, {{0.0, 0.0}});
+    ReferenceGovernor g(q, o, {{0.0, 0.0}}, 1.5);
     // Several targets around the vehicle: the best roll is at either bound or (target nearly
     // along the thrust direction) interior.
     for (const Waypoint& w : {Waypoint{10, 0}, Waypoint{-10, 0}, Waypoint{0, 10}, Waypoint{0, -10},
@@ -580,14 +618,15 @@ TEST_CASE("governor: invalid options name the key", "[scenario][governor]") {
   o = ReferenceGovernorOptions{};
   o.period = 0;
   CHECK_THROWS_WITH(o.validate(), Catch::Contains("ReferenceGovernorOptions.period"));
-  CHECK_THROWS_WITH(ReferenceGovernor(paper_model(), ReferenceGovernorOptions{}, {}),
+  CHECK_THROWS_WITH(ReferenceGovernor(paper_model(), ReferenceGovernorOptions{}, {}, 1.5),
                     Catch::Contains("waypoints"));
 }
 
 TEST_CASE("governor comparison: short scenario III, deterministic for a fixed noise seed", "[scenario][governor]") {
-  GovernorComparisonOptions o;
-  o.runs = 2;
-  o.base.duration = 20.0;  // short: timing / completion only, not Table 4's figures
+  ScenarioSpec o = shipped("III");
+  REQUIRE(o.governor_comparison);
+  o.governor_comparison->runs = 2;
+  o.loop.duration = 20.0;  // short: timing / completion only, not Table 4's figures
   const GovernorComparisonReport a = run_governor_comparison(paper_airframe(), o);
   for (const ComparisonSide* s : {&a.planner, &a.governor}) {
     CHECK(s->runs == 2);
@@ -614,7 +653,7 @@ TEST_CASE("governor comparison: short scenario III, deterministic for a fixed no
   }
   // The noise matters: a different seed changes the flown trajectory (noise enters the
   // planner's and the governor's measured position).
-  o.noise_seed = 99;
+  o.governor_comparison->noise.seed = 99;
   const GovernorComparisonReport c = run_governor_comparison(paper_airframe(), o);
   CHECK(c.governor.per_run[0].final_distance_m != a.governor.per_run[0].final_distance_m);
 }

@@ -68,7 +68,6 @@ struct ReferenceGovernorOptions {
   double weight_altitude = 1.0;            ///< 1/m^2, >= 0
   double xtol = 1e-8;                      ///< > 0, NLopt xtol_abs in the scaled variables
   int max_evaluations = 200;               ///< >= 1 per solve
-  double switching_radius = 1.5;           ///< m, > 0: waypoint reached (L1 distance, code 1.5 m)
   /// Throws std::invalid_argument "ReferenceGovernorOptions.<key>: expected ..., got ...".
   void validate() const;
 };
@@ -126,9 +125,12 @@ struct GovernorOutput {
 
 class ReferenceGovernor {
  public:
-  /// Throws std::invalid_argument for bad options or an empty waypoint list.
+  /// The route: `waypoints` (the last is the goal) and `switching_radius` (m, > 0: a waypoint
+  /// is reached within this L1 distance; code 1.5 m), the route the planner flies
+  /// (PlannerOptions::waypoints, switching_radius). Throws std::invalid_argument for bad
+  /// options, an empty waypoint list or a non-positive radius.
   ReferenceGovernor(const QuadFaultModel& model, const ReferenceGovernorOptions& options,
-                    std::vector<Waypoint> waypoints);
+                    std::vector<Waypoint> waypoints, double switching_radius);
   ~ReferenceGovernor();
   ReferenceGovernor(ReferenceGovernor&&) noexcept;
   ReferenceGovernor& operator=(ReferenceGovernor&&) noexcept;

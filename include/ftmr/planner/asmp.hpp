@@ -106,7 +106,7 @@ struct HorizonSearch {
 /// Cost: ~60 certificate evaluations, ~22 us on the development machine (bm_planner,
 /// BM_ReplanMinimalHorizon) - above the 2 us re-plan budget. noexcept and allocation free, but
 /// the REAL-TIME PATH is a fixed horizon (PlannerOptions::asmp_horizon > 0: one make_asmp +
-/// one certificate, ~0.8 us per re-plan); asmp_horizon <= 0 runs this search at every ASMP re-plan
+/// one certificate, ~0.8 us per re-plan); asmp_horizon = std::nullopt runs this search at every ASMP re-plan
 /// (event-triggered, not per step).
 AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
                                       double phi_pe, double r0,

@@ -15,6 +15,7 @@
 //    switch_on_closest_approach the closest approach since the leg was designed, <= switching_radius).
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
+#include <optional>
 
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
@@ -34,13 +35,13 @@ struct Waypoint {
 /// Planner configuration. validate() throws std::invalid_argument naming the field.
 struct PlannerOptions {
   double phi_pe = 0.6981317007977318;  ///< rad, phi_PE (default 40 deg); must be PE-feasible
-  /// s, ASMP horizon T^A; <= 0 selects the minimal certified horizon (eq. (29)) at every ASMP
-  /// (re)plan, falling back to asmp_horizon_fallback when no horizon is certified. Real-time
-  /// budget: a fixed horizon re-plans in ~0.8 us, the minimal-horizon search in ~22 us
-  /// (minimal_certified_horizon); both are event-triggered, step() itself is ~20 ns.
-  double asmp_horizon = 1.0;
+  /// s, fixed ASMP horizon T^A (> 0); std::nullopt selects the minimal certified horizon
+  /// (eq. (29)) at every ASMP (re)plan, falling back to asmp_horizon_fallback when no horizon is
+  /// certified. Real-time budget: a fixed horizon re-plans in ~0.8 us, the minimal-horizon search
+  /// in ~22 us (minimal_certified_horizon); both are event-triggered, step() itself is ~20 ns.
+  std::optional<double> asmp_horizon = 1.0;
   double asmp_horizon_fallback = 2.0;  ///< s, > 0
-  HorizonSearch horizon_search;        ///< search used when asmp_horizon <= 0
+  HorizonSearch horizon_search;        ///< search used when asmp_horizon is std::nullopt
   /// Waypoints (world x, y), the last one is the goal inside the safe zone. 0 waypoints =
   /// hover: after the ASMP the planner reports kArrived and holds the PE.
   std::array<Waypoint, kMaxWaypoints> waypoints{};

@@ -10,27 +10,28 @@
 //  * the real-time Planner (planner/planner.hpp, Algorithm 1): ASMP -> PE hold -> PSMP legs
 //    toward the waypoints -> PE hold inside the safe zone.
 //  * the reference-governor baseline (optim/reference_governor.hpp, paper ref. [26]) on the
-//    same route (planner.waypoints): every governor period it returns a roll command phi_c;
+//    same route (planner.waypoints, planner.switching_radius): every governor period it returns a roll command phi_c;
 //    phi_d, phi_dot_d, phi_ddot_d are the output of a critically damped second-order filter
 //      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor_filter_wn,
 //    integrated by semi-implicit Euler at the loop step dt, phi_f(0) = phi(0), phi_f'(0) = 0;
 //    theta_d = 0 (and derivatives 0), z_d = z_ref constant.
-// Position noise (scenario III, reference-implementation.md): N(0, position_noise_sd) on the
+// Position noise (scenario III, reference-implementation.md): N(0, noise.sd) on the
 // measured x, y, z seen by the reference source only (planner / governor / position law; the
-// FTC and the bookkeeping use the clean state), a new draw every position_noise_period s
-// (piecewise constant), from std::mt19937_64(noise_seed).
+// FTC and the bookkeeping use the clean state), a new draw every noise.period s
+// (piecewise constant), from std::mt19937_64(noise.seed).
 // Computation time (planner / governor only): std::chrono::steady_clock around Planner::step()
 // (every sample) or ReferenceGovernor::step() (every governor period), nothing else.
 //
 // The planner and the position law see the state in the paper frame P (planner/
 // quad_fault_model.hpp: Euler angles of R_WP, rates in P); for the paper airframe with rotor R4
 // lost, P = B. The closed loop itself is control/closed_loop.hpp (its metrics are reported
-// unchanged in `loop`). This file adds the scenario bookkeeping computed at every sample t_k:
+// unchanged in `loop`). This file adds the scenario bookkeeping computed at every sample t_k
+// (separate from the reference source: both see the same samples):
 //   distance to the goal d_k = |(x_d, y_d) - (x_k, y_k)| (m); arrival = first t_k with
-//   d_k <= safe_zone_radius; signed altitude error z_d - z at the largest |z_d - z| in the
+//   d_k <= planner.safe_zone_radius; signed altitude error z_d - z at the largest |z_d - z| in the
 //   metrics window (upstream_grid.json "alt_err_signed_m"); the RMSE against the final
 //   attitude target (see rmse_target_rad); collisions of (x_k, y_k) with
-//   axis-aligned obstacle rectangles grown by `obstacle_inflation` (scenario III).
+//   axis-aligned obstacle rectangles grown by `field.inflation` (scenario III).
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -60,40 +61,60 @@ bool point_in_obstacle(const Obstacle& o, double x, double y, double inflation) 
 
 enum class ReferenceSource {
   kStandaloneHover,     ///< phi_d = theta_d = 0, z_d = z_ref
-  kStandalonePosition,  ///< proportional position law toward `goal` (scenario II, authors' code)
+  kStandalonePosition,  ///< proportional position law toward the goal (last waypoint of the route; scenario II, authors' code)
   kPlanner,             ///< Planner (Algorithm 1)
   kGovernor,            ///< reference-governor baseline (paper ref. [26]) on planner.waypoints
 };
 const char* to_string(ReferenceSource s) noexcept;
 
+/// The obstacle field of a run (scenario III): collision check of (x_k, y_k) against every
+/// rectangle grown by `inflation`, clearance to the raw rectangles.
+struct ObstacleField {
+  std::vector<Obstacle> obstacles;   ///< empty = no collision check
+  double inflation = 0.0;            ///< m, >= 0: vehicle radius added to every obstacle
+};
+
+/// Position noise on the measured x, y, z seen by the reference source (see the file comment).
+struct PositionNoise {
+  double sd = 0.0;                   ///< m, >= 0 (scenario III paper: 0.01 m)
+  double period = 0.01;              ///< s, > 0 (code: 10 ms, piecewise constant)
+  std::uint64_t seed = 1;            ///< std::mt19937_64 seed
+};
+
+/// The reference-governor baseline (kGovernor): its options and the roll-command filter.
+struct GovernorBaseline {
+  ReferenceGovernorOptions options;  ///< period, horizon, input set, solver
+  double filter_wn = 20.0;           ///< rad/s, > 0: wn of the roll-command filter
+};
+
+/// Early ends of a run. Both use ClosedLoopHooks::stop: the run is simulated once.
+struct RunStops {
+  /// Stop the run at the first collision sample (otherwise the first one is only recorded).
+  bool on_collision = false;
+  /// s, >= 0 (+inf = never): end the run at the first sample t_k >= arrival + this (nearest
+  /// step; needs a route).
+  double after_arrival = std::numeric_limits<double>::infinity();
+};
+
 struct ScenarioRunOptions {
   NdiFtcOptions controller;          ///< law and gains (defaults: Table 2)
   ReferenceSource reference = ReferenceSource::kStandaloneHover;
-  /// Planner configuration (kPlanner only). Its waypoints are the route; the goal is the last
-  /// (also the route of kGovernor).
+  /// Planner configuration (kPlanner) and THE ROUTE of every source: planner.waypoints
+  /// (last = goal; flown by the planner and the governor, the goal of the position law),
+  /// planner.safe_zone_radius (arrival) and planner.switching_radius (planner and governor).
+  /// With planner.num_waypoints > 0 the goal figures (distance, arrival) are reported.
   PlannerOptions planner;
-  ReferenceGovernorOptions governor;  ///< kGovernor only
-  double governor_filter_wn = 20.0;   ///< rad/s, > 0: wn of the roll-command filter (kGovernor)
-  double position_noise_sd = 0.0;     ///< m, >= 0 (scenario III paper: 0.01 m)
-  double position_noise_period = 0.01;  ///< s, > 0 (code: 10 ms, piecewise constant)
-  std::uint64_t noise_seed = 1;       ///< std::mt19937_64 seed of the position noise
-  /// m, goal (x_d, y_d) for kStandalonePosition and for the distance bookkeeping of the other
-  /// sources when track_goal is true (for kPlanner with waypoints the last waypoint is used).
-  Waypoint goal;
-  bool track_goal = false;           ///< report distance/arrival figures
-  double safe_zone_radius = 2.0;     ///< m, > 0: arrival radius around the goal
+  GovernorBaseline governor;         ///< kGovernor only
+  PositionNoise noise;
   double position_gain = 0.1;        ///< rad/m, K of the position law; > 0
   /// m, z_d of the stand-alone sources; NaN = z(0). (The planner keeps z_d = z at its first plan.)
   double z_ref = std::numeric_limits<double>::quiet_NaN();
   ClosedLoopOptions loop;            ///< dt, duration, failed rotor, t_fail, metrics window, crash
-  std::vector<Obstacle> obstacles;   ///< scenario III; empty = no collision check
-  double obstacle_inflation = 0.0;   ///< m, >= 0: vehicle radius added to every obstacle
-  /// Stop the run at the first collision sample (otherwise the first one is only recorded).
-  bool stop_on_collision = false;
-  /// s, >= 0 (+inf = never): end the run at the first sample t_k >= arrival + this (nearest
-  /// step; needs track_goal). Both stops use ClosedLoopHooks::stop: the run is simulated once.
-  double stop_after_arrival = std::numeric_limits<double>::infinity();
+  ObstacleField field;               ///< scenario III; empty = no collision check
+  RunStops stop;
 
+  /// True if the run has a route (goal figures are reported).
+  bool has_route() const noexcept { return planner.num_waypoints > 0; }
   /// Throws std::invalid_argument "ScenarioRunOptions.<key>: expected ..., got ..." (also for
   /// invalid loop / controller / planner options, with their key).
   void validate() const;
@@ -109,7 +130,7 @@ struct [[nodiscard]] ScenarioRunReport {
   /// "convergence to the designed PE state" of Table 3), 0 for stand-alone hover; for the
   /// position law the reference itself (then equal to loop.rmse_attitude_rad).
   double rmse_target_rad = 0;
-  // Goal bookkeeping (valid if track_goal):
+  // Goal bookkeeping (valid if options.has_route()):
   std::optional<double> arrival_time_s;  ///< s, first sample with distance <= safe_zone_radius
   double final_distance_m = 0;           ///< m, at the last sample
   double min_distance_m = 0;             ///< m, over the run
@@ -132,11 +153,11 @@ struct [[nodiscard]] ScenarioRunReport {
   double min_clearance_m = 0;  ///< m, min over samples of the distance to the nearest raw obstacle
 };
 
-/// Runs one scenario from x0 (frame B, sim/state.hpp) at t = 0. `recorder` (4 rotors) receives
+/// Simulates one run from x0 (frame B, sim/state.hpp) at t = 0. `recorder` (4 rotors) receives
 /// every step if non-null. Throws std::invalid_argument for bad options or an airframe the
 /// simulator / quad_fault_model() / Planner reject.
-ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0,
-                               const ScenarioRunOptions& options, Recorder* recorder = nullptr);
+ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
+                               Recorder* recorder = nullptr);
 
 /// The state x (frame B) expressed in the paper frame P of `model` (positions and velocities
 /// unchanged, Euler angles of R_WP, body rates in P). Identity for yaw_offset = 0.

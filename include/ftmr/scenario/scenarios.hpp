@@ -9,7 +9,9 @@
 //   II   waypoint: level at (0, 0, 3), goal (25, -10), safe zone 2 m (Table 3 "scenario II",
 //        Figs. 20-21);
 //   III  obstacle field with the authors' RRT* waypoints and collision checks (Fig. 22, Table 4).
-// All functions are offline tools (they allocate). Every random draw comes from options.seed.
+// The set-ups are data (scenario/spec.hpp, data/scenarios/*.toml); the entry point is
+// run_scenario (scenario/scenario.hpp), which calls the function of the spec's kind below.
+// All functions are offline tools (they allocate). Every random draw comes from a seed of the spec.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -23,17 +25,19 @@
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/pathplan/rrt_star.hpp"
 #include "ftmr/scenario/run.hpp"
+#include "ftmr/scenario/published.hpp"
+#include "ftmr/scenario/spec.hpp"
 
 namespace ftmr {
 
-inline constexpr double kScenarioDeg = 0.017453292519943295;  ///< rad per degree
-
-/// Gains shared by every scenario: the law is set per run; `base` carries the gains.
-/// "paper" = Table 2 / Table A.6 (SMC s = e_dot + lambda e with sign),
-/// "code"  = the authors' Simulink choice (SMC s = e + lambda e_dot with tanh).
-enum class GainPreset { kPaper, kCode };
-const char* to_string(GainPreset p) noexcept;
-NdiFtcOptions controller_options(VirtualControl law, GainPreset preset);
+/// How a scenario is run (not what it is): threads, progress lines, time-series recorders.
+struct ScenarioHooks {
+  int threads = 1;  ///< >= 1 worker threads (results do not depend on it)
+  /// Progress lines (may be empty), called from the calling thread.
+  std::function<void(const std::string&)> progress;
+  /// II / III (may be empty): called per (law, with_planner) to get a Recorder* (or null).
+  std::function<Recorder*(VirtualControl, bool with_planner)> recorders;
+};
 
 /// Mean, sample standard deviation (n - 1), min, max of a list; n = 0 gives zeros.
 struct SampleStats {
@@ -43,30 +47,6 @@ struct SampleStats {
 SampleStats sample_stats(const std::vector<double>& v);
 
 // ------------------------------------------------------------------------- scenario I
-
-struct HoverMonteCarloOptions {
-  int runs = 100;                           ///< >= 1 (paper: 100)
-  std::uint64_t seed = 1;                   ///< std::mt19937_64 seed of the phi0 draws
-  double phi0_mean = 20 * kScenarioDeg;     ///< rad (paper: 20 deg)
-  double phi0_sd = 10 * kScenarioDeg;       ///< rad, >= 0 (paper: 10 deg)
-  double theta0 = 0;                        ///< rad
-  double z0 = 3.0;                          ///< m (code: 3 m)
-  double dt = 1e-3;                         ///< s (code: 1 ms)
-  double duration = 10.0;                   ///< s (code: 10 s)
-  /// s, RMSE window [metrics_start, metrics_end] from the failure (t = 0): the paper's Table 3
-  /// values are "a window of about 6 s" (reference-implementation.md); default [0, 6].
-  double metrics_start = 0.0, metrics_end = 6.0;
-  double phi_pe = 40 * kScenarioDeg;        ///< rad (code: 40 deg)
-  /// s, ASMP horizon; <= 0 = minimal certified horizon of eq. (29) (code: fixed 1 s).
-  double asmp_horizon = 1.0;
-  /// Algorithm 1 event re-planning (eps_2) during the ASMP; the authors' code has none.
-  bool replanning = false;
-  std::vector<VirtualControl> controllers{VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
-  GainPreset gains = GainPreset::kPaper;
-  double excess_threshold = 1e-9;           ///< N, see ClosedLoopOptions
-  int threads = 1;                          ///< >= 1 worker threads (results do not depend on it)
-  void validate() const;                    ///< std::invalid_argument naming the key
-};
 
 /// Figures of one run kept by the scenario reports.
 struct RunFigures {
@@ -96,6 +76,8 @@ struct HoverMonteCarloSide {        ///< one controller, stand-alone or with pla
 struct HoverMonteCarloController {
   VirtualControl law = VirtualControl::kPD;
   HoverMonteCarloSide standalone, planner;
+  /// Published attitude RMSE (deg) of the same law (PaperFigures::kTable3ScenarioI), if any.
+  std::optional<double> paper_standalone_rmse_deg, paper_planner_rmse_deg;
 };
 
 enum class ScenarioStatus { kOk, kPartial };  ///< kPartial: some runs crashed / failed
@@ -109,43 +91,16 @@ struct [[nodiscard]] HoverMonteCarloReport {
 /// The initial rolls of the runs (rad): phi0_k = phi0_mean + phi0_sd * n_k, n_k the k-th draw
 /// of std::normal_distribution<double>(0, 1) on std::mt19937_64(seed). Deterministic for a given
 /// standard library (the distribution's algorithm is implementation-defined).
-std::vector<double> hover_initial_rolls(const HoverMonteCarloOptions& options);
+std::vector<double> hover_initial_rolls(const MonteCarloSpec& spec);
 
-HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const HoverMonteCarloOptions& options);
-
-/// Paper Table 3 (attitude RMSE, deg): scenario I / II, stand-alone and with planner.
-struct Table3Row {
-  VirtualControl law;
-  double scen1_standalone, scen1_planner, scen2_standalone, scen2_planner;
-};
-std::array<Table3Row, 3> paper_table3() noexcept;
+/// Scenario I (spec.kind kHoverMonteCarlo).
+HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const ScenarioSpec& spec,
+                                            const ScenarioHooks& hooks = {});
 
 // ------------------------------------------------------------------------- scenario I-2
 
-struct GridOptions {
-  double lo = -40 * kScenarioDeg;    ///< rad, first phi0 / theta0 (code: -40 deg)
-  double hi = 40 * kScenarioDeg;     ///< rad, last (code: 40 deg)
-  double step = 1 * kScenarioDeg;    ///< rad, > 0 (code: 1 deg; 81 x 81 cells)
-  double z0 = 3.0;                   ///< m
-  double dt = 1e-2;                  ///< s (code: 10 ms)
-  double duration = 15.0;            ///< s (code: 15 s)
-  /// rad, planner phi_PE candidates; per cell the elementwise best is reported (code: 0, 20,
-  /// 40, 60 deg). A candidate the Planner rejects (not PE-feasible) is skipped and listed in
-  /// the report.
-  std::vector<double> phi_pe{0.0, 20 * kScenarioDeg, 40 * kScenarioDeg, 60 * kScenarioDeg};
-  double asmp_horizon = 1.0;         ///< s (code: 1 s); <= 0 = minimal certified (29)
-  bool replanning = false;           ///< Algorithm 1 eps_2 re-planning (code: none)
-  /// N, a step counts toward sat_time if its excess is > this. 1e-9 removes the round-off at
-  /// the 0 N bound (shared/data/README.md caveat); 0 reproduces the authors' "any excess".
-  double excess_threshold = 1e-9;
-  std::vector<VirtualControl> controllers{VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
-  GainPreset gains = GainPreset::kPaper;
-  int threads = 2;                   ///< >= 1; results do not depend on it
-  void validate() const;
-};
-
 /// Number of grid values lo, lo + step, ..., <= hi (+1e-9 step tolerance).
-int grid_count(const GridOptions& o) noexcept;
+int grid_count(const GridSpec& grid) noexcept;
 
 struct GridCell {
   double phi0 = 0, theta0 = 0;       ///< rad
@@ -178,6 +133,8 @@ struct GridController {
   std::vector<GridCell> cells;       ///< row-major: i_phi * n + i_theta
   GridMeans standalone, planner_best;
   std::vector<GridMeans> planner;    ///< per usable phi_PE candidate
+  /// The authors' 81 x 81 means of the same law (PaperFigures::kAuthorsGrid), if any.
+  std::optional<AuthorsGridMeans> authors;
 };
 
 struct [[nodiscard]] GridReport {
@@ -190,9 +147,8 @@ struct [[nodiscard]] GridReport {
   std::vector<GridController> controllers;
 };
 
-/// `progress` (may be empty) is called from the calling thread with (cells done, total).
-GridReport run_grid(const Airframe& airframe, const GridOptions& options,
-                    const std::function<void(long, long)>& progress = {});
+/// Scenario I-2 (spec.kind kGrid). hooks.progress gets a line every 5 % of the cells.
+GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks = {});
 
 /// Comparison with the authors' grids (shared/data/upstream_grid.json) at the same cells.
 struct UpstreamSideComparison {
@@ -215,34 +171,11 @@ struct [[nodiscard]] UpstreamComparison {
 };
 
 /// Reads `path` (upstream_grid.json layout of shared/data/README.md) and averages their values
-/// over the cells of `grid` whose (phi0, theta0) are on their 1-deg lattice. A missing or
+/// over the cells of `grid` (runs of `duration` s) whose (phi0, theta0) are on their 1-deg lattice. A missing or
 /// malformed file is a status (not an exception). Their sat_time is "any excess > 0".
-UpstreamComparison compare_with_upstream(const GridReport& grid, const GridOptions& options,
-                                         const std::string& path);
+UpstreamComparison compare_with_upstream(const GridReport& grid, double duration, const std::string& path);
 
 // ------------------------------------------------------------------------- scenario II / III
-
-struct WaypointScenarioOptions {
-  State x0 = State::Zero();          ///< initial state, frame B; default set by the ctor below
-  std::vector<Waypoint> waypoints{{25.0, -10.0}};  ///< m; last = goal (II: (25, -10))
-  double safe_zone_radius = 2.0;     ///< m (paper: 2 m)
-  double switching_radius = 1.5;     ///< m, intermediate waypoint reached (code: 1.5 m, L1)
-  double dt = 1e-3;                  ///< s (code: 1 ms)
-  double duration = 120.0;           ///< s
-  double phi_pe = 40 * kScenarioDeg; ///< rad (code: 40 deg)
-  double asmp_horizon = 0.0;         ///< s; <= 0 = minimal certified (29)
-  double position_gain = 0.1;        ///< rad/m, stand-alone law (code: 0.1)
-  /// Stop each planner run this long after arrival (s, >= 0; +inf = run the whole duration).
-  double stop_after_arrival = std::numeric_limits<double>::infinity();
-  std::vector<Obstacle> obstacles;   ///< scenario III; empty for II
-  double obstacle_inflation = 0.0;   ///< m
-  std::vector<VirtualControl> controllers{VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
-  GainPreset gains = GainPreset::kPaper;
-  bool run_standalone = true;        ///< also fly the stand-alone FTC with the position law
-  PlannerOptions planner_base;       ///< other planner settings (eps, hold time, ...)
-  WaypointScenarioOptions();         ///< x0 = level at (0, 0, 3)
-  void validate() const;
-};
 
 struct WaypointSide {
   RunFigures figures;
@@ -261,6 +194,8 @@ struct WaypointController {
   VirtualControl law = VirtualControl::kPD;
   std::optional<WaypointSide> standalone;
   WaypointSide planner;
+  /// Published attitude RMSE (deg) of the same law (PaperFigures::kTable3ScenarioII), if any.
+  std::optional<double> paper_standalone_rmse_deg, paper_planner_rmse_deg;
 };
 struct [[nodiscard]] WaypointReport {
   ScenarioStatus status = ScenarioStatus::kOk;
@@ -268,39 +203,17 @@ struct [[nodiscard]] WaypointReport {
   std::vector<WaypointController> controllers;
 };
 
-/// `recorders` (may be empty): called per (law, with_planner) to get a Recorder* (or null).
-WaypointReport run_waypoint_scenario(
-    const Airframe& airframe, const WaypointScenarioOptions& options,
-    const std::function<Recorder*(VirtualControl, bool with_planner)>& recorders = {});
+/// Scenario II / III (spec.kind kWaypoint): the route of spec.planner, stand-alone and with
+/// the planner, per law; hooks.recorders receive the time series.
+WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpec& spec,
+                                     const ScenarioHooks& hooks = {});
 
-/// Scenario II defaults (goal (25, -10) at z = 3, reference-implementation.md).
-WaypointScenarioOptions scenario2_options();
-/// Scenario III: start (0, 0, 3) level, the authors' RRT* waypoints to (40, 44), the ten drawn
-/// obstacles of reference-implementation.md, inflation `inflation` (m), 5 ms step, 200 s, and
-/// planner_base.heading_tolerance = 0 (every PSMP leg starts at the exact yaw of eq. (34); the
-/// planner default 0.35 rad biases the flight direction by up to 20 deg and the vehicle touches
-/// obstacles 7 / 9, see scenarios.cpp).
-WaypointScenarioOptions scenario3_options(double inflation = 0.2);
+/// The RRT* problem of spec.waypoint.rrt_star with the spec's obstacles (raw; the problem's
+/// own inflation grows them), the start (x0) and the goal (last waypoint of spec.planner).
+/// Throws std::invalid_argument if the spec has no rrt_star table or no route.
+RrtStarOptions rrt_star_problem(const ScenarioSpec& spec);
 
-/// Scenario III with waypoints planned by RRT* (the paper plans them with RRT*; the authors'
-/// code flies a precomputed list). Planning inflation (m) around every raw obstacle, the sum of
-///   0.20 m  vehicle radius (the collision check's inflation, scenario3_options),
-///   0.34 m  PE orbit radius g tan(phi_PE) / psi_dot_PE^2 (eq. (19), phi_PE = 40 deg,
-///           psi_dot_PE = 4.894 rad/s): the PSMP flies the mean path with this circle on top,
-///   1.33 m  largest tracking deviation measured with PD (seeds 1-5, planning inflation 1.5 m:
-///           route clearance 1.63 m, flown clearance down to 0.30 m; the waypoint switch at
-///           1.5 m (L1) cuts corners),
-/// = 1.87 m, rounded up to 2.0 m. With 2.0 m, RRT* takes the wider corridors (route ~79 m
-/// instead of ~70 m) and the flown PD clearance is >= 2.77 m (seeds 1-5).
-inline constexpr double kScenario3PlanningInflation = 2.0;
-
-/// RRT* problem of scenario III: box [-5, 50]^2 m, the ten obstacles of scenario3_options grown
-/// by `planning_inflation`, start (0, 0), goal (40, 44) within 0.5 m, range 5 m, 3000
-/// iterations, path simplification on, seed `seed`.
-RrtStarOptions scenario3_rrt_problem(std::uint32_t seed = 1,
-                                     double planning_inflation = kScenario3PlanningInflation);
-
-/// Route for WaypointScenarioOptions::waypoints from a planned path: its points without the
+/// Route (PlannerOptions::waypoints) from a planned path: its points without the
 /// start; the last is the goal. Empty when the path is not kSolved.
 std::vector<Waypoint> waypoints_from_path(const PathReport& path);
 
@@ -314,24 +227,6 @@ double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoint
 
 // ------------------------------------------------------------------------- scenario III: Table 4
 
-/// Planner vs reference governor (paper ref. [26]) on the same waypoints, N noisy runs each
-/// (Nam et al. Section 5.3, Table 4). Run k of both sides uses noise seed noise_seed + k.
-struct GovernorComparisonOptions {
-  WaypointScenarioOptions base = scenario3_options();  ///< route, obstacles, dt, duration
-  VirtualControl law = VirtualControl::kPD;            ///< Fig. 22: PD
-  int runs = 25;                                       ///< >= 1 (paper: 25)
-  std::uint64_t noise_seed = 1;
-  double position_noise_sd = 0.01;                     ///< m (paper: 0.01 m)
-  double position_noise_period = 0.01;                 ///< s (code: 10 ms)
-  ReferenceGovernorOptions governor;                   ///< defaults: 10 ms period and horizon
-  double governor_filter_wn = 20.0;                    ///< rad/s, see ScenarioRunOptions
-  /// End a run at its first collision (the collision rate only needs the first one).
-  bool stop_on_collision = true;
-  /// s after arrival in the safe zone at which a run ends (>= 0).
-  double stop_after_arrival = 5.0;
-  void validate() const;
-};
-
 struct ComparisonSide {
   int runs = 0, collisions = 0, arrivals = 0, crashes = 0;
   double collision_rate_percent = 0;
@@ -342,6 +237,7 @@ struct ComparisonSide {
   long governor_failed_solves = 0;
   std::vector<WaypointSide> per_run;
   std::vector<double> per_run_compute_mean_s, per_run_compute_max_s;
+  std::optional<Table4Row> paper;  ///< PaperFigures::kTable4: the published row of this side
 };
 
 struct [[nodiscard]] GovernorComparisonReport {
@@ -350,14 +246,9 @@ struct [[nodiscard]] GovernorComparisonReport {
   ComparisonSide planner, governor;
 };
 
-GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const GovernorComparisonOptions& options,
-                                                 const std::function<void(int, int)>& progress = {});
-
-/// Paper Table 4: collision rate %, attitude RMSE deg, mean and worst execution time s.
-struct Table4Row {
-  const char* name;
-  double collision_percent, rmse_deg, mean_s, worst_s;
-};
-std::array<Table4Row, 2> paper_table4() noexcept;
+/// Scenario III, Table 4 (spec.governor_comparison): planner vs reference governor (paper ref.
+/// [26]) on the route of spec.planner, N noisy runs each. hooks.progress gets a line per run.
+GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,
+                                                 const ScenarioHooks& hooks = {});
 
 }  // namespace ftmr

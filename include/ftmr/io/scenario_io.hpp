@@ -1,0 +1,79 @@
+#pragma once
+// The scenario CLI edge (apps/simulate-scenario.cpp): the flags that override a scenario file,
+// and the output of a ScenarioReport (scenario/scenario.hpp) as JSON, a text table, CSV files
+// and thinned time series. Degrees at this boundary; never NaN in JSON (null + reason).
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftmr/scenario/scenario.hpp"
+#include "ftmr/sim/recorder.hpp"
+
+namespace ftmr::io {
+
+/// Flag values that override the scenario file (unset = the file's value). Degrees as typed.
+struct ScenarioOverrides {
+  std::optional<std::string> airframe;         ///< --airframe
+  std::optional<std::string> controller;       ///< --controller PD | SMC | BSC | all
+  std::optional<std::string> gains;            ///< --gains paper | code
+  std::optional<int> runs;                     ///< --runs (I: Monte Carlo; III --compare-governor)
+  std::optional<std::uint64_t> seed;           ///< --seed (I)
+  std::optional<double> grid_step_deg;         ///< --grid-step (I-2)
+  std::optional<double> grid_range_deg;        ///< --grid-range (I-2): [-range, range]
+  std::optional<std::string> upstream;         ///< --upstream (I-2)
+  bool replan = false;                         ///< --replan (I, I-2)
+  std::optional<double> dt;                    ///< --dt (s)
+  std::optional<double> duration;              ///< --duration (s)
+  std::optional<double> window_end;            ///< --window-end (s)
+  std::optional<double> excess_threshold;      ///< --excess-threshold (N)
+  std::optional<double> inflation;             ///< --inflation (m)
+  std::optional<double> phi_pe_deg;            ///< --phi-pe
+  std::optional<std::string> asmp_horizon;     ///< --asmp-horizon: seconds or "certified"
+  std::optional<double> heading_tol_deg;       ///< --heading-tol
+  std::optional<std::string> waypoints;        ///< --waypoints file | authors | rrtstar
+  std::optional<std::uint32_t> rrt_seed;       ///< --rrt-seed
+  std::optional<double> rrt_inflation;         ///< --rrt-inflation (m)
+  std::optional<int> rrt_iterations;           ///< --rrt-iterations
+  bool compare_governor = false;               ///< --compare-governor (III)
+  std::optional<std::uint64_t> noise_seed;     ///< --noise-seed
+  std::optional<double> noise_sd;              ///< --noise-sd (m)
+  std::optional<std::string> governor_set;     ///< --governor-set exact | code
+};
+
+/// Applies `o` to `spec`; BadInput naming the flag and its condition for a bad value or a flag
+/// the scenario's kind has no use for (e.g. --grid-step for II).
+void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& spec);
+
+/// The JSON summary of the CLI (one object, pretty-printed with a trailing newline).
+std::string scenario_json(const ScenarioReport& r);
+/// The text table of the CLI.
+std::string scenario_text(const ScenarioReport& r);
+
+/// Time-series recorders of a waypoint scenario (one per law and side), for
+/// ScenarioHooks::recorders. `command_unit` names the CSV command columns ("N" for thrusts).
+class ScenarioRecorders {
+ public:
+  ScenarioRecorders(const ScenarioSpec& spec, std::string command_unit);
+  Recorder* operator()(VirtualControl law, bool with_planner);
+  /// Key "<law>_planner" / "<law>_standalone" -> recorder.
+  const std::map<std::string, std::unique_ptr<Recorder>>& recorders() const { return recs_; }
+  const std::string& command_unit() const { return unit_; }
+
+ private:
+  size_t capacity_;
+  std::string unit_;
+  std::map<std::string, std::unique_ptr<Recorder>> recs_;
+};
+
+/// Every step k with k % every == 0, and the last, as the CSV of sim/recorder.hpp.
+std::string thinned_time_series_csv(const Recorder& rec, int every);
+
+/// Writes the files of `r` into `dir` (each atomically): per-run / per-cell CSV, the time
+/// series of `recorders` (every `record_every`-th step) and the summary JSON. Returns the paths.
+std::vector<std::filesystem::path> write_scenario_files(const std::filesystem::path& dir, const ScenarioReport& r,
+                                                        const ScenarioRecorders* recorders, int record_every);
+
+}  // namespace ftmr::io

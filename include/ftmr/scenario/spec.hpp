@@ -1,0 +1,131 @@
+#pragma once
+// ScenarioSpec: everything that defines one simulation scenario of Nam et al. Section 5 (or a
+// user's own), as data. The shipped set-ups are data/scenarios/{I,I-2,II,III}.toml, read by
+// scenario/scenario_file.hpp; a CLI overrides single values afterwards; run_scenario
+// (scenario/scenario.hpp) flies it.
+//
+// Options flow by composition: the spec holds the closed-loop options (ClosedLoopOptions), the
+// planner options (PlannerOptions, which also hold the ROUTE: waypoints, safe-zone radius and
+// waypoint switching radius, flown by the planner, the reference governor and the stand-alone
+// position law alike) and the obstacle field, position noise and governor baseline structs of
+// a single run (scenario/run.hpp); each run copies those structs whole. Only the part that
+// depends on the kind of scenario lives in the kind's own struct below. SI units and radians.
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftmr/control/closed_loop.hpp"
+#include "ftmr/control/ndi_ftc.hpp"
+#include "ftmr/pathplan/rrt_star.hpp"
+#include "ftmr/scenario/run.hpp"
+
+namespace ftmr {
+
+inline constexpr double kScenarioDeg = 0.017453292519943295;  ///< rad per degree
+
+/// Gains shared by every scenario: the law is set per run; `base` carries the gains.
+/// "paper" = Table 2 / Table A.6 (SMC s = e_dot + lambda e with sign),
+/// "code"  = the authors' Simulink choice (SMC s = e + lambda e_dot with tanh).
+enum class GainPreset { kPaper, kCode };
+const char* to_string(GainPreset p) noexcept;
+NdiFtcOptions controller_options(VirtualControl law, GainPreset preset);
+
+enum class ScenarioKind {
+  kHoverMonteCarlo,  ///< I: hover after the failure from random initial rolls
+  kGrid,             ///< I-2: hover from every (phi0, theta0) of a grid
+  kWaypoint,         ///< II / III: flight along a route (optionally through obstacles)
+};
+const char* to_string(ScenarioKind k) noexcept;
+
+/// Which published figures the report pairs with its own (scenario/published.hpp).
+enum class PaperFigures {
+  kNone,
+  kTable3ScenarioI,   ///< Nam et al. Table 3, scenario I (attitude RMSE)
+  kAuthorsGrid,       ///< the authors' 81 x 81 grid means (scenario I-2)
+  kTable3ScenarioII,  ///< Table 3, scenario II
+  kTable4,            ///< Table 4 (scenario III, planner vs reference governor)
+};
+const char* to_string(PaperFigures p) noexcept;
+
+/// Scenario I: initial roll phi0 ~ N(phi0_mean, phi0_sd), theta0 fixed, at rest.
+struct MonteCarloSpec {
+  int runs = 100;                        ///< >= 1 (paper: 100)
+  std::uint64_t seed = 1;                ///< std::mt19937_64 seed of the phi0 draws
+  double phi0_mean = 20 * kScenarioDeg;  ///< rad (paper: 20 deg)
+  double phi0_sd = 10 * kScenarioDeg;    ///< rad, >= 0 (paper: 10 deg)
+  double theta0 = 0;                     ///< rad
+};
+
+/// Scenario I-2: phi0, theta0 in {lo, lo + step, ..., <= hi}; the planner flies every
+/// phi_PE candidate per cell and the elementwise best is reported.
+struct GridSpec {
+  double lo = -40 * kScenarioDeg;  ///< rad, |lo| < pi/2
+  double hi = 40 * kScenarioDeg;   ///< rad, >= lo, |hi| < pi/2
+  double step = 1 * kScenarioDeg;  ///< rad, > 0
+  /// rad, planner phi_PE candidates; a candidate the Planner rejects (not PE-feasible) is
+  /// skipped and listed in the report. spec.planner.phi_pe is not used by this kind.
+  std::vector<double> phi_pe{0.0, 20 * kScenarioDeg, 40 * kScenarioDeg, 60 * kScenarioDeg};
+  /// The authors' upstream_grid.json to compare with; empty = no comparison.
+  std::string upstream_grid;
+};
+
+/// Scenario II / III: the route is spec.planner (waypoints, safe zone, switching radius).
+struct WaypointSpec {
+  ObstacleField field;                ///< obstacles + vehicle inflation (collision check)
+  double position_gain = 0.1;         ///< rad/m, stand-alone position law (code: 0.1)
+  bool run_standalone = true;         ///< also fly the stand-alone FTC with the position law
+  /// s after arrival at which a planner run ends (>= 0; +inf = run the whole duration).
+  double stop_after_arrival = std::numeric_limits<double>::infinity();
+  /// RRT* problem for a planned route (its obstacles, start and goal are taken from `field`,
+  /// the start state and the last waypoint when planning); unset = no RRT* route possible.
+  std::optional<RrtStarOptions> rrt_star;
+  bool plan_route = false;            ///< fly the RRT* route instead of spec.planner's list
+};
+
+/// Scenario III, Table 4: planner vs reference governor (paper ref. [26]) on the same route,
+/// `runs` noisy runs each; run k of both sides uses noise seed noise.seed + k.
+struct GovernorComparisonSpec {
+  int runs = 25;                           ///< >= 1 (paper: 25)
+  VirtualControl law = VirtualControl::kPD;  ///< Fig. 22: PD
+  PositionNoise noise{0.01, 0.01, 1};      ///< paper: 0.01 m every 10 ms
+  GovernorBaseline governor;               ///< options + roll-command filter
+  RunStops stop{true, 5.0};                ///< end at the first collision / 5 s after arrival
+};
+
+struct ScenarioSpec {
+  std::string name;        ///< e.g. "II"; letters, digits, '_', '-', '.' (used in file names)
+  std::string source;      ///< where the set-up comes from (citation)
+  std::string file;        ///< the file it was read from ("" if built in code)
+  ScenarioKind kind = ScenarioKind::kWaypoint;
+  PaperFigures paper = PaperFigures::kNone;
+  std::string airframe;    ///< airframe TOML path (relative paths resolved against `file`)
+  std::vector<VirtualControl> controllers{VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
+  GainPreset gains = GainPreset::kPaper;
+  /// Start state (frame B, sim/state.hpp). I and I-2 use its altitude only: their attitude
+  /// comes from the draws / the grid (scenario/run.hpp fault_state), x = y = 0, at rest.
+  State x0 = (State() << 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0).finished();
+  /// dt, duration, failed rotor (0-based), failure time, metrics window, excess threshold.
+  ClosedLoopOptions loop;
+  /// phi_PE, ASMP horizon, re-planning thresholds, PSMP tuning, and the route.
+  PlannerOptions planner;
+  /// Algorithm 1 eps_2 re-planning (planner.eps_attitude) during the ASMP; false = never
+  /// (the authors' code has none in I, I-2).
+  bool attitude_replanning = true;
+  MonteCarloSpec monte_carlo;                              ///< kHoverMonteCarlo
+  GridSpec grid;                                           ///< kGrid
+  WaypointSpec waypoint;                                   ///< kWaypoint
+  std::optional<GovernorComparisonSpec> governor_comparison;  ///< kWaypoint, Table 4
+  bool compare_governor = false;  ///< run governor_comparison instead of the waypoint flights
+
+  /// Throws std::invalid_argument "ScenarioSpec.<key>: expected ..., got ..." (also for the
+  /// nested loop / planner / RRT* / governor options, with their key).
+  void validate() const;
+};
+
+/// The planner options of one run of `spec` with phi_PE `phi_pe` (rad): spec.planner with
+/// eps_attitude disabled when attitude_replanning is false.
+PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe);
+
+}  // namespace ftmr

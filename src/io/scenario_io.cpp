@@ -1,0 +1,620 @@
+// Output of the scenarios (scenario/scenario.hpp) and the flags that override a scenario file;
+// moved here from apps/simulate-scenario.cpp with the same JSON keys, text and CSV columns.
+#include "ftmr/io/scenario_io.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "ftmr/core/format.hpp"
+#include "ftmr/io/cli.hpp"
+#include "ftmr/io/escape.hpp"
+#include "ftmr/io/output.hpp"
+
+namespace ftmr::io {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = kScenarioDeg;
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json opt_num(const std::optional<double>& v, const char* reason_if_empty, json* reason_sink, const char* key) {
+  if (v && std::isfinite(*v)) return json(*v);
+  if (reason_sink) (*reason_sink)[key] = reason_if_empty;
+  return json(nullptr);
+}
+
+/// printf into a string.
+template <typename... Args>
+void pf(std::ostringstream& out, const char* fmt, Args... args) {
+  const int n = std::snprintf(nullptr, 0, fmt, args...);
+  if (n <= 0) return;
+  std::string buf(static_cast<size_t>(n) + 1, '\0');
+  std::snprintf(buf.data(), buf.size(), fmt, args...);
+  out.write(buf.data(), n);
+}
+
+// Text-report number: fixed notation with `digits` decimals ("" if not finite).
+std::string txt_num(double v, int digits = 2) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string csv_num(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+json figures_json(const RunFigures& f) {
+  json j;
+  j["status"] = to_string(f.status);
+  j["rmse_attitude_deg"] = num(f.rmse_attitude_rad / kDeg);
+  j["rmse_target_deg"] = num(f.rmse_target_rad / kDeg);
+  j["att_err_max_deg"] = num(f.max_attitude_error_rad / kDeg);
+  j["alt_err_signed_m"] = num(f.alt_err_signed_m);
+  j["sat_excess_max_N"] = num(f.sat_excess_max_N);
+  j["sat_time_s"] = num(f.sat_time_s);
+  j["crash_attitude"] = f.crash_attitude;
+  j["crash_ground"] = f.crash_ground;
+  j["crash_time_s"] = f.crash_time_s ? num(*f.crash_time_s) : json(nullptr);
+  j["controller_fail_steps"] = f.controller_fail_steps;
+  return j;
+}
+
+json stats_json(const SampleStats& s) {
+  return {{"n", s.n}, {"mean", num(s.mean)}, {"sd", num(s.sd)}, {"min", num(s.min)}, {"max", num(s.max)}};
+}
+
+json means_json(const GridMeans& m) {
+  return {{"n", m.n},
+          {"att_err_max_deg_mean", num(m.att_err_max_deg)},
+          {"alt_err_abs_m_mean", num(m.alt_err_abs_m)},
+          {"sat_excess_max_N_mean", num(m.sat_excess_max_N)},
+          {"sat_time_s_mean", num(m.sat_time_s)},
+          {"sat_time_percent", num(m.sat_time_percent)},
+          {"frac_att_err_le_45deg", num(m.frac_att_err_le_45deg)},
+          {"n_crash", m.n_crash}};
+}
+
+json opt_json(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
+
+/// ASMP horizon as "asmp_horizon_s" (null when chosen per plan) + "asmp_horizon".
+void horizon_json(json& s, const PlannerOptions& p) {
+  s["asmp_horizon_s"] = opt_json(p.asmp_horizon);
+  s["asmp_horizon"] = p.asmp_horizon ? "fixed" : "minimal_certified";
+}
+
+const char* status_word(ScenarioStatus s) { return s == ScenarioStatus::kOk ? "ok" : "partial"; }
+
+std::vector<Waypoint> route_of(const ScenarioSpec& s) {
+  return {s.planner.waypoints.begin(), s.planner.waypoints.begin() + s.planner.num_waypoints};
+}
+
+json route_json(const ScenarioReport& r) {
+  const RoutePlan& p = *r.route;
+  json route;
+  route["source"] = p.planned ? "rrtstar" : "file";
+  if (p.rrt) {
+    const PathReport& pr = *p.rrt;
+    route["rrt_status"] = to_string(pr.status);
+    route["rrt_message"] = pr.message;
+    route["rrt_seed"] = p.rrt_problem.seed;
+    route["rrt_planning_inflation_m"] = p.rrt_problem.inflation;
+    route["rrt_iterations"] = pr.iterations;
+    route["rrt_planning_time_ms"] = num(pr.planning_time_ms);
+    route["rrt_raw_waypoints"] = pr.raw_waypoints;
+    route["rrt_raw_length_m"] = num(pr.raw_length_m);
+  }
+  route["length_m"] = num(p.length_m);
+  if (p.min_clearance_m) route["min_clearance_m"] = num(*p.min_clearance_m);
+  return route;
+}
+
+json head_json(const ScenarioReport& r) {
+  json j;
+  j["scenario"] = r.spec.name;
+  j["scenario_file"] = r.spec.file;
+  j["source"] = r.spec.source;
+  j["airframe"] = r.spec.airframe;
+  j["gains"] = to_string(r.spec.gains);
+  j["status"] = status_word(r.status);
+  j["message"] = r.message;
+  return j;
+}
+
+// ------------------------------------------------------------------------- I
+
+void monte_carlo_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const ScenarioSpec& s = rep.spec;
+  const MonteCarloSpec& o = s.monte_carlo;
+  const HoverMonteCarloReport& r = *rep.monte_carlo;
+  j["settings"] = {{"runs", o.runs}, {"seed", o.seed}, {"phi0_mean_deg", o.phi0_mean / kDeg},
+                   {"phi0_sd_deg", o.phi0_sd / kDeg}, {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration},
+                   {"rmse_window_s", {s.loop.metrics_start, num(s.loop.metrics_end)}},
+                   {"phi_pe_deg", s.planner.phi_pe / kDeg}, {"replanning", s.attitude_replanning}};
+  horizon_json(j["settings"], s.planner);
+  text << "Scenario " << s.name << " (" << o.runs << " runs, seed " << o.seed << ", RMSE window [" << s.loop.metrics_start
+       << ", " << s.loop.metrics_end << "] s), attitude RMSE deg mean +- sd   [paper Table 3]\n";
+  for (const HoverMonteCarloController& hc : r.controllers) {
+    json cj;
+    cj["standalone"] = {{"rmse_deg", stats_json(hc.standalone.rmse_deg)},
+                        {"rmse_target_deg", stats_json(hc.standalone.rmse_target_deg)},
+                        {"sat_excess_max_N", stats_json(hc.standalone.sat_excess_N)},
+                        {"sat_time_s", stats_json(hc.standalone.sat_time_s)},
+                        {"crashed", hc.standalone.crashed},
+                        {"paper_table3_rmse_deg", opt_json(hc.paper_standalone_rmse_deg)}};
+    cj["planner"] = {{"rmse_deg", stats_json(hc.planner.rmse_deg)},
+                     {"rmse_target_deg", stats_json(hc.planner.rmse_target_deg)},
+                     {"sat_excess_max_N", stats_json(hc.planner.sat_excess_N)},
+                     {"sat_time_s", stats_json(hc.planner.sat_time_s)},
+                     {"crashed", hc.planner.crashed},
+                     {"uncertified_first_asmp", hc.planner.uncertified_asmp},
+                     {"paper_table3_rmse_deg", opt_json(hc.paper_planner_rmse_deg)}};
+    j["controllers"][to_string(hc.law)] = cj;
+    pf(text,
+       "  %-4s stand-alone %6.3f +- %6.3f [%6.3f]   planner vs phi_PE %6.3f +- %6.3f [%6.3f]   "
+       "planner tracking %6.3f +- %6.3f\n",
+       to_string(hc.law), hc.standalone.rmse_deg.mean, hc.standalone.rmse_deg.sd,
+       hc.paper_standalone_rmse_deg.value_or(0.0), hc.planner.rmse_target_deg.mean, hc.planner.rmse_target_deg.sd,
+       hc.paper_planner_rmse_deg.value_or(0.0), hc.planner.rmse_deg.mean, hc.planner.rmse_deg.sd);
+  }
+}
+
+std::string monte_carlo_csv(const HoverMonteCarloReport& r) {
+  std::ostringstream csv;
+  csv << "controller,run,phi0_deg,side,rmse_deg,rmse_target_deg,att_err_max_deg,sat_excess_max_N,sat_time_s,crash_time_s\n";
+  for (const HoverMonteCarloController& hc : r.controllers)
+    for (size_t i = 0; i < r.phi0_rad.size(); ++i)
+      for (int side = 0; side < 2; ++side) {
+        const RunFigures& f = side == 0 ? hc.standalone.runs[i] : hc.planner.runs[i];
+        csv << to_string(hc.law) << "," << i << "," << csv_num(r.phi0_rad[i] / kDeg) << ","
+            << (side == 0 ? "standalone" : "planner") << "," << csv_num(f.rmse_attitude_rad / kDeg) << ","
+            << csv_num(f.rmse_target_rad / kDeg) << "," << csv_num(f.max_attitude_error_rad / kDeg) << ","
+            << csv_num(f.sat_excess_max_N) << "," << csv_num(f.sat_time_s) << ","
+            << (f.crash_time_s ? csv_num(*f.crash_time_s) : "") << "\n";
+      }
+  return csv.str();
+}
+
+// ------------------------------------------------------------------------- I-2
+
+void grid_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const ScenarioSpec& s = rep.spec;
+  const GridReport& r = *rep.grid;
+  json pe = json::array(), rej = json::array();
+  for (double p : r.phi_pe) pe.push_back(p / kDeg);
+  for (double p : r.phi_pe_rejected) rej.push_back(p / kDeg);
+  const double step_deg = s.grid.step / kDeg;
+  j["settings"] = {{"cells_per_axis", r.n}, {"step_deg", step_deg}, {"range_deg", s.grid.hi / kDeg},
+                   {"range_lo_deg", s.grid.lo / kDeg}, {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration},
+                   {"phi_pe_deg", pe}, {"phi_pe_rejected_deg", rej}, {"replanning", s.attitude_replanning},
+                   {"excess_threshold_N", s.loop.excess_threshold}};
+  horizon_json(j["settings"], s.planner);
+  if (rep.upstream) {
+    const UpstreamComparison& up = *rep.upstream;
+    j["upstream"] = {{"path", s.grid.upstream_grid}, {"status", to_string(up.status)}, {"message", up.message},
+                     {"cells", up.cells}};
+  }
+  text << "Scenario " << s.name << " (" << r.n << " x " << r.n << ", step " << step_deg << " deg): means, stand-alone -> "
+       << "planner best   [authors' 81x81 means, reference-implementation.md]\n";
+  for (const GridController& g : r.controllers) {
+    json cj;
+    cj["standalone"] = means_json(g.standalone);
+    cj["planner_best"] = means_json(g.planner_best);
+    for (size_t p = 0; p < r.phi_pe.size(); ++p)
+      cj["planner_by_phi_pe"][csv_num(r.phi_pe[p] / kDeg)] = means_json(g.planner[p]);
+    const AuthorsGridMeans a = g.authors.value_or(AuthorsGridMeans{g.law, 0, 0, 0, 0});
+    if (g.authors)
+      cj["authors_81x81"] = {{"standalone_att_err_deg", a.standalone_att_err_deg},
+                             {"planner_att_err_deg", a.planner_att_err_deg},
+                             {"standalone_sat_time_percent", a.standalone_sat_time_percent},
+                             {"planner_sat_time_percent", a.planner_sat_time_percent}};
+    j["controllers"][to_string(g.law)] = cj;
+    pf(text,
+       "  %-4s att_err_max %6.2f -> %6.2f deg [%5.1f -> %5.1f]   sat time %6.2f -> %5.2f %% [%5.2f -> "
+       "%4.2f]   sat excess %5.3f -> %5.3f N   crashes %d -> %d\n",
+       to_string(g.law), g.standalone.att_err_max_deg, g.planner_best.att_err_max_deg, a.standalone_att_err_deg,
+       a.planner_att_err_deg, g.standalone.sat_time_percent, g.planner_best.sat_time_percent,
+       a.standalone_sat_time_percent, a.planner_sat_time_percent, g.standalone.sat_excess_max_N,
+       g.planner_best.sat_excess_max_N, g.standalone.n_crash, g.planner_best.n_crash);
+  }
+  if (!rep.upstream) return;
+  const UpstreamComparison& up = *rep.upstream;
+  if (!up) {
+    text << "  upstream comparison skipped: " << single_line(up.message) << "\n";
+    return;
+  }
+  text << "  upstream comparison at the same " << up.cells << " cells (theirs | ours):\n";
+  for (const UpstreamControllerComparison& cc : up.controllers) {
+    json uj;
+    uj["standalone"] = {{"theirs", means_json(cc.standalone.theirs)}, {"ours", means_json(cc.standalone.ours)}};
+    uj["planner_best"] = {{"theirs", means_json(cc.planner_best.theirs)}, {"ours", means_json(cc.planner_best.ours)}};
+    for (const auto& pp : cc.planner_by_phi_pe)
+      uj["planner_by_phi_pe"][csv_num(pp.first / kDeg)] = {{"theirs", means_json(pp.second.theirs)},
+                                                           {"ours", means_json(pp.second.ours)}};
+    j["upstream"]["controllers"][to_string(cc.law)] = uj;
+    pf(text,
+       "    %-4s stand-alone att %6.2f | %6.2f deg, excess %5.3f | %5.3f N, sat %5.2f | %5.2f %%;  "
+       "planner att %6.2f | %6.2f deg, excess %5.3f | %5.3f N, sat %5.2f | %5.2f %%\n",
+       to_string(cc.law), cc.standalone.theirs.att_err_max_deg, cc.standalone.ours.att_err_max_deg,
+       cc.standalone.theirs.sat_excess_max_N, cc.standalone.ours.sat_excess_max_N,
+       cc.standalone.theirs.sat_time_percent, cc.standalone.ours.sat_time_percent,
+       cc.planner_best.theirs.att_err_max_deg, cc.planner_best.ours.att_err_max_deg,
+       cc.planner_best.theirs.sat_excess_max_N, cc.planner_best.ours.sat_excess_max_N,
+       cc.planner_best.theirs.sat_time_percent, cc.planner_best.ours.sat_time_percent);
+  }
+}
+
+std::string grid_csv(const GridReport& r, const GridController& g) {
+  std::ostringstream csv;
+  csv << "phi0_deg,theta0_deg,side,att_err_max_deg,alt_err_signed_m,sat_excess_max_N,sat_time_s,crash_"
+         "attitude,crash_ground,crash_time_s\n";
+  auto row = [&](const GridCell& cell, const std::string& side, const RunFigures& f) {
+    csv << csv_num(cell.phi0 / kDeg) << "," << csv_num(cell.theta0 / kDeg) << "," << side << ","
+        << csv_num(f.max_attitude_error_rad / kDeg) << "," << csv_num(f.alt_err_signed_m) << ","
+        << csv_num(f.sat_excess_max_N) << "," << csv_num(f.sat_time_s) << "," << int(f.crash_attitude) << ","
+        << int(f.crash_ground) << "," << (f.crash_time_s ? csv_num(*f.crash_time_s) : "") << "\n";
+  };
+  for (const GridCell& cell : g.cells) {
+    row(cell, "standalone", cell.standalone);
+    for (size_t p = 0; p < r.phi_pe.size(); ++p) row(cell, "planner_" + csv_num(r.phi_pe[p] / kDeg), cell.planner[p]);
+    row(cell, "planner_best", cell.planner_best);
+  }
+  return csv.str();
+}
+
+// ------------------------------------------------------------------------- II / III
+
+void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const ScenarioSpec& s = rep.spec;
+  const WaypointReport& r = *rep.waypoint;
+  const std::vector<Waypoint> route = route_of(s);
+  const bool obstacles = !s.waypoint.field.obstacles.empty();
+  json wps = json::array();
+  for (const Waypoint& w : route) wps.push_back({w.x, w.y});
+  j["settings"] = {{"start_m", {s.x0(kX), s.x0(kY), s.x0(kZ)}}, {"waypoints_m", wps},
+                   {"safe_zone_radius_m", s.planner.safe_zone_radius}, {"switching_radius_m", s.planner.switching_radius},
+                   {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration}, {"phi_pe_deg", s.planner.phi_pe / kDeg},
+                   {"heading_tolerance_deg", s.planner.heading_tolerance / kDeg},
+                   {"obstacles", s.waypoint.field.obstacles.size()},
+                   {"obstacle_inflation_m", s.waypoint.field.inflation}};
+  horizon_json(j["settings"], s.planner);
+  j["route"] = route_json(rep);
+  const RoutePlan& rp = *rep.route;
+  text << "Scenario " << s.name << " (goal (" << route.back().x << ", " << route.back().y << "), safe zone "
+       << s.planner.safe_zone_radius << " m)   "
+       << (s.paper == PaperFigures::kTable4             ? "[paper Table 4: planner 0 % collisions]\n"
+           : s.paper == PaperFigures::kTable3ScenarioII ? "[paper Table 3 scenario II RMSE]\n"
+                                                        : "[no published figures]\n");
+  if (obstacles) {
+    text << "  route: " << (rp.planned ? "rrtstar" : "file") << ", " << route.size() << " waypoints, "
+         << txt_num(rp.length_m) << " m, route clearance " << txt_num(rp.min_clearance_m.value_or(NAN)) << " m";
+    if (rp.rrt)
+      text << ", RRT* " << rp.rrt->iterations << " iterations in " << txt_num(rp.rrt->planning_time_ms, 1)
+           << " ms (seed " << rp.rrt_problem.seed << ", planning inflation " << rp.rrt_problem.inflation << " m)";
+    text << "\n";
+  }
+  auto side_json = [&](const WaypointSide& w) {
+    json sj = figures_json(w.figures);
+    json reasons;
+    sj["arrival_time_s"] = opt_num(w.arrival_time_s, "never within the safe zone", &reasons, "arrival_time_s");
+    sj["final_distance_m"] = num(w.final_distance_m);
+    sj["min_distance_m"] = num(w.min_distance_m);
+    sj["inside_at_end"] = w.inside_at_end;
+    sj["t_end_s"] = num(w.t_end_s);
+    sj["replans"] = w.replans;
+    sj["final_phase"] = to_string(w.final_phase);
+    if (obstacles) {
+      sj["collided"] = w.collided;
+      sj["collision_time_s"] = opt_num(w.collision_time_s, "no collision", &reasons, "collision_time_s");
+      sj["collision_obstacle"] = w.collision_obstacle;
+      sj["min_clearance_m"] = num(w.min_clearance_m);
+    }
+    if (!reasons.is_null()) sj["null_reasons"] = reasons;
+    return sj;
+  };
+  for (const WaypointController& wc : r.controllers) {
+    json cj;
+    cj["planner"] = side_json(wc.planner);
+    if (wc.paper_planner_rmse_deg) cj["planner"]["paper_table3_rmse_deg"] = *wc.paper_planner_rmse_deg;
+    if (wc.standalone) {
+      cj["standalone"] = side_json(*wc.standalone);
+      if (wc.paper_standalone_rmse_deg) cj["standalone"]["paper_table3_rmse_deg"] = *wc.paper_standalone_rmse_deg;
+    }
+    j["controllers"][to_string(wc.law)] = cj;
+    auto line = [&](const char* name, const WaypointSide& w, const std::optional<double>& paper) {
+      const std::string arrival = w.arrival_time_s ? txt_num(*w.arrival_time_s) + " s" : "never";
+      const std::string crash = w.figures.crash_time_s ? ", crashed at " + txt_num(*w.figures.crash_time_s) + " s" : "";
+      const std::string coll = !obstacles ? ""
+                               : w.collided ? ", collided at " + txt_num(*w.collision_time_s) + " s"
+                                            : ", no collision, min clearance " + txt_num(w.min_clearance_m) + " m";
+      pf(text, "  %-4s %-11s arrival %s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, sat %6.2f s%s%s\n",
+         to_string(wc.law), name, arrival.c_str(), w.final_distance_m, w.figures.rmse_attitude_rad / kDeg,
+         paper ? txt_num(*paper).c_str() : "-", w.figures.sat_excess_max_N, w.figures.sat_time_s, crash.c_str(),
+         coll.c_str());
+    };
+    line("planner", wc.planner, wc.paper_planner_rmse_deg);
+    if (wc.standalone) line("stand-alone", *wc.standalone, wc.paper_standalone_rmse_deg);
+  }
+}
+
+// ------------------------------------------------------------------------- III: Table 4
+
+void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const ScenarioSpec& s = rep.spec;
+  const GovernorComparisonSpec& g = *s.governor_comparison;
+  const GovernorComparisonReport& r = *rep.governor_comparison;
+  const ReferenceGovernorOptions& go = g.governor.options;
+  j["route"] = route_json(rep);
+  j["settings"] = {{"runs", g.runs}, {"noise_seed", g.noise.seed}, {"position_noise_sd_m", g.noise.sd},
+                   {"position_noise_period_s", g.noise.period}, {"controller", to_string(g.law)},
+                   {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration}, {"governor_period_s", go.period},
+                   {"governor_horizon_s", go.horizon}, {"governor_input_set", to_string(go.input_set)},
+                   {"governor_method", to_string(go.method)}, {"governor_filter_wn", g.governor.filter_wn},
+                   {"stop_on_collision", g.stop.on_collision}, {"stop_after_arrival_s", num(g.stop.after_arrival)}};
+  auto side = [&](const char* name, const ComparisonSide& cs) {
+    json sj;
+    sj["runs"] = cs.runs;
+    sj["collisions"] = cs.collisions;
+    sj["collision_rate_percent"] = num(cs.collision_rate_percent);
+    sj["arrivals"] = cs.arrivals;
+    sj["crashes"] = cs.crashes;
+    sj["rmse_attitude_deg_mean"] = num(cs.rmse_attitude_deg.mean);
+    sj["rmse_attitude_deg_sd"] = num(cs.rmse_attitude_deg.sd);
+    sj["compute_mean_s"] = num(cs.compute_mean_s);
+    sj["compute_worst_s"] = num(cs.compute_worst_s);
+    sj["compute_calls"] = cs.compute_calls;
+    sj["governor_failed_solves"] = cs.governor_failed_solves;
+    const Table4Row p = cs.paper.value_or(Table4Row{"", NAN, NAN, NAN, NAN});
+    if (cs.paper)
+      sj["paper_table4"] = {{"collision_rate_percent", p.collision_percent}, {"rmse_attitude_deg", p.rmse_deg},
+                            {"mean_s", p.mean_s}, {"worst_s", p.worst_s}};
+    json runs = json::array();
+    for (size_t i = 0; i < cs.per_run.size(); ++i) {
+      const WaypointSide& w = cs.per_run[i];
+      runs.push_back({{"collided", w.collided}, {"collision_obstacle", w.collision_obstacle},
+                      {"arrived", w.arrival_time_s.has_value()}, {"final_distance_m", num(w.final_distance_m)},
+                      {"min_clearance_m", num(w.min_clearance_m)}, {"t_end_s", num(w.t_end_s)},
+                      {"rmse_attitude_deg", num(w.figures.rmse_attitude_rad / kDeg)},
+                      {"compute_mean_s", num(cs.per_run_compute_mean_s[i])},
+                      {"compute_max_s", num(cs.per_run_compute_max_s[i])}});
+    }
+    sj["per_run"] = runs;
+    j["comparison"][name] = sj;
+    pf(text,
+       "  %-18s %5.1f %% (%d/%d) [%4.0f %%]  %8.4f deg [%6.4f]  %9.3g s [%9.3g]  %9.3g s [%6.3g]  arrivals %d/%d\n",
+       name, cs.collision_rate_percent, cs.collisions, cs.runs, p.collision_percent, cs.rmse_attitude_deg.mean,
+       p.rmse_deg, cs.compute_mean_s, p.mean_s, cs.compute_worst_s, p.worst_s, cs.arrivals, cs.runs);
+  };
+  text << "Scenario " << s.name << ", Table 4: " << to_string(g.law) << ", " << g.runs << " runs, position noise "
+       << g.noise.sd << " m / " << g.noise.period * 1e3 << " ms (seed " << g.noise.seed << "), governor set "
+       << to_string(go.input_set) << "; [paper]\n"
+       << "  side               collision rate          attitude RMSE          mean time/step         "
+          "worst time/step\n";
+  side("planner", r.planner);
+  side("governor", r.governor);
+  text << "  (planner: Planner::step() per " << s.loop.dt * 1e3 << " ms sample; governor: both NLopt solves per "
+       << go.period * 1e3 << " ms period; timings are machine-dependent)\n  " << r.message << "\n";
+}
+
+/// JSON object + text of a report.
+std::pair<json, std::string> render(const ScenarioReport& r) {
+  json j = head_json(r);
+  std::ostringstream text;
+  if (r.monte_carlo) monte_carlo_out(r, j, text);
+  if (r.grid) grid_out(r, j, text);
+  if (r.waypoint) waypoint_out(r, j, text);
+  if (r.governor_comparison) comparison_out(r, j, text);
+  return {j, text.str()};
+}
+
+// ------------------------------------------------------------------------- overrides
+
+[[noreturn]] void bad_flag(const std::string& flag, const std::string& cond, const std::string& got) {
+  throw BadInput(flag + ": expected " + cond + ", got " + got);
+}
+
+std::vector<VirtualControl> laws_of(const std::string& s) {
+  if (s == "PD") return {VirtualControl::kPD};
+  if (s == "SMC") return {VirtualControl::kSMC};
+  if (s == "BSC") return {VirtualControl::kBSC};
+  if (s == "all") return {VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
+  bad_flag("--controller", "PD, SMC, BSC or all", "'" + s + "'");
+}
+
+}  // namespace
+
+void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
+  const bool wp = s.kind == ScenarioKind::kWaypoint;
+  if (o.airframe) s.airframe = *o.airframe;
+  if (o.controller) {
+    s.controllers = laws_of(*o.controller);
+    // --compare-governor flies one law: the one given, or the file's (Fig. 22: PD) for "all".
+    if (s.governor_comparison && s.controllers.size() == 1) s.governor_comparison->law = s.controllers.front();
+  }
+  if (o.gains) {
+    if (*o.gains == "paper") s.gains = GainPreset::kPaper;
+    else if (*o.gains == "code") s.gains = GainPreset::kCode;
+    else bad_flag("--gains", "paper or code", "'" + *o.gains + "'");
+  }
+  if (o.runs) {
+    if (*o.runs < 1) bad_flag("--runs", ">= 1", std::to_string(*o.runs));
+    if (s.kind == ScenarioKind::kHoverMonteCarlo) s.monte_carlo.runs = *o.runs;
+    if (s.governor_comparison) s.governor_comparison->runs = *o.runs;
+  }
+  if (o.seed) s.monte_carlo.seed = *o.seed;
+  if (o.grid_step_deg) {
+    if (!(std::isfinite(*o.grid_step_deg) && *o.grid_step_deg > 0))
+      bad_flag("--grid-step", "> 0 (deg)", format_number(*o.grid_step_deg));
+    s.grid.step = *o.grid_step_deg * kDeg;
+  }
+  if (o.grid_range_deg) {
+    if (!(std::isfinite(*o.grid_range_deg) && *o.grid_range_deg >= 0 && *o.grid_range_deg < 90))
+      bad_flag("--grid-range", "0 <= range < 90 (deg)", format_number(*o.grid_range_deg));
+    s.grid.lo = -*o.grid_range_deg * kDeg;
+    s.grid.hi = *o.grid_range_deg * kDeg;
+  }
+  if (o.upstream) s.grid.upstream_grid = *o.upstream;
+  if (o.replan) s.attitude_replanning = true;
+  if (o.dt) {
+    if (!(std::isfinite(*o.dt) && *o.dt > 0)) bad_flag("--dt", "> 0 s (omit it for the scenario's step)", format_number(*o.dt));
+    s.loop.dt = *o.dt;
+  }
+  if (o.duration) {
+    if (!(std::isfinite(*o.duration) && *o.duration > 0))
+      bad_flag("--duration", "> 0 s (omit it for the scenario's duration)", format_number(*o.duration));
+    s.loop.duration = *o.duration;
+  }
+  if (o.window_end && s.kind == ScenarioKind::kHoverMonteCarlo) {
+    if (!(*o.window_end > s.loop.metrics_start))
+      bad_flag("--window-end", "> the window start " + format_number(s.loop.metrics_start) + " s",
+               format_number(*o.window_end));
+    s.loop.metrics_end = *o.window_end;
+  }
+  if (o.excess_threshold) {
+    if (!(std::isfinite(*o.excess_threshold) && *o.excess_threshold >= 0))
+      bad_flag("--excess-threshold", ">= 0 N", format_number(*o.excess_threshold));
+    s.loop.excess_threshold = *o.excess_threshold;
+  }
+  if (o.inflation && wp) {
+    if (!(std::isfinite(*o.inflation) && *o.inflation >= 0)) bad_flag("--inflation", ">= 0 (m)", format_number(*o.inflation));
+    s.waypoint.field.inflation = *o.inflation;
+  }
+  if (o.phi_pe_deg) {
+    if (!(std::isfinite(*o.phi_pe_deg) && std::abs(*o.phi_pe_deg) < 90))
+      bad_flag("--phi-pe", "a finite |phi_PE| < 90 deg", format_number(*o.phi_pe_deg));
+    s.planner.phi_pe = *o.phi_pe_deg * kDeg;
+  }
+  if (o.asmp_horizon) {
+    const std::string& h = *o.asmp_horizon;
+    if (h == "certified" || h == "minimal_certified") {
+      s.planner.asmp_horizon = std::nullopt;
+    } else {
+      double v = 0;
+      size_t used = 0;
+      try {
+        v = std::stod(h, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != h.size() || !std::isfinite(v) || v < 0)
+        bad_flag("--asmp-horizon", "a horizon > 0 s, or 0 / certified for the minimal certified horizon of eq. (29)",
+                 "'" + h + "'");
+      if (v == 0) s.planner.asmp_horizon = std::nullopt;
+      else s.planner.asmp_horizon = v;
+    }
+  }
+  if (o.heading_tol_deg && wp) {
+    if (!(std::isfinite(*o.heading_tol_deg) && *o.heading_tol_deg >= 0 && *o.heading_tol_deg < 180))
+      bad_flag("--heading-tol", "0 <= tolerance < 180 (deg)", format_number(*o.heading_tol_deg));
+    s.planner.heading_tolerance = *o.heading_tol_deg * kDeg;
+  }
+  if (o.waypoints) {
+    const std::string& w = *o.waypoints;
+    if (w != "file" && w != "authors" && w != "rrtstar")
+      bad_flag("--waypoints", "file (or authors), or rrtstar", "'" + w + "'");
+    if (!wp) bad_flag("--waypoints", "a waypoint scenario (II, III)", "scenario " + s.name);
+    if (w == "rrtstar" && !s.waypoint.rrt_star)
+      bad_flag("--waypoints", "file for scenario " + s.name + " (rrtstar needs an [rrt_star] table, as in III)",
+               "rrtstar");
+    s.waypoint.plan_route = w == "rrtstar";
+  }
+  if (s.waypoint.rrt_star) {
+    RrtStarOptions& r = *s.waypoint.rrt_star;
+    if (o.rrt_seed) {
+      if (*o.rrt_seed < 1) bad_flag("--rrt-seed", ">= 1", "0");
+      r.seed = *o.rrt_seed;
+    }
+    if (o.rrt_inflation) {
+      if (!(std::isfinite(*o.rrt_inflation) && *o.rrt_inflation >= 0))
+        bad_flag("--rrt-inflation", "finite and >= 0 (m)", format_number(*o.rrt_inflation));
+      r.inflation = *o.rrt_inflation;
+    }
+    if (o.rrt_iterations) {
+      if (*o.rrt_iterations < 1) bad_flag("--rrt-iterations", ">= 1", std::to_string(*o.rrt_iterations));
+      r.max_iterations = *o.rrt_iterations;
+    }
+  }
+  if (o.compare_governor) {
+    if (!s.governor_comparison)
+      bad_flag("--compare-governor", "a scenario with a [governor_comparison] table (--scenario III)",
+               "scenario " + s.name);
+    s.compare_governor = true;
+  }
+  if (o.governor_set) {
+    GovernorInputSet set = GovernorInputSet::kExactRotorLimits;
+    if (*o.governor_set == "exact") set = GovernorInputSet::kExactRotorLimits;
+    else if (*o.governor_set == "code") set = GovernorInputSet::kCodeBox;
+    else bad_flag("--governor-set", "exact or code", "'" + *o.governor_set + "'");
+    if (s.governor_comparison) s.governor_comparison->governor.options.input_set = set;
+  }
+  if (s.governor_comparison) {
+    if (o.noise_seed) s.governor_comparison->noise.seed = *o.noise_seed;
+    if (o.noise_sd) {
+      if (!(std::isfinite(*o.noise_sd) && *o.noise_sd >= 0)) bad_flag("--noise-sd", ">= 0 (m)", format_number(*o.noise_sd));
+      s.governor_comparison->noise.sd = *o.noise_sd;
+    }
+  }
+}
+
+std::string scenario_json(const ScenarioReport& r) { return render(r).first.dump(1) + "\n"; }
+
+std::string scenario_text(const ScenarioReport& r) { return render(r).second; }
+
+ScenarioRecorders::ScenarioRecorders(const ScenarioSpec& spec, std::string command_unit)
+    : capacity_(static_cast<size_t>(spec.loop.duration / spec.loop.dt) + 2), unit_(std::move(command_unit)) {}
+
+Recorder* ScenarioRecorders::operator()(VirtualControl law, bool with_planner) {
+  const std::string key = std::string(to_string(law)) + (with_planner ? "_planner" : "_standalone");
+  auto rec = std::make_unique<Recorder>(4, capacity_, unit_);
+  Recorder* p = rec.get();
+  recs_[key] = std::move(rec);
+  return p;
+}
+
+std::string thinned_time_series_csv(const Recorder& rec, int every) {
+  if (every < 1) throw BadInput("--record-every: expected >= 1, got " + std::to_string(every));
+  std::ostringstream out;
+  out.precision(17);
+  out << Recorder::csv_header(rec.num_rotors(), rec.command_unit()) << '\n';
+  const std::vector<Sample>& s = rec.samples();
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (!(i % static_cast<size_t>(every) == 0 || i + 1 == s.size())) continue;
+    out << s[i].t;
+    for (int k = 0; k < s[i].x.size(); ++k) out << ',' << s[i].x(k);
+    for (int k = 0; k < rec.num_rotors(); ++k) out << ',' << s[i].commanded(k);
+    for (int k = 0; k < rec.num_rotors(); ++k) out << ',' << s[i].applied(k);
+    out << ',' << s[i].excess << '\n';
+  }
+  return out.str();
+}
+
+std::vector<fs::path> write_scenario_files(const fs::path& dir, const ScenarioReport& r,
+                                           const ScenarioRecorders* recorders, int record_every) {
+  std::vector<fs::path> written;
+  auto put = [&](const std::string& name, const std::string& text) {
+    const fs::path p = dir / name;
+    write_file_atomic(p, text);
+    written.push_back(p);
+  };
+  const std::string base = "scenario_" + r.spec.name;
+  if (r.monte_carlo) put(base + "_runs.csv", monte_carlo_csv(*r.monte_carlo));
+  if (r.grid)
+    for (const GridController& g : r.grid->controllers) put(base + "_" + to_string(g.law) + ".csv", grid_csv(*r.grid, g));
+  if (r.waypoint && recorders)
+    for (const auto& kv : recorders->recorders())
+      put(base + "_" + kv.first + ".csv", thinned_time_series_csv(*kv.second, record_every));
+  put(base + (r.governor_comparison ? "_governor_comparison.json" : "_summary.json"), scenario_json(r));
+  return written;
+}
+
+}  // namespace ftmr::io

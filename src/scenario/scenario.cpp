@@ -1,0 +1,77 @@
+#include "ftmr/scenario/scenario.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "ftmr/core/format.hpp"
+
+namespace ftmr {
+
+namespace {
+
+/// Plans the route of `spec` with RRT* into spec.planner.waypoints when asked, and measures it.
+RoutePlan plan_route(ScenarioSpec& spec, const ScenarioHooks& hooks) {
+  RoutePlan r;
+  r.start = {spec.x0(kX), spec.x0(kY)};
+  if (spec.waypoint.plan_route) {
+    r.planned = true;
+    r.rrt_problem = rrt_star_problem(spec);
+    if (hooks.progress)
+      hooks.progress("scenario " + spec.name + ": RRT* (seed " + std::to_string(r.rrt_problem.seed) + ", inflation " +
+                     format_number(r.rrt_problem.inflation) + " m, " + std::to_string(r.rrt_problem.max_iterations) +
+                     " iterations) ...");
+    r.rrt = plan_rrt_star(r.rrt_problem);
+    if (r.rrt->status != PathStatus::kSolved)
+      throw std::invalid_argument("ScenarioSpec.waypoint.rrt_star: RRT* did not solve the route of scenario " +
+                                  spec.name + ": " + r.rrt->message);
+    const std::vector<Waypoint> w = waypoints_from_path(*r.rrt);
+    if (w.size() > static_cast<size_t>(kMaxWaypoints))
+      throw std::invalid_argument("ScenarioSpec.waypoint.rrt_star: the RRT* route has " + std::to_string(w.size()) +
+                                  " waypoints, expected <= " + std::to_string(kMaxWaypoints));
+    spec.planner.num_waypoints = static_cast<int>(w.size());
+    for (size_t i = 0; i < w.size(); ++i) spec.planner.waypoints[i] = w[i];
+  }
+  const std::vector<Waypoint> w(spec.planner.waypoints.begin(),
+                                spec.planner.waypoints.begin() + spec.planner.num_waypoints);
+  r.length_m = route_length(r.start, w);
+  if (!spec.waypoint.field.obstacles.empty())
+    r.min_clearance_m = route_min_clearance(r.start, w, spec.waypoint.field.obstacles);
+  return r;
+}
+
+}  // namespace
+
+ScenarioReport run_scenario(const ScenarioSpec& spec, const Airframe& airframe, const ScenarioHooks& hooks) {
+  spec.validate();
+  ScenarioReport rep;
+  rep.spec = spec;
+  auto take = [&rep](ScenarioStatus status, const std::string& message) {
+    rep.status = status;
+    rep.message = message;
+  };
+  switch (spec.kind) {
+    case ScenarioKind::kHoverMonteCarlo:
+      rep.monte_carlo = run_hover_monte_carlo(airframe, spec, hooks);
+      take(rep.monte_carlo->status, rep.monte_carlo->message);
+      break;
+    case ScenarioKind::kGrid:
+      rep.grid = run_grid(airframe, spec, hooks);
+      take(rep.grid->status, rep.grid->message);
+      if (!spec.grid.upstream_grid.empty())
+        rep.upstream = compare_with_upstream(*rep.grid, spec.loop.duration, spec.grid.upstream_grid);
+      break;
+    case ScenarioKind::kWaypoint:
+      rep.route = plan_route(rep.spec, hooks);
+      if (spec.compare_governor) {
+        rep.governor_comparison = run_governor_comparison(airframe, rep.spec, hooks);
+        take(rep.governor_comparison->status, rep.governor_comparison->message);
+      } else {
+        rep.waypoint = run_waypoint_scenario(airframe, rep.spec, hooks);
+        take(rep.waypoint->status, rep.waypoint->message);
+      }
+      break;
+  }
+  return rep;
+}
+
+}  // namespace ftmr
