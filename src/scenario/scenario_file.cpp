@@ -22,6 +22,13 @@ namespace ftmr {
 namespace {
 
 std::string fmt(double v) { return format_number(v); }
+/// A value read from the file, as typed (shortest form up to 10 digits).
+std::string short_num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
@@ -181,7 +188,7 @@ void read_simulation(const Reader& r, const toml::table& t, ScenarioSpec& s) {
   const toml::node* dn = r.require(t, p, "duration_s");
   s.loop.duration = r.number(*dn, p + "duration_s", positive, "> 0 s");
   if (!(s.loop.duration >= s.loop.dt))
-    r.fail(dn, p + "duration_s", "must be >= step_s (" + fmt(s.loop.dt) + " s), got " + fmt(s.loop.duration));
+    r.fail(dn, p + "duration_s", "must be >= step_s (" + short_num(s.loop.dt) + " s), got " + fmt(s.loop.duration));
   if (const toml::node* n = t.get("excess_threshold_N"))
     s.loop.excess_threshold = r.number(*n, p + "excess_threshold_N", non_negative, ">= 0 N");
   if (const toml::node* n = t.get("metrics_window_s")) {

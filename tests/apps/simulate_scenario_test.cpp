@@ -1,0 +1,223 @@
+// End-to-end tests of the simulate-scenario CLI (apps/simulate-scenario.cpp): runs the built
+// executable on the shipped scenario files (data/scenarios/*.toml) and on a user's file
+// (tests/scenario/data/single_obstacle.toml), parses its JSON (nlohmann) and checks the figures
+// against the paper's claims (Nam et al. Section 5); bad input (flags, scenario files) must exit
+// with 2, name the flag / file:line: key, and leave no output file.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ftmr_sim_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Runs the CLI with `args` (already shell-quoted where needed).
+Run run(const std::string& args) {
+  static int counter = 0;
+  const fs::path d = scratch("run" + std::to_string(counter++));
+  const std::string cmd = std::string("'") + FTMR_SIMULATE_SCENARIO_EXE + "' " + args + " > '" + (d / "out").string() +
+                          "' 2> '" + (d / "err").string() + "'";
+  const int rc = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = slurp(d / "out");
+  r.err = slurp(d / "err");
+  return r;
+}
+
+/// Runs and parses stdout as one JSON object (exit 0 required).
+json run_json(const std::string& args) {
+  const Run r = run(args + " --json");
+  INFO(args << "\n" << r.err);
+  REQUIRE(r.code == 0);
+  const json j = json::parse(r.out);
+  REQUIRE(j.is_object());
+  return j;
+}
+
+std::string user_field() { return std::string("'") + FTMR_TEST_DIR + "/../scenario/data/single_obstacle.toml'"; }
+
+bool empty_dir(const fs::path& dir) { return !fs::exists(dir) || fs::directory_iterator(dir) == fs::directory_iterator(); }
+
+/// No null anywhere in `j` (every figure finite).
+bool has_null(const json& j) {
+  if (j.is_null()) return true;
+  if (j.is_structured())
+    for (const auto& v : j)
+      if (has_null(v)) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("simulate-scenario II: the planner reaches the safe zone (PD), stand-alone does not", "[apps][simulate-scenario]") {
+  const fs::path out = scratch("ii");
+  const json j = run_json("--scenario II --controller PD --duration 45 --out '" + out.string() + "'");
+  CHECK(j.at("scenario") == "II");
+  CHECK(j.at("settings").at("duration_s") == 45.0);             // flag overrides the file's 120 s
+  CHECK(j.at("settings").at("safe_zone_radius_m") == 2.0);      // the file's value
+  CHECK(j.at("settings").at("asmp_horizon") == "minimal_certified");
+  CHECK(j.at("settings").at("asmp_horizon_s").is_null());
+  const json& pd = j.at("controllers").at("PD");
+  CHECK(pd.at("planner").at("inside_at_end") == true);
+  CHECK(pd.at("planner").at("arrival_time_s").get<double>() < 45.0);
+  CHECK(pd.at("planner").at("paper_table3_rmse_deg") == 0.8243);  // Table 3, scenario II
+  CHECK(pd.at("standalone").at("inside_at_end") == false);
+  CHECK(pd.at("standalone").at("null_reasons").at("arrival_time_s") == "never within the safe zone");
+  CHECK_FALSE(j.at("controllers").contains("SMC"));
+  for (const char* f : {"scenario_II_summary.json", "scenario_II_PD_planner.csv", "scenario_II_PD_standalone.csv"})
+    CHECK(fs::exists(out / f));
+  CHECK(json::parse(slurp(out / "scenario_II_summary.json")) == j);
+}
+
+TEST_CASE("simulate-scenario III: authors' waypoints and an RRT* route, PD, no collision", "[apps][simulate-scenario]") {
+  // Table 4: 0 % collisions with the proposed planner.
+  const json a = run_json("--scenario III --controller PD --duration 110");
+  CHECK(a.at("route").at("source") == "file");
+  CHECK(a.at("settings").at("obstacles") == 10);
+  const json& pa = a.at("controllers").at("PD").at("planner");
+  CHECK(pa.at("collided") == false);
+  CHECK(pa.at("inside_at_end") == true);
+  CHECK(pa.at("min_clearance_m").get<double>() > 0.2);
+
+  const json b = run_json("--scenario III --controller PD --waypoints rrtstar --rrt-seed 1 --duration 130");
+  CHECK(b.at("route").at("source") == "rrtstar");
+  CHECK(b.at("route").at("rrt_status") == "solved");
+  CHECK(b.at("route").at("rrt_seed") == 1);
+  CHECK(b.at("route").at("min_clearance_m").get<double>() >= 2.0 - 1e-9);  // planning inflation
+  const json& pb = b.at("controllers").at("PD").at("planner");
+  CHECK(pb.at("collided") == false);
+  CHECK(pb.at("inside_at_end") == true);
+}
+
+TEST_CASE("simulate-scenario III --compare-governor: Table 4 as JSON with finite figures", "[apps][simulate-scenario]") {
+  const json j = run_json("--scenario III --compare-governor --runs 2 --noise-seed 3 --duration 20");
+  CHECK_FALSE(has_null(j.at("comparison")));
+  CHECK(j.at("settings").at("runs") == 2);
+  CHECK(j.at("settings").at("noise_seed") == 3);
+  CHECK(j.at("settings").at("controller") == "PD");
+  // 20 s at 5 ms: the governor solves every 10 ms: 2001 calls per run.
+  CHECK(j.at("comparison").at("governor").at("compute_calls") == 4002);
+  CHECK(j.at("comparison").at("planner").at("runs") == 2);
+  CHECK(j.at("comparison").at("governor").at("paper_table4").at("collision_rate_percent") == 75.0);
+  CHECK(j.at("comparison").at("planner").at("paper_table4").at("mean_s") == 2.6141e-6);
+}
+
+TEST_CASE("simulate-scenario I and I-2: short runs pair the published figures", "[apps][simulate-scenario]") {
+  const json i = run_json("--scenario I --runs 3 --seed 1 --controller BSC --duration 2 --window-end 2");
+  CHECK(i.at("settings").at("runs") == 3);
+  CHECK(i.at("settings").at("rmse_window_s") == json::array({0.0, 2.0}));
+  const json& bsc = i.at("controllers").at("BSC");
+  CHECK(bsc.at("standalone").at("rmse_deg").at("n") == 3);
+  CHECK(bsc.at("standalone").at("paper_table3_rmse_deg") == 6.3579);
+  CHECK(bsc.at("planner").at("paper_table3_rmse_deg") == 5.7648);
+  const json g = run_json("--scenario I-2 --grid-step 40 --controller PD --duration 2 --upstream /nonexistent.json");
+  CHECK(g.at("settings").at("cells_per_axis") == 3);
+  CHECK(g.at("controllers").at("PD").at("authors_81x81").at("planner_att_err_deg") == 20.8);
+  CHECK(g.at("upstream").at("status") == "file_missing");
+}
+
+TEST_CASE("simulate-scenario --scenario-file: a user's obstacle field", "[apps][simulate-scenario]") {
+  // One block on the straight line start -> goal: the report states the collision honestly ...
+  const json s = run_json("--scenario-file " + user_field());
+  CHECK(s.at("scenario") == "single_obstacle");
+  CHECK(s.at("status") == "partial");
+  const json& ps = s.at("controllers").at("PD").at("planner");
+  CHECK(ps.at("collided") == true);
+  CHECK(ps.at("collision_obstacle") == 0);
+  CHECK(ps.at("collision_time_s").is_number());
+  CHECK_FALSE(ps.contains("paper_table3_rmse_deg"));  // published = "none"
+  // ... and RRT* (the file's [rrt_star] table) flies around it.
+  const json r = run_json("--scenario-file " + user_field() + " --waypoints rrtstar");
+  CHECK(r.at("status") == "ok");
+  const json& pr = r.at("controllers").at("PD").at("planner");
+  CHECK(pr.at("collided") == false);
+  CHECK(pr.at("inside_at_end") == true);
+  // Flags override the file's values.
+  const json d = run_json("--scenario-file " + user_field() + " --duration 5 --inflation 0.5");
+  CHECK(d.at("settings").at("duration_s") == 5.0);
+  CHECK(d.at("settings").at("obstacle_inflation_m") == 0.5);
+}
+
+TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output", "[apps][simulate-scenario]") {
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"--scenario IV", "error: --scenario: expected I, I-2, II or III"},
+      {"--controller XYZ", "error: --controller: expected PD, SMC, BSC or all, got 'XYZ'"},
+      {"--runs 0", "error: --runs: expected >= 1, got 0"},
+      {"--scenario I-2 --grid-step 0", "error: --grid-step: expected > 0 (deg)"},
+      {"--airframe /nonexistent/airframe.toml", "error: --airframe: /nonexistent/airframe.toml"},
+      {"--scenario III --waypoints foo", "error: --waypoints: expected file (or authors), or rrtstar, got 'foo'"},
+      {"--scenario II --waypoints rrtstar", "error: --waypoints: expected file for scenario II"},
+      {"--scenario III --compare-governor --governor-set foo", "error: --governor-set: expected exact or code"},
+      {"--scenario II --compare-governor", "error: --compare-governor: expected a scenario with a [governor_comparison]"},
+      {"--scenario II --dt 0", "error: --dt: expected > 0 s"},
+      {"--scenario II --asmp-horizon -1", "error: --asmp-horizon: expected a horizon > 0 s"},
+      {"--scenario II --heading-tol -1", "error: --heading-tol: expected 0 <= tolerance < 180"},
+      {"--scenario II --threads 0", "error: --threads: expected >= 1"},
+      {"--scenario II --scenario-file x.toml", "error: --scenario-file: expected either --scenario or --scenario-file"},
+      {"--scenario-file /nonexistent/field.toml", "error: --scenario-file: /nonexistent/field.toml: cannot open"},
+      {"--no-such-flag", "simulate-scenario: The following argument was not expected: --no-such-flag"},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = scratch("bad");
+    const Run r = run(std::string(c.args) + " --json --out '" + (out / "o").string() + "'");
+    INFO(c.args << ": " << r.err);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains(c.message));
+    CHECK(r.out.empty());
+    CHECK(empty_dir(out / "o"));
+  }
+}
+
+TEST_CASE("simulate-scenario: a bad scenario file exits 2 naming file, line and key", "[apps][simulate-scenario]") {
+  const std::string dir = std::string(FTMR_TEST_DIR) + "/../scenario/bad_scenarios/";
+  struct Case {
+    const char* file;
+    const char* message;  ///< after "<dir><file>.toml:"
+  };
+  const Case cases[] = {
+      {"zero_width_obstacle", "22: field.obstacles_m[0]: width and height"},
+      {"empty_waypoints", "17: route.waypoints_m: must list at least one waypoint"},
+      {"unknown_key_top", "8: colour: unknown key"},
+      {"nan_step", "10: simulation.step_s: expected a finite number, got nan"},
+  };
+  for (const Case& c : cases) {
+    const fs::path out = scratch("badfile");
+    const std::string path = dir + c.file + ".toml";
+    const Run r = run("--scenario-file '" + path + "' --json --out '" + (out / "o").string() + "'");
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("error: --scenario-file: " + path + ":" + c.message));
+    CHECK(r.out.empty());
+    CHECK(empty_dir(out / "o"));
+  }
+}

@@ -1,0 +1,218 @@
+// Tests of the scenario-file loader (scenario/scenario_file.hpp): the shipped set-ups
+// (data/scenarios/*.toml) against the paper / the authors' code, the bad-file corpus
+// (tests/scenario/bad_scenarios/: every message names file, line, key and condition), and a
+// user's own obstacle field (tests/scenario/data/single_obstacle.toml) flown by run_scenario.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "ftmr/core/airframe_io.hpp"
+#include "ftmr/scenario/scenario.hpp"
+#include "ftmr/scenario/scenario_file.hpp"
+
+using namespace ftmr;
+
+namespace {
+
+constexpr double kDeg = kScenarioDeg;
+
+std::string data(const std::string& rel) { return std::string(FTMR_DATA_DIR) + "/" + rel; }
+std::string test_file(const std::string& rel) { return std::string(FTMR_TEST_DIR) + "/" + rel; }
+
+/// The message of the ScenarioFileError thrown by loading `path` ("" if none was thrown).
+std::string load_error(const std::string& path) {
+  try {
+    (void)load_scenario_file(path);
+  } catch (const ScenarioFileError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("Shipped scenario files hold the set-ups of the paper and the authors' code", "[scenario][file]") {
+  // Values: reference-implementation.md "Scenario set-ups as coded" and Nam et al. Section 5.
+  const ScenarioSpec one = load_scenario_file(data("scenarios/I.toml"));
+  CHECK(one.name == "I");
+  CHECK(one.kind == ScenarioKind::kHoverMonteCarlo);
+  CHECK(one.paper == PaperFigures::kTable3ScenarioI);
+  CHECK(one.airframe == data("airframes/quadrotor_paper.toml"));  // relative path resolved
+  CHECK(one.loop.failed_rotor == 3);                               // R4, 0-based
+  CHECK(one.loop.dt == 1e-3);
+  CHECK(one.loop.duration == 10.0);
+  CHECK(one.loop.metrics_start == 0.0);
+  CHECK(one.loop.metrics_end == 6.0);
+  CHECK(one.monte_carlo.runs == 100);
+  CHECK(one.monte_carlo.phi0_mean == 20 * kDeg);
+  CHECK(one.monte_carlo.phi0_sd == 10 * kDeg);
+  CHECK(one.x0(kZ) == 3.0);
+  CHECK(one.planner.phi_pe == 40 * kDeg);
+  CHECK(one.planner.asmp_horizon == std::optional<double>(1.0));
+  CHECK_FALSE(one.attitude_replanning);
+  CHECK(one.controllers.size() == 3);
+
+  const ScenarioSpec grid = load_scenario_file(data("scenarios/I-2.toml"));
+  CHECK(grid.kind == ScenarioKind::kGrid);
+  CHECK(grid.grid.lo == -40 * kDeg);
+  CHECK(grid.grid.hi == 40 * kDeg);
+  CHECK(grid.grid.step == 1 * kDeg);
+  CHECK(grid_count(grid.grid) == 81);
+  CHECK(grid.grid.phi_pe == std::vector<double>{0.0, 20 * kDeg, 40 * kDeg, 60 * kDeg});
+  CHECK(grid.loop.dt == 1e-2);
+  CHECK(grid.loop.duration == 15.0);
+  CHECK(std::isinf(grid.loop.metrics_end));  // the whole run
+
+  const ScenarioSpec two = load_scenario_file(data("scenarios/II.toml"));
+  CHECK(two.kind == ScenarioKind::kWaypoint);
+  REQUIRE(two.planner.num_waypoints == 1);
+  CHECK(two.planner.waypoints[0].x == 25.0);
+  CHECK(two.planner.waypoints[0].y == -10.0);
+  CHECK(two.planner.safe_zone_radius == 2.0);
+  CHECK(two.planner.switching_radius == 1.5);
+  CHECK_FALSE(two.planner.asmp_horizon);  // minimal certified
+  CHECK(two.waypoint.field.obstacles.empty());
+  CHECK(two.waypoint.position_gain == 0.1);
+  CHECK_FALSE(two.governor_comparison);
+
+  const ScenarioSpec three = load_scenario_file(data("scenarios/III.toml"));
+  CHECK(three.planner.num_waypoints == 6);
+  CHECK(three.planner.waypoints[5].x == 40.0);
+  CHECK(three.planner.waypoints[5].y == 44.0);
+  REQUIRE(three.waypoint.field.obstacles.size() == 10);
+  CHECK(three.waypoint.field.obstacles[2].x_min == 10.0);  // [10, 0, 4, 8]
+  CHECK(three.waypoint.field.obstacles[2].height == 8.0);
+  CHECK(three.waypoint.field.inflation == 0.2);
+  CHECK(three.loop.dt == 5e-3);
+  CHECK(three.loop.duration == 200.0);
+  CHECK(three.planner.lookahead_distance == 2.5);
+  CHECK(three.planner.switch_on_closest_approach);
+  REQUIRE(three.waypoint.rrt_star);
+  CHECK(three.waypoint.rrt_star->inflation == 2.0);
+  CHECK(three.waypoint.rrt_star->max_iterations == 3000);
+  REQUIRE(three.governor_comparison);
+  CHECK(three.governor_comparison->runs == 25);
+  CHECK(three.governor_comparison->noise.sd == 0.01);
+  CHECK(three.governor_comparison->governor.options.roll_max == ReferenceGovernorOptions{}.roll_max);
+  CHECK(three.governor_comparison->stop.after_arrival == 5.0);
+  // The RRT* problem takes start, goal and obstacles from the scenario.
+  const RrtStarOptions rp = rrt_star_problem(three);
+  CHECK(rp.obstacles.size() == 10);
+  CHECK(rp.goal.x == 40.0);
+  CHECK(rp.goal.y == 44.0);
+  CHECK(rp.start.x == 0.0);
+}
+
+TEST_CASE("Bad scenario files: every message names file, line, key and condition", "[scenario][file]") {
+  struct Case {
+    const char* file;
+    int line;         ///< 0: no line check
+    const char* what;  ///< "<key>: <condition>" part of the message
+  };
+  // Line numbers of the offending value in tests/scenario/bad_scenarios/<file>.toml.
+  const Case cases[] = {
+      {"syntax_error", 11, ":14: TOML syntax error"},
+      {"unknown_key_top", 8, "colour: unknown key (allowed: name, source"},
+      {"unknown_key_route", 20, "route.radius_m: unknown key (allowed: waypoints_m"},
+      {"table_of_other_kind", 16, "grid: table not allowed for kind \"waypoint\""},
+      {"wrong_type_duration", 11, "simulation.duration_s: expected a number, got string"},
+      {"nan_step", 10, "simulation.step_s: expected a finite number, got nan"},
+      {"inf_inflation", 22, "field.inflation_m: expected a finite number, got inf"},
+      {"negative_duration", 11, "simulation.duration_s: must be > 0 s, got -5"},
+      {"duration_below_step", 11, "simulation.duration_s: must be >= step_s (0.005 s), got 0.001"},
+      {"empty_waypoints", 17, "route.waypoints_m: must list at least one waypoint"},
+      {"waypoint_three_coordinates", 17, "route.waypoints_m[0]: expected an array of 2 numbers, got 3 elements"},
+      {"zero_width_obstacle", 22, "field.obstacles_m[0]: width and height (3rd and 4th of [x_min, y_min, width, "
+                                  "height]) must be > 0 m, got 0 x 2"},
+      {"negative_height_obstacle", 24, "field.obstacles_m[1]: width and height"},
+      {"negative_safe_zone", 18, "route.safe_zone_radius_m: must be > 0 m, got -2"},
+      {"missing_source", 0, "source: required key is missing"},
+      {"missing_route", 0, "route: required key is missing"},
+      {"unknown_controller", 7, "controllers[0]: expected one of \"PD\", \"SMC\", \"BSC\", got \"PID\""},
+      {"duplicate_controller", 7, "controllers[1]: listed twice"},
+      {"bad_kind", 4, "kind: expected one of \"hover_monte_carlo\", \"initial_condition_grid\", \"waypoint\", got \"orbit\""},
+      {"failed_rotor_zero", 6, "failed_rotor: must be in [1, 12], got 0"},
+      {"bad_name", 2, "name: must be non-empty letters, digits, '_', '-' or '.', got \"my field/1\""},
+      {"zero_asmp_horizon", 17, "planner.asmp_horizon_s: must be > 0 s (or \"minimal_certified\"), got 0"},
+      {"rrt_star_without_table", 16, "route.plan_with_rrt_star: needs an [rrt_star] table"},
+      {"start_below_ground", 14, "start.position_m[2]: must be > 0 m (altitude, z up), got -1"},
+      {"metrics_window_reversed", 12, "simulation.metrics_window_s: must be [start, end] with 0 <= start < end s"},
+  };
+  REQUIRE(std::size(cases) >= 12);
+  for (const Case& c : cases) {
+    const std::string path = test_file(std::string("bad_scenarios/") + c.file + ".toml");
+    const std::string msg = load_error(path);
+    INFO(c.file << ": " << msg);
+    REQUIRE_FALSE(msg.empty());
+    if (c.line > 0) {
+      CHECK(msg.rfind(path + ":" + std::to_string(c.line) + ":", 0) == 0);  // starts with file:line:
+    } else {
+      CHECK(msg.rfind(path + ":", 0) == 0);
+    }
+    CHECK_THAT(msg, Catch::Contains(c.what));
+  }
+}
+
+TEST_CASE("Scenario files: unreadable file, absolute airframe path, parse from text", "[scenario][file]") {
+  CHECK_THAT(load_error("/nonexistent/field.toml"), Catch::Contains("/nonexistent/field.toml: cannot open"));
+  const std::string text = R"(
+name = "inline"
+source = "test"
+kind = "waypoint"
+airframe = "/abs/quad.toml"
+failed_rotor = 1
+controllers = ["BSC"]
+[simulation]
+step_s = 0.01
+duration_s = 1
+[start]
+position_m = [1, 2, 5]
+attitude_deg = [10, 0, 90]
+[route]
+waypoints_m = [[3, 4]]
+safe_zone_radius_m = 1
+switching_radius_m = 1
+)";
+  const ScenarioSpec s = parse_scenario(text, "/some/dir/inline.toml");
+  CHECK(s.airframe == "/abs/quad.toml");
+  CHECK(s.loop.failed_rotor == 0);
+  CHECK(s.controllers == std::vector<VirtualControl>{VirtualControl::kBSC});
+  CHECK(s.x0(kX) == 1.0);
+  CHECK(s.x0(kZ) == 5.0);
+  CHECK(s.x0(kPhi) == 10 * kDeg);
+  CHECK(s.x0(kPsi) == 90 * kDeg);
+  CHECK(s.paper == PaperFigures::kNone);
+  CHECK(s.loop.duration == 1.0);  // integers are numbers
+  CHECK_THROWS_AS(parse_scenario(text + "extra = 1\n", "x.toml"), ScenarioFileError);
+}
+
+TEST_CASE("A user's obstacle field: straight through is reported as a collision, RRT* flies around",
+          "[scenario][file][III]") {
+  // tests/scenario/data/single_obstacle.toml: one 4 m x 4 m block [8, 12] x [-2, 2] on the
+  // straight line from (0, 0) to the goal (20, 0).
+  ScenarioSpec spec = load_scenario_file(test_file("data/single_obstacle.toml"));
+  const Airframe airframe = load_airframe(spec.airframe);
+  const ScenarioReport straight = run_scenario(spec, airframe);
+  REQUIRE(straight.route);
+  CHECK(straight.route->min_clearance_m == std::optional<double>(0.0));  // the route crosses it
+  REQUIRE(straight.waypoint);
+  const WaypointSide& s = straight.waypoint->controllers.at(0).planner;
+  CHECK(s.collided);
+  CHECK(s.collision_obstacle == 0);
+  REQUIRE(s.collision_time_s);
+  CHECK(straight.status == ScenarioStatus::kPartial);  // the report says so
+  CHECK_THAT(straight.message, Catch::Contains("collided"));
+
+  spec.waypoint.plan_route = true;
+  const ScenarioReport around = run_scenario(spec, airframe);
+  REQUIRE(around.route->rrt);
+  CHECK(around.route->rrt->status == PathStatus::kSolved);
+  CHECK(*around.route->min_clearance_m >= spec.waypoint.rrt_star->inflation - 1e-9);
+  const WaypointSide& a = around.waypoint->controllers.at(0).planner;
+  INFO("min clearance " << a.min_clearance_m);
+  CHECK_FALSE(a.collided);
+  CHECK(a.min_clearance_m > spec.waypoint.field.inflation);
+  REQUIRE(a.arrival_time_s);
+  CHECK(a.inside_at_end);
+  CHECK(around.status == ScenarioStatus::kOk);
+}
