@@ -4,4 +4,5 @@ ftmr_add_test(NAME test_io
     escape_test.cpp
     gnuplot_test.cpp
     cli_test.cpp
+    scenario_io_test.cpp
   LIBS ftmr::io tinyxml2::tinyxml2)
