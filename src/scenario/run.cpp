@@ -62,7 +62,7 @@ void ScenarioRunOptions::validate() const {
   if (!(std::isfinite(noise.period) && noise.period > 0)) bad("noise.period", "finite and > 0 (s)", noise.period);
   if (!(std::isfinite(position_gain) && position_gain > 0))
     bad("position_gain", "finite and > 0 (rad/m)", position_gain);
-  if (std::isinf(z_ref)) bad("z_ref", "finite or NaN (= z(0)) (m)", z_ref);
+  if (z_ref && !std::isfinite(*z_ref)) bad("z_ref", "finite (m; unset = z(0))", *z_ref);
   if (!(std::isfinite(field.inflation) && field.inflation >= 0))
     bad("field.inflation", "finite and >= 0 (m)", field.inflation);
   if (!(stop.after_arrival >= 0)) bad("stop.after_arrival", ">= 0 (s; +inf = never)", stop.after_arrival);
@@ -311,7 +311,7 @@ ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const 
 
   ScenarioRunReport rep;
   rep.reference = options.reference;
-  const double z_ref = std::isnan(options.z_ref) ? x0(kZ) : options.z_ref;
+  const double z_ref = options.z_ref.value_or(x0(kZ));
   ReferenceSourceRun source(model, options, x0, z_ref, rep);
   RunBookkeeping book(options, rep);
   // Both see every sample t_k (the closed loop calls the reference once per sample).

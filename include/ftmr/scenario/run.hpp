@@ -12,7 +12,7 @@
 //  * the reference-governor baseline (optim/reference_governor.hpp, paper ref. [26]) on the
 //    same route (planner.waypoints, planner.switching_radius): every governor period it returns a roll command phi_c;
 //    phi_d, phi_dot_d, phi_ddot_d are the output of a critically damped second-order filter
-//      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor_filter_wn,
+//      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor.filter_wn,
 //    integrated by semi-implicit Euler at the loop step dt, phi_f(0) = phi(0), phi_f'(0) = 0;
 //    theta_d = 0 (and derivatives 0), z_d = z_ref constant.
 // Position noise (scenario III, reference-implementation.md): N(0, noise.sd) on the
@@ -107,8 +107,9 @@ struct ScenarioRunOptions {
   GovernorBaseline governor;         ///< kGovernor only
   PositionNoise noise;
   double position_gain = 0.1;        ///< rad/m, K of the position law; > 0
-  /// m, z_d of the stand-alone sources; NaN = z(0). (The planner keeps z_d = z at its first plan.)
-  double z_ref = std::numeric_limits<double>::quiet_NaN();
+  /// m, z_d of the stand-alone sources and the governor; unset = z(0). (The planner keeps
+  /// z_d = z at its first plan.)
+  std::optional<double> z_ref;
   ClosedLoopOptions loop;            ///< dt, duration, failed rotor, t_fail, metrics window, crash
   ObstacleField field;               ///< scenario III; empty = no collision check
   RunStops stop;
@@ -149,7 +150,7 @@ struct [[nodiscard]] ScenarioRunReport {
   // Collisions (obstacles non-empty):
   bool collided = false;
   std::optional<double> collision_time_s;  ///< s, first sample inside an inflated obstacle
-  int collision_obstacle = -1;             ///< index into options.obstacles
+  int collision_obstacle = -1;             ///< index into options.field.obstacles (-1: none)
   double min_clearance_m = 0;  ///< m, min over samples of the distance to the nearest raw obstacle
 };
 
