@@ -1,5 +1,5 @@
 // design-tilt-angle: choose the uniform rotor tilt of a multirotor for single-rotor-failure
-// tolerance (Giribet et al., Sec. III, Example 2, Figs. 4-6; corrections in docs/papers.md).
+// tolerance (Giribet et al., Sec. III, Example 2, Figs. 4-6; corrections in docs/papers.md H1-H12).
 //
 // theta = 90 deg is the vertical rotor (tilt from vertical = 90 deg - theta). For every theta of
 // the grid and each single failure: min thrust v_min (Lemma 3/4) [N], worst-case effort f

@@ -25,7 +25,7 @@ constexpr const char* kProg = "simulate-scenario";
 struct Cli {
   std::optional<std::string> scenario, scenario_file;
   ftmr::io::ScenarioOverrides set;
-  std::string upstream = std::string(FTMR_DATA_DIR) + "/../../shared/data/upstream_grid.json";
+  std::string upstream = std::string(FTMR_DATA_DIR) + "/reference/upstream_grid.json";
   std::string out;
   bool json = false;
   int threads = 2;
@@ -87,7 +87,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", s.seed, "I: std::mt19937_64 seed of the phi0 draws (shipped 1)");
   app.add_option("--grid-step", s.grid_step_deg, "I-2: grid step (deg; shipped 1)");
   app.add_option("--grid-range", s.grid_range_deg, "I-2: phi0, theta0 in [-range, range] (deg; shipped 40)");
-  app.add_option("--upstream", c.upstream, "I-2: the authors' upstream_grid.json (skipped if absent)")
+  app.add_option("--upstream", c.upstream, "I-2: the authors' grids to compare with (default: the shipped "
+                 "data/reference/upstream_grid.json; the comparison is skipped with a message if the file is absent)")
       ->capture_default_str();
   app.add_option("--out", c.out, "directory for CSV / time series / summary JSON (none if empty)");
   app.add_flag("--json", c.json, "JSON summary on stdout (default: a text table)");
@@ -112,7 +113,8 @@ int main(int argc, char** argv) {
   app.add_option("--rrt-seed", s.rrt_seed, "--waypoints rrtstar: seed of every RRT* random draw (>= 1; shipped 1)");
   app.add_option("--rrt-inflation", s.rrt_inflation,
                  "--waypoints rrtstar: planning inflation around every obstacle (m; shipped 2.0 = vehicle 0.2 + PE "
-                 "orbit 0.34 + measured tracking deviation 1.33, see data/scenarios/III.toml)");
+                 "orbit radius 0.2016 + largest tracking deviation seen 1.33 = 1.73, rounded up; see "
+                 "data/scenarios/III.toml)");
   app.add_option("--rrt-iterations", s.rrt_iterations, "--waypoints rrtstar: RRT* iterations (shipped 3000)");
   app.add_option("--record-every", c.record_every, "II, III: write every k-th step of the time series to --out")
       ->capture_default_str();

@@ -205,7 +205,7 @@ void grid_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
                      {"cells", up.cells}};
   }
   text << "Scenario " << s.name << " (" << r.n << " x " << r.n << ", step " << step_deg << " deg): means, stand-alone -> "
-       << "planner best   [authors' 81x81 means, reference-implementation.md]\n";
+       << "planner best   [authors' 81x81 means, docs/authors-code.md A19]\n";
   for (const GridController& g : r.controllers) {
     json cj;
     cj["standalone"] = means_json(g.standalone);

@@ -22,7 +22,7 @@ std::array<Table4Row, 2> paper_table4() noexcept {
 }
 
 std::optional<AuthorsGridMeans> authors_grid_means(VirtualControl law) noexcept {
-  // reference-implementation.md "Grid (I-2) means": authors' means over 81 x 81 (deg, %).
+  // docs/authors-code.md A19: authors' means over 81 x 81 (deg, %).
   switch (law) {
     case VirtualControl::kPD: return AuthorsGridMeans{law, 43.1, 20.8, 4.05, 0.75};
     case VirtualControl::kSMC: return AuthorsGridMeans{law, 41.6, 20.5, 30.1, 0.54};

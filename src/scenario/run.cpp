@@ -139,7 +139,7 @@ class ReferenceSourceRun {
         ref.z = z_ref_;
         break;
       case ReferenceSource::kStandalonePosition: {
-        // reference-implementation.md: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
+        // docs/authors-code.md A9: phi_d = K[(x_d - x) sin psi - (y_d - y) cos psi],
         // theta_d = K[(x_d - x) cos psi + (y_d - y) sin psi].
         const Waypoint& goal = o_.planner.waypoints[static_cast<size_t>(o_.planner.num_waypoints - 1)];
         const double ex = goal.x - xm(kX), ey = goal.y - xm(kY);

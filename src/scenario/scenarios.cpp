@@ -295,7 +295,7 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
           ro.planner = planners[p];
           gc.planner.push_back(figures_of(simulate_run(airframe, x0, ro)));
         }
-        // Elementwise best (FTMP_Simulation_Results.m, shared/data/README.md summary_notes).
+        // Elementwise best (FTMP_Simulation_Results.m, data/reference/README.md).
         RunFigures b = gc.planner[0];
         gc.best_att_index = 0;
         bool all_crashed = gc.planner[0].crash_time_s.has_value();

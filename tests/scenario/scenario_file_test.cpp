@@ -32,7 +32,7 @@ std::string load_error(const std::string& path) {
 }  // namespace
 
 TEST_CASE("Shipped scenario files hold the set-ups of the paper and the authors' code", "[scenario][file]") {
-  // Values: reference-implementation.md "Scenario set-ups as coded" and Nam et al. Section 5.
+  // Values: docs/authors-code.md A11-A15 (scenario set-ups as coded) and Nam et al. Section 5.
   const ScenarioSpec one = load_scenario_file(data("scenarios/I.toml"));
   CHECK(one.name == "I");
   CHECK(one.kind == ScenarioKind::kHoverMonteCarlo);

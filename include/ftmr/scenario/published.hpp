@@ -1,8 +1,8 @@
 #pragma once
 // The published figures the scenarios are compared with, in one place: Nam et al. Table 3
-// (attitude RMSE, scenarios I and II), Table 4 (scenario III, planner vs reference governor) and
-// the authors' 81 x 81 grid means of scenario I-2 (reference-implementation.md "Grid (I-2)
-// means"). The scenario reports pair them with their own figures (ScenarioSpec::paper).
+// (attitude RMSE, scenarios I and II; docs/authors-code.md A20), Table 4 (scenario III, planner
+// vs reference governor; A21) and the authors' 81 x 81 grid means of scenario I-2 (A19). The
+// scenario reports pair them with their own figures (ScenarioSpec::paper).
 #include <array>
 #include <optional>
 

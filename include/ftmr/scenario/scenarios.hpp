@@ -1,11 +1,11 @@
 #pragma once
 // The simulation scenarios of Nam et al. Section 5 as set up in the authors' released code
-// (reference-implementation.md "Scenario set-ups as coded"), each for a list of FTC laws,
+// (docs/authors-code.md A11), each for a list of FTC laws,
 // stand-alone and with the planner:
 //   I    hover Monte Carlo: phi0 ~ N(20 deg, 10 deg), theta0 = 0, rates 0, z = 3 m, 100 runs,
 //        1 ms, 10 s; RMSE of [phi - phi_ref, theta] over a window (Table 3, "scenario I");
 //   I-2  initial-condition grid phi0, theta0 in [-40, 40] deg, 10 ms, 15 s, planner with the
-//        best of phi_PE in {0, 20, 40, 60} deg per cell (Figs. 14-19, shared/data/README.md);
+//        best of phi_PE in {0, 20, 40, 60} deg per cell (Figs. 14-19, data/reference/README.md);
 //   II   waypoint: level at (0, 0, 3), goal (25, -10), safe zone 2 m (Table 3 "scenario II",
 //        Figs. 20-21);
 //   III  obstacle field with the authors' RRT* waypoints and collision checks (Fig. 22, Table 4).
@@ -150,7 +150,7 @@ struct [[nodiscard]] GridReport {
 /// Scenario I-2 (spec.kind kGrid). hooks.progress gets a line every 5 % of the cells.
 GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks = {});
 
-/// Comparison with the authors' grids (shared/data/upstream_grid.json) at the same cells.
+/// Comparison with the authors' grids (data/reference/upstream_grid.json) at the same cells.
 struct UpstreamSideComparison {
   GridMeans theirs, ours;
 };
@@ -170,7 +170,7 @@ struct [[nodiscard]] UpstreamComparison {
   explicit operator bool() const noexcept { return status == UpstreamStatus::kOk; }
 };
 
-/// Reads `path` (upstream_grid.json layout of shared/data/README.md) and averages their values
+/// Reads `path` (upstream_grid.json layout of data/reference/README.md) and averages their values
 /// over the cells of `grid` (runs of `duration` s) whose (phi0, theta0) are on their 1-deg lattice. A missing or
 /// malformed file is a status (not an exception). Their sat_time is "any excess > 0".
 UpstreamComparison compare_with_upstream(const GridReport& grid, double duration, const std::string& path);
