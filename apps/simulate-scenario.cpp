@@ -47,7 +47,7 @@ int run(Cli c) {
   } catch (const ftmr::ScenarioFileError& e) {
     throw BadInput(std::string(c.scenario_file ? "--scenario-file" : "--scenario") + ": " + e.what());
   }
-  if (!c.set.upstream) c.set.upstream = c.upstream;
+  c.set.upstream = c.upstream;
   ftmr::io::apply_overrides(c.set, spec);
   spec.validate();
   const ftmr::Airframe airframe =

@@ -529,19 +529,23 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     s.waypoint.plan_route = w == "rrtstar";
   }
   if (s.waypoint.rrt_star) {
+    // The RRT* options validate themselves (RrtStarOptions::invalid_reason); the flag is named.
     RrtStarOptions& r = *s.waypoint.rrt_star;
+    auto check = [&r](const char* flag) {
+      const std::string why = r.invalid_reason();
+      if (!why.empty()) throw BadInput(std::string(flag) + ": " + why);
+    };
     if (o.rrt_seed) {
-      if (*o.rrt_seed < 1) bad_flag("--rrt-seed", ">= 1", "0");
       r.seed = *o.rrt_seed;
+      check("--rrt-seed");
     }
     if (o.rrt_inflation) {
-      if (!(std::isfinite(*o.rrt_inflation) && *o.rrt_inflation >= 0))
-        bad_flag("--rrt-inflation", "finite and >= 0 (m)", format_number(*o.rrt_inflation));
       r.inflation = *o.rrt_inflation;
+      check("--rrt-inflation");
     }
     if (o.rrt_iterations) {
-      if (*o.rrt_iterations < 1) bad_flag("--rrt-iterations", ">= 1", std::to_string(*o.rrt_iterations));
       r.max_iterations = *o.rrt_iterations;
+      check("--rrt-iterations");
     }
   }
   if (o.compare_governor) {
