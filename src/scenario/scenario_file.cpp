@@ -526,6 +526,19 @@ ScenarioSpec parse_scenario(std::string_view toml_text, std::string_view source_
 }
 
 ScenarioSpec load_scenario_file(const std::string& path) {
+  // Only regular files of bounded size: a directory, a device (/dev/zero) or a FIFO is refused
+  // before anything is read (as load_airframe).
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st))
+    throw ScenarioFileError(path + ": cannot open scenario file for reading: no such file");
+  if (!std::filesystem::is_regular_file(st))
+    throw ScenarioFileError(path + ": not a regular file (a scenario is a TOML file)");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw ScenarioFileError(path + ": cannot read its size: " + ec.message());
+  if (size > kMaxScenarioFileBytes)
+    throw ScenarioFileError(path + ": " + std::to_string(size) + " bytes; a scenario file is at most " +
+                            std::to_string(kMaxScenarioFileBytes) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioFileError(path + ": cannot open scenario file for reading");
   std::ostringstream buf;

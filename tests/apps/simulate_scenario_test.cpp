@@ -185,6 +185,7 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       {"--scenario II --threads 0", "error: --threads: expected >= 1"},
       {"--scenario II --scenario-file x.toml", "error: --scenario-file: expected either --scenario or --scenario-file"},
       {"--scenario-file /nonexistent/field.toml", "error: --scenario-file: /nonexistent/field.toml: cannot open"},
+      {"--scenario-file /dev/zero", "error: --scenario-file: /dev/zero: not a regular file"},
       {"--no-such-flag", "simulate-scenario: The following argument was not expected: --no-such-flag"},
   };
   for (const Case& c : cases) {

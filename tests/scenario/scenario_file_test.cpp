@@ -155,6 +155,9 @@ TEST_CASE("Bad scenario files: every message names file, line, key and condition
 
 TEST_CASE("Scenario files: unreadable file, absolute airframe path, parse from text", "[scenario][file]") {
   CHECK_THAT(load_error("/nonexistent/field.toml"), Catch::Contains("/nonexistent/field.toml: cannot open"));
+  // Never read: a device (it would never end), a directory.
+  CHECK_THAT(load_error("/dev/zero"), Catch::Contains("/dev/zero: not a regular file"));
+  CHECK_THAT(load_error(FTMR_DATA_DIR), Catch::Contains("not a regular file"));
   const std::string text = R"(
 name = "inline"
 source = "test"

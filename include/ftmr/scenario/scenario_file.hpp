@@ -63,7 +63,11 @@ class ScenarioFileError : public std::invalid_argument {
 /// relative airframe path (its folder).
 ScenarioSpec parse_scenario(std::string_view toml_text, std::string_view source_name);
 
-/// Reads, parses and validates a file. Throws ScenarioFileError (also for an unreadable file).
+/// Largest scenario file load_scenario_file reads (1 MiB; the shipped ones are < 8 KiB).
+inline constexpr unsigned long long kMaxScenarioFileBytes = 1ull << 20;
+
+/// Reads, parses and validates a regular file of at most kMaxScenarioFileBytes. Throws
+/// ScenarioFileError (also for a missing, unreadable, non-regular or oversized file).
 ScenarioSpec load_scenario_file(const std::string& path);
 
 }  // namespace ftmr
