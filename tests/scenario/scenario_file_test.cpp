@@ -4,7 +4,11 @@
 // user's own obstacle field (tests/scenario/data/single_obstacle.toml) flown by run_scenario.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/scenario/scenario.hpp"
@@ -218,4 +222,45 @@ TEST_CASE("A user's obstacle field: straight through is reported as a collision,
   REQUIRE(a.arrival_time_s);
   CHECK(a.inside_at_end);
   CHECK(around.status == ScenarioStatus::kOk);
+}
+
+TEST_CASE("Scenario parser: every line prefix and byte flip of the shipped and bad files is a spec or a "
+          "ScenarioFileError", "[scenario][file]") {
+  // A deterministic stand-in for fuzzing: truncations at each line end and single-byte changes
+  // of every file the loader sees in the repository. Any other exception, or a spec that does
+  // not validate, is a bug.
+  std::vector<std::string> files;
+  for (const char* n : {"I", "I-2", "II", "III"}) files.push_back(data(std::string("scenarios/") + n + ".toml"));
+  files.push_back(test_file("data/single_obstacle.toml"));
+  for (const auto& e : std::filesystem::directory_iterator(test_file("bad_scenarios"))) files.push_back(e.path().string());
+  REQUIRE(files.size() >= 30);
+  long inputs = 0, accepted = 0;
+  auto feed = [&](const std::string& text, const std::string& name) {
+    ++inputs;
+    try {
+      const ScenarioSpec s = parse_scenario(text, name);
+      CHECK_NOTHROW(s.validate());
+      ++accepted;
+    } catch (const ScenarioFileError&) {
+      // rejected with a message: fine
+    }
+  };
+  for (const std::string& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    const std::string text = buf.str();
+    INFO(f);
+    for (size_t pos = text.find('\n'); pos != std::string::npos; pos = text.find('\n', pos + 1))
+      feed(text.substr(0, pos + 1), f);
+    for (size_t i = 0; i < text.size(); i += 7) {
+      for (char c : {'\0', '"', '[', '-', '9', 'x'}) {
+        std::string t = text;
+        t[i] = c;
+        feed(t, f);
+      }
+    }
+  }
+  CHECK(inputs > 1000);
+  CHECK(accepted > 0);
 }
