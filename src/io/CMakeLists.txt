@@ -12,5 +12,6 @@ ftmr_add_module(NAME io
     tilt_design_io.cpp
     airframe_report_io.cpp
     failed_quad_study_io.cpp
-  DEPS ftmr::analysis ftmr::optim CLI11::CLI11
+    scenario_io.cpp
+  DEPS ftmr::analysis ftmr::optim ftmr::scenario CLI11::CLI11
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -4,11 +4,15 @@
 # PUBLIC: run.hpp holds ReferenceGovernorOptions, the governor baseline of scenario III (NLopt
 # stays private to ftmr_baselines); scenario III can plan its waypoints with RRT* (ftmr::pathplan,
 # PUBLIC: scenarios.hpp returns its PathReport; OMPL itself stays private to ftmr_pathplan).
-# nlohmann_json (header only) is private to upstream.cpp.
+# nlohmann_json (header only) is private to upstream.cpp, toml++ to the scenario-file loader.
 ftmr_add_module(NAME scenario
   SOURCES
     run.cpp
+    spec.cpp
+    scenario_file.cpp
     scenarios.cpp
+    scenario.cpp
+    published.cpp
     upstream.cpp
   DEPS ftmr::control ftmr::baselines ftmr::pathplan
-  PRIVATE_DEPS nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)

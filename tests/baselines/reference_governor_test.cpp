@@ -46,7 +46,7 @@ TEST_CASE("governor: projection respects its constraint set (hand bounds)", "[ba
   for (GovernorInputSet set : {GovernorInputSet::kExactRotorLimits, GovernorInputSet::kCodeBox}) {
     ReferenceGovernorOptions o;
     o.input_set = set;
-    ReferenceGovernor g(q, o, {{10.0, 10.0}});
+    ReferenceGovernor g(q, o, {{10.0, 10.0}}, 1.5);
     for (double phi_star : {0.0, 0.35, 0.7}) {
       const GovernorProjection p = g.project(x, phi_star, 3.0);
       REQUIRE(p.report.status == GovernorStatus::kOk);
@@ -101,7 +101,7 @@ TEST_CASE("governor: the roll choice minimises the predicted distance (grid sear
   State x = governor_test_state();
   for (GovernorMethod method : {GovernorMethod::kSlsqp, GovernorMethod::kCobyla}) {
     o.method = method;
-    ReferenceGovernor g(q, o, {{0.0, 0.0}});
+    ReferenceGovernor g(q, o, {{0.0, 0.0}}, 1.5);
     // Several targets around the vehicle: the best roll is at either bound or (target nearly
     // along the thrust direction) interior.
     for (const Waypoint& w : {Waypoint{10, 0}, Waypoint{-10, 0}, Waypoint{0, 10}, Waypoint{0, -10},
@@ -138,6 +138,6 @@ TEST_CASE("governor: invalid options name the key", "[baselines][governor]") {
   o = ReferenceGovernorOptions{};
   o.period = 0;
   CHECK_THROWS_WITH(o.validate(), Catch::Contains("ReferenceGovernorOptions.period"));
-  CHECK_THROWS_WITH(ReferenceGovernor(paper_model(), ReferenceGovernorOptions{}, {}),
+  CHECK_THROWS_WITH(ReferenceGovernor(paper_model(), ReferenceGovernorOptions{}, {}, 1.5),
                     Catch::Contains("waypoints"));
 }

@@ -86,8 +86,8 @@ TEST_CASE("PE inputs and thrusts are consistent with eqs. (5), (6), (B.3)", "[pl
 TEST_CASE("PE orbit radius at phi_PE = 40 deg uses the heading rate (0.2016 m, shipped preset)", "[planner][pe]") {
   // Eqs. (19)-(20) by hand with the authors' stored r_PE(40 deg) = 4.8944 rad/s (docs/authors-code.md
   // A18): psi_dot_PE = r_PE / cos(phi_PE) = 6.389 rad/s, R = g tan(phi_PE) / psi_dot_PE^2 = 0.2016 m
-  // (the term of kScenario3PlanningInflation, scenarios.hpp). With the body yaw rate r_PE in place
-  // of psi_dot_PE one would get 0.3436 m instead.
+  // (a term of the planning inflation in data/scenarios/III.toml [rrt_star]). With the body yaw
+  // rate r_PE in place of psi_dot_PE one would get 0.3436 m instead.
   const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
   const QuadFaultModelResult qm = quad_fault_model(a, 3);
   REQUIRE(qm);

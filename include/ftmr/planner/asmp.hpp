@@ -106,7 +106,7 @@ struct HorizonSearch {
 /// Cost: about 60 certificate evaluations (bm_planner BM_ReplanMinimalHorizon; measured times in
 /// docs/results.md). noexcept and allocation free, but the REAL-TIME PATH is a fixed horizon
 /// (PlannerOptions::asmp_horizon > 0: one make_asmp + one certificate per re-plan);
-/// asmp_horizon <= 0 runs this search at every ASMP re-plan (event-triggered, not per step).
+/// asmp_horizon = std::nullopt runs this search at every ASMP re-plan (event-triggered, not per step).
 AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
                                       double phi_pe, double r0,
                                       const HorizonSearch& search = HorizonSearch{}) noexcept;
