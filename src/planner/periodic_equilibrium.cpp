@@ -15,12 +15,13 @@ bool model_ok(const QuadFaultModel& q) noexcept {
          std::isfinite(q.Fmax);
 }
 
-/// Reason the vehicle cannot hover on three rotors, or nullptr.
+/// Reason no PE can exist at any phi_PE, or nullptr. The rotor limits are NOT checked here: at
+/// phi_PE > 0 the opposite rotor R2 carries part of the weight (F2 = u_p / l > 0) and the
+/// neighbours need less than m g / 2 each, so 2 F_max < m g does not rule a PE out; the limits
+/// are decided per phi_PE by pe_min_constraint (pe_phi_range).
 const char* hover_problem(const QuadFaultModel& q) noexcept {
   if (!(q.kr > 0)) return "no periodic equilibrium: yaw drag k_r must be > 0";
   if (q.b == 0) return "no periodic equilibrium: torque/thrust ratio b must be nonzero";
-  if (!(2.0 * q.Fmax >= q.m * q.g))
-    return "cannot hover on three rotors: 2 F_max < m g (F1 = F3 = m g / 2 needed at phi_PE = 0)";
   return nullptr;
 }
 
@@ -143,39 +144,102 @@ PeRange pe_phi_range(const QuadFaultModel& q) noexcept {
     return out;
   }
   const double tol = feas_tol(q);
-  auto feasible = [&](double phi) { return pe_min_constraint(q, phi, nullptr) >= -tol; };
-  // Lower end: phi_PE >= 0 is the paper's domain (E.1); phi = 0 is feasible here (F2 = 0,
-  // F1 = F3 = m g / 2 <= F_max). The exact lower end in that domain is 0.
-  out.phi_min = 0;
+  auto margin = [&](double phi) { return pe_min_constraint(q, phi, nullptr); };
+  auto feasible = [&](double phi) { return margin(phi) >= -tol; };
+  static constexpr int kCode[4] = {1, 2, 11, 12};
+  auto code_at = [&](double phi) {
+    int which = 0;
+    pe_min_constraint(q, phi, &which);
+    return kCode[which];
+  };
+  // Domain phi_PE in [0, pi/2) (the paper's (E.1)). Scan a 4000-point grid for the first
+  // feasible phi; the largest margin on the grid is kept for the diagnosis.
   constexpr int kGrid = 4000;
   const double top = 0.5 * kPi - 1e-6;
-  double lo = 0, hi = top;
-  int first_bad = -1;
-  for (int k = 1; k <= kGrid; ++k) {
-    const double phi = top * k / kGrid;
-    if (!feasible(phi)) {
-      first_bad = k;
-      hi = phi;
-      lo = top * (k - 1) / kGrid;
+  auto grid = [&](int k) { return top * k / kGrid; };
+  int first_ok = -1, best_k = 0;
+  double best = -1e300;
+  for (int k = 0; k <= kGrid; ++k) {
+    const double v = margin(grid(k));
+    if (v > best) {
+      best = v;
+      best_k = k;
+    }
+    if (v >= -tol) {
+      first_ok = k;
       break;
     }
   }
+  double inside = 0;  // a feasible phi of the first feasible interval
+  if (first_ok >= 0) {
+    inside = grid(first_ok);
+  } else {
+    // No grid point is feasible: the feasible set, if any, is narrower than the grid step.
+    // Maximise the margin by golden-section search on the two cells around the best grid point.
+    double a = grid(std::max(best_k - 1, 0)), b = grid(std::min(best_k + 1, kGrid));
+    const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
+    double c = b - gr * (b - a), d = a + gr * (b - a);
+    for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
+      if (margin(c) > margin(d)) {
+        b = d;
+      } else {
+        a = c;
+      }
+      c = b - gr * (b - a);
+      d = a + gr * (b - a);
+    }
+    const double phi = 0.5 * (a + b);
+    out.best_phi = phi;
+    out.best_margin = margin(phi);
+    out.best_limiting_constraint = code_at(phi);
+    if (!(out.best_margin >= -tol)) {
+      out.status = PlanStatus::kInfeasible;
+      out.message =
+          "no periodic equilibrium: at every phi_PE in [0, pi/2) some rotor thrust leaves [0, F_max] "
+          "(best_margin < 0 at best_phi; best_limiting_constraint says which)";
+      return out;
+    }
+    inside = phi;
+  }
+  // Lower end: 0 if phi = 0 is feasible (F2 = 0 there, code 2), else bisection between the last
+  // infeasible and the first feasible point (phi_lo > 0 when 2 F_max < m g: the neighbours'
+  // thrust (m g / cos(phi) - F2) / 2 first drops to F_max as R2 takes over part of the weight).
+  if (feasible(0.0)) {
+    out.phi_min = 0;
+    out.limiting_constraint_min = 2;
+  } else {
+    // The grid point below `inside` is infeasible (it precedes the first feasible one).
+    double lo = first_ok > 0 ? grid(first_ok - 1) : grid(static_cast<int>(std::floor(inside / top * kGrid))),
+           hi = inside;
+    while (hi - lo > 1e-14) {
+      const double mid = 0.5 * (lo + hi);
+      (feasible(mid) ? hi : lo) = mid;
+    }
+    out.phi_min = hi;
+    out.limiting_constraint_min = code_at(lo);
+  }
+  // Upper end: first infeasible grid point after `inside`, then bisection.
+  const int k_in = static_cast<int>(std::floor(inside / top * kGrid));
+  int first_bad = -1;
+  for (int k = k_in + 1; k <= kGrid; ++k)
+    if (!feasible(grid(k))) {
+      first_bad = k;
+      break;
+    }
   if (first_bad < 0) {
     out.phi_max = top;
     out.limiting_constraint = 0;
   } else {
+    double lo = std::max(inside, grid(first_bad - 1)), hi = grid(first_bad);
     while (hi - lo > 1e-14) {
       const double mid = 0.5 * (lo + hi);
       (feasible(mid) ? lo : hi) = mid;
     }
     out.phi_max = lo;
-    int which = 0;
-    pe_min_constraint(q, hi, &which);
-    static constexpr int kCode[4] = {1, 2, 11, 12};
-    out.limiting_constraint = kCode[which];
+    out.limiting_constraint = code_at(hi);
     out.connected = true;
     for (int k = first_bad + 1; k <= kGrid; ++k)
-      if (feasible(top * k / kGrid)) {
+      if (feasible(grid(k))) {
         out.connected = false;
         break;
       }

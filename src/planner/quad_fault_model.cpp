@@ -1,6 +1,8 @@
 #include "ftmr/planner/quad_fault_model.hpp"
 
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/constants.hpp"
+#include "ftmr/planner/periodic_equilibrium.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -122,10 +124,17 @@ QuadFaultModelResult quad_fault_model(const Airframe& a, int failed_rotor) {
   } else if (!(R1.moment_ratio > 0)) {
     out.status = S::kCannotHover;
     out.message = "rotors.moment_ratio: expected > 0 (the three-rotor periodic equilibrium needs a yaw torque)";
-  } else if (2.0 * m.Fmax < m.m * m.g) {
+  } else if (const PeRange range = pe_phi_range(m); !range) {
+    // Feasibility from the exact per-rotor bounds over phi_PE (pe_phi_range): 2 F_max < m g is
+    // not enough to refuse (at phi_PE > 0 the opposite rotor carries part of the weight).
+    static const char* const kWhich[] = {"", "F1 >= 0", "F2 >= 0", "F3 >= 0"};
+    const int c = range.best_limiting_constraint;
+    const std::string which = c > 10 ? "F" + std::to_string(c - 10) + " <= F_max" : (c >= 1 && c <= 3 ? kWhich[c] : "?");
     std::ostringstream s;
-    s << "cannot hover on three rotors: the two neighbours of the lost rotor need m g / 2 = "
-      << 0.5 * m.m * m.g << " N each, rotor limit F_max = " << m.Fmax << " N";
+    s << "cannot hover on three rotors: no periodic equilibrium keeps 0 <= F_i <= F_max = " << m.Fmax
+      << " N at any phi_PE in [0, 90) deg (best saturation margin " << range.best_margin << " N at phi_PE = "
+      << rad_to_deg(range.best_phi) << " deg, limited by " << which
+      << "; at phi_PE = 0 the two neighbours of the lost rotor need m g / 2 = " << 0.5 * m.m * m.g << " N each)";
     out.status = S::kCannotHover;
     out.message = s.str();
   }

@@ -214,3 +214,26 @@ TEST_CASE("optimise_phi_pe: '+' and X presets give the same optimum for every fa
     }
   }
 }
+
+TEST_CASE("optimise_phi_pe on a vehicle with 2 F_max < m g (range starting at phi_lo > 0)", "[optim][phi_pe]") {
+  // tests/planner/data/heavy_quadrotor.toml: exact range [4.8428, 38.6037] deg (derived by hand
+  // in tests/planner/periodic_equilibrium_test.cpp). Independent computation: a dense grid over
+  // the range (pe_sweep, 20001 points) locates the margin optimum; only F1 = F3 <= F_max binds
+  // there (F2 ~ 4.2 N is far from both limits), so the optimum is the bottom of the F1 dip.
+  const Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/../planner/data/heavy_quadrotor.toml");
+  const QuadFaultModelResult qm = quad_fault_model(a, 3);
+  REQUIRE(qm);
+  const PhiPeOptimum o = optimise_phi_pe(qm.model);
+  INFO(o.message);
+  REQUIRE(o);
+  CHECK(o.range.phi_min > 4.8 * M_PI / 180);
+  const auto rows = pe_sweep(qm.model, o.range.phi_min, o.range.phi_max, 20001);
+  const auto best = std::max_element(rows.begin(), rows.end(),
+                                     [](const PeSweepPoint& x, const PeSweepPoint& y) { return x.margin < y.margin; });
+  CHECK(o.margin == Approx(best->margin).margin(1e-7));
+  CHECK(o.phi_opt == Approx(best->phi).margin(2e-3));
+  // F_max - min_phi F1(phi) = 9 - 8.3285 N at phi = 20.33 deg (a separate 1e-4 rad scan of the PE
+  // thrusts made when the vehicle was designed).
+  CHECK(o.margin == Approx(0.6715).margin(1e-3));
+  CHECK(o.pe.F[0] == Approx(qm.model.Fmax - o.margin).epsilon(1e-9));
+}

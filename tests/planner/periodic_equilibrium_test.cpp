@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
+#include <vector>
+#include <algorithm>
 
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
@@ -183,4 +185,94 @@ TEST_CASE("Open-loop simulation at the PE: constant attitude, circle of the drag
   CHECK(std::abs(rmax - pe.radius) > 1e-3 * pe.radius);
   // Period: yaw advances by psi_dot per second.
   CHECK(sim.state()(kPsi) == Approx(w * steps * so.dt).epsilon(1e-8));
+}
+
+TEST_CASE("2 F_max < m g with a PE: the range starts at phi_lo > 0 (heavy_quadrotor test vehicle)",
+          "[planner][pe][qfm]") {
+  // tests/planner/data/heavy_quadrotor.toml: m = 2 kg, l = 0.2 m, I_y = 0.02, I_z = 0.035 kg m^2,
+  // b = 0.01 m, k_r = 0.01 N m s/rad, F_max = 9 N, so 2 F_max = 18 N < m g = 19.62 N: at
+  // phi_PE = 0 the neighbours would need m g / 2 = 9.81 N > F_max (the old refusal).
+  const Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/data/heavy_quadrotor.toml");
+  REQUIRE(2 * a.rotors[0].command_max < a.weight());
+  const QuadFaultModelResult qm = quad_fault_model(a, 3);
+  INFO(qm.message);
+  REQUIRE(qm);  // no longer refused
+  const QuadFaultModel& q = qm.model;
+  const PeRange rg = pe_phi_range(q);
+  REQUIRE(rg);
+
+  // Hand derivation of the ends. Where F1 = F3 = F_max the PE equations (thrust, yaw (B.1), roll)
+  //   F2 = m g / cos(phi) - 2 F_max,   k_r r = b (2 F_max - F2) = b (4 F_max - m g / cos(phi)),
+  //   l F2 = (I_z - I_y) r^2 tan(phi)
+  // eliminate r:  h(phi) = l (m g / cos(phi) - 2 F_max) k_r^2 - (I_z - I_y) b^2 tan(phi)
+  //                        (4 F_max - m g / cos(phi))^2 = 0,
+  // with r > 0 (b > 0) requiring 4 F_max > m g / cos(phi). Its roots with r > 0 in (0, 86) deg,
+  // by bisection here: 4.842782 deg and 38.603705 deg (the third root, 66.63 deg, has r < 0).
+  const double mg = q.m * q.g, F = q.Fmax, dI = q.Iz - q.Iy;
+  auto h = [&](double phi) {
+    const double C = mg / std::cos(phi);
+    return q.l * (C - 2 * F) * q.kr * q.kr - dI * q.b * q.b * std::tan(phi) * (4 * F - C) * (4 * F - C);
+  };
+  std::vector<double> roots;
+  for (int k = 1; k < 15000; ++k) {
+    double lo = k * 1e-4, hi = (k + 1) * 1e-4;
+    if ((h(lo) > 0) == (h(hi) > 0)) continue;
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      ((h(mid) > 0) == (h(lo) > 0) ? lo : hi) = mid;
+    }
+    if (4 * F > mg / std::cos(lo)) roots.push_back(lo);
+  }
+  REQUIRE(roots.size() == 2);
+  CHECK(rg.phi_min == Approx(roots[0]).margin(1e-10));
+  CHECK(rg.phi_max == Approx(roots[1]).margin(1e-10));
+  CHECK(rg.phi_min == Approx(4.842782 * kDeg).margin(1e-6 * kDeg));
+  CHECK(rg.phi_max == Approx(38.603705 * kDeg).margin(1e-6 * kDeg));
+  CHECK(rg.limiting_constraint_min == 11);  // F1 = F3 <= F_max below phi_lo
+  CHECK(rg.limiting_constraint == 11);      // and above phi_hi
+  CHECK(rg.connected);
+  CHECK(rg.phi_max_paper == 0);  // eq. (29) line 1 admits nothing when 2 F_max < m g
+
+  // Independent dense scan of the per-rotor bounds 0 <= F_i <= F_max, the PE thrusts written out
+  // from (B.4) with the textbook quadratic root (not the planner's rationalised form):
+  // (2 dI tan / l) r^2 + (k_r / b) r - m g / cos = 0, F2 = dI r^2 tan / l, F1 = (m g / cos - F2) / 2.
+  double first = -1, last = -1;
+  for (int k = 0; k <= 150000; ++k) {
+    const double phi = k * 1e-5;
+    const double A = 2 * dI * std::tan(phi) / q.l, B = q.kr / q.b, C = mg / std::cos(phi);
+    const double r = A == 0 ? C / B : (-B + std::sqrt(B * B + 4 * A * C)) / (2 * A);
+    const double F2 = dI * r * r * std::tan(phi) / q.l, F1 = 0.5 * (C - F2);
+    const bool ok = F1 >= 0 && F2 >= 0 && F1 <= F && F2 <= F;
+    if (ok && first < 0) first = phi;
+    if (ok) last = phi;
+    if (ok != (phi >= rg.phi_min && phi <= rg.phi_max)) {
+      INFO("phi = " << phi);
+      CHECK(std::abs(phi - rg.phi_min) < 1e-9);  // only round-off at the very ends may differ
+    }
+  }
+  CHECK(first == Approx(rg.phi_min).margin(1e-5));
+  CHECK(last == Approx(rg.phi_max).margin(1e-5));
+  // Inside: a valid PE; just outside either end: kInfeasible (F1 > F_max), never NaN.
+  CHECK(periodic_equilibrium(q, 0.5 * (rg.phi_min + rg.phi_max)));
+  CHECK(periodic_equilibrium(q, rg.phi_min + 1e-9));
+  CHECK(periodic_equilibrium(q, rg.phi_min - 1e-7).status == PlanStatus::kInfeasible);
+  CHECK(periodic_equilibrium(q, 0.0).status == PlanStatus::kInfeasible);
+  CHECK(periodic_equilibrium(q, rg.phi_max + 1e-7).status == PlanStatus::kInfeasible);
+}
+
+TEST_CASE("No PE at any phi_PE: refusal with the reason and the best phi_PE", "[planner][pe][qfm]") {
+  // Table 1 with F_max = 0.45 m g: F1 = F3 dips at most to 0.9986 m g / 2 (min over phi_PE of
+  // (m g / cos - F2) / 2, dense scan in the test above's manner) > F_max, so no phi_PE works.
+  QuadFaultModel q = test::table1_model();
+  q.Fmax = 0.45 * q.m * q.g;
+  const PeRange rg = pe_phi_range(q);
+  CHECK(rg.status == PlanStatus::kInfeasible);
+  CHECK(rg.best_margin < 0);
+  CHECK(rg.best_limiting_constraint == 11);  // the neighbours' upper limit
+  double best = -1e300;
+  for (int k = 0; k < 15000; ++k) {
+    const PeriodicEquilibrium pe = periodic_equilibrium(q, k * 1e-4);
+    best = std::max(best, std::min({pe.F[0], pe.F[1], q.Fmax - pe.F[0], q.Fmax - pe.F[1]}));
+  }
+  CHECK(rg.best_margin == Approx(best).margin(1e-6));
 }

@@ -58,29 +58,44 @@ struct [[nodiscard]] PeriodicEquilibrium {
 /// quadratic has no real root (then periodic_equilibrium() reports kInfeasible).
 double pe_yaw_rate(const QuadFaultModel& q, double phi) noexcept;
 
-/// PE for phi_PE (rad), theta_PE = 0. Status kInfeasible if the vehicle cannot hover on three
-/// rotors (2 F_max < m g, k_r <= 0 or b == 0) or if a rotor thrust leaves [0, F_max] at the PE
-/// (docs/papers.md Q2); kInvalidInput if phi is not finite or |phi| >= pi/2.
+/// PE for phi_PE (rad), theta_PE = 0. Status kInfeasible if no PE exists (k_r <= 0 or b == 0) or
+/// if a rotor thrust leaves [0, F_max] at this phi_PE (docs/papers.md Q2; 2 F_max < m g alone
+/// does not make every phi_PE infeasible, see PeRange); kInvalidInput if phi is not finite or
+/// |phi| >= pi/2.
 PeriodicEquilibrium periodic_equilibrium(const QuadFaultModel& q, double phi_pe) noexcept;
 
 /// Allowable phi_PE range.
 struct [[nodiscard]] PeRange {
   PlanStatus status = PlanStatus::kInvalidInput;
   const char* message = "";
-  /// Exact range (docs/papers.md Q2): the connected set of phi in [0, pi/2) containing 0 on
-  /// which 0 <= F_i <= F_max (i = 1..3) holds at the PE; ends found by bisection to 1e-14 rad.
+  /// Exact range (docs/papers.md Q2): the first connected set [phi_min, phi_max] of phi in
+  /// [0, pi/2) on which 0 <= F_i <= F_max (i = 1..3) holds at the PE; ends found by bisection to
+  /// 1e-14 rad. phi_min = 0 whenever phi_PE = 0 is feasible (F1 = F3 = m g / 2 <= F_max). A
+  /// vehicle with 2 F_max < m g can still have a PE: at phi_PE > 0 the rotor opposite the lost one
+  /// carries F2 = u_p / l > 0 and F1 = F3 = (m g / cos(phi) - F2) / 2 can dip below F_max; then
+  /// phi_min > 0 (limiting_constraint_min = 11).
   double phi_min = 0, phi_max = 0;
   /// true if no further feasible phi exists in (phi_max, pi/2) (checked on a 4000-point grid).
   bool connected = true;
   /// Which constraint ends the range at phi_max: 1..3 = rotor F1..F3, +10 for the upper limit
-  /// F_max, +0 for the lower limit 0 (e.g. 12 = F2 reaches F_max).
+  /// F_max, +0 for the lower limit 0 (e.g. 12 = F2 reaches F_max); 0 if phi_max is the end of
+  /// the domain.
   int limiting_constraint = 0;
-  /// Paper, eq. (29) first line (with (22)): 0 <= phi_PE <= acos(m g / (2 F_max)).
+  /// Same code for the constraint violated just below phi_min (2 = F2 >= 0 when phi_min = 0).
+  int limiting_constraint_min = 2;
+  /// Diagnosis when status == kInfeasible because of the rotor limits: the phi_PE with the largest
+  /// saturation margin min_i min(F_i, F_max - F_i) found (grid + golden-section refinement), that
+  /// margin (< 0, N) and the code of the constraint that sets it. 0 otherwise.
+  double best_phi = 0, best_margin = 0;
+  int best_limiting_constraint = 0;
+  /// Paper, eq. (29) first line (with (22)): 0 <= phi_PE <= acos(m g / (2 F_max)); phi_max_paper
+  /// = 0 when 2 F_max < m g (the printed condition then admits no phi_PE).
   double phi_min_paper = 0, phi_max_paper = 0;
   explicit operator bool() const noexcept { return status == PlanStatus::kOk; }
 };
 
-/// Allowable phi_PE range; status kInfeasible if the vehicle cannot hover on three rotors.
+/// Allowable phi_PE range; status kInfeasible if no phi_PE in [0, pi/2) admits a PE within the
+/// rotor limits (then best_* say how close the best phi_PE comes).
 PeRange pe_phi_range(const QuadFaultModel& q) noexcept;
 
 }  // namespace ftmr

@@ -41,6 +41,9 @@ struct [[nodiscard]] QuadFaultModelResult {
 /// Maps an airframe with 4 coplanar rotors at equal arm length, vertical axes, equal thrust
 /// coefficients/limits and alternating spins, with rotor `failed_rotor` (0-based) lost, to the
 /// paper's model. Rotor thrust limit F̄ = thrust_coefficient * command_max (command_min must give 0 N).
+/// Status kCannotHover (model still filled in) when k_r <= 0, b = 0, or no phi_PE in [0, pi/2)
+/// keeps 0 <= F_i <= F̄ at the periodic equilibrium (pe_phi_range; 2 F̄ < m g alone is not a
+/// refusal: the PE range may start at phi_lo > 0).
 QuadFaultModelResult quad_fault_model(const Airframe& airframe, int failed_rotor);
 
 }  // namespace ftmr
