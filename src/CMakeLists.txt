@@ -12,7 +12,7 @@ target_compile_features(ftmr_core PUBLIC cxx_std_17)
 
 # Each further module owns a CMakeLists.txt in its folder listing its sources: Eigen-only modules
 # (sim, planner, control) add them to ftmr_core; the others are their own targets.
-foreach(mod sim planner control analysis optim pathplan scenario io)
+foreach(mod sim planner control analysis optim equilibrium pathplan scenario io)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
     add_subdirectory(${mod})
   endif()

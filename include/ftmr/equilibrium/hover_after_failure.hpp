@@ -1,0 +1,166 @@
+#pragma once
+// "After losing these rotors, can it still hover - still, or spinning?" for any airframe the loader
+// accepts and any failure set. Physics, frames and units: equilibrium/hover_model.hpp.
+//
+// Each failure set is classified four ways, the verdict being the best that exists:
+//   1. controllable - hover with full attitude control: the positive-kernel LP of Giribet et al.
+//      (analysis/fault_tolerance.hpp) on the healthy rotors' torque map passes AND a still hover
+//      exists with a positive saturation margin (then every small torque is available around it);
+//   2. still       - constant attitude, zero torque, |f| = m g within the rotor limits (the body
+//      tilts until the thrust is vertical); best saturation margin and its tilt;
+//   3. spinning    - relaxed hover (E1)-(E4): a steady spin about a world-vertical axis, either
+//      sense, |Omega| <= max_rate, orbit radius <= max_orbit_radius; the saturation margin
+//      min_i min(F_i - F_lo,i, F_hi,i - F_i) is maximised over the whole family (n, Omega, F) by
+//      Ipopt and by NLopt SLSQP, from multi-start seeds (the best diverse points of an exact LP
+//      scan over a grid of tilt directions and yaw rates, relaxed_hover_lp), and the two optima
+//      must agree to agreement_tolerance;
+//   4. none        - with the reason (which constraint cannot be met).
+// Margins are in newtons of rotor thrust (k_i x command). No NaN is ever reported: every figure
+// that does not exist is an empty optional with a reason.
+//
+// For a 4-rotor airframe that quad_fault_model accepts (Nam et al.'s symmetric quadrotor) with one
+// rotor lost, the spinning result also carries the theta_PE = 0 optimum of optimise_phi_pe
+// (optim/phi_pe_optimiser.hpp) and whether the wider family beats it.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ftmr/analysis/fault_tolerance.hpp"
+#include "ftmr/core/airframe.hpp"
+#include "ftmr/equilibrium/hover_model.hpp"
+
+namespace ftmr::equilibrium {
+
+struct HoverAfterFailureOptions {
+  /// rad/s, cap on the yaw rate |Omega| of a spinning hover (> 0). A vehicle without yaw drag
+  /// (k_r = 0) often gains margin the faster it spins; its optimum then sits on this cap
+  /// (rate_at_cap says so).
+  double max_rate = 50.0;
+  /// m, cap on the orbit radius of a spinning hover (> 0); at Omega -> 0 it forces the lateral
+  /// force to vanish (the still hover).
+  double max_orbit_radius = 1.0;
+  /// Multi-start: NLopt runs from the `starts` best diverse seeds per sense of rotation (and for
+  /// the still hover), Ipopt from the first `ipopt_starts` of them (an Ipopt solve costs 10-100 x
+  /// an SLSQP solve here). Then each solver is restarted once from the other's best point if that
+  /// is better (exchange), so that a disagreement means a solver rejects the other's optimum.
+  /// 1 <= ipopt_starts <= starts <= 100.
+  int starts = 6;
+  int ipopt_starts = 2;
+  /// N, the Ipopt and NLopt optima must agree to this (> 0).
+  double agreement_tolerance = 1e-6;
+  /// Solver tolerance (scaled) and iteration limit (NlpSettings).
+  double solver_tolerance = 1e-9;
+  int max_iterations = 500;
+  /// Seed scan: tilts 0, max_tilt / scan_tilts, ..., max_tilt (rad) x scan_azimuths azimuths,
+  /// scan_rates yaw rates per sense (uniform in (0, max_rate]).
+  int scan_tilts = 5;
+  double scan_max_tilt = 1.3962634015954636;  // 80 deg
+  int scan_azimuths = 12;
+  int scan_rates = 10;
+  /// Positive-kernel LP options (controllable hover).
+  analysis::PositiveKernelOptions kernel;
+  /// Compare with optimise_phi_pe where quad_fault_model applies.
+  bool compare_theta_pe_zero = true;
+
+  /// Throws std::invalid_argument naming the field if a condition above is violated.
+  void validate() const;
+};
+
+enum class Verdict { kControllable, kStill, kSpinning, kNone };
+/// "controllable", "still", "spinning", "none".
+const char* to_string(Verdict v);
+
+/// Outcome of one back-end over all its starts.
+struct SolverSummary {
+  std::string solver;        ///< "ipopt" or "nlopt-slsqp"
+  int starts = 0;            ///< NLP solves run
+  int converged = 0;         ///< of which converged to a point that passes the feasibility re-check
+  std::optional<double> margin;  ///< N, best re-checked margin (seeds and exchange start)
+  std::optional<double> margin_from_seeds;  ///< N, the same over the seeded starts only
+  int iterations = 0;        ///< summed over the starts
+  double time_ms = 0;        ///< summed over the starts
+  std::string message;       ///< status of the best start (or of the last one)
+};
+
+struct ControllableHover {
+  bool fault_tolerant = false;          ///< positive-kernel test passed (rank 3, t* > tolerance)
+  analysis::KernelStatus status = analysis::KernelStatus::kNoKernel;
+  std::optional<double> kernel_margin;  ///< t* of the LP (dimensionless, <= 1/m); empty if infeasible
+  bool hover = false;                   ///< fault_tolerant and a still hover with margin > 0
+  std::string reason;
+};
+
+struct StillHover {
+  bool exists = false;
+  std::optional<double> margin;     ///< N, best saturation margin
+  std::optional<double> tilt;       ///< rad, angle between the thrust f and z_B at that point
+  Eigen::VectorXd thrusts;          ///< N, all rotors (failed ones 0); empty if !exists
+  Vec3 up = Vec3::UnitZ();          ///< world up seen in B (= f / |f|)
+  double max_zero_torque_force = 0; ///< N, largest |A_f F| with zero torque within the limits
+  std::string reason;               ///< why not (or a note)
+  SolverSummary ipopt, nlopt;
+  bool solvers_agree = false;
+  double disagreement = 0;          ///< N, |margin_ipopt - margin_nlopt| (0 if either is missing)
+};
+
+/// Nam et al.'s theta_PE = 0 family (optimise_phi_pe), where it applies.
+struct ThetaPeZero {
+  bool applies = false;             ///< quad_fault_model accepted the airframe and failure
+  std::optional<double> margin;     ///< N
+  std::optional<double> phi_pe;     ///< rad
+  std::string reason;
+};
+
+struct SpinningHover {
+  bool exists = false;
+  std::optional<double> margin;     ///< N, best saturation margin over the family
+  Vec3 up = Vec3::UnitZ();          ///< n: world up seen in B
+  double yaw_rate = 0;              ///< rad/s, Omega = psi_dot (> 0 counter-clockwise from above)
+  Vec3 body_rate = Vec3::Zero();    ///< rad/s, w_B = Omega n
+  double tilt = 0;                  ///< rad, angle between z_B and the world vertical
+  Eigen::VectorXd thrusts;          ///< N, all rotors (failed ones 0); empty if no point found
+  double orbit_radius = 0;          ///< m, |f_h| / (|Omega| sqrt(k_t^2 + m^2 Omega^2))
+  double orbit_speed = 0;           ///< m/s
+  int sense = 0;                    ///< +1 counter-clockwise, -1 clockwise (seen from above), 0 none
+  bool rate_at_cap = false;         ///< |Omega| = max_rate at the optimum
+  bool radius_at_cap = false;       ///< orbit radius = max_orbit_radius at the optimum
+  std::optional<double> margin_ccw, margin_cw;  ///< N, best margin per sense (may be < 0)
+  std::string reason;               ///< why not (or a note)
+  SolverSummary ipopt, nlopt;
+  bool solvers_agree = false;
+  double disagreement = 0;          ///< N
+  ThetaPeZero theta_pe_zero;
+  bool beats_theta_pe_zero = false; ///< margin > theta_pe_zero.margin + agreement_tolerance
+};
+
+struct FailureCase {
+  std::vector<int> failed;          ///< 0-based, sorted
+  Verdict verdict = Verdict::kNone;
+  std::string verdict_reason;
+  ControllableHover controllable;
+  StillHover still;
+  SpinningHover spinning;
+};
+
+struct HoverAfterFailureReport {
+  std::string airframe;             ///< name
+  int num_rotors = 0;
+  double weight = 0;                ///< N
+  HoverAfterFailureOptions options;
+  std::vector<FailureCase> cases;
+};
+
+/// Every failure set of 1..max_failures rotors of an n-rotor airframe (0-based, sorted, by size then
+/// lexicographically). Throws std::invalid_argument unless 1 <= max_failures < n.
+std::vector<std::vector<int>> failure_sets(int num_rotors, int max_failures);
+
+/// Classifies one failure set (0-based rotor indices). Throws std::invalid_argument for invalid
+/// options, airframe or indices.
+FailureCase classify_failure(const Airframe& airframe, const std::vector<int>& failed,
+                             const HoverAfterFailureOptions& options = {});
+
+/// Classifies each failure set in turn.
+HoverAfterFailureReport hover_after_failure(const Airframe& airframe, const std::vector<std::vector<int>>& sets,
+                                            const HoverAfterFailureOptions& options = {});
+
+}  // namespace ftmr::equilibrium

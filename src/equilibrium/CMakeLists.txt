@@ -1,0 +1,17 @@
+# ftmr_equilibrium: hover after rotor failure for any airframe and failure set (controllable,
+# still, spinning hover or none). Ipopt is confined to hover_nlp_ipopt.cpp, NLopt to
+# hover_nlp_nlopt.cpp; the positive-kernel LP comes from ftmr::analysis (CGAL stays there), the
+# theta_PE = 0 comparison from ftmr::optim. No public header includes a solver header.
+add_library(ftmr_equilibrium
+  hover_model.cpp
+  hover_nlp.cpp
+  hover_nlp_ipopt.cpp
+  hover_nlp_nlopt.cpp
+  hover_after_failure.cpp
+  airframe_summary.cpp
+)
+add_library(ftmr::equilibrium ALIAS ftmr_equilibrium)
+target_link_libraries(ftmr_equilibrium PUBLIC ftmr::analysis ftmr::optim
+  PRIVATE NLopt::nlopt PkgConfig::IPOPT ftmr_warnings)
+target_compile_definitions(ftmr_equilibrium PRIVATE HAVE_CSTDDEF)
+target_compile_features(ftmr_equilibrium PUBLIC cxx_std_17)

@@ -1,0 +1,552 @@
+// Classification of a failure set (hover_after_failure.hpp): positive-kernel LP, still hover,
+// spinning (relaxed) hover with multi-start Ipopt + NLopt, theta_PE = 0 comparison.
+#include "ftmr/equilibrium/hover_after_failure.hpp"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "ftmr/core/constants.hpp"
+#include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/format.hpp"
+#include "ftmr/equilibrium/hover_nlp.hpp"
+#include "ftmr/optim/phi_pe_optimiser.hpp"
+#include "ftmr/planner/quad_fault_model.hpp"
+
+namespace ftmr::equilibrium {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+std::string deg(double rad) { return num(rad_to_deg(rad)); }
+
+/// Cap on LP vertex candidates in the seed scan (beyond it: min-norm heuristic seed).
+constexpr long kScanCandidates = 5000;
+
+/// A start point of the NLPs: up direction, yaw rate, thrusts and their score (LP margin).
+struct Seed {
+  Vec3 n = Vec3::UnitZ();
+  double Omega = 0;
+  Eigen::VectorXd F;
+  double score = 0;
+};
+
+/// One re-checked NLP outcome.
+struct Point {
+  bool ok = false;  ///< converged and passed the feasibility re-check
+  Vec3 n = Vec3::UnitZ();
+  double Omega = 0;
+  Eigen::VectorXd F;
+  double margin = -1e300;
+};
+
+/// Min-norm thrusts around the middle of the limits solving E F = d (heuristic seed).
+Eigen::VectorXd min_norm_around_mid(const Eigen::MatrixXd& E, const Eigen::VectorXd& d, const HoverModel& m) {
+  const Eigen::VectorXd mid = 0.5 * (m.F_lo + m.F_hi);
+  return mid + E.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(d - E * mid);
+}
+
+/// Directions of the scan: tilt 0 plus rings of azimuths.
+std::vector<Vec3> scan_directions(const HoverAfterFailureOptions& o) {
+  std::vector<Vec3> dirs{Vec3::UnitZ()};
+  for (int i = 1; i <= o.scan_tilts; ++i) {
+    const double t = o.scan_max_tilt * i / o.scan_tilts;
+    for (int j = 0; j < o.scan_azimuths; ++j) {
+      const double az = kTwoPi * (j + 0.5 * (i % 2)) / o.scan_azimuths;
+      dirs.emplace_back(std::sin(t) * std::cos(az), std::sin(t) * std::sin(az), std::cos(t));
+    }
+  }
+  return dirs;
+}
+
+/// Up to `k` seeds of decreasing score that differ from each other (direction angle plus scaled
+/// rate difference > 0.2).
+std::vector<Seed> pick_diverse(std::vector<Seed> all, int k, double rate_scale) {
+  std::sort(all.begin(), all.end(), [](const Seed& a, const Seed& b) { return a.score > b.score; });
+  std::vector<Seed> out;
+  for (const Seed& s : all) {
+    bool far = true;
+    for (const Seed& t : out) {
+      const double ang = std::acos(std::clamp(s.n.dot(t.n), -1.0, 1.0));
+      if (ang + 0.5 * std::abs(s.Omega - t.Omega) / rate_scale < 0.2) far = false;
+    }
+    if (far) out.push_back(s);
+    if (static_cast<int>(out.size()) >= k) break;
+  }
+  return out;
+}
+
+/// "rotor 4 at 9.1 N (limits [0, 9] N)" for the rotor that sets the margin of F.
+std::string binding_rotor(const HoverModel& m, const Eigen::VectorXd& F) {
+  int best = 0;
+  double v = 1e300;
+  for (int i = 0; i < m.m(); ++i) {
+    const double g = std::min(F[i] - m.F_lo[i], m.F_hi[i] - F[i]);
+    if (g < v) {
+      v = g;
+      best = i;
+    }
+  }
+  return "rotor " + std::to_string(m.healthy[static_cast<size_t>(best)] + 1) + " at " + num(F[best]) +
+         " N (limits [" + num(m.F_lo[best]) + ", " + num(m.F_hi[best]) + "] N)";
+}
+
+Eigen::VectorXd all_rotors(const HoverModel& m, const Eigen::VectorXd& F) {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(m.num_rotors);
+  for (int i = 0; i < m.m(); ++i) out[m.healthy[static_cast<size_t>(i)]] = F[i];
+  return out;
+}
+
+void add_run(SolverSummary& s, const NlpRun& r) {
+  ++s.starts;
+  s.iterations += r.iterations;
+  s.time_ms += r.time_ms;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Relaxed hover: re-check and polish one NLP outcome.
+Point recheck_relaxed(const HoverModel& m, const RelaxedHoverNlp& nlp, const NlpRun& run, double max_rate,
+                      double R_max) {
+  Point p;
+  if (!run.converged) return p;
+  Eigen::VectorXd x = run.x;
+  // Newton polish of the equalities (E1)-(E3) in the scaled variables (n, w, y), min-norm steps:
+  // the solvers stop at ~1e-10; the simulation re-check wants the equilibrium to round-off.
+  const int h = m.m(), ne = nlp.num_equalities();
+  Eigen::VectorXd g;
+  Eigen::MatrixXd J;
+  for (int it = 0; it < 6; ++it) {
+    nlp.constraints(x, g);
+    if (g.head(ne).cwiseAbs().maxCoeff() < 1e-15) break;
+    nlp.jacobian(x, J);
+    const Eigen::MatrixXd Je = J.block(0, 0, ne, 4 + h);
+    x.head(4 + h) -= Je.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(g.head(ne));
+  }
+  nlp.constraints(x, g);
+  const double eq = g.head(ne).cwiseAbs().maxCoeff();
+  nlp.unpack(x, &p.n, &p.Omega, &p.F, nullptr);
+  if (!(eq <= 1e-9) || !p.F.allFinite()) return p;
+  if (std::abs(p.Omega) > max_rate * (1 + 1e-9)) return p;
+  const double R = orbit_radius(m, p.n, p.Omega, p.F);
+  // E4 re-check: radius within its cap (or a vanishing lateral force at Omega = 0).
+  const double fh = horizontal_force(m, p.n, p.F);
+  if (!(R <= R_max * (1 + 1e-6) || fh <= 1e-9 * m.weight())) return p;
+  p.margin = saturation_margin(m, p.F);
+  p.ok = true;
+  return p;
+}
+
+// Still hover: re-check one NLP outcome.
+Point recheck_still(const HoverModel& m, const StillHoverNlp& nlp, const NlpRun& run) {
+  Point p;
+  if (!run.converged) return p;
+  nlp.unpack(run.x, &p.F, nullptr);
+  const double mg = m.weight();
+  const Vec3 f = m.A_f * p.F;
+  if (!((m.A_tau * p.F).cwiseAbs().maxCoeff() <= 1e-8 * mg * m.arm) || !(std::abs(f.norm() - mg) <= 1e-8 * mg))
+    return p;
+  p.n = f.normalized();
+  p.margin = saturation_margin(m, p.F);
+  p.ok = true;
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o) {
+  StillHover out;
+  out.ipopt.solver = "ipopt";
+  out.nlopt.solver = "nlopt-slsqp";
+  const double mg = m.weight();
+  const double T = m.F_hi.cwiseAbs().maxCoeff();
+  const ZeroTorqueReach reach = zero_torque_reach(m);
+  out.max_zero_torque_force = reach.max_force;
+  if (reach.status == LpStatus::kOk && reach.kernel_dimension == 0) {
+    out.reason = "zero torque needs every thrust at 0: the torque map of the " + std::to_string(m.m()) +
+                 " healthy rotors has full column rank";
+    return out;
+  }
+  if (reach.status == LpStatus::kOk && (!reach.nonempty || reach.max_force < mg * (1 - 1e-12))) {
+    out.reason = "with zero torque the healthy rotors reach at most |f| = " + num(reach.max_force) +
+                 " N within their limits, less than m g = " + num(mg) + " N";
+    return out;
+  }
+  // Seeds. Parallel rotor axes: the thrust is along the common axis, |f| = m g is linear and the
+  // exact LP at that direction is the whole problem (one start). Otherwise: the relaxation
+  // "zero torque, f . d = m g" at scan directions d (relaxed_hover_lp at Omega = 0).
+  std::vector<Seed> seeds;
+  bool parallel = true;
+  for (int i = 1; i < m.m(); ++i)
+    if ((m.A_f.col(i) - m.A_f.col(0)).norm() > 1e-12) parallel = false;
+  if (parallel) {
+    const MarginLp lp = still_hover_lp(m, m.A_f.col(0));
+    if (lp.status == LpStatus::kOk) seeds.push_back({m.A_f.col(0), 0.0, lp.F, lp.margin});
+  } else {
+    std::vector<Seed> all;
+    for (const Vec3& d : scan_directions(o)) {
+      const MarginLp lp = relaxed_hover_lp(m, d, 0.0, kScanCandidates);
+      if (lp.status == LpStatus::kOk) all.push_back({d, 0.0, lp.F, lp.margin});
+    }
+    seeds = pick_diverse(all, o.starts, 1.0);
+  }
+  if (seeds.empty() && reach.nonempty && reach.max_force > 0)  // zero-torque vertex scaled to |f| = m g
+    seeds.push_back({(m.A_f * reach.F).normalized(), 0.0, reach.F * (mg / reach.max_force), 0.0});
+  if (seeds.empty()) {
+    out.reason = "no start point: the zero-torque thrusts were not enumerated (too many rotors)";
+    return out;
+  }
+  const StillHoverNlp nlp(m);
+  const NlpSettings settings{o.solver_tolerance, o.max_iterations};
+  Point best_i, best_n;
+  auto run = [&](int solver, const Eigen::VectorXd& x0) {
+    const NlpRun r = solver == 0 ? solve_with_ipopt(nlp, x0, settings) : solve_with_nlopt(nlp, x0, settings);
+    SolverSummary& sum = solver == 0 ? out.ipopt : out.nlopt;
+    Point& best = solver == 0 ? best_i : best_n;
+    add_run(sum, r);
+    const Point p = recheck_still(m, nlp, r);
+    if (p.ok) ++sum.converged;
+    if (p.ok && p.margin > best.margin) {
+      best = p;
+      sum.message = r.message;
+    }
+    if (sum.message.empty()) sum.message = r.message;
+  };
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    const Eigen::VectorXd x0 = nlp.pack(seeds[k].F, saturation_margin(m, seeds[k].F));
+    if (static_cast<int>(k) < o.ipopt_starts) run(0, x0);
+    run(1, x0);
+  }
+  if (best_i.ok) out.ipopt.margin_from_seeds = best_i.margin;
+  if (best_n.ok) out.nlopt.margin_from_seeds = best_n.margin;
+  // Exchange: each solver restarted from the other's better point.
+  const double xtol = 0.1 * o.agreement_tolerance;
+  if (best_n.ok && (!best_i.ok || best_n.margin > best_i.margin + xtol)) run(0, nlp.pack(best_n.F, best_n.margin));
+  if (best_i.ok && (!best_n.ok || best_i.margin > best_n.margin + xtol)) run(1, nlp.pack(best_i.F, best_i.margin));
+  if (best_i.ok) out.ipopt.margin = best_i.margin;
+  if (best_n.ok) out.nlopt.margin = best_n.margin;
+  if (best_i.ok && best_n.ok) {
+    out.disagreement = std::abs(best_i.margin - best_n.margin);
+    out.solvers_agree = out.disagreement <= o.agreement_tolerance;
+  }
+  const Point* best = best_i.ok && (!best_n.ok || best_i.margin >= best_n.margin) ? &best_i : (best_n.ok ? &best_n : nullptr);
+  if (!best) {
+    out.reason = "no solver found a still hover (" + out.ipopt.message + "; " + out.nlopt.message + ")";
+    return out;
+  }
+  // Polish: the exact LP at the optimum's thrust direction (a feasible point with the same
+  // |f| = m g; its margin is >= the NLP's up to round-off).
+  Point p = *best;
+  const MarginLp lp = still_hover_lp(m, p.n);
+  if (lp.status == LpStatus::kOk && lp.margin >= p.margin - 1e-9 * T) {
+    p.F = lp.F;
+    p.margin = lp.margin;
+  }
+  const double tol = 1e-9 * T;
+  if (p.margin < -tol) {
+    out.reason = "best still hover found has margin " + num(p.margin) + " N < 0: " + binding_rotor(m, p.F);
+    return out;
+  }
+  if (p.margin < 0) p.margin = 0;  // round-off below tol on a boundary optimum (e.g. a rotor at 0 N)
+  out.exists = true;
+  out.margin = p.margin;
+  out.thrusts = all_rotors(m, p.F);
+  const Vec3 f = m.A_f * p.F;
+  out.up = f.normalized();
+  out.tilt = std::acos(std::clamp(out.up.z(), -1.0, 1.0));
+  if (!out.solvers_agree)
+    out.reason = best_i.ok && best_n.ok ? "solvers disagree by " + num(out.disagreement) + " N; the better is reported"
+                                        : "only one solver converged";
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions& o) {
+  SpinningHover out;
+  out.ipopt.solver = "ipopt";
+  out.nlopt.solver = "nlopt-slsqp";
+  const double cap = o.max_rate, T = m.F_hi.cwiseAbs().maxCoeff();
+  // Seed scan: exact LP at fixed (n, Omega); Omega from the consistency roots when [A_tau; n^T A_f]
+  // is rank deficient (e.g. 3 healthy rotors), else sampled per sense.
+  std::vector<Seed> pos, neg;
+  for (const Vec3& n : scan_directions(o)) {
+    const ConsistentRates cr = consistent_rates(m, n, cap);
+    std::vector<double> rates = cr.rates;
+    if (cr.any_rate)
+      for (int j = 1; j <= o.scan_rates; ++j) {
+        rates.push_back(cap * j / o.scan_rates);
+        rates.push_back(-cap * j / o.scan_rates);
+      }
+    for (double Om : rates) {
+      if (Om == 0) continue;
+      const MarginLp lp = relaxed_hover_lp(m, n, Om, kScanCandidates);
+      Seed s{n, Om, {}, 0};
+      if (lp.status == LpStatus::kOk) {
+        s.F = lp.F;
+        s.score = lp.margin;
+      } else if (lp.status == LpStatus::kTooLarge) {
+        Eigen::MatrixXd E(4, m.m());
+        E.topRows<3>() = m.A_tau;
+        E.row(3) = n.transpose() * m.A_f;
+        Eigen::VectorXd d(4);
+        d.head<3>() = torque_demand(m, n, Om);
+        d[3] = m.weight();
+        s.F = min_norm_around_mid(E, d, m);
+        s.score = saturation_margin(m, s.F);
+      } else {
+        continue;
+      }
+      (Om > 0 ? pos : neg).push_back(s);
+    }
+  }
+  const NlpSettings settings{o.solver_tolerance, o.max_iterations};
+  const RelaxedHoverNlp nlp_ccw(m, 0.0, cap, o.max_orbit_radius), nlp_cw(m, -cap, 0.0, o.max_orbit_radius);
+  Point best_i, best_n;
+  Point best_sense[2];  // [0] ccw, [1] cw
+  auto run = [&](int solver, int sense, const Vec3& n, double Om, const Eigen::VectorXd& F) {
+    const RelaxedHoverNlp& nlp = sense > 0 ? nlp_ccw : nlp_cw;
+    const Eigen::VectorXd x0 = nlp.pack(n, Om, F, saturation_margin(m, F));
+    const NlpRun r = solver == 0 ? solve_with_ipopt(nlp, x0, settings) : solve_with_nlopt(nlp, x0, settings);
+    SolverSummary& sum = solver == 0 ? out.ipopt : out.nlopt;
+    Point& best = solver == 0 ? best_i : best_n;
+    add_run(sum, r);
+    const Point p = recheck_relaxed(m, nlp, r, cap, o.max_orbit_radius);
+    if (p.ok) ++sum.converged;
+    if (p.ok && p.margin > best.margin) {
+      best = p;
+      sum.message = r.message;
+    }
+    if (sum.message.empty()) sum.message = r.message;
+    Point& bs = best_sense[sense > 0 ? 0 : 1];
+    if (p.ok && p.margin > bs.margin) bs = p;
+  };
+  for (int sense : {+1, -1}) {
+    std::vector<Seed> seeds = pick_diverse(sense > 0 ? pos : neg, o.starts, cap);
+    if (seeds.empty()) {  // fallback: upright, half the cap, thrusts around the middle
+      Seed s;
+      s.Omega = 0.5 * cap * sense;
+      Eigen::MatrixXd E(4, m.m());
+      E.topRows<3>() = m.A_tau;
+      E.row(3) = s.n.transpose() * m.A_f;
+      Eigen::VectorXd d(4);
+      d.head<3>() = torque_demand(m, s.n, s.Omega);
+      d[3] = m.weight();
+      s.F = min_norm_around_mid(E, d, m);
+      seeds.push_back(s);
+    }
+    for (size_t k = 0; k < seeds.size(); ++k) {
+      if (static_cast<int>(k) < o.ipopt_starts) run(0, sense, seeds[k].n, seeds[k].Omega, seeds[k].F);
+      run(1, sense, seeds[k].n, seeds[k].Omega, seeds[k].F);
+    }
+  }
+  if (best_i.ok) out.ipopt.margin_from_seeds = best_i.margin;
+  if (best_n.ok) out.nlopt.margin_from_seeds = best_n.margin;
+  // Exchange: each solver restarted from the other's better point (in that point's sense).
+  const double xtol = 0.1 * o.agreement_tolerance;
+  auto sense_of = [](const Point& p) { return p.Omega >= 0 ? +1 : -1; };
+  if (best_n.ok && (!best_i.ok || best_n.margin > best_i.margin + xtol))
+    run(0, sense_of(best_n), best_n.n, best_n.Omega, best_n.F);
+  if (best_i.ok && (!best_n.ok || best_i.margin > best_n.margin + xtol))
+    run(1, sense_of(best_i), best_i.n, best_i.Omega, best_i.F);
+  if (best_i.ok) out.ipopt.margin = best_i.margin;
+  if (best_n.ok) out.nlopt.margin = best_n.margin;
+  if (best_sense[0].ok) out.margin_ccw = best_sense[0].margin;
+  if (best_sense[1].ok) out.margin_cw = best_sense[1].margin;
+  if (best_i.ok && best_n.ok) {
+    out.disagreement = std::abs(best_i.margin - best_n.margin);
+    out.solvers_agree = out.disagreement <= o.agreement_tolerance;
+  }
+  const Point* best = best_i.ok && (!best_n.ok || best_i.margin >= best_n.margin) ? &best_i : (best_n.ok ? &best_n : nullptr);
+  if (!best) {
+    out.reason = "no solver converged to a relaxed hover (" + out.ipopt.message + "; " + out.nlopt.message + ")";
+    return out;
+  }
+  const Point& p = *best;
+  out.up = p.n.normalized();
+  out.yaw_rate = p.Omega;
+  out.body_rate = p.Omega * out.up;
+  out.tilt = std::acos(std::clamp(out.up.z(), -1.0, 1.0));
+  out.thrusts = all_rotors(m, p.F);
+  const double fh = horizontal_force(m, out.up, p.F);
+  const double den = std::hypot(m.k_t, m.mass * p.Omega);
+  out.orbit_speed = den > 0 ? fh / den : 0.0;
+  out.orbit_radius = std::abs(p.Omega) > 0 && den > 0 ? fh / (std::abs(p.Omega) * den) : 0.0;
+  out.sense = std::abs(p.Omega) <= 1e-9 * cap ? 0 : (p.Omega > 0 ? +1 : -1);
+  out.rate_at_cap = std::abs(p.Omega) >= cap * (1 - 1e-6);
+  out.radius_at_cap = out.orbit_radius >= o.max_orbit_radius * (1 - 1e-6);
+  const double tol = 1e-9 * T;
+  std::string caps;
+  if (out.rate_at_cap)
+    caps += "; the yaw rate sits on the cap max_rate = " + num(cap) + " rad/s" +
+            (m.k_r == 0 ? " (no yaw drag in the airframe: nothing else limits the spin)" : "");
+  if (out.radius_at_cap) caps += "; the orbit radius sits on the cap max_orbit_radius = " + num(o.max_orbit_radius) + " m";
+  if (p.margin < -tol) {
+    out.thrusts.resize(0);
+    out.reason = "no relaxed hover with |Omega| <= " + num(cap) + " rad/s and orbit radius <= " +
+                 num(o.max_orbit_radius) + " m keeps every rotor within its limits: the best found has margin " +
+                 num(p.margin) + " N, " + binding_rotor(m, p.F) + caps;
+    return out;
+  }
+  out.exists = true;
+  out.margin = std::max(p.margin, 0.0);
+  if (out.sense == 0) out.reason = "the best member of the family does not spin: it is the still hover";
+  if (!caps.empty()) out.reason += (out.reason.empty() ? caps.substr(2) : caps);
+  if (!out.solvers_agree)
+    out.reason += std::string(out.reason.empty() ? "" : "; ") +
+                  (best_i.ok && best_n.ok ? "solvers disagree by " + num(out.disagreement) + " N; the better is reported"
+                                          : "only one solver converged");
+  return out;
+}
+
+ThetaPeZero theta_pe_zero(const Airframe& a, int failed) {
+  ThetaPeZero t;
+  const QuadFaultModelResult qm = quad_fault_model(a, failed);
+  if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor) {
+    t.reason = "not Nam et al.'s symmetric quadrotor: " + qm.message;
+    return t;
+  }
+  t.applies = true;
+  if (!qm) {
+    t.reason = qm.message;
+    return t;
+  }
+  const PhiPeOptimum opt = optimise_phi_pe(qm.model);
+  if (opt.status == PhiPeStatus::kInfeasible) {
+    t.reason = opt.message;
+    return t;
+  }
+  t.margin = opt.margin;
+  t.phi_pe = opt.phi_opt;
+  if (opt.status != PhiPeStatus::kOk) t.reason = std::string(to_string(opt.status)) + ": " + opt.message;
+  return t;
+}
+
+}  // namespace
+
+void HoverAfterFailureOptions::validate() const {
+  auto bad = [](const std::string& key, const std::string& cond, double got) {
+    throw std::invalid_argument("HoverAfterFailureOptions." + key + ": expected " + cond + ", got " + format_number(got));
+  };
+  if (!(std::isfinite(max_rate) && max_rate > 0)) bad("max_rate", "a finite value > 0 rad/s", max_rate);
+  if (!(std::isfinite(max_orbit_radius) && max_orbit_radius > 0))
+    bad("max_orbit_radius", "a finite value > 0 m", max_orbit_radius);
+  if (starts < 1 || starts > 100) bad("starts", "in [1, 100]", starts);
+  if (ipopt_starts < 1 || ipopt_starts > starts) bad("ipopt_starts", "in [1, starts]", ipopt_starts);
+  if (!(std::isfinite(agreement_tolerance) && agreement_tolerance > 0))
+    bad("agreement_tolerance", "a finite value > 0 N", agreement_tolerance);
+  if (!(solver_tolerance > 0 && solver_tolerance <= 1e-3)) bad("solver_tolerance", "in (0, 1e-3]", solver_tolerance);
+  if (max_iterations < 1) bad("max_iterations", ">= 1", max_iterations);
+  if (scan_tilts < 0 || scan_tilts > 50) bad("scan_tilts", "in [0, 50]", scan_tilts);
+  if (!(scan_max_tilt > 0 && scan_max_tilt < kHalfPi)) bad("scan_max_tilt", "in (0, pi/2) rad", scan_max_tilt);
+  if (scan_azimuths < 1 || scan_azimuths > 360) bad("scan_azimuths", "in [1, 360]", scan_azimuths);
+  if (scan_rates < 1 || scan_rates > 1000) bad("scan_rates", "in [1, 1000]", scan_rates);
+  kernel.validate();
+}
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::kControllable: return "controllable";
+    case Verdict::kStill: return "still";
+    case Verdict::kSpinning: return "spinning";
+    case Verdict::kNone: return "none";
+  }
+  return "none";
+}
+
+std::vector<std::vector<int>> failure_sets(int n, int max_failures) {
+  if (n < 1 || n > kMaxRotors) throw std::invalid_argument("failure_sets: num_rotors: expected 1..12, got " + std::to_string(n));
+  if (max_failures < 1 || max_failures >= n)
+    throw std::invalid_argument("failure_sets: max_failures: expected 1 <= max_failures < " + std::to_string(n) +
+                                ", got " + std::to_string(max_failures));
+  std::vector<std::vector<int>> out;
+  for (int k = 1; k <= max_failures; ++k) {
+    std::vector<int> idx(static_cast<size_t>(k));
+    for (int i = 0; i < k; ++i) idx[static_cast<size_t>(i)] = i;
+    while (true) {
+      out.push_back(idx);
+      int i = k - 1;
+      while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
+      if (i < 0) break;
+      ++idx[static_cast<size_t>(i)];
+      for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
+    }
+  }
+  return out;
+}
+
+FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_in, const HoverAfterFailureOptions& o) {
+  o.validate();
+  std::vector<int> failed = failed_in;
+  std::sort(failed.begin(), failed.end());
+  const HoverModel m = make_hover_model(a, failed);  // validates airframe and indices
+  FailureCase c;
+  c.failed = failed;
+  RotorMask mask = 0;
+  for (int j : failed) mask |= rotor_bit(j);
+
+  // 1. Positive-kernel LP (per command unit, as analysis::positive_kernel_test(airframe, j)).
+  const TorqueMap A = torque_rows(effectiveness(a, mask, FailedColumns::kRemoved));
+  const analysis::PositiveKernelReport k = analysis::positive_kernel_test(A, o.kernel);
+  c.controllable.fault_tolerant = k.fault_tolerant();
+  c.controllable.status = k.status;
+  c.controllable.kernel_margin = k.margin;
+  // 2.-3.
+  c.still = solve_still(m, o);
+  c.spinning = solve_spinning(m, o);
+  if (o.compare_theta_pe_zero && a.num_rotors() == 4 && failed.size() == 1) {
+    c.spinning.theta_pe_zero = theta_pe_zero(a, failed[0]);
+    const ThetaPeZero& t = c.spinning.theta_pe_zero;
+    if (t.margin && c.spinning.margin)
+      c.spinning.beats_theta_pe_zero = *c.spinning.margin > *t.margin + o.agreement_tolerance;
+  }
+  const double tol = 1e-9 * m.F_hi.cwiseAbs().maxCoeff();
+  c.controllable.hover = c.controllable.fault_tolerant && c.still.exists && *c.still.margin > tol;
+  const std::string kernel_text = std::string(analysis::to_string(k.status)) +
+                                  (k.margin ? ", t* = " + num(*k.margin) : std::string());
+  if (c.controllable.hover) {
+    c.controllable.reason = "positive kernel (" + kernel_text + ") and a still hover with margin " +
+                            num(*c.still.margin) + " N";
+  } else if (c.controllable.fault_tolerant) {
+    c.controllable.reason = "positive kernel (" + kernel_text + ") but no still hover with a positive margin";
+  } else {
+    c.controllable.reason = "no full attitude control: " + kernel_text + (k.message.empty() ? "" : " (" + k.message + ")");
+  }
+  // Verdict: the best that exists.
+  std::ostringstream why;
+  if (c.controllable.hover) {
+    c.verdict = Verdict::kControllable;
+    why << "full attitude control at a still hover: " << c.controllable.reason;
+  } else if (c.still.exists) {
+    c.verdict = Verdict::kStill;
+    why << c.controllable.reason << "; still hover with margin " << num(*c.still.margin) << " N at tilt "
+        << deg(*c.still.tilt) << " deg";
+  } else if (c.spinning.exists) {
+    c.verdict = Verdict::kSpinning;
+    why << "no still hover (" << c.still.reason << "); spinning hover with margin " << num(*c.spinning.margin)
+        << " N at yaw rate " << num(c.spinning.yaw_rate) << " rad/s, tilt " << deg(c.spinning.tilt) << " deg";
+  } else {
+    c.verdict = Verdict::kNone;
+    why << "no still hover (" << c.still.reason << "); no spinning hover (" << c.spinning.reason << ")";
+  }
+  c.verdict_reason = why.str();
+  return c;
+}
+
+HoverAfterFailureReport hover_after_failure(const Airframe& a, const std::vector<std::vector<int>>& sets,
+                                            const HoverAfterFailureOptions& o) {
+  o.validate();
+  HoverAfterFailureReport r;
+  r.airframe = a.name;
+  r.num_rotors = a.num_rotors();
+  r.weight = a.weight();
+  r.options = o;
+  for (const auto& s : sets) r.cases.push_back(classify_failure(a, s, o));
+  return r;
+}
+
+}  // namespace ftmr::equilibrium

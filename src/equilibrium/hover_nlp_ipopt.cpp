@@ -1,0 +1,191 @@
+// Ipopt back-end of the hover NLPs (hover_nlp.hpp). Ipopt minimises, so f(x) = -x[objective];
+// the constraint Jacobian and the Hessian of the Lagrangian are passed dense (the problems have at
+// most 17 variables and 30 rows): Jacobian entries row-major, Hessian the lower triangle of
+// sigma_f * 0 + sum_k lambda_k H_k. One IpoptApplication per thread is initialised once and reused
+// (its start-up would dominate the cost of these small solves). Even so an Ipopt iteration costs
+// ~0.3-1 ms here (timers, MUMPS), 10-100 x an SLSQP evaluation: the callers give Ipopt fewer starts.
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+
+#include "ftmr/equilibrium/hover_nlp.hpp"
+
+namespace ftmr::equilibrium {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class DenseTnlp final : public Ipopt::TNLP {
+ public:
+  DenseTnlp(const HoverNlp& nlp, const Eigen::VectorXd& x0) : nlp_(nlp), x0_(x0), x_final_(x0) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = nlp_.num_variables();
+    m = nlp_.num_constraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = n * (n + 1) / 2;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = nlp_.x_lo()[i];
+      x_u[i] = nlp_.x_hi()[i];
+    }
+    for (Index j = 0; j < m; ++j) {
+      g_l[j] = nlp_.g_lo()[j];
+      g_u[j] = nlp_.g_hi()[j];
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
+                          Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& f) override {
+    f = -x[nlp_.objective_index()];
+    return true;
+  }
+
+  bool eval_grad_f(Index n, const Number*, bool, Number* grad) override {
+    for (Index i = 0; i < n; ++i) grad[i] = 0;
+    grad[nlp_.objective_index()] = -1;
+    return true;
+  }
+
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    nlp_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), g_);
+    for (Index j = 0; j < m; ++j) g[j] = g_[j];
+    return g_.allFinite();
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* iRow, Index* jCol, Number* values) override {
+    if (!values) {
+      Index k = 0;
+      for (Index r = 0; r < m; ++r)
+        for (Index c = 0; c < n; ++c, ++k) {
+          iRow[k] = r;
+          jCol[k] = c;
+        }
+      return true;
+    }
+    nlp_.jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), J_);
+    Index k = 0;
+    for (Index r = 0; r < m; ++r)
+      for (Index c = 0; c < n; ++c, ++k) values[k] = J_(r, c);
+    return J_.allFinite();
+  }
+
+  bool eval_h(Index n, const Number* x, bool, Number, Index m, const Number* lambda, bool, Index, Index* iRow,
+              Index* jCol, Number* values) override {
+    if (!values) {
+      Index k = 0;
+      for (Index r = 0; r < n; ++r)
+        for (Index c = 0; c <= r; ++c, ++k) {
+          iRow[k] = r;
+          jCol[k] = c;
+        }
+      return true;
+    }
+    nlp_.hessian(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<const Eigen::VectorXd>(lambda, m), H_);
+    Index k = 0;
+    for (Index r = 0; r < n; ++r)
+      for (Index c = 0; c <= r; ++c, ++k) values[k] = H_(r, c);
+    return H_.allFinite();
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+  }
+
+  const Eigen::VectorXd& x_final() const { return x_final_; }
+
+ private:
+  const HoverNlp& nlp_;
+  Eigen::VectorXd x0_, x_final_, g_;
+  Eigen::MatrixXd J_, H_;
+};
+
+const char* status_name(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "unknown Ipopt status";
+}
+
+/// The thread's application, initialised once (nullptr if Initialize failed).
+Ipopt::SmartPtr<Ipopt::IpoptApplication> application() {
+  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  thread_local bool tried = false;
+  if (!tried) {
+    tried = true;
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
+    const char* pl = std::getenv("FTMR_IPOPT_PRINT_LEVEL");  // debugging aid (0 = silent)
+    a->Options()->SetIntegerValue("print_level", pl ? std::atoi(pl) : 0);
+    a->Options()->SetStringValue("sb", "yes");
+    a->Options()->SetStringValue("hessian_approximation", "exact");
+    // Monotone barrier: 3-4 x fewer iterations than "adaptive" on these problems.
+    a->Options()->SetStringValue("mu_strategy", "monotone");
+    // MUMPS workspace +100 % instead of +1000 %: the allocation per factorisation dominated.
+    a->Options()->SetIntegerValue("mumps_mem_percent", 100);
+    if (a->Initialize() == Ipopt::Solve_Succeeded) app = a;
+  }
+  return app;
+}
+
+}  // namespace
+
+NlpRun solve_with_ipopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
+  NlpRun r;
+  r.x = x0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = application();
+  if (!Ipopt::IsValid(app)) {
+    r.message = "Ipopt: Initialize failed";
+    return r;
+  }
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  Ipopt::SmartPtr<DenseTnlp> tnlp = new DenseTnlp(nlp, x0);
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
+  r.message = std::string("Ipopt: ") + status_name(st);
+  r.x = tnlp->x_final();
+  r.converged = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level) && r.x.allFinite();
+  if (!r.x.allFinite()) r.x = x0;
+  return r;
+}
+
+}  // namespace ftmr::equilibrium
