@@ -252,7 +252,7 @@ StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o) {
     out.reason = "best still hover found has margin " + num(p.margin) + " N < 0: " + binding_rotor(m, p.F);
     return out;
   }
-  if (p.margin < 0) p.margin = 0;  // round-off below tol on a boundary optimum (e.g. a rotor at 0 N)
+  if (std::abs(p.margin) <= tol) p.margin = 0;  // round-off on a boundary optimum (a rotor at 0 N)
   out.exists = true;
   out.margin = p.margin;
   out.thrusts = all_rotors(m, p.F);
@@ -272,38 +272,48 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
   out.nlopt.solver = "nlopt-slsqp";
   const double cap = o.max_rate, T = m.F_hi.cwiseAbs().maxCoeff();
   // Seed scan: exact LP at fixed (n, Omega); Omega from the consistency roots when [A_tau; n^T A_f]
-  // is rank deficient (e.g. 3 healthy rotors), else sampled per sense.
+  // is rank deficient (e.g. 3 healthy rotors), else sampled per sense. A sense without any seed
+  // is scanned again on a 3 x finer direction grid (the reverse spin of a quadrotor lives in a
+  // narrow band of tilts).
   std::vector<Seed> pos, neg;
-  for (const Vec3& n : scan_directions(o)) {
-    const ConsistentRates cr = consistent_rates(m, n, cap);
-    std::vector<double> rates = cr.rates;
-    if (cr.any_rate)
-      for (int j = 1; j <= o.scan_rates; ++j) {
-        rates.push_back(cap * j / o.scan_rates);
-        rates.push_back(-cap * j / o.scan_rates);
+  auto scan = [&](const HoverAfterFailureOptions& grid, int want_sense) {
+    for (const Vec3& n : scan_directions(grid)) {
+      const ConsistentRates cr = consistent_rates(m, n, cap);
+      std::vector<double> rates = cr.rates;
+      if (cr.any_rate)
+        for (int j = 1; j <= grid.scan_rates; ++j) {
+          rates.push_back(cap * j / grid.scan_rates);
+          rates.push_back(-cap * j / grid.scan_rates);
+        }
+      for (double Om : rates) {
+        if (Om == 0 || (want_sense > 0 && Om < 0) || (want_sense < 0 && Om > 0)) continue;
+        const MarginLp lp = relaxed_hover_lp(m, n, Om, kScanCandidates);
+        Seed s{n, Om, {}, 0};
+        if (lp.status == LpStatus::kOk) {
+          s.F = lp.F;
+          s.score = lp.margin;
+        } else if (lp.status == LpStatus::kTooLarge) {
+          Eigen::MatrixXd E(4, m.m());
+          E.topRows<3>() = m.A_tau;
+          E.row(3) = n.transpose() * m.A_f;
+          Eigen::VectorXd d(4);
+          d.head<3>() = torque_demand(m, n, Om);
+          d[3] = m.weight();
+          s.F = min_norm_around_mid(E, d, m);
+          s.score = saturation_margin(m, s.F);
+        } else {
+          continue;
+        }
+        (Om > 0 ? pos : neg).push_back(s);
       }
-    for (double Om : rates) {
-      if (Om == 0) continue;
-      const MarginLp lp = relaxed_hover_lp(m, n, Om, kScanCandidates);
-      Seed s{n, Om, {}, 0};
-      if (lp.status == LpStatus::kOk) {
-        s.F = lp.F;
-        s.score = lp.margin;
-      } else if (lp.status == LpStatus::kTooLarge) {
-        Eigen::MatrixXd E(4, m.m());
-        E.topRows<3>() = m.A_tau;
-        E.row(3) = n.transpose() * m.A_f;
-        Eigen::VectorXd d(4);
-        d.head<3>() = torque_demand(m, n, Om);
-        d[3] = m.weight();
-        s.F = min_norm_around_mid(E, d, m);
-        s.score = saturation_margin(m, s.F);
-      } else {
-        continue;
-      }
-      (Om > 0 ? pos : neg).push_back(s);
     }
-  }
+  };
+  scan(o, 0);
+  HoverAfterFailureOptions fine = o;
+  fine.scan_tilts = 3 * o.scan_tilts;
+  fine.scan_azimuths = 3 * o.scan_azimuths;
+  if (pos.empty()) scan(fine, +1);
+  if (neg.empty()) scan(fine, -1);
   const NlpSettings settings{o.solver_tolerance, o.max_iterations};
   const RelaxedHoverNlp nlp_ccw(m, 0.0, cap, o.max_orbit_radius), nlp_cw(m, -cap, 0.0, o.max_orbit_radius);
   Point best_i, best_n;
@@ -327,7 +337,8 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
   };
   for (int sense : {+1, -1}) {
     std::vector<Seed> seeds = pick_diverse(sense > 0 ? pos : neg, o.starts, cap);
-    if (seeds.empty()) {  // fallback: upright, half the cap, thrusts around the middle
+    const bool scanned = !seeds.empty();
+    if (seeds.empty()) {  // fallback: upright, half the cap, thrusts around the middle (NLopt only)
       Seed s;
       s.Omega = 0.5 * cap * sense;
       Eigen::MatrixXd E(4, m.m());
@@ -340,7 +351,7 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
       seeds.push_back(s);
     }
     for (size_t k = 0; k < seeds.size(); ++k) {
-      if (static_cast<int>(k) < o.ipopt_starts) run(0, sense, seeds[k].n, seeds[k].Omega, seeds[k].F);
+      if (scanned && static_cast<int>(k) < o.ipopt_starts) run(0, sense, seeds[k].n, seeds[k].Omega, seeds[k].F);
       run(1, sense, seeds[k].n, seeds[k].Omega, seeds[k].F);
     }
   }
@@ -393,7 +404,7 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
     return out;
   }
   out.exists = true;
-  out.margin = std::max(p.margin, 0.0);
+  out.margin = std::abs(p.margin) <= tol ? 0.0 : p.margin;
   if (out.sense == 0) out.reason = "the best member of the family does not spin: it is the still hover";
   if (!caps.empty()) out.reason += (out.reason.empty() ? caps.substr(2) : caps);
   if (!out.solvers_agree)
@@ -525,6 +536,9 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
     c.verdict = Verdict::kStill;
     why << c.controllable.reason << "; still hover with margin " << num(*c.still.margin) << " N at tilt "
         << deg(*c.still.tilt) << " deg";
+    if (c.spinning.exists && *c.spinning.margin > *c.still.margin + o.agreement_tolerance)
+      why << " (a spinning hover has more margin: " << num(*c.spinning.margin) << " N at yaw rate "
+          << num(c.spinning.yaw_rate) << " rad/s)";
   } else if (c.spinning.exists) {
     c.verdict = Verdict::kSpinning;
     why << "no still hover (" << c.still.reason << "); spinning hover with margin " << num(*c.spinning.margin)

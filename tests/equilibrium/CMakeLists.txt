@@ -1,4 +1,9 @@
+# Tests of the equilibrium module (hover after failure). The simulation re-checks use ftmr::sim
+# (sim/dynamics.hpp), the theta_PE = 0 reference ftmr::optim.
 ftmr_add_test(NAME test_equilibrium
   SOURCES
-    explore_test.cpp
-  LIBS ftmr::equilibrium ftmr::sim)
+    hover_model_test.cpp
+    hover_nlp_test.cpp
+    hover_after_failure_test.cpp
+    recheck_test.cpp
+  LIBS ftmr::equilibrium ftmr::sim ftmr::optim)

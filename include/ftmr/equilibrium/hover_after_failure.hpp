@@ -48,9 +48,10 @@ struct HoverAfterFailureOptions {
   int ipopt_starts = 2;
   /// N, the Ipopt and NLopt optima must agree to this (> 0).
   double agreement_tolerance = 1e-6;
-  /// Solver tolerance (scaled) and iteration limit (NlpSettings).
+  /// Solver tolerance (scaled) and iteration limit (NlpSettings: Ipopt iterations, NLopt
+  /// evaluations).
   double solver_tolerance = 1e-9;
-  int max_iterations = 500;
+  int max_iterations = 300;
   /// Seed scan: tilts 0, max_tilt / scan_tilts, ..., max_tilt (rad) x scan_azimuths azimuths,
   /// scan_rates yaw rates per sense (uniform in (0, max_rate]).
   int scan_tilts = 5;

@@ -1,0 +1,184 @@
+// classify_failure: closed forms (Nam et al.'s quadrotor, a rectangle, the standard hexagon), the
+// tilted hexacopter of Giribet et al., the heavy test quadrotor, options and failure sets.
+#include <catch2/catch.hpp>
+
+#include "equilibrium_test_util.hpp"
+#include "ftmr/equilibrium/hover_after_failure.hpp"
+#include "ftmr/optim/phi_pe_optimiser.hpp"
+#include "ftmr/planner/periodic_equilibrium.hpp"
+#include "ftmr/planner/quad_fault_model.hpp"
+
+using namespace ftmr;
+using namespace ftmr::equilibrium;
+using eq_test::rad;
+
+TEST_CASE("failure_sets: singles, then pairs, lexicographic", "[equilibrium]") {
+  const auto s = failure_sets(4, 2);
+  REQUIRE(s.size() == 4 + 6);
+  CHECK(s[0] == std::vector<int>{0});
+  CHECK(s[3] == std::vector<int>{3});
+  CHECK(s[4] == std::vector<int>{0, 1});
+  CHECK(s[9] == std::vector<int>{2, 3});
+  CHECK(failure_sets(6, 2).size() == 21);
+  CHECK_THROWS_AS(failure_sets(4, 4), std::invalid_argument);
+  CHECK_THROWS_AS(failure_sets(4, 0), std::invalid_argument);
+}
+
+TEST_CASE("options are validated naming the field", "[equilibrium]") {
+  HoverAfterFailureOptions o;
+  o.max_rate = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("max_rate"));
+  o = {};
+  o.ipopt_starts = o.starts + 1;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ipopt_starts"));
+  o = {};
+  o.max_orbit_radius = -1;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("max_orbit_radius"));
+}
+
+TEST_CASE("Nam et al.'s quadrotor: the spinning optimum is optimise-phiPE's; the wider family does not beat it",
+          "[equilibrium][quad]") {
+  // Reference: optimise_phi_pe (Ipopt + NLopt over theta_PE = 0, Remark 4): Table 1 with R4 lost,
+  // phi_PE* = 56.7247 deg, margin 2.2309 N (tests/optim). The general family has one more degree
+  // of freedom (theta_PE != 0 splits F1 and F3): by the mirror symmetry R1 <-> R3 the margin is
+  // even in theta_PE and min(F_max - F1, F_max - F3) drops at first order, so theta_PE = 0 is the
+  // optimum of the wider family too.
+  const Airframe a = eq_test::preset("quadrotor_paper");
+  const QuadFaultModel q = quad_fault_model(a, 3).model;
+  const PhiPeOptimum ref = optimise_phi_pe(q);
+  REQUIRE(ref);
+  const FailureCase c = classify_failure(a, {3});
+  INFO(c.verdict_reason);
+  CHECK(c.verdict == Verdict::kSpinning);
+  CHECK_FALSE(c.controllable.fault_tolerant);  // 3 columns: never (docs: LP infeasible)
+  CHECK_FALSE(c.still.exists);
+  REQUIRE(c.spinning.exists);
+  CHECK(*c.spinning.margin == Approx(ref.margin).margin(1e-6));
+  CHECK(c.spinning.solvers_agree);
+  CHECK(c.spinning.disagreement <= 1e-6);
+  REQUIRE(c.spinning.theta_pe_zero.applies);
+  REQUIRE(c.spinning.theta_pe_zero.margin);
+  CHECK(*c.spinning.theta_pe_zero.margin == Approx(ref.margin).margin(1e-9));
+  CHECK_FALSE(c.spinning.beats_theta_pe_zero);
+  // The optimum is the PE at phi_PE*: tilt = phi_PE*, yaw rate psi_dot_PE, PE thrusts, drag radius.
+  CHECK(c.spinning.tilt == Approx(ref.phi_opt).margin(1e-4));
+  CHECK(c.spinning.up.x() == Approx(0).margin(1e-4));  // theta_PE = 0
+  CHECK(c.spinning.yaw_rate == Approx(ref.pe.psi_dot).epsilon(1e-4));
+  CHECK(c.spinning.sense == +1);                       // b > 0: r_PE > 0
+  CHECK(c.spinning.body_rate.z() == Approx(ref.pe.r).epsilon(1e-4));
+  CHECK(c.spinning.body_rate.y() == Approx(ref.pe.q).epsilon(1e-4));
+  CHECK(c.spinning.thrusts[0] == Approx(ref.pe.F[0]).margin(1e-4));
+  CHECK(c.spinning.thrusts[1] == Approx(ref.pe.F[1]).margin(1e-4));
+  CHECK(c.spinning.thrusts[2] == Approx(ref.pe.F[2]).margin(1e-4));
+  CHECK(c.spinning.thrusts[3] == 0);
+  CHECK(c.spinning.orbit_radius == Approx(ref.pe.radius_drag).epsilon(1e-3));
+  CHECK_FALSE(c.spinning.rate_at_cap);
+  CHECK_FALSE(c.spinning.radius_at_cap);
+  // The other sense exists too, with far less margin (the reverse yaw torque needs F2 > F1 + F3).
+  REQUIRE(c.spinning.margin_cw);
+  CHECK(*c.spinning.margin_cw < 0.6);
+}
+
+TEST_CASE("Vertical hexagon losing two opposite rotors: a rectangle, still hover with equal thrusts", "[equilibrium][hexa]") {
+  // Hand derivation. hexacopter_paper, rotors 1 (0 deg, CW) and 4 (180 deg, CCW) lost: rotors 2
+  // (60 deg, CCW), 3 (120, CW), 5 (240, CW), 6 (300, CCW) at l (cos a, sin a, 0). Per newton:
+  //   tau_x = l sin a_i:           ( s,  s, -s, -s) l,   s = sin 60 deg
+  //   tau_y = -l cos a_i:          (-1/2, 1/2, 1/2, -1/2) l
+  //   tau_z = spin c:              (-1, 1, 1, -1) c
+  // tau_y and tau_z are proportional: rank 2, no full attitude control (the positive-kernel test
+  // reports rank deficiency). Zero torque: F2 + F3 = F5 + F6 and F2 + F6 = F3 + F5, i.e. F2 = F5,
+  // F3 = F6. Thrust is vertical (tilt 0) and sums to m g, so min_i F_i <= m g / 4 and
+  // max_i F_i >= m g / 4 with equality only for equal thrusts: the best margin is
+  //   min(m g / 4, F_max - m g / 4) = min(3.43, 6.67 - 3.43) = 3.24 N  (m g = 1.4 * 9.8 = 13.72 N).
+  const Airframe a = eq_test::preset("hexacopter_paper");
+  const FailureCase c = classify_failure(a, {0, 3});
+  INFO(c.verdict_reason);
+  CHECK(c.verdict == Verdict::kStill);
+  CHECK(c.controllable.status == analysis::KernelStatus::kRankDeficient);
+  REQUIRE(c.still.exists);
+  const double mg = 1.4 * 9.8, Fmax = 6.67;
+  CHECK(*c.still.margin == Approx(std::min(mg / 4, Fmax - mg / 4)).margin(1e-9));
+  CHECK(*c.still.tilt == Approx(0).margin(1e-9));
+  for (int i : {1, 2, 4, 5}) CHECK(c.still.thrusts[i] == Approx(mg / 4).margin(1e-9));
+  CHECK(c.still.thrusts[0] == 0);
+  CHECK(c.still.thrusts[3] == 0);
+  CHECK(c.still.solvers_agree);
+}
+
+TEST_CASE("Standard hexagon losing one rotor: still-hover margin exactly 0 (positive-kernel boundary)",
+          "[equilibrium][hexa]") {
+  // Giribet et al. Sec. III: with vertical rotors the torque map A~_j has rank 3 but no positive
+  // kernel vector. Farkas: some y has y^T A~_j >= 0 (not all 0), so y . tau = 0 needs the rotors
+  // with (y^T A~_j)_i > 0 at 0 N: here the rotor opposite the lost one (zero_torque_reach in
+  // hover_model_test). A zero-torque hover therefore always has a rotor at its lower limit: the
+  // still-hover margin is exactly 0 and no full attitude control exists.
+  const Airframe a = eq_test::preset("hexacopter_paper");
+  for (int j = 0; j < 6; ++j) {
+    const FailureCase c = classify_failure(a, {j});
+    INFO("rotor " << j + 1 << ": " << c.verdict_reason);
+    CHECK(c.verdict == Verdict::kStill);
+    CHECK_FALSE(c.controllable.fault_tolerant);
+    REQUIRE(c.controllable.kernel_margin);
+    CHECK(std::abs(*c.controllable.kernel_margin) < 1e-12);
+    REQUIRE(c.still.exists);
+    CHECK(*c.still.margin == 0);
+    CHECK(c.still.thrusts[(j + 3) % 6] == Approx(0).margin(1e-12));  // the opposite rotor
+    CHECK(*c.still.tilt == Approx(0).margin(1e-12));
+  }
+}
+
+TEST_CASE("Tilted hexacopter (theta = 73 deg, Giribet et al. Example 2): controllable hover after any single failure",
+          "[equilibrium][hexa]") {
+  // The positive-kernel test passes at 73 deg (tests/analysis); with a positive kernel the
+  // zero-torque hover keeps every rotor strictly inside its limits. The thrust of tilted rotors
+  // is not along z_B for unequal thrusts: the body tilts a little to keep f vertical. Second
+  // method for the still margin: the exact LP at fixed thrust direction (still_hover_lp) at the
+  // reported tilt direction reproduces the margin.
+  const Airframe a = with_uniform_tilt(eq_test::preset("hexacopter_paper"), rad(73));
+  for (int j : {0, 3}) {
+    const FailureCase c = classify_failure(a, {j});
+    INFO("rotor " << j + 1 << ": " << c.verdict_reason);
+    CHECK(c.verdict == Verdict::kControllable);
+    CHECK(c.controllable.fault_tolerant);
+    CHECK(c.controllable.hover);
+    REQUIRE(c.still.exists);
+    CHECK(*c.still.margin > 0.5);
+    CHECK(c.still.solvers_agree);
+    const HoverModel m = make_hover_model(a, {j});
+    const MarginLp lp = still_hover_lp(m, c.still.up);
+    REQUIRE(lp.status == LpStatus::kOk);
+    CHECK(lp.margin == Approx(*c.still.margin).margin(1e-9));
+  }
+}
+
+TEST_CASE("Heavy quadrotor (2 F_max < m g): a spinning hover, at least the theta_PE = 0 optimum", "[equilibrium][quad]") {
+  // tests/planner/data/heavy_quadrotor.toml: PE range [4.84, 38.60] deg, optimum 0.6715 N
+  // (tests/optim). The wider family contains it (tilt = phi_PE, theta_PE = 0).
+  const Airframe a = eq_test::heavy_quadrotor();
+  const FailureCase c = classify_failure(a, {3});
+  INFO(c.verdict_reason);
+  CHECK(c.verdict == Verdict::kSpinning);
+  REQUIRE(c.spinning.exists);
+  REQUIRE(c.spinning.theta_pe_zero.margin);
+  CHECK(*c.spinning.theta_pe_zero.margin == Approx(0.6715).margin(1e-3));
+  CHECK(*c.spinning.margin >= *c.spinning.theta_pe_zero.margin - 1e-6);
+  CHECK(c.spinning.solvers_agree);
+}
+
+TEST_CASE("No hover at all: the reason names the rotor and its limit", "[equilibrium]") {
+  // Table 1 with F_max = 0.45 m g: no PE at any phi_PE (tests/planner), and the wider family
+  // cannot do it either: with F2 > 0 lifting, F1 + F3 must still exceed the 2 F_max available
+  // (the best found violates a limit).
+  Airframe a = eq_test::preset("quadrotor_paper");
+  for (Rotor& r : a.rotors) r.command_max = 0.45 * a.weight();
+  const FailureCase c = classify_failure(a, {3});
+  CHECK(c.verdict == Verdict::kNone);
+  CHECK_FALSE(c.spinning.exists);
+  CHECK_FALSE(c.spinning.margin);
+  CHECK(c.spinning.reason.find("rotor") != std::string::npos);
+  CHECK(c.spinning.reason.find("limits") != std::string::npos);
+  CHECK(c.still.reason.find("full column rank") != std::string::npos);
+  CHECK(c.verdict_reason.find("no spinning hover") != std::string::npos);
+  CHECK(c.spinning.theta_pe_zero.applies);
+  CHECK_FALSE(c.spinning.theta_pe_zero.margin);
+}
