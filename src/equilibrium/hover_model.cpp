@@ -151,6 +151,36 @@ MarginLp max_margin_lp(const Eigen::MatrixXd& E, const Eigen::VectorXd& d, const
     out.margin = a.minCoeff();
     return out;
   }
+  if (k == 1) {
+    // One kernel direction: maximise min_j (a_j + b_j z) over z in R. The optimum is the
+    // crossing of a rising and a falling line (b_i > 0 > b_j) that lies below every other line, or
+    // min_j a_j if every slope is 0. Same enumeration as below, with 2 x 2 systems in closed form.
+    const double bscale = b.cwiseAbs().maxCoeff();
+    double best_s = -std::numeric_limits<double>::infinity(), best_z = 0;
+    if (!(bscale > 0)) {
+      best_s = a.minCoeff();
+    } else {
+      const double feas = 1e-12 * std::max(1.0, (hi - lo).cwiseAbs().maxCoeff());
+      for (int i = 0; i < 2 * m; ++i) {
+        if (!(b(i, 0) > 1e-14 * bscale)) continue;
+        for (int j = 0; j < 2 * m; ++j) {
+          if (!(b(j, 0) < -1e-14 * bscale)) continue;
+          const double z = (a[j] - a[i]) / (b(i, 0) - b(j, 0));
+          const double s = a[i] + b(i, 0) * z;
+          if (!(s > best_s)) continue;
+          if ((a + b.col(0) * z).minCoeff() >= s - feas) {
+            best_s = s;
+            best_z = z;
+          }
+        }
+      }
+    }
+    out.status = LpStatus::kOk;
+    out.F = F0 + N.col(0) * best_z;
+    out.margin = std::min((out.F - lo).minCoeff(), (hi - out.F).minCoeff());
+    out.residual = (E * out.F - d).cwiseAbs().maxCoeff();
+    return out;
+  }
   if (binomial(2 * m, k + 1) > static_cast<double>(max_candidates)) {
     out.status = LpStatus::kTooLarge;
     return out;

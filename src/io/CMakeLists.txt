@@ -11,8 +11,9 @@ add_library(ftmr_io
   tilt_design_io.cpp
   airframe_report_io.cpp
   failed_quad_study_io.cpp
+  hover_after_failure_io.cpp
 )
 add_library(ftmr::io ALIAS ftmr_io)
 target_include_directories(ftmr_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(ftmr_io PUBLIC ftmr::analysis ftmr::optim CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json ftmr_warnings)
+target_link_libraries(ftmr_io PUBLIC ftmr::analysis ftmr::optim ftmr::equilibrium CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json ftmr_warnings)
 target_compile_features(ftmr_io PUBLIC cxx_std_17)

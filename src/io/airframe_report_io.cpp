@@ -56,7 +56,7 @@ json report_json(const ftmr::AirframeReport& r) {
   json fails = json::array();
   for (const auto& c : r.single_failures) {
     json f;
-    f["failed_rotor"] = c.failed_rotor;
+    f["failed_rotor"] = c.failed_rotor + 1;  // 1-based, as at the CLI (header comment)
     f["rank_hover_map"] = c.rank_hover_map;
     f["rank_torque_map"] = c.rank_torque_map;
     f["min_singular_value"] = number_or_null(c.min_singular_value);
@@ -68,6 +68,37 @@ json report_json(const ftmr::AirframeReport& r) {
 }
 
 }  // namespace
+
+std::string airframe_summaries_json(const std::string& dir, const std::vector<equilibrium::AirframeSummary>& summaries) {
+  json doc;
+  doc["airframes_dir"] = dir;
+  doc["airframes"] = json::array();
+  for (const auto& s : summaries) {
+    json a = report_json(s.report);
+    for (auto& f : a["single_failures"]) {
+      const int rotor = f["failed_rotor"].get<int>() - 1;
+      for (const auto& c : s.hover.cases) {
+        if (c.failed.size() != 1 || c.failed[0] != rotor) continue;
+        f["verdict"] = equilibrium::to_string(c.verdict);
+        f["verdict_reason"] = c.verdict_reason;
+        if (c.still.exists) {
+          f["still_hover_margin_N"] = number_or_null(*c.still.margin);
+        } else {
+          f["still_hover_margin_N"] = nullptr;
+          f["still_hover_margin_N_reason"] = c.still.reason;
+        }
+        if (c.spinning.exists) {
+          f["spinning_hover_margin_N"] = number_or_null(*c.spinning.margin);
+        } else {
+          f["spinning_hover_margin_N"] = nullptr;
+          f["spinning_hover_margin_N_reason"] = c.spinning.reason;
+        }
+      }
+    }
+    doc["airframes"].push_back(a);
+  }
+  return doc.dump(2) + "\n";
+}
 
 std::string airframe_reports_json(const std::string& dir, const std::vector<AirframeReport>& reports) {
   json doc;

@@ -82,6 +82,7 @@ struct Case {
 
 TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in --out", "[apps][contract]") {
   const std::string tilt = FTMR_DESIGN_TILT_ANGLE_EXE, phipe = FTMR_OPTIMISE_PHIPE_EXE, rep = FTMR_REPORT_EXE;
+  const std::string hover = FTMR_HOVER_AFTER_FAILURE_EXE;
   const fs::path out = scratch("out_should_stay_empty");
   const std::string o = (out / "x").string();
   const std::vector<Case> cases = {
@@ -111,6 +112,16 @@ TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in
       {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--solver", "cplex", "--out", o}, 2, "--solver"},
       {phipe, {"--airframe", kAf + "hexacopter_paper.toml", "--out", o}, 2, "not a symmetric quadrotor"},
       {phipe, {"--airframe", kAf + "quadrotor_paper.toml", "--phi-pe", "70", "--out", o}, 2, "--phi-pe: expected within"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--no-such-flag"}, 2, "no-such-flag"},
+      {hover, {"--airframe", kAf + "no_such_file.toml", "--out", o}, 2, "--airframe: "},
+      {hover, {"--airframe", kBad + "negative_mass.toml", "--out", o}, 2, "--airframe: "},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "5", "--out", o}, 2, "--failed: unknown rotor 5"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "2,x", "--out", o}, 2, "--failed: expected"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "1,2,3,4", "--out", o}, 2, "--failed: at least one"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-failures", "4", "--out", o}, 2, "--max-failures: expected 1..3"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-failures", "0", "--out", o}, 2, "--max-failures"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-rate", "-1", "--out", o}, 2, "--max-rate: expected"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-orbit-radius", "nan", "--out", o}, 2, "--max-orbit-radius"},
   };
   for (const Case& c : cases) {
     std::string line = fs::path(c.exe).filename().string();
@@ -131,6 +142,7 @@ TEST_CASE("every CLI: lost standard output is exit 1 with a message", "[apps][co
       {FTMR_REPORT_EXE, {}},
       {FTMR_DESIGN_TILT_ANGLE_EXE, {"--airframe", kAf + "hexacopter_paper.toml", "--step", "10", "--json"}},
       {FTMR_OPTIMISE_PHIPE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--solver", "nlopt", "--json"}},
+      {FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "4"}},
   };
   for (const auto& [exe, args] : runs) {
     for (Stdout mode : {Stdout::kDevFull, Stdout::kClosed}) {
@@ -169,6 +181,16 @@ TEST_CASE("ftmr-report JSON parses and carries every preset", "[apps][contract]"
   for (const auto& a : j["airframes"]) {
     CHECK(a.at("effectiveness").size() == 6);
     CHECK(a.at("single_failures").size() == a.at("num_rotors").get<size_t>());
+    // The single-failure table carries the hover-after-failure verdict (equilibrium module).
+    int rotor = 1;
+    for (const auto& f : a["single_failures"]) {
+      CHECK(f.at("failed_rotor").get<int>() == rotor++);  // 1-based, as at the CLI
+      const std::string v = f.at("verdict").get<std::string>();
+      CHECK((v == "controllable" || v == "still" || v == "spinning" || v == "none"));
+      CHECK(f.contains("still_hover_margin_N"));
+      CHECK(f.contains("spinning_hover_margin_N"));
+      CHECK(f.contains("hover"));  // existing keys kept
+    }
   }
 }
 
@@ -225,4 +247,86 @@ TEST_CASE("plots with a hostile airframe name and --out path run nothing and wri
   CHECK(doc.Parse(svg.c_str(), svg.size()) == tinyxml2::XML_SUCCESS);
   CHECK_FALSE(fs::exists(marker));
   CHECK_FALSE(fs::exists("x"));
+}
+
+namespace {
+
+/// Every null in the object has a sibling "<key>_reason" string (README: null with a reason).
+void check_nulls_have_reasons(const nlohmann::json& j, const std::string& where) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it->is_null()) {
+        INFO(where << "." << it.key());
+        CHECK(j.contains(it.key() + "_reason"));
+      } else {
+        check_nulls_have_reasons(*it, where + "." + it.key());
+      }
+    }
+  } else if (j.is_array()) {
+    for (const auto& e : j) check_nulls_have_reasons(e, where + "[]");
+  }
+}
+
+}  // namespace
+
+TEST_CASE("hover-after-failure JSON: Nam et al.'s quadrotor reproduces optimise-phiPE's optimum", "[apps][hover]") {
+  // Reference: optimise-phiPE on the same preset (test above): 56.7247 deg, 2.2309 N.
+  const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "4", "--json"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("nan") == std::string::npos);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.at("cases").size() == 1);
+  const auto& c = j["cases"][0];
+  CHECK(c.at("failed") == nlohmann::json::array({4}));
+  CHECK(c.at("verdict") == "spinning");
+  const auto& s = c.at("spinning_hover");
+  CHECK(s.at("exists").get<bool>());
+  CHECK(s.at("margin_N").get<double>() == Approx(2.2309).margin(1e-3));
+  CHECK(s.at("tilt_deg").get<double>() == Approx(56.7247).margin(1e-2));
+  CHECK(s.at("body_rate_rad_s").size() == 3);
+  CHECK(s.at("thrusts_N").size() == 4);
+  CHECK(s.at("sense") == "ccw");
+  CHECK(s.at("solvers").at("agree").get<bool>());
+  CHECK(s.at("solvers").contains("ipopt"));
+  CHECK(s.at("solvers").contains("nlopt"));
+  CHECK(s.at("theta_pe_zero").at("margin_N").get<double>() == Approx(s.at("margin_N").get<double>()).margin(1e-6));
+  CHECK_FALSE(s.at("beats_theta_pe_zero").get<bool>());
+  CHECK(c.at("still_hover").at("exists") == false);
+  CHECK(c.at("still_hover").at("margin_N").is_null());
+  CHECK(c.at("still_hover").contains("margin_N_reason"));
+  CHECK(c.at("controllable").at("fault_tolerant") == false);
+  check_nulls_have_reasons(j, "");
+}
+
+TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes hover.json only", "[apps][hover]") {
+  const fs::path d = scratch("hover_out");
+  const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "hexacopter_paper.toml", "--max-failures", "2",
+                                                     "--json", "--out", (d / "o").string()});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j.at("cases").size() == 6 + 15);
+  CHECK(nlohmann::json::parse(slurp(d / "o" / "hover.json")) == j);
+  size_t files = 0;
+  for (const auto& e : fs::directory_iterator(d / "o")) files += e.is_regular_file();
+  CHECK(files == 1);
+  for (const auto& c : j["cases"]) {
+    const std::string v = c.at("verdict").get<std::string>();
+    CHECK((v == "controllable" || v == "still" || v == "spinning" || v == "none"));
+    for (const char* k : {"controllable", "still_hover", "spinning_hover"}) CHECK(c.contains(k));
+  }
+  // Rotors 1 and 4 lost: the rectangle of tests/equilibrium, still hover with F_max - m g / 4.
+  const auto& rect = j["cases"][6 + 2];
+  REQUIRE(rect.at("failed") == nlohmann::json::array({1, 4}));
+  CHECK(rect.at("verdict") == "still");
+  CHECK(rect.at("still_hover").at("margin_N").get<double>() == Approx(6.67 - 1.4 * 9.8 / 4).margin(1e-9));
+  // A single failure: still hover with margin exactly 0 (the positive-kernel boundary).
+  CHECK(j["cases"][0].at("still_hover").at("margin_N").get<double>() == 0.0);
+  check_nulls_have_reasons(j, "");
+  // Text mode prints the table.
+  const Result t = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "hexacopter_paper.toml", "--failed", "1,4"});
+  REQUIRE(t.code == 0);
+  CHECK(t.out.find("verdict") != std::string::npos);
+  CHECK(t.out.find("still") != std::string::npos);
 }

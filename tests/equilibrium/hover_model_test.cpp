@@ -95,8 +95,46 @@ TEST_CASE("max_margin_lp: hand-solved cases", "[equilibrium][lp]") {
   r = max_margin_lp(E3, d3, lo, hi);
   CHECK(r.kernel_dimension == 0);
   CHECK(r.margin == Approx(0.2));
-  // 6. The candidate cap is honoured.
-  CHECK(max_margin_lp(E, d, lo, hi, 1).status == LpStatus::kTooLarge);
+  // 6. The candidate cap is honoured (k = 2 here; k <= 1 is solved in closed form, no cap).
+  Eigen::MatrixXd E4(1, 3);
+  E4 << 1, 1, 1;
+  Eigen::VectorXd d4(1);
+  d4 << 1.5;
+  CHECK(max_margin_lp(E4, d4, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3), 1).status == LpStatus::kTooLarge);
+  CHECK(max_margin_lp(E4, d4, Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3)).margin == Approx(0.5));
+}
+
+TEST_CASE("max_margin_lp: one kernel direction (closed form) against a dense scan (seeded)", "[equilibrium][lp]") {
+  // Independent computation: F = F0 + N z with one kernel column; min_i min(F_i - lo_i, hi_i - F_i)
+  // scanned at 200001 values of z in [-4, 4] (Lipschitz 1: grid error <= 4e-5).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::MatrixXd E(4, 5);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 5; ++j) E(i, j) = U(rng);
+    Eigen::VectorXd lo(5), hi(5), Fs(5);
+    for (int j = 0; j < 5; ++j) {
+      lo[j] = 0.5 * U(rng);
+      hi[j] = lo[j] + 1 + std::abs(U(rng));
+      Fs[j] = lo[j] + (hi[j] - lo[j]) * (0.5 + 0.7 * U(rng));
+    }
+    const Eigen::VectorXd d = E * Fs;
+    const MarginLp r = max_margin_lp(E, d, lo, hi);
+    REQUIRE(r.status == LpStatus::kOk);
+    REQUIRE(r.kernel_dimension == 1);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::VectorXd N = svd.matrixV().col(4), F0 = svd.solve(d);
+    double best = -1e300;
+    for (int i = 0; i <= 200000; ++i) {
+      const Eigen::VectorXd F = F0 + N * (-4 + 8e-5 * i);
+      best = std::max(best, std::min((F - lo).minCoeff(), (hi - F).minCoeff()));
+    }
+    INFO("trial " << trial);
+    CHECK(r.margin >= best - 1e-12);
+    CHECK(r.margin <= best + 4e-5);
+    CHECK((E * r.F - d).norm() < 1e-12);
+  }
 }
 
 TEST_CASE("max_margin_lp: random LPs against a dense grid over the kernel (seeded)", "[equilibrium][lp]") {

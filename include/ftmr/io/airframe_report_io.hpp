@@ -6,10 +6,17 @@
 #include <vector>
 
 #include "ftmr/core/report.hpp"
+#include "ftmr/equilibrium/airframe_summary.hpp"
 
 namespace ftmr::io {
 
 /// One object {"airframes_dir": dir, "airframes": [...]}, pretty-printed, newline-terminated.
 std::string airframe_reports_json(const std::string& dir, const std::vector<AirframeReport>& reports);
+
+/// The same object from the summaries of equilibrium::summarise_directory: every key above, and in
+/// each single_failures entry the hover-after-failure verdict ("controllable" | "still" |
+/// "spinning" | "none"), its reason, and the still- and spinning-hover margins (N, null + reason
+/// when the hover does not exist).
+std::string airframe_summaries_json(const std::string& dir, const std::vector<equilibrium::AirframeSummary>& summaries);
 
 }  // namespace ftmr::io

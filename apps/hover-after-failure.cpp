@@ -1,0 +1,92 @@
+// hover-after-failure: after losing rotors, can the vehicle still hover - with full attitude
+// control, still (constant attitude, zero torque), spinning (steady spin about a world-vertical
+// axis, Nam et al.'s periodic equilibrium generalised), or not at all - and with how much margin?
+// Any airframe, any failure set. Library call: ftmr::equilibrium::hover_after_failure
+// (equilibrium/hover_after_failure.hpp); output: ftmr::io (hover_after_failure_io.hpp).
+//
+//   hover-after-failure --airframe FILE [--failed 2,5] [--max-failures K] [--max-rate r/s]
+//                       [--max-orbit-radius m] [--json] [--out DIR]
+//
+// Rotors are 1-based. Default: every single failure; --max-failures 2 adds every pair; --failed
+// classifies that one set only. stdout: a text table (or ONE JSON object with --json); with --out
+// the JSON is also written atomically to DIR/hover.json. Exit codes: 0 ok, 2 bad input, 1 run-time.
+#include <cmath>
+#include <iostream>
+#include <string>
+
+#include "ftmr/equilibrium/hover_after_failure.hpp"
+#include "ftmr/io/cli.hpp"
+#include "ftmr/io/hover_after_failure_io.hpp"
+#include "ftmr/io/output.hpp"
+
+namespace {
+
+constexpr const char* kProg = "hover-after-failure";
+
+struct Cli {
+  std::string airframe;
+  std::string failed;
+  int max_failures = 1;
+  double max_rate = 50.0;
+  double max_orbit_radius = 1.0;
+  bool json_out = false;
+  std::string out_dir;
+};
+
+int run(const Cli& c) {
+  using ftmr::io::BadInput;
+  if (!(std::isfinite(c.max_rate) && c.max_rate > 0))
+    throw BadInput("--max-rate: expected a finite number > 0 rad/s, got " + std::to_string(c.max_rate));
+  if (!(std::isfinite(c.max_orbit_radius) && c.max_orbit_radius > 0))
+    throw BadInput("--max-orbit-radius: expected a finite number > 0 m, got " + std::to_string(c.max_orbit_radius));
+  const ftmr::Airframe airframe = ftmr::io::load_airframe_arg(c.airframe, "--airframe");
+  const int n = airframe.num_rotors();
+  std::vector<std::vector<int>> sets;
+  if (!c.failed.empty()) {
+    sets.push_back(ftmr::io::rotors_from_cli(c.failed, n, "--failed"));
+    if (static_cast<int>(sets[0].size()) >= n) throw BadInput("--failed: at least one rotor must stay healthy");
+  } else {
+    if (c.max_failures < 1 || c.max_failures >= n)
+      throw BadInput("--max-failures: expected 1.." + std::to_string(n - 1) + " for " + std::to_string(n) +
+                     " rotors, got " + std::to_string(c.max_failures));
+    sets = ftmr::equilibrium::failure_sets(n, c.max_failures);
+  }
+  ftmr::equilibrium::HoverAfterFailureOptions o;
+  o.max_rate = c.max_rate;
+  o.max_orbit_radius = c.max_orbit_radius;
+
+  std::cerr << kProg << ": " << sets.size() << " failure set(s) of " << airframe.name << "...\n";
+  const auto report = ftmr::equilibrium::hover_after_failure(airframe, sets, o);
+  const std::string json = ftmr::io::hover_after_failure_json(report, c.airframe);
+  if (!c.out_dir.empty()) {
+    ftmr::io::ensure_directory(c.out_dir, "--out");  // only once the study succeeded
+    const std::string path = c.out_dir + "/hover.json";
+    ftmr::io::write_file_atomic(path, json);
+    std::cerr << "wrote " << path << "\n";
+  }
+  ftmr::io::write_stdout(c.json_out ? json : ftmr::io::hover_after_failure_text(report, c.airframe));
+  return ftmr::io::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "After losing rotors, can the vehicle still hover? For every failure set: full attitude control "
+      "(positive-kernel LP), still hover (constant attitude, zero torque, |f| = m g), spinning hover "
+      "(steady spin about a world-vertical axis; margin maximised over the whole family by Ipopt and "
+      "NLopt, cross-checked) or none, with the saturation margin min_i min(F_i - F_min, F_max - F_i) in N "
+      "of rotor thrust."};
+  Cli c;
+  app.add_option("--airframe", c.airframe, "airframe TOML file (e.g. data/airframes/hexacopter_paper.toml)")->required();
+  app.add_option("--failed", c.failed, "one failure set, 1-based comma-separated rotors (e.g. 2,5)");
+  app.add_option("--max-failures", c.max_failures, "without --failed: every set of 1..K rotors (2 adds every pair)")
+      ->capture_default_str();
+  app.add_option("--max-rate", c.max_rate, "cap on the spin (yaw) rate of a spinning hover [rad/s]")->capture_default_str();
+  app.add_option("--max-orbit-radius", c.max_orbit_radius, "cap on the orbit radius of a spinning hover [m]")
+      ->capture_default_str();
+  app.add_flag("--json", c.json_out, "print one JSON object on stdout");
+  app.add_option("--out", c.out_dir, "also write the JSON to DIR/hover.json (atomically)");
+  if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;
+  return ftmr::io::run_cli(kProg, [&] { return run(c); });
+}

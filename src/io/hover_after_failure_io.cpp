@@ -1,0 +1,210 @@
+// JSON and text of the hover-after-failure classification (io/hover_after_failure_io.hpp).
+#include "ftmr/io/hover_after_failure_io.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "ftmr/core/constants.hpp"
+#include "ftmr/io/escape.hpp"
+
+namespace ftmr::io {
+
+using nlohmann::json;
+namespace eq = ftmr::equilibrium;
+
+namespace {
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json opt(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
+json deg(double rad) { return num(rad_to_deg(rad)); }
+
+json rotors_1based(const std::vector<int>& idx) {
+  json a = json::array();
+  for (int i : idx) a.push_back(i + 1);
+  return a;
+}
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(num(v[i]));
+  return a;
+}
+
+/// j[key] = value, or null and j[key + "_reason"] = reason when the value does not exist.
+void put(json& j, const std::string& key, const json& value, bool exists, const std::string& reason) {
+  if (exists && !value.is_null()) {
+    j[key] = value;
+  } else {
+    j[key] = nullptr;
+    j[key + "_reason"] = reason.empty() ? "not computed" : reason;
+  }
+}
+
+json solver_json(const eq::SolverSummary& s) {
+  json j;
+  j["solver"] = s.solver;
+  put(j, "margin_N", opt(s.margin), s.margin.has_value(), "no start converged to a re-checked point");
+  put(j, "margin_from_seeds_N", opt(s.margin_from_seeds), s.margin_from_seeds.has_value(),
+      "no seeded start converged to a re-checked point");
+  j["starts"] = s.starts;
+  j["converged"] = s.converged;
+  j["iterations"] = s.iterations;
+  j["time_ms"] = num(s.time_ms);
+  j["message"] = s.message;
+  return j;
+}
+
+json solvers_json(const eq::SolverSummary& ipopt, const eq::SolverSummary& nlopt, bool agree, double disagreement) {
+  json j;
+  j["ipopt"] = solver_json(ipopt);
+  j["nlopt"] = solver_json(nlopt);
+  j["agree"] = agree;
+  put(j, "disagreement_N", num(disagreement), ipopt.margin && nlopt.margin, "a solver found no point");
+  return j;
+}
+
+json controllable_json(const eq::ControllableHover& c) {
+  json j;
+  j["fault_tolerant"] = c.fault_tolerant;
+  j["status"] = analysis::to_string(c.status);
+  put(j, "kernel_margin", opt(c.kernel_margin), c.kernel_margin.has_value(),
+      "the positive-kernel LP is infeasible (no kernel vector with a nonzero sum)");
+  j["hover"] = c.hover;
+  j["reason"] = c.reason;
+  return j;
+}
+
+json still_json(const eq::StillHover& s) {
+  json j;
+  j["exists"] = s.exists;
+  put(j, "margin_N", opt(s.margin), s.exists, s.reason);
+  put(j, "tilt_deg", s.tilt ? deg(*s.tilt) : json(nullptr), s.exists, s.reason);
+  put(j, "thrusts_N", s.exists ? vec(s.thrusts) : json(nullptr), s.exists, s.reason);
+  j["max_zero_torque_force_N"] = num(s.max_zero_torque_force);
+  j["solvers"] = solvers_json(s.ipopt, s.nlopt, s.solvers_agree, s.disagreement);
+  j["reason"] = s.reason;
+  return j;
+}
+
+json theta_json(const eq::ThetaPeZero& t) {
+  json j;
+  j["applies"] = t.applies;
+  put(j, "margin_N", opt(t.margin), t.margin.has_value(), t.reason);
+  put(j, "phi_pe_deg", t.phi_pe ? deg(*t.phi_pe) : json(nullptr), t.phi_pe.has_value(), t.reason);
+  j["reason"] = t.reason;
+  return j;
+}
+
+json spinning_json(const eq::SpinningHover& s) {
+  json j;
+  const bool e = s.exists;
+  j["exists"] = e;
+  put(j, "margin_N", opt(s.margin), e, s.reason);
+  put(j, "body_rate_rad_s", json{num(s.body_rate.x()), num(s.body_rate.y()), num(s.body_rate.z())}, e, s.reason);
+  put(j, "yaw_rate_rad_s", num(s.yaw_rate), e, s.reason);
+  put(j, "tilt_deg", deg(s.tilt), e, s.reason);
+  put(j, "thrusts_N", e ? vec(s.thrusts) : json(nullptr), e, s.reason);
+  put(j, "orbit_radius_m", num(s.orbit_radius), e, s.reason);
+  put(j, "orbit_speed_m_s", num(s.orbit_speed), e, s.reason);
+  j["sense"] = !e ? "none" : (s.sense > 0 ? "ccw" : (s.sense < 0 ? "cw" : "none"));
+  j["rate_at_cap"] = e && s.rate_at_cap;
+  j["radius_at_cap"] = e && s.radius_at_cap;
+  json by;
+  put(by, "ccw", opt(s.margin_ccw), s.margin_ccw.has_value(), "no counter-clockwise relaxed hover point found");
+  put(by, "cw", opt(s.margin_cw), s.margin_cw.has_value(), "no clockwise relaxed hover point found");
+  j["margin_by_sense_N"] = by;
+  std::optional<double> best = s.ipopt.margin;
+  if (s.nlopt.margin && (!best || *s.nlopt.margin > *best)) best = s.nlopt.margin;
+  put(j, "best_margin_found_N", opt(best), best.has_value(), "no solver converged");
+  j["solvers"] = solvers_json(s.ipopt, s.nlopt, s.solvers_agree, s.disagreement);
+  j["theta_pe_zero"] = theta_json(s.theta_pe_zero);
+  j["beats_theta_pe_zero"] = s.beats_theta_pe_zero;
+  j["reason"] = s.reason;
+  return j;
+}
+
+json case_json(const eq::FailureCase& c) {
+  json j;
+  j["failed"] = rotors_1based(c.failed);
+  j["verdict"] = eq::to_string(c.verdict);
+  j["verdict_reason"] = c.verdict_reason;
+  j["controllable"] = controllable_json(c.controllable);
+  j["still_hover"] = still_json(c.still);
+  j["spinning_hover"] = spinning_json(c.spinning);
+  return j;
+}
+
+template <typename... Args>
+void pf(std::string& out, const char* fmt, Args... args) {
+  const int n = std::snprintf(nullptr, 0, fmt, args...);
+  if (n <= 0) return;
+  std::string buf(static_cast<size_t>(n) + 1, '\0');
+  std::snprintf(buf.data(), buf.size(), fmt, args...);
+  out.append(buf.data(), static_cast<size_t>(n));
+}
+
+std::string cell(const std::optional<double>& v, const char* fmt = "%.4f") {
+  if (!v || !std::isfinite(*v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, *v);
+  return buf;
+}
+
+}  // namespace
+
+std::string hover_after_failure_json(const eq::HoverAfterFailureReport& r, const std::string& airframe_file) {
+  json doc;
+  doc["airframe"] = {{"file", airframe_file},
+                     {"name", r.airframe},
+                     {"num_rotors", r.num_rotors},
+                     {"weight_N", num(r.weight)}};
+  const eq::HoverAfterFailureOptions& o = r.options;
+  doc["options"] = {{"max_rate_rad_s", num(o.max_rate)},
+                    {"max_orbit_radius_m", num(o.max_orbit_radius)},
+                    {"starts", o.starts},
+                    {"ipopt_starts", o.ipopt_starts},
+                    {"agreement_tolerance_N", num(o.agreement_tolerance)},
+                    {"margins", "N of rotor thrust: min_i min(F_i - F_min,i, F_max,i - F_i), F = k u"}};
+  doc["cases"] = json::array();
+  for (const auto& c : r.cases) doc["cases"].push_back(case_json(c));
+  return doc.dump(2) + "\n";
+}
+
+std::string hover_after_failure_text(const eq::HoverAfterFailureReport& r, const std::string& airframe_file) {
+  std::string out;
+  pf(out, "Hover after rotor failure: %s (%s, %d rotors, m g = %.4f N)\n", single_line(r.airframe).c_str(),
+     single_line(airframe_file).c_str(), r.num_rotors, r.weight);
+  pf(out, "Margins in N of rotor thrust; spinning hover with |yaw rate| <= %g rad/s, orbit radius <= %g m.\n\n",
+     r.options.max_rate, r.options.max_orbit_radius);
+  pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s\n", "failed", "verdict", "kernel t*", "still N",
+     "tilt", "spin N", "yaw r/s", "tilt", "R m", "agree");
+  for (const auto& c : r.cases) {
+    std::string f;
+    for (size_t i = 0; i < c.failed.size(); ++i) f += (i ? "," : "") + std::to_string(c.failed[i] + 1);
+    const eq::SpinningHover& s = c.spinning;
+    const bool se = s.exists;
+    pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s\n", f.c_str(), eq::to_string(c.verdict),
+       cell(c.controllable.kernel_margin, "%.3g").c_str(), cell(c.still.margin).c_str(),
+       cell(c.still.tilt ? std::optional<double>(rad_to_deg(*c.still.tilt)) : std::nullopt, "%.2f").c_str(),
+       cell(s.margin).c_str(), se ? cell(s.yaw_rate, "%.3f").c_str() : "-",
+       se ? cell(rad_to_deg(s.tilt), "%.2f").c_str() : "-", se ? cell(s.orbit_radius, "%.4f").c_str() : "-",
+       se ? (s.solvers_agree ? "yes" : "NO") : "-");
+  }
+  out += "\n";
+  for (const auto& c : r.cases) {
+    std::string f;
+    for (size_t i = 0; i < c.failed.size(); ++i) f += (i ? "," : "") + std::to_string(c.failed[i] + 1);
+    pf(out, "failed %s: %s: %s\n", f.c_str(), eq::to_string(c.verdict), single_line(c.verdict_reason).c_str());
+    const eq::ThetaPeZero& t = c.spinning.theta_pe_zero;
+    if (t.applies && t.margin && c.spinning.margin)
+      pf(out, "  theta_PE = 0 (optimise-phiPE): margin %.6f N at phi_PE = %.4f deg; the wider family %s (%.6f N)\n",
+         *t.margin, rad_to_deg(t.phi_pe.value_or(0.0)), c.spinning.beats_theta_pe_zero ? "beats it" : "does not beat it",
+         *c.spinning.margin);
+    if (!c.spinning.reason.empty() && c.spinning.exists)
+      pf(out, "  spinning hover note: %s\n", single_line(c.spinning.reason).c_str());
+  }
+  return out;
+}
+
+}  // namespace ftmr::io
