@@ -8,8 +8,22 @@ B=${FTMR_BUILD_DIR:-build}
 OUT=${FTMR_OUT_DIR:-out}
 mkdir -p "$OUT"
 
-echo "== ftmr-report: effectiveness matrices and single-rotor-failure table of every preset -> $OUT/report.json" >&2
+echo "== ftmr-report: effectiveness matrices and single-rotor-failure table (with hover verdicts) of every preset -> $OUT/report.json" >&2
 "$B/apps/ftmr-report" --airframes data/airframes --out "$OUT/report.json"
+
+if [ -x "$B/apps/hover-after-failure" ]; then
+  echo "== hover-after-failure: hexacopter paper, every single failure and pair -> $OUT/hover.json" >&2
+  "$B/apps/hover-after-failure" --airframe data/airframes/hexacopter_paper.toml --max-failures 2 --out "$OUT"
+  echo "== hover-after-failure: every preset (hexacopters with pairs) -> $OUT/hover/<preset>.json" >&2
+  mkdir -p "$OUT/hover"
+  for f in data/airframes/*.toml; do
+    name=$(basename "$f" .toml)
+    k=1
+    [ "$(grep -c '^\[\[rotors\]\]' "$f")" -ge 6 ] && k=2
+    "$B/apps/hover-after-failure" --airframe "$f" --max-failures "$k" --json > "$OUT/hover/$name.json.tmp" \
+      && mv "$OUT/hover/$name.json.tmp" "$OUT/hover/$name.json"
+  done
+fi
 
 if [ -x "$B/apps/design-tilt-angle" ]; then
   echo "== design-tilt-angle: hexacopter paper (Giribet et al. Example 2, q_max = 0.01 N m) -> $OUT/tilt/" >&2

@@ -516,6 +516,13 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
       c.spinning.beats_theta_pe_zero = *c.spinning.margin > *t.margin + o.agreement_tolerance;
   }
   const double tol = 1e-9 * m.F_hi.cwiseAbs().maxCoeff();
+  if (c.still.exists && c.spinning.exists && *c.spinning.margin <= *c.still.margin + o.agreement_tolerance) {
+    const std::string note = "spinning does not add margin over the still hover" +
+                             std::string(c.spinning.tilt < 1e-6 && m.k_r == 0
+                                             ? " (upright without yaw drag: any yaw rate gives the same hover; the one reported is arbitrary)"
+                                             : "");
+    c.spinning.reason = c.spinning.reason.empty() ? note : c.spinning.reason + "; " + note;
+  }
   c.controllable.hover = c.controllable.fault_tolerant && c.still.exists && *c.still.margin > tol;
   const std::string kernel_text = std::string(analysis::to_string(k.status)) +
                                   (k.margin ? ", t* = " + num(*k.margin) : std::string());

@@ -182,3 +182,45 @@ TEST_CASE("No hover at all: the reason names the rotor and its limit", "[equilib
   CHECK(c.spinning.theta_pe_zero.applies);
   CHECK_FALSE(c.spinning.theta_pe_zero.margin);
 }
+
+TEST_CASE("No yaw drag, I_x = I_y, '+' quadrotor (rotors_hummingbird): margin F_max / 3 in closed form", "[equilibrium][quad]") {
+  // Hand derivation in Nam et al.'s frame (R4 lost, R2 opposite, R1/R3 its neighbours), k_r = 0,
+  // I = diag(I_x, I_x, I_z), vertical rotors, arm l. (E1) with n x I n = (I_z - I_x) n_z (n_y, -n_x, 0):
+  //   l F2 = Omega^2 dI n_z n_y,   l (F3 - F1) = -Omega^2 dI n_z n_x,   b (F1 - F2 + F3) = 0,
+  // and (E2) n_z (F1 + F2 + F3) = m g. So F2 = F1 + F3 = m g / (2 n_z), and the margin is largest
+  // with F1 = F3 = F2 / 2: min(F2 / 2, F_max - F2), balanced at F2 = 2 F_max / 3 if
+  // n_z = 3 m g / (4 F_max) <= 1. rotors_hummingbird: m g = 0.68 * 9.81 = 6.6708 N,
+  // F_max = 6.00318901352 N: n_z = 0.83339, tilt 33.53 deg, margin F_max / 3 = 2.001063 N, and
+  // (n_x = 0) Omega^2 = l F2 / (dI n_z n_y) with l = 0.17 m, dI = 0.012 - 0.007 kg m^2.
+  const Airframe a = eq_test::preset("rotors_hummingbird");
+  const double mg = 0.68 * 9.81, F = 6.00318901352, nz = 3 * mg / (4 * F), ny = std::sqrt(1 - nz * nz);
+  const double Om = std::sqrt(0.17 * (2 * F / 3) / (0.005 * nz * ny));
+  for (int j = 0; j < 4; ++j) {
+    const FailureCase c = classify_failure(a, {j});
+    INFO("rotor " << j + 1 << ": " << c.verdict_reason);
+    CHECK(c.verdict == Verdict::kSpinning);
+    REQUIRE(c.spinning.exists);
+    CHECK(*c.spinning.margin == Approx(F / 3).margin(1e-6));
+    CHECK(c.spinning.tilt == Approx(std::acos(nz)).margin(1e-5));
+    CHECK(std::abs(c.spinning.yaw_rate) == Approx(Om).epsilon(1e-5));
+    CHECK(c.spinning.thrusts[(j + 2) % 4] == Approx(2 * F / 3).margin(1e-6));  // the opposite rotor
+    CHECK_FALSE(c.spinning.rate_at_cap);
+  }
+}
+
+TEST_CASE("No yaw drag, F_max < m g / 2 (px4_iris): no hover at any spin rate", "[equilibrium][quad]") {
+  // The same balance as above (k_r = 0: the opposite rotor cancels the neighbours' reaction
+  // torque) needs the rotor opposite the lost one at F2 >= m g / (2 n_z) >= m g / 2 = 7.3575 N,
+  // above F_max = 7.0664 N, at every tilt and rate. (The arms are asymmetric and the hubs 2.3 cm
+  // above the CoM, so this is the limit, not the exact figure: the best found must be below
+  // F_max - m g / 2 = -0.2911 N plus a little.)
+  const Airframe a = eq_test::preset("px4_iris");
+  for (int j = 0; j < 4; ++j) {
+    const FailureCase c = classify_failure(a, {j});
+    INFO("rotor " << j + 1 << ": " << c.verdict_reason);
+    CHECK(c.verdict == Verdict::kNone);
+    REQUIRE(c.spinning.ipopt.margin);
+    CHECK(*c.spinning.ipopt.margin < 0);
+    CHECK(*c.spinning.ipopt.margin < 7.0664 - 1.5 * 9.81 / 2 + 0.01);
+  }
+}
