@@ -314,4 +314,86 @@ inline LpSearch lp_search(const ftmr::equilibrium::HoverModel& m, double cap, do
   return overall;
 }
 
+/// Second method for the still hover, exact for a two-dimensional zero-torque kernel (5 healthy
+/// rotors with a rank-3 torque map, or 4 with rank 2 - every still hover here). With F = N z
+/// (N a kernel basis of A_tau), the zero-torque thrusts with margin >= s form a polygon P_s in z.
+/// Its forces f = A_f N z form a convex set, so a still hover with margin >= s exists iff
+/// min_{P_s} |f| <= m g <= max_{P_s} |f| (connectedness). The max of the convex |f|^2 is at a
+/// vertex (pairs of edge lines); the min is at 0 if 0 is in P_s, else on an edge (a 1-D quadratic
+/// on each edge segment). Both sides move monotonically with s (P_s shrinks), so the best margin is
+/// found by bisection on s to 1e-12 N. Returns -1e300 if the kernel is not two-dimensional.
+inline double still_bisection(const ftmr::equilibrium::HoverModel& m) {
+  using namespace ftmr;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(m.A_tau), Eigen::ComputeFullV);
+  svd.setThreshold(1e-10);
+  const int h = m.m(), k = h - static_cast<int>(svd.rank());
+  if (k != 2) return -1e300;
+  const Eigen::MatrixXd N = svd.matrixV().rightCols(2);
+  const Eigen::Matrix2d Q = N.transpose() * m.A_f.transpose() * m.A_f * N;  // |f|^2 = z^T Q z
+  const double mg2 = m.weight() * m.weight();
+  // Constraint rows c_j . z <= e_j: N_i z <= hi_i - s and -N_i z <= -(lo_i + s).
+  auto feasible = [&](double s) {
+    std::vector<Eigen::Vector2d> c;
+    std::vector<double> e;
+    for (int i = 0; i < h; ++i) {
+      c.push_back(N.row(i).transpose());
+      e.push_back(m.F_hi[i] - s);
+      c.push_back(-N.row(i).transpose());
+      e.push_back(-(m.F_lo[i] + s));
+    }
+    const size_t nc = c.size();
+    auto inside = [&](const Eigen::Vector2d& z) {
+      for (size_t j = 0; j < nc; ++j)
+        if (c[j].dot(z) > e[j] + 1e-12) return false;
+      return true;
+    };
+    double fmax = -1, fmin = 1e300;
+    bool any = false;
+    for (size_t a = 0; a < nc; ++a)
+      for (size_t b = a + 1; b < nc; ++b) {
+        Eigen::Matrix2d M;
+        M << c[a].transpose(), c[b].transpose();
+        if (std::abs(M.determinant()) < 1e-14) continue;
+        const Eigen::Vector2d z = M.inverse() * Eigen::Vector2d(e[a], e[b]);
+        if (!inside(z)) continue;
+        any = true;
+        const double q = z.dot(Q * z);
+        fmax = std::max(fmax, q);
+        fmin = std::min(fmin, q);
+      }
+    if (!any) return false;
+    if (inside(Eigen::Vector2d::Zero())) fmin = 0;
+    // Edges: on line j, z = z0 + t u; the other rows bound t; minimise the quadratic in t.
+    for (size_t j = 0; j < nc; ++j) {
+      const double cc = c[j].squaredNorm();
+      if (cc < 1e-28) continue;
+      const Eigen::Vector2d z0 = c[j] * (e[j] / cc), u(-c[j].y(), c[j].x());
+      double tlo = -1e300, thi = 1e300;
+      for (size_t i = 0; i < nc; ++i) {
+        if (i == j) continue;
+        const double cu = c[i].dot(u), r = e[i] - c[i].dot(z0);
+        if (std::abs(cu) < 1e-14) {
+          if (r < -1e-12) tlo = 1, thi = 0;  // parallel and violated: empty
+          continue;
+        }
+        if (cu > 0) thi = std::min(thi, r / cu);
+        else tlo = std::max(tlo, r / cu);
+      }
+      if (!(tlo <= thi)) continue;
+      const double A = u.dot(Q * u), B = 2 * z0.dot(Q * u);
+      double t = A > 0 ? -B / (2 * A) : tlo;
+      t = std::clamp(t, tlo, thi);
+      fmin = std::min(fmin, (z0 + t * u).dot(Q * (z0 + t * u)));
+    }
+    return fmin <= mg2 && mg2 <= fmax;
+  };
+  double lo = -(m.F_hi - m.F_lo).maxCoeff(), hi = 0.5 * (m.F_hi - m.F_lo).minCoeff();
+  if (!feasible(lo)) return -1e300;
+  while (hi - lo > 1e-12) {
+    const double mid = 0.5 * (lo + hi);
+    (feasible(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace eq_test

@@ -5,15 +5,16 @@
 //      the module: wrench from core's effectiveness matrix, attitude and orbit velocity derived in
 //      the helper);
 //   2. by a second method: the exact LP in the thrusts at fixed tilt direction and yaw rate
-//      (relaxed_hover_lp), searched over both by a grid and Nelder-Mead (eq_test::lp_search), must
-//      reach the NLP optimum (and never beat it: the NLP is a global claim).
+//      (relaxed_hover_lp), searched over both without any NLP solver (eq_test::lp_search), must
+//      reach the NLP optimum (and never beat it: the NLP is a global claim); for the still hover
+//      an exact bisection on the margin over the zero-torque polygon (eq_test::still_bisection).
 //
 // Tolerances. The equilibria are polished to round-off (Newton on (E1)-(E3)); open-loop they are
 // unstable or neutrally stable, so the state leaves them at the rate the round-off grows.
 // Over 3 periods 2 pi / |Omega| (spinning) or 3 s (still hover): body rates within 1e-6 rad/s,
 // attitude within 1e-6 rad, altitude within 1e-6 m, orbit radius within 1e-6 m, mean yaw rate
-// within 1e-6 rad/s of Omega. Second method: within 1e-6 N below the NLP optimum and at most
-// 1e-9 N above it.
+// within 1e-6 rad/s of Omega. Second method: the spinning search within 1e-6 N below the NLP
+// optimum and at most 1e-9 N above it; the still bisection within 1e-6 N.
 #include <catch2/catch.hpp>
 
 #include "equilibrium_test_util.hpp"
@@ -53,7 +54,14 @@ void recheck(const Airframe& a, int size_lo, int size_hi) {
       const double T = c.spinning.yaw_rate != 0 ? 3 * 2 * eq_test::kPi / std::abs(c.spinning.yaw_rate) : 3.0;
       check_drift(eq_test::simulate_on(a, c.spinning.thrusts, c.spinning.up, c.spinning.yaw_rate, T));
     }
-    // Second method (also when no hover exists: the best violation must match).
+    // Second method, still hover: exact bisection on the margin (2-D zero-torque kernel).
+    if (c.still.exists) {
+      const double s = eq_test::still_bisection(make_hover_model(a, set));
+      INFO("still: bisection " << s << ", NLP " << *c.still.margin);
+      REQUIRE(s > -1e299);  // every still hover here has a 2-D zero-torque kernel
+      CHECK(std::abs(s - *c.still.margin) <= 1e-6);
+    }
+    // Second method, spinning hover (also when none exists: the best violation must match).
     if (c.spinning.ipopt.margin) {
       const HoverModel m = make_hover_model(a, set);
       const eq_test::LpSearch s = eq_test::lp_search(m, o.max_rate, o.max_orbit_radius);
