@@ -9,7 +9,7 @@
 //                      (first and second derivatives of the reference set to 0, as in the code)
 //  * the real-time Planner (planner/planner.hpp, Algorithm 1): ASMP -> PE hold -> PSMP legs
 //    toward the waypoints -> PE hold inside the safe zone.
-//  * the reference-governor baseline (optim/reference_governor.hpp, paper ref. [26]) on the
+//  * the reference-governor baseline (baselines/reference_governor.hpp, paper ref. [26]) on the
 //    same route (planner.waypoints): every governor period it returns a roll command phi_c;
 //    phi_d, phi_dot_d, phi_ddot_d are the output of a critically damped second-order filter
 //      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor_filter_wn,
@@ -37,22 +37,17 @@
 #include <string>
 #include <vector>
 
+#include "ftmr/baselines/reference_governor.hpp"
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/core/airframe.hpp"
-#include "ftmr/optim/reference_governor.hpp"
+#include "ftmr/core/geometry2d.hpp"
+#include "ftmr/core/state.hpp"
 #include "ftmr/planner/planner.hpp"
-#include "ftmr/sim/state.hpp"
 
 namespace ftmr {
 
 class Recorder;
-
-/// Axis-aligned rectangle [x_min, x_min + width] x [y_min, y_min + height] in W (m), extruded
-/// vertically (docs/authors-code.md A13, scenario III).
-struct Obstacle {
-  double x_min = 0, y_min = 0, width = 0, height = 0;
-};
 
 /// True if the point (x, y) lies in `o` grown by `inflation` >= 0 on every side (a rectangle
 /// with square corners: conservative by at most (sqrt 2 - 1) inflation at the corners).
@@ -132,7 +127,7 @@ struct [[nodiscard]] ScenarioRunReport {
   double min_clearance_m = 0;  ///< m, min over samples of the distance to the nearest raw obstacle
 };
 
-/// Runs one scenario from x0 (frame B, sim/state.hpp) at t = 0. `recorder` (4 rotors) receives
+/// Runs one scenario from x0 (frame B, core/state.hpp) at t = 0. `recorder` (4 rotors) receives
 /// every step if non-null. Throws std::invalid_argument for bad options or an airframe the
 /// simulator / quad_fault_model() / Planner reject.
 ScenarioRunReport run_scenario(const Airframe& airframe, const State& x0,
