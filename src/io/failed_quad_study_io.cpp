@@ -125,9 +125,15 @@ void print_text(std::string& out, const FailedQuadStudyRequest& cli, const Faile
   for (const auto& r : opt.runs)
     pf(out, "    %-20s %.6f deg, %s, %d iterations, %.3f ms\n", r.solver.c_str(), r.phi * kDeg,
                 ftmr::to_string(r.status), r.iterations, r.time_ms);
-  pf(out, "  %-22s [%.4f, %.4f] deg exact (0 <= F_i <= F_max); paper eq. (29): [%.4f, %.4f] deg\n",
-              "allowable phi_PE", opt.range.phi_min * kDeg, opt.range.phi_max * kDeg,
-              opt.range.phi_min_paper * kDeg, opt.range.phi_max_paper * kDeg);
+  const bool paper_empty = rep.model.m * rep.model.g > 2 * rep.model.Fmax;  // acos(m g / 2 F_max) undefined
+  if (paper_empty)
+    pf(out, "  %-22s [%.4f, %.4f] deg exact (0 <= F_i <= F_max); paper eq. (29): none (2 F_max < m g, "
+            "docs/papers.md Q2)\n",
+       "allowable phi_PE", opt.range.phi_min * kDeg, opt.range.phi_max * kDeg);
+  else
+    pf(out, "  %-22s [%.4f, %.4f] deg exact (0 <= F_i <= F_max); paper eq. (29): [%.4f, %.4f] deg\n",
+                "allowable phi_PE", opt.range.phi_min * kDeg, opt.range.phi_max * kDeg,
+                opt.range.phi_min_paper * kDeg, opt.range.phi_max_paper * kDeg);
   pf(out, "  %-22s r %.4f rad/s, psi_dot %.4f rad/s, period %.4f s\n", "PE at the optimum", pe.r,
               pe.psi_dot, pe.period);
   pf(out, "  %-22s radius %.4f m (eq. 19), %.4f m with drag; F1..F3 = %.4f, %.4f, %.4f N\n", "",
@@ -168,8 +174,13 @@ std::string failed_quad_study_json(const FailedQuadStudyReport& rep, const Faile
   j["phi_pe_opt_deg"] = num(opt.phi_opt * kDeg);
   j["saturation_margin_N"] = num(opt.margin);
   j["phi_pe_range_deg"] = {num(opt.range.phi_min * kDeg), num(opt.range.phi_max * kDeg)};
-  j["phi_pe_range_paper_deg"] = {num(opt.range.phi_min_paper * kDeg),
-                                 num(opt.range.phi_max_paper * kDeg)};
+  if (rep.model.m * rep.model.g > 2 * rep.model.Fmax) {  // eq. (29) line 1 admits no phi_PE
+    j["phi_pe_range_paper_deg"] = nullptr;
+    j["phi_pe_range_paper_deg_reason"] = "2 F_max < m g: acos(m g / (2 F_max)) is undefined (docs/papers.md Q2)";
+  } else {
+    j["phi_pe_range_paper_deg"] = {num(opt.range.phi_min_paper * kDeg), num(opt.range.phi_max_paper * kDeg)};
+  }
+  j["phi_pe_range_limiting_constraint_min"] = opt.range.limiting_constraint_min;
   j["phi_pe_range_limiting_constraint"] = opt.range.limiting_constraint;
   j["pe"] = pe_json(opt.pe);
   json solvers = json::object();

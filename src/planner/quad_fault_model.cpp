@@ -131,7 +131,7 @@ QuadFaultModelResult quad_fault_model(const Airframe& a, int failed_rotor) {
     const int c = range.best_limiting_constraint;
     const std::string which = c > 10 ? "F" + std::to_string(c - 10) + " <= F_max" : (c >= 1 && c <= 3 ? kWhich[c] : "?");
     std::ostringstream s;
-    s << "cannot hover on three rotors: no periodic equilibrium keeps 0 <= F_i <= F_max = " << m.Fmax
+    s << "no periodic equilibrium keeps 0 <= F_i <= F_max = " << m.Fmax
       << " N at any phi_PE in [0, 90) deg (best saturation margin " << range.best_margin << " N at phi_PE = "
       << rad_to_deg(range.best_phi) << " deg, limited by " << which
       << "; at phi_PE = 0 the two neighbours of the lost rotor need m g / 2 = " << 0.5 * m.m * m.g << " N each)";

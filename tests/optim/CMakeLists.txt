@@ -20,6 +20,12 @@ if(TARGET optimise-phiPE)
   add_test(NAME optimise-phiPE:json_x_layout
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DARGS=--airframe\;${_af}/quadrotor_paper_x.toml\;--json\;--failed-rotor\;2
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_json.cmake)
+  # 2 F_max < m g with a PE on [4.84, 38.60] deg (tests/planner/data/heavy_quadrotor.toml): the
+  # study runs, the range starts above 0, the paper's range is null with a reason.
+  add_test(NAME optimise-phiPE:json_heavy_quadrotor
+    COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
+            -DARGS=--airframe\;${CMAKE_CURRENT_SOURCE_DIR}/../planner/data/heavy_quadrotor.toml\;--json\;--phi-pe\;20
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_json.cmake)
   add_test(NAME optimise-phiPE:csv_plot
     COMMAND ${CMAKE_COMMAND} -DCLI=${_cli}
             -DARGS=--airframe\;${_af}/quadrotor_paper.toml\;--json\;--plot\;--out\;${CMAKE_CURRENT_BINARY_DIR}/cli_out
