@@ -13,5 +13,6 @@ ftmr_add_module(NAME io
     airframe_report_io.cpp
     failed_quad_study_io.cpp
     scenario_io.cpp
-  DEPS ftmr::analysis ftmr::optim ftmr::scenario CLI11::CLI11
+    hover_after_failure_io.cpp
+  DEPS ftmr::analysis ftmr::optim ftmr::equilibrium ftmr::scenario CLI11::CLI11
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
