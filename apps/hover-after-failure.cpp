@@ -22,6 +22,8 @@
 namespace {
 
 constexpr const char* kProg = "hover-after-failure";
+/// Largest number of failure sets one invocation classifies (~0.1-0.3 s each on the presets).
+constexpr int kMaxFailureSets = 1000;
 
 struct Cli {
   std::string airframe;
@@ -49,6 +51,13 @@ int run(const Cli& c) {
     if (c.max_failures < 1 || c.max_failures >= n)
       throw BadInput("--max-failures: expected 1.." + std::to_string(n - 1) + " for " + std::to_string(n) +
                      " rotors, got " + std::to_string(c.max_failures));
+    // Work bound before anything is enumerated: sum_k C(n, k) sets, each a few NLP solves.
+    double count = 0, binom = 1;
+    for (int k = 1; k <= c.max_failures; ++k) count += (binom = binom * (n - k + 1) / k);
+    if (count > kMaxFailureSets)
+      throw BadInput("--max-failures " + std::to_string(c.max_failures) + " on " + std::to_string(n) + " rotors gives " +
+                     std::to_string(static_cast<long long>(count)) + " failure sets; the limit is " +
+                     std::to_string(kMaxFailureSets) + " (use a smaller --max-failures or --failed)");
     sets = ftmr::equilibrium::failure_sets(n, c.max_failures);
   }
   ftmr::equilibrium::HoverAfterFailureOptions o;

@@ -17,6 +17,7 @@
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/scenario_io.hpp"
 #include "ftmr/scenario/scenario_file.hpp"
+#include "ftmr/scenario/work.hpp"
 
 namespace {
 
@@ -38,7 +39,8 @@ int run(Cli c) {
   const std::string name = c.scenario.value_or("I");
   if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "III")
     throw BadInput("--scenario: expected I, I-2, II or III (or --scenario-file FILE), got '" + name + "'");
-  if (c.threads < 1) throw BadInput("--threads: expected >= 1, got " + std::to_string(c.threads));
+  if (c.threads < 1 || c.threads > ftmr::io::kMaxThreads)
+    throw BadInput("--threads: expected 1.." + std::to_string(ftmr::io::kMaxThreads) + ", got " + std::to_string(c.threads));
   if (c.record_every < 1) throw BadInput("--record-every: expected >= 1, got " + std::to_string(c.record_every));
   const std::string file = c.scenario_file.value_or(std::string(FTMR_DATA_DIR) + "/scenarios/" + name + ".toml");
   ftmr::ScenarioSpec spec;
@@ -50,6 +52,9 @@ int run(Cli c) {
   c.set.upstream = c.upstream;
   ftmr::io::apply_overrides(c.set, spec);
   spec.validate();
+  if (const std::string over = ftmr::work_limit_violation(spec, !c.out.empty(), {}, ftmr::io::work_key_names(c.set));
+      !over.empty())
+    throw BadInput(over);
   const ftmr::Airframe airframe =
       ftmr::io::load_airframe_arg(spec.airframe, c.set.airframe ? "--airframe" : "airframe (of " + file + ")");
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
@@ -84,7 +89,8 @@ int main(int argc, char** argv) {
   app.add_option("--airframe", s.airframe, "airframe TOML (a '+' or X quadrotor; default: the scenario file's)");
   app.add_option("--controller", s.controller, "PD | SMC | BSC | all (default: the file's; shipped: all)");
   app.add_option("--runs", s.runs, "I: Monte Carlo runs (shipped 100); III --compare-governor: runs each (25)");
-  app.add_option("--seed", s.seed, "I: std::mt19937_64 seed of the phi0 draws (shipped 1)");
+  app.add_option("--seed", s.seed, "I: std::mt19937_64 seed of the phi0 draws (shipped 1)")
+      ->check(ftmr::io::seed_text(64));
   app.add_option("--grid-step", s.grid_step_deg, "I-2: grid step (deg; shipped 1)");
   app.add_option("--grid-range", s.grid_range_deg, "I-2: phi0, theta0 in [-range, range] (deg; shipped 40)");
   app.add_option("--upstream", c.upstream, "I-2: the authors' grids to compare with (default: the shipped "
@@ -110,7 +116,8 @@ int main(int argc, char** argv) {
   app.add_option("--waypoints", s.waypoints,
                  "II, III: file (or authors: the file's list; shipped III: the authors' precomputed RRT* list) | "
                  "rrtstar (plan with OMPL RRT* from the file's [rrt_star] table)");
-  app.add_option("--rrt-seed", s.rrt_seed, "--waypoints rrtstar: seed of every RRT* random draw (>= 1; shipped 1)");
+  app.add_option("--rrt-seed", s.rrt_seed, "--waypoints rrtstar: seed of every RRT* random draw (>= 1; shipped 1)")
+      ->check(ftmr::io::seed_text(32));
   app.add_option("--rrt-inflation", s.rrt_inflation,
                  "--waypoints rrtstar: planning inflation around every obstacle (m; shipped 2.0 = vehicle 0.2 + PE "
                  "orbit radius 0.2016 + largest tracking deviation seen 1.33 = 1.73, rounded up; see "
@@ -120,7 +127,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--compare-governor", s.compare_governor,
                "III: planner vs reference governor (paper ref. [26], Table 4), --runs runs each (shipped 25)");
-  app.add_option("--noise-seed", s.noise_seed, "--compare-governor: seed of the position noise (run k: seed + k; shipped 1)");
+  app.add_option("--noise-seed", s.noise_seed, "--compare-governor: seed of the position noise (run k: seed + k; shipped 1)")
+      ->check(ftmr::io::seed_text(64));
   app.add_option("--noise-sd", s.noise_sd, "--compare-governor: position noise sd (m; shipped 0.01 as the paper)");
   app.add_option("--governor-set", s.governor_set,
                  "--compare-governor: exact (0 <= F_i <= Fmax; shipped) | code (u_f in [mg, 2mg], u_p in [0, l mg])");

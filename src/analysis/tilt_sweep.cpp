@@ -10,6 +10,7 @@
 #include "ftmr/analysis/symmetric_hexagon.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/numerics.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -154,28 +155,19 @@ struct Evaluator {
   }
 };
 
-/// Bisection on a predicate that differs at a and b; returns the end of the final bracket where
-/// pred == pred(a_side_value) is... returns {last point with pred(a), first with pred(b)}.
+/// Bisection of a predicate that differs at a and b: {last point with pred == pa, first with !pa}
+/// (core/numerics.hpp).
 std::pair<double, double> bisect(const std::function<bool(double)>& pred, double a, double b, bool pa, double tol) {
-  for (int it = 0; it < 200 && std::abs(b - a) > tol; ++it) {
-    const double mid = 0.5 * (a + b);
-    if (pred(mid) == pa) a = mid;
-    else b = mid;
-  }
-  return {a, b};
+  const numerics::Bracket br = numerics::bisect(pred, a, b, pa, tol);
+  return {br.keep, br.flip};
 }
 
 /// Golden-section minimisation of fn on [a, b]; fn returns empty for "not finite" (treated as +inf).
+/// Returns {argmin, min} (core/numerics.hpp, on -fn).
 std::pair<double, double> golden(const std::function<std::optional<double>(double)>& fn, double a, double b, double tol) {
-  const double g = (std::sqrt(5.0) - 1) / 2;
-  auto val = [&](double x) { const auto v = fn(x); return v ? *v : 1e300; };
-  double c = b - g * (b - a), d = a + g * (b - a);
-  double fc = val(c), fd = val(d);
-  for (int it = 0; it < 200 && (b - a) > tol; ++it) {
-    if (fc < fd) { b = d; d = c; fd = fc; c = b - g * (b - a); fc = val(c); }
-    else { a = c; c = d; fc = fd; d = a + g * (b - a); fd = val(d); }
-  }
-  return fc < fd ? std::make_pair(c, fc) : std::make_pair(d, fd);
+  const numerics::GoldenResult g = numerics::golden_section_max(
+      [&](double x) { const auto v = fn(x); return v ? -*v : -1e300; }, a, b, tol);
+  return {g.x, -g.value};
 }
 
 bool is_symmetric_hexagon(const Airframe& a, HexagonParams* p) {

@@ -1,7 +1,6 @@
 // Worst-case torque effort f (Fig. 4). The only translation unit that includes NLopt.
 #include "ftmr/analysis/worst_case_torque.hpp"
 
-#include <nlopt.h>
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -14,6 +13,7 @@
 #include "detail.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/solvers/nlopt_solver.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -150,11 +150,6 @@ struct MinNormSolver {
   }
 };
 
-struct NloptDeleter {
-  void operator()(nlopt_opt o) const { nlopt_destroy(o); }
-};
-using NloptPtr = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, NloptDeleter>;
-
 struct Objective {
   const MinNormSolver* solver = nullptr;
   WorstCaseVariant variant = WorstCaseVariant::kTorqueOnly;
@@ -164,7 +159,7 @@ struct Objective {
   Vec3 infeasible_dir = Vec3::Zero();
   double best = -1.0;
   Vec3 best_dir = Vec3::Zero();
-  nlopt_opt current = nullptr;
+  solvers::NloptSolver* current = nullptr;
 
   static Vec3 direction(const double* x) {
     const double z = std::clamp(x[1], -1.0, 1.0), rho = std::sqrt(std::max(0.0, 1.0 - z * z));
@@ -184,7 +179,7 @@ struct Objective {
     if (!a.feasible) {
       if (!infeasible) infeasible_dir = s;
       infeasible = true;
-      if (current) nlopt_force_stop(current);
+      if (current) current->force_stop();
       return 0.0;
     }
     if (*a.norm > best) { best = *a.norm; best_dir = s; }
@@ -196,25 +191,20 @@ struct Objective {
   }
 };
 
-void run(nlopt_algorithm alg, Objective& obj, double* x, const double* lb, const double* ub, int maxeval,
-         const double* step, nlopt_algorithm local_alg, int local_maxeval) {
-  NloptPtr opt(nlopt_create(alg, 2));
-  nlopt_set_lower_bounds(opt.get(), lb);
-  nlopt_set_upper_bounds(opt.get(), ub);
-  nlopt_set_max_objective(opt.get(), &Objective::callback, &obj);
-  nlopt_set_maxeval(opt.get(), maxeval);
-  nlopt_set_xtol_abs1(opt.get(), 1e-10);
-  if (step) nlopt_set_initial_step(opt.get(), step);
-  NloptPtr local;
-  if (alg == NLOPT_G_MLSL_LDS) {
-    local.reset(nlopt_create(local_alg, 2));
-    nlopt_set_maxeval(local.get(), local_maxeval);
-    nlopt_set_xtol_abs1(local.get(), 1e-9);
-    nlopt_set_local_optimizer(opt.get(), local.get());
+void run(solvers::NloptAlgorithm alg, Objective& obj, double* x, const double* lb, const double* ub, int maxeval,
+         const double* step, solvers::NloptAlgorithm local_alg, int local_maxeval) {
+  solvers::NloptSolver opt(alg, 2);
+  opt.set_lower_bounds(lb).set_upper_bounds(ub).set_max_objective(&Objective::callback, &obj);
+  opt.set_maxeval(maxeval).set_xtol_abs(1e-10);
+  if (step) opt.set_initial_step(step);
+  if (alg == solvers::NloptAlgorithm::kGMlslLds) {
+    solvers::NloptSolver local(local_alg, 2);
+    local.set_maxeval(local_maxeval).set_xtol_abs(1e-9);
+    opt.set_local_optimizer(local);  // NLopt keeps a copy
   }
-  obj.current = opt.get();
+  obj.current = &opt;
   double val = 0.0;
-  nlopt_optimize(opt.get(), x, &val);  // result codes: stop criteria; infeasibility via obj.infeasible
+  (void)opt.optimize(x, &val);  // result codes: stop criteria; infeasibility via obj.infeasible
   obj.current = nullptr;
 }
 
@@ -298,11 +288,13 @@ WorstCaseTorqueReport worst_case_torque(const WrenchMap& W, int failed_rotor, co
   if (!obj.infeasible) {
     const double lb[2] = {-kPi, -1.0}, ub[2] = {kPi, 1.0};
     double x[2] = {0.1, 0.05};
-    nlopt_srand(static_cast<unsigned long>(o.seed));
+    solvers::seed_nlopt(static_cast<unsigned long>(o.seed));
     if (o.global_method == GlobalMethod::kDirectL) {
-      run(NLOPT_GN_DIRECT_L, obj, x, lb, ub, o.global_evaluations, nullptr, NLOPT_LN_NELDERMEAD, 0);
+      run(solvers::NloptAlgorithm::kGnDirectL, obj, x, lb, ub, o.global_evaluations, nullptr,
+          solvers::NloptAlgorithm::kLnNelderMead, 0);
     } else {
-      run(NLOPT_G_MLSL_LDS, obj, x, lb, ub, o.global_evaluations, nullptr, NLOPT_LN_NELDERMEAD,
+      run(solvers::NloptAlgorithm::kGMlslLds, obj, x, lb, ub, o.global_evaluations, nullptr,
+          solvers::NloptAlgorithm::kLnNelderMead,
           std::max(20, o.local_evaluations / 4));
     }
     if (!obj.infeasible && o.local_evaluations > 0) {
@@ -310,7 +302,8 @@ WorstCaseTorqueReport worst_case_torque(const WrenchMap& W, int failed_rotor, co
       const Vec3 d = obj.best_dir;
       double xl[2] = {std::atan2(d.y(), d.x()), std::clamp(d.z(), -1.0, 1.0)};
       const double llb[2] = {-3 * kPi, -1.0}, lub[2] = {3 * kPi, 1.0}, step[2] = {0.05, 0.05};
-      run(NLOPT_LN_NELDERMEAD, obj, xl, llb, lub, o.local_evaluations, step, NLOPT_LN_NELDERMEAD, 0);
+      run(solvers::NloptAlgorithm::kLnNelderMead, obj, xl, llb, lub, o.local_evaluations, step,
+          solvers::NloptAlgorithm::kLnNelderMead, 0);
     }
   }
   rep.evaluations = obj.evaluations;

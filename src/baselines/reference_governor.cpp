@@ -1,7 +1,6 @@
-// Reference-governor baseline (reference_governor.hpp): NLopt C API, objects created once.
+// Reference-governor baseline (reference_governor.hpp): NLopt through ftmr::solvers, the two
+// problems created once.
 #include "ftmr/baselines/reference_governor.hpp"
-
-#include <nlopt.h>
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <optional>
 #include <utility>
+
+#include "ftmr/solvers/nlopt_solver.hpp"
 
 namespace ftmr {
 namespace {
@@ -20,26 +22,10 @@ namespace {
   throw std::invalid_argument(s.str());
 }
 
-const char* result_name(nlopt_result r) noexcept {
-  switch (r) {
-    case NLOPT_SUCCESS: return "NLopt: SUCCESS";
-    case NLOPT_STOPVAL_REACHED: return "NLopt: STOPVAL_REACHED";
-    case NLOPT_FTOL_REACHED: return "NLopt: FTOL_REACHED";
-    case NLOPT_XTOL_REACHED: return "NLopt: XTOL_REACHED";
-    case NLOPT_MAXEVAL_REACHED: return "NLopt: MAXEVAL_REACHED";
-    case NLOPT_MAXTIME_REACHED: return "NLopt: MAXTIME_REACHED";
-    case NLOPT_ROUNDOFF_LIMITED: return "NLopt: ROUNDOFF_LIMITED";
-    case NLOPT_OUT_OF_MEMORY: return "NLopt: OUT_OF_MEMORY";
-    case NLOPT_INVALID_ARGS: return "NLopt: INVALID_ARGS";
-    case NLOPT_FORCED_STOP: return "NLopt: FORCED_STOP";
-    default: return "NLopt: FAILURE";
-  }
-}
-
-GovernorStatus status_of(nlopt_result r) noexcept {
-  if (r == NLOPT_MAXEVAL_REACHED || r == NLOPT_MAXTIME_REACHED) return GovernorStatus::kMaxEvaluations;
+GovernorStatus status_of(solvers::NloptCode r) noexcept {
+  if (solvers::budget_exhausted(r)) return GovernorStatus::kMaxEvaluations;
   // ROUNDOFF_LIMITED: the iterate is the best NLopt could do in floating point; accepted.
-  if (r > 0 || r == NLOPT_ROUNDOFF_LIMITED) return GovernorStatus::kOk;
+  if (static_cast<int>(r) > 0 || r == solvers::NloptCode::kRoundoffLimited) return GovernorStatus::kOk;
   return GovernorStatus::kFailed;
 }
 
@@ -161,7 +147,7 @@ struct ReferenceGovernor::Impl {
   std::vector<Waypoint> waypoints;
   double switching_radius = 0;  ///< m, L1 distance at which a waypoint counts as reached
   int index = 0;
-  nlopt_opt roll = nullptr, proj = nullptr;
+  std::optional<solvers::NloptSolver> roll, proj;
   int evals = 0;
   // Solve (1) data.
   double e0[2] = {0, 0}, D[2] = {0, 0}, scale1 = 1;
@@ -169,11 +155,6 @@ struct ReferenceGovernor::Impl {
   // s in [0, 1]^3 mapped to the box of the input set: v = lo + s (hi - lo), u = T v.
   double a[3][3] = {}, b[3] = {}, w[3] = {}, inv_sigma2 = 1;
   double lo[3] = {}, hi[3] = {}, T[3][3] = {};
-
-  ~Impl() {
-    if (roll) nlopt_destroy(roll);
-    if (proj) nlopt_destroy(proj);
-  }
 
   static double roll_objective(unsigned, const double* x, double* grad, void* data) {
     auto* s = static_cast<Impl*>(data);
@@ -205,15 +186,15 @@ struct ReferenceGovernor::Impl {
     for (int i = 0; i < 3; ++i) u[i] = T[i][0] * v[0] + T[i][1] * v[1] + T[i][2] * v[2];
   }
 
-  GovernorSolveReport run(nlopt_opt o, double* x, double* f) noexcept {
+  GovernorSolveReport run(solvers::NloptSolver& o, double* x, double* f) noexcept {
     GovernorSolveReport rep;
     evals = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    const nlopt_result r = nlopt_optimize(o, x, f);
+    const solvers::NloptCode r = o.optimize(x, f);
     rep.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rep.evaluations = evals;
     rep.status = status_of(r);
-    rep.message = result_name(r);
+    rep.message = solvers::to_message(r);
     return rep;
   }
 };
@@ -233,23 +214,18 @@ ReferenceGovernor::ReferenceGovernor(const QuadFaultModel& model, const Referenc
   s.opt = options;
   s.waypoints = std::move(waypoints);
   s.switching_radius = switching_radius;
-  const nlopt_algorithm alg = options.method == GovernorMethod::kSlsqp ? NLOPT_LD_SLSQP : NLOPT_LN_COBYLA;
-  s.roll = nlopt_create(alg, 1);
-  s.proj = nlopt_create(alg, 3);
-  if (!s.roll || !s.proj) throw std::runtime_error("ReferenceGovernor: nlopt_create failed");
-  nlopt_set_lower_bound(s.roll, 0, options.roll_min);
-  nlopt_set_upper_bound(s.roll, 0, options.roll_max);
-  nlopt_set_min_objective(s.roll, &Impl::roll_objective, &s);
-  nlopt_set_xtol_abs1(s.roll, options.xtol);
-  nlopt_set_maxeval(s.roll, options.max_evaluations);
-  nlopt_set_lower_bounds1(s.proj, 0.0);
-  nlopt_set_upper_bounds1(s.proj, 1.0);
-  nlopt_set_min_objective(s.proj, &Impl::proj_objective, &s);
-  nlopt_set_xtol_abs1(s.proj, options.xtol);
-  nlopt_set_maxeval(s.proj, options.max_evaluations);
-  if (alg == NLOPT_LN_COBYLA) {
-    nlopt_set_initial_step1(s.roll, 0.1 * (options.roll_max - options.roll_min));
-    nlopt_set_initial_step1(s.proj, 0.1);
+  const solvers::NloptAlgorithm alg =
+      options.method == GovernorMethod::kSlsqp ? solvers::NloptAlgorithm::kLdSlsqp : solvers::NloptAlgorithm::kLnCobyla;
+  s.roll.emplace(alg, 1);
+  s.proj.emplace(alg, 3);
+  if (!s.roll->ok() || !s.proj->ok()) throw std::runtime_error("ReferenceGovernor: nlopt_create failed");
+  s.roll->set_lower_bounds(&options.roll_min).set_upper_bounds(&options.roll_max);
+  s.roll->set_min_objective(&Impl::roll_objective, &s).set_xtol_abs(options.xtol).set_maxeval(options.max_evaluations);
+  s.proj->set_lower_bounds(0.0).set_upper_bounds(1.0);
+  s.proj->set_min_objective(&Impl::proj_objective, &s).set_xtol_abs(options.xtol).set_maxeval(options.max_evaluations);
+  if (alg == solvers::NloptAlgorithm::kLnCobyla) {
+    s.roll->set_initial_step(0.1 * (options.roll_max - options.roll_min));
+    s.proj->set_initial_step(0.1);
   }
   // Box of the input set and the map u = T v.
   const double mg = model.m * model.g, l = model.l;
@@ -287,7 +263,7 @@ RollChoice ReferenceGovernor::choose_roll(const State& xp, const Waypoint& w) no
   // Start in the middle of the interval (no preference for either bound).
   double x = 0.5 * (s.opt.roll_min + s.opt.roll_max), f = 0;
   RollChoice c;
-  c.report = s.run(s.roll, &x, &f);
+  c.report = s.run(*s.roll, &x, &f);
   c.phi_star = std::clamp(x, s.opt.roll_min, s.opt.roll_max);
   c.distance_sq = governor_predicted_distance_sq(s.model, xp, w, c.phi_star, s.opt.horizon);
   return c;
@@ -318,7 +294,7 @@ GovernorProjection ReferenceGovernor::project(const State& xp, double phi_star, 
   }
   double x[3] = {0.5, 0.5, 0.5}, f = 0;
   GovernorProjection p;
-  p.report = s.run(s.proj, x, &f);
+  p.report = s.run(*s.proj, x, &f);
   for (double& v : x) v = std::clamp(v, 0.0, 1.0);
   double u[3];
   s.inputs_of(x, u);

@@ -1,6 +1,6 @@
 # ftmr_equilibrium: hover after rotor failure for any airframe and failure set (controllable,
-# still, spinning hover or none). Ipopt is confined to hover_nlp_ipopt.cpp, NLopt to
-# hover_nlp_nlopt.cpp; the positive-kernel LP comes from ftmr::analysis (CGAL stays there), the
+# still, spinning hover or none). Ipopt is confined to hover_nlp_ipopt.cpp, NLopt (through
+# ftmr::solvers) to hover_nlp_nlopt.cpp; the positive-kernel LP comes from ftmr::analysis (CGAL stays there), the
 # theta_PE = 0 comparison from ftmr::optim. No public header includes a solver header.
 ftmr_add_module(NAME equilibrium
   SOURCES
@@ -11,5 +11,5 @@ ftmr_add_module(NAME equilibrium
     hover_after_failure.cpp
     airframe_summary.cpp
   DEPS ftmr::analysis ftmr::optim
-  PRIVATE_DEPS NLopt::nlopt PkgConfig::IPOPT)
+  PRIVATE_DEPS ftmr::solvers PkgConfig::IPOPT)
 target_compile_definitions(ftmr_equilibrium PRIVATE HAVE_CSTDDEF)

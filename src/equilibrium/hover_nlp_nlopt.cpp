@@ -1,14 +1,13 @@
 // NLopt back-end of the hover NLPs (hover_nlp.hpp): LD_SLSQP with the equality rows as one vector
 // equality constraint and every finite side of the other rows as a vector inequality c <= 0
 // (NLopt's sign convention: g - g_hi <= 0, g_lo - g <= 0).
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
 
 #include "ftmr/equilibrium/hover_nlp.hpp"
+#include "ftmr/solvers/nlopt_solver.hpp"
 
 namespace ftmr::equilibrium {
 namespace {
@@ -63,18 +62,6 @@ void inequalities(unsigned m, double* result, unsigned n, const double* x, doubl
   }
 }
 
-const char* result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    default: return "FAILURE";
-  }
-}
-
 }  // namespace
 
 NlpRun solve_with_nlopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
@@ -87,21 +74,22 @@ NlpRun solve_with_nlopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const Nl
     if (nlp.g_hi()[j] < HoverNlp::kInfinity) ctx.sides.push_back({j, +1.0, nlp.g_hi()[j]});
     if (nlp.g_lo()[j] > -HoverNlp::kInfinity) ctx.sides.push_back({j, -1.0, nlp.g_lo()[j]});
   }
-  try {
-    nlopt::opt opt(nlopt::LD_SLSQP, n);
-    opt.set_lower_bounds(std::vector<double>(nlp.x_lo().data(), nlp.x_lo().data() + n));
-    opt.set_upper_bounds(std::vector<double>(nlp.x_hi().data(), nlp.x_hi().data() + n));
+  {
+    solvers::NloptSolver opt(solvers::NloptAlgorithm::kLdSlsqp, n);
+    opt.set_lower_bounds(nlp.x_lo().data()).set_upper_bounds(nlp.x_hi().data());
     opt.set_max_objective(objective_value, &ctx);
     // Tolerances > 0: NLopt 2.7.1's SLSQP records an iterate as its best point only if every
     // constraint is within its tolerance (see src/optim/maxmin_1d_nlopt.cpp).
     const double ctol = 1e-2 * settings.tolerance;
+    const std::vector<double> eq_tol(static_cast<size_t>(nlp.num_equalities()), ctol),
+        in_tol(ctx.sides.size(), ctol);
     if (nlp.num_equalities() > 0)
-      opt.add_equality_mconstraint(equalities, &ctx, std::vector<double>(static_cast<size_t>(nlp.num_equalities()), ctol));
+      opt.add_equality_constraints(static_cast<unsigned>(nlp.num_equalities()), equalities, &ctx, eq_tol.data());
     if (!ctx.sides.empty())
-      opt.add_inequality_mconstraint(inequalities, &ctx, std::vector<double>(ctx.sides.size(), ctol));
+      opt.add_inequality_constraints(static_cast<unsigned>(ctx.sides.size()), inequalities, &ctx, in_tol.data());
     // xtol only: an ftol test stops SLSQP on these max-min problems at points where the margin
     // stalls for one iteration while the thrusts still move (seen on the hexacopter preset).
-    opt.set_xtol_abs(std::vector<double>(n, settings.tolerance));
+    opt.set_xtol_abs(settings.tolerance);
     std::vector<double> x(x0.data(), x0.data() + n);
     for (unsigned i = 0; i < n; ++i) x[i] = std::clamp(x[i], nlp.x_lo()[i], nlp.x_hi()[i]);
     // Restart from the returned point while it still moves (NLopt 2.7.1 SLSQP can stop early on
@@ -117,14 +105,11 @@ NlpRun solve_with_nlopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const Nl
       opt.set_maxeval(budget);
       const std::vector<double> before = x;
       double f = 0;
-      try {
-        const nlopt::result res = opt.optimize(x, f);
-        r.message = std::string("NLopt: ") + result_name(res);
-        r.converged = res != nlopt::MAXEVAL_REACHED && res != nlopt::MAXTIME_REACHED;
-      } catch (const nlopt::roundoff_limited&) {
-        r.message = "NLopt: ROUNDOFF_LIMITED";
-        r.converged = true;  // the caller re-checks feasibility of the returned point
-      }
+      const solvers::NloptCode res = opt.optimize(x.data(), &f);
+      r.message = solvers::to_message(res);
+      // ROUNDOFF_LIMITED: the caller re-checks feasibility of the returned point.
+      r.converged = solvers::converged(res) || res == solvers::NloptCode::kRoundoffLimited;
+      if (!r.converged && *opt.first_error()) r.message += std::string(" (") + opt.first_error() + ")";
       if (!r.converged) break;
       double moved = 0;
       for (unsigned i = 0; i < n; ++i) moved = std::max(moved, std::abs(x[i] - before[i]));
@@ -134,9 +119,6 @@ NlpRun solve_with_nlopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const Nl
       }
     }
     r.x = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-  } catch (const std::exception& e) {
-    r.converged = false;
-    r.message = std::string("NLopt: ") + e.what();
   }
   r.iterations = ctx.evaluations;
   r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

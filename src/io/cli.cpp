@@ -1,6 +1,8 @@
 #include "ftmr/io/cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <new>
 
@@ -62,6 +64,21 @@ int rotor_from_cli(long long one_based, int num_rotors, std::string_view flag) {
     throw BadInput(std::string(flag) + ": unknown rotor " + std::to_string(one_based) +
                    ": the airframe has rotors 1.." + std::to_string(num_rotors));
   return static_cast<int>(one_based - 1);
+}
+
+CLI::Validator unsigned_text(unsigned long long max, std::string_view what) {
+  const std::string w(what);
+  return CLI::Validator(
+      [max, w](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            std::all_of(text.begin(), text.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+        errno = 0;
+        const unsigned long long v = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+        if (!digits || errno == ERANGE || v > max)
+          return "expected " + w + ": decimal digits, 0.." + std::to_string(max) + ", got '" + text + "'";
+        return "";
+      },
+      w);
 }
 
 std::vector<int> rotors_from_cli(std::string_view list, int num_rotors, std::string_view flag) {

@@ -93,7 +93,7 @@ void horizon_json(json& s, const PlannerOptions& p) {
   s["asmp_horizon"] = p.asmp_horizon ? "fixed" : "minimal_certified";
 }
 
-const char* status_word(ScenarioStatus s) { return s == ScenarioStatus::kOk ? "ok" : "partial"; }
+const char* status_word(ScenarioStatus s) { return to_string(s); }
 
 std::vector<Waypoint> route_of(const ScenarioSpec& s) {
   return {s.planner.waypoints.begin(), s.planner.waypoints.begin() + s.planner.num_waypoints};
@@ -432,6 +432,18 @@ std::vector<VirtualControl> laws_of(const std::string& s) {
 }
 
 }  // namespace
+
+WorkKeyNames work_key_names(const ScenarioOverrides& o) {
+  WorkKeyNames k;
+  if (o.dt) k.dt = "--dt";
+  if (o.duration) k.duration = "--duration";
+  if (o.runs) k.runs = k.comparison_runs = "--runs";
+  if (o.grid_step_deg) k.grid_step = "--grid-step";
+  if (o.grid_range_deg) k.grid_range = "--grid-range";
+  if (o.rrt_iterations) k.rrt_iterations = "--rrt-iterations";
+  k.grid_in_degrees = o.grid_step_deg || o.grid_range_deg;
+  return k;
+}
 
 void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   const bool wp = s.kind == ScenarioKind::kWaypoint;

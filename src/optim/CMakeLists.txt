@@ -1,5 +1,6 @@
 # ftmr_optim: offline optimisation on top of the planner (optimal phi_PE, PSMP amplitude,
-# ASMP horizon). Ipopt and NLopt are private: no solver header appears in include/ftmr/optim.
+# ASMP horizon). Ipopt is private and NLopt comes through ftmr::solvers: no solver header appears
+# in include/ftmr/optim.
 ftmr_add_module(NAME optim
   SOURCES
     maxmin_1d.cpp
@@ -9,5 +10,5 @@ ftmr_add_module(NAME optim
     psmp_amplitude.cpp
     failed_quad_study.cpp
   DEPS ftmr::planner
-  PRIVATE_DEPS NLopt::nlopt PkgConfig::IPOPT)
+  PRIVATE_DEPS ftmr::solvers PkgConfig::IPOPT)
 target_compile_definitions(ftmr_optim PRIVATE HAVE_CSTDDEF)

@@ -2,15 +2,15 @@
 //
 // Variables z = (x, s); maximise s subject to the m inequality constraints
 // c_j(z) = s - g_j(x) <= 0 (NLopt's sign convention), gradient row j = (-g_j'(x), 1).
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ftmr/optim/maxmin_1d.hpp"
+#include "ftmr/solvers/nlopt_solver.hpp"
 
 namespace ftmr {
 namespace {
@@ -19,6 +19,8 @@ struct Context {
   const MaxMin1dProblem* problem;
   std::vector<double> g, dg;
   int objective_evaluations = 0;
+  solvers::NloptSolver* solver = nullptr;
+  std::string error;  ///< what the user's functions threw (the run is stopped, never unwound through NLopt)
 };
 
 double objective(unsigned /*n*/, const double* z, double* grad, void* data) {
@@ -34,25 +36,20 @@ double objective(unsigned /*n*/, const double* z, double* grad, void* data) {
 void constraints(unsigned m, double* result, unsigned /*n*/, const double* z, double* grad,
                  void* data) {
   auto* c = static_cast<Context*>(data);
-  c->problem->functions(z[0], c->g.data(), grad ? c->dg.data() : nullptr, nullptr);
+  try {
+    c->problem->functions(z[0], c->g.data(), grad ? c->dg.data() : nullptr, nullptr);
+  } catch (const std::exception& e) {
+    if (c->error.empty()) c->error = e.what();
+    c->solver->force_stop();
+    std::fill(result, result + m, 0.0);
+    return;
+  }
   for (unsigned j = 0; j < m; ++j) {
     result[j] = z[1] - c->g[j];
     if (grad) {
       grad[2 * j] = -c->dg[j];  // d c_j / dx
       grad[2 * j + 1] = 1.0;    // d c_j / ds
     }
-  }
-}
-
-const char* nlopt_result_name(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "MAXTIME_REACHED";
-    default: return "FAILURE";
   }
 }
 
@@ -70,7 +67,7 @@ MaxMin1dResult maximise_min_nlopt(const MaxMin1dProblem& problem,
   const auto t0 = std::chrono::steady_clock::now();
 
   const auto m = static_cast<size_t>(problem.num_functions);
-  Context ctx{&problem, std::vector<double>(m), std::vector<double>(m), 0};
+  Context ctx{&problem, std::vector<double>(m), std::vector<double>(m), 0, nullptr, {}};
 
   const double x0 = problem.x_start ? *problem.x_start : 0.5 * (problem.lower + problem.upper);
   const double g0 = min_of_functions(problem, x0);
@@ -79,19 +76,20 @@ MaxMin1dResult maximise_min_nlopt(const MaxMin1dProblem& problem,
   // is far from active (any feasible s is <= max_j g_j, and the optimum >= g0).
   const double span = 1e3 * scale;
 
-  nlopt::opt opt(slsqp ? nlopt::LD_SLSQP : nlopt::LN_COBYLA, 2);
-  opt.set_lower_bounds(std::vector<double>{problem.lower, g0 - span});
-  opt.set_upper_bounds(std::vector<double>{problem.upper, g0 + span});
-  opt.set_max_objective(objective, &ctx);
+  solvers::NloptSolver opt(slsqp ? solvers::NloptAlgorithm::kLdSlsqp : solvers::NloptAlgorithm::kLnCobyla, 2);
+  ctx.solver = &opt;
+  const double lb[2] = {problem.lower, g0 - span}, ub[2] = {problem.upper, g0 + span};
+  opt.set_lower_bounds(lb).set_upper_bounds(ub).set_max_objective(objective, &ctx);
   // Constraint tolerance > 0: NLopt 2.7.1's SLSQP only records an iterate as its best point if
   // every c_j <= tol; with tol = 0 iterates on the active epigraph boundary (c_j = +1e-16 by
   // round-off) never count, and it returns the start point (stevengj/nlopt PR #514).
-  opt.add_inequality_mconstraint(constraints, &ctx,
-                                 std::vector<double>(m, 1e-3 * options.tolerance * scale));
-  opt.set_xtol_abs(std::vector<double>{options.tolerance, options.tolerance});
+  const std::vector<double> ctol(m, 1e-3 * options.tolerance * scale);
+  opt.add_inequality_constraints(static_cast<unsigned>(m), constraints, &ctx, ctol.data());
+  opt.set_xtol_abs(options.tolerance);
   if (!slsqp) {
     const double w = problem.upper - problem.lower;
-    opt.set_initial_step(std::vector<double>{0.1 * w, 0.1 * scale});
+    const double step[2] = {0.1 * w, 0.1 * scale};
+    opt.set_initial_step(step);
   }
 
   // The same release can also stop on xtol at an infeasible iterate and hand back the last
@@ -111,18 +109,19 @@ MaxMin1dResult maximise_min_nlopt(const MaxMin1dProblem& problem,
     const double x_before = z[0];
     z[1] = min_of_functions(problem, z[0]);
     double f = 0.0;
-    try {
-      const nlopt::result res = opt.optimize(z, f);
-      r.message = std::string("NLopt: ") + nlopt_result_name(res);
-      r.status = (res == nlopt::MAXEVAL_REACHED || res == nlopt::MAXTIME_REACHED)
-                     ? SolveStatus::kMaxIterations
-                     : SolveStatus::kConverged;
-    } catch (const nlopt::roundoff_limited&) {
-      // z holds the last iterate; accepted below only if it is feasible (s <= min g_j + tol).
-      r.message = "NLopt: ROUNDOFF_LIMITED";
+    const solvers::NloptCode res = opt.optimize(z.data(), &f);
+    r.message = solvers::to_message(res);
+    if (!ctx.error.empty()) {
+      r.message += " (the functions threw: " + ctx.error + ")";
+      r.status = SolveStatus::kFailed;
+    } else if (solvers::budget_exhausted(res)) {
+      r.status = SolveStatus::kMaxIterations;
+    } else if (solvers::converged(res) || res == solvers::NloptCode::kRoundoffLimited) {
+      // ROUNDOFF_LIMITED: z holds the last iterate; accepted below only if it is feasible
+      // (s <= min g_j + tol).
       r.status = SolveStatus::kConverged;
-    } catch (const std::exception& e) {
-      r.message = std::string("NLopt: ") + e.what();
+    } else {
+      if (*opt.first_error()) r.message += std::string(" (") + opt.first_error() + ")";
       r.status = SolveStatus::kFailed;
     }
     if (r.status != SolveStatus::kConverged) break;

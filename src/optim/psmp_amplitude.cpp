@@ -11,6 +11,7 @@
 #include "ftmr/planner/psmp.hpp"
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/numerics.hpp"
 
 namespace ftmr {
 namespace {
@@ -171,25 +172,10 @@ PsmpAmplitudeReport psmp_amplitude(const QuadFaultModel& q, double phi_pe,
     return rep;
   }
   {
-    double lo = a_small, hi = -1;
-    for (int k = 1; k <= o.scan_points; ++k) {
-      const double a = a_small + (a_hi - a_small) * k / o.scan_points;
-      if (h35(a) >= 0) {
-        lo = a;
-      } else {
-        hi = a;
-        break;
-      }
-    }
-    if (hi < 0) {
-      rep.a_bound = lo;
-    } else {
-      while (hi - lo > o.tolerance) {
-        const double mid = 0.5 * (lo + hi);
-        (h35(mid) >= 0 ? lo : hi) = mid;
-      }
-      rep.a_bound = lo;
-    }
+    const auto grid = [&](int k) { return a_small + (a_hi - a_small) * k / o.scan_points; };
+    const numerics::FirstChange c =
+        numerics::scan_then_bisect(grid, o.scan_points + 1, [&](double a) { return h35(a) >= 0; }, true, o.tolerance);
+    rep.a_bound = c.bracket.keep;  // the whole scanned range when h35 never turns negative
   }
 
   // 2. a_margin: the connected set from a = 0+ on which M_PSMP(a) >= margin.
@@ -205,25 +191,11 @@ PsmpAmplitudeReport psmp_amplitude(const QuadFaultModel& q, double phi_pe,
     return rep;
   }
   {
-    double lo = a_small, hi = -1;
-    const int n = o.scan_points;
-    for (int k = 1; k <= n; ++k) {
-      const double a = a_small + (rep.a_bound - a_small) * k / n;
-      if (margin_of(a) >= o.margin) {
-        lo = a;
-      } else {
-        hi = a;
-        break;
-      }
-    }
-    if (hi > 0) {
-      while (hi - lo > o.tolerance) {
-        const double mid = 0.5 * (lo + hi);
-        (margin_of(mid) >= o.margin ? lo : hi) = mid;
-      }
-    }
-    rep.a_margin = lo;
-    rep.margin_at_a_margin = margin_of(lo);
+    const auto grid = [&](int k) { return a_small + (rep.a_bound - a_small) * k / o.scan_points; };
+    const numerics::FirstChange c = numerics::scan_then_bisect(
+        grid, o.scan_points + 1, [&](double a) { return margin_of(a) >= o.margin; }, true, o.tolerance);
+    rep.a_margin = c.bracket.keep;
+    rep.margin_at_a_margin = margin_of(rep.a_margin);
   }
 
   // 3. Choice and travel time (F.7).

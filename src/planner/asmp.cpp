@@ -1,4 +1,5 @@
 #include "ftmr/planner/asmp.hpp"
+#include "ftmr/core/numerics.hpp"
 
 #include "ftmr/planner/inverse_dynamics.hpp"
 
@@ -321,13 +322,8 @@ AsmpHorizon minimal_horizon(const HorizonSearch& s, Pred ok) noexcept {
       h.message = "T_min already feasible";
       return h;
     }
-    double lo = prev, hi = T;
-    while (hi - lo > s.tol) {
-      const double mid = 0.5 * (lo + hi);
-      (ok(mid) ? hi : lo) = mid;
-    }
     h.status = PlanStatus::kOk;
-    h.T = hi;
+    h.T = numerics::bisect(ok, prev, T, false, s.tol).flip;  // first feasible end of the bracket
     return h;
   }
   h.status = PlanStatus::kInfeasible;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/numerics.hpp"
 
 namespace ftmr {
 namespace {
@@ -176,19 +177,8 @@ PeRange pe_phi_range(const QuadFaultModel& q) noexcept {
   } else {
     // No grid point is feasible: the feasible set, if any, is narrower than the grid step.
     // Maximise the margin by golden-section search on the two cells around the best grid point.
-    double a = grid(std::max(best_k - 1, 0)), b = grid(std::min(best_k + 1, kGrid));
-    const double gr = 0.5 * (std::sqrt(5.0) - 1.0);
-    double c = b - gr * (b - a), d = a + gr * (b - a);
-    for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
-      if (margin(c) > margin(d)) {
-        b = d;
-      } else {
-        a = c;
-      }
-      c = b - gr * (b - a);
-      d = a + gr * (b - a);
-    }
-    const double phi = 0.5 * (a + b);
+    const double a = grid(std::max(best_k - 1, 0)), b = grid(std::min(best_k + 1, kGrid));
+    const double phi = numerics::golden_section_max(margin, a, b, 1e-15).x;
     out.best_phi = phi;
     out.best_margin = margin(phi);
     out.best_limiting_constraint = code_at(phi);
@@ -209,14 +199,11 @@ PeRange pe_phi_range(const QuadFaultModel& q) noexcept {
     out.limiting_constraint_min = 2;
   } else {
     // The grid point below `inside` is infeasible (it precedes the first feasible one).
-    double lo = first_ok > 0 ? grid(first_ok - 1) : grid(static_cast<int>(std::floor(inside / top * kGrid))),
+    const double lo = first_ok > 0 ? grid(first_ok - 1) : grid(static_cast<int>(std::floor(inside / top * kGrid))),
            hi = inside;
-    while (hi - lo > 1e-14) {
-      const double mid = 0.5 * (lo + hi);
-      (feasible(mid) ? hi : lo) = mid;
-    }
-    out.phi_min = hi;
-    out.limiting_constraint_min = code_at(lo);
+    const numerics::Bracket br = numerics::bisect(feasible, lo, hi, false, 1e-14);
+    out.phi_min = br.flip;
+    out.limiting_constraint_min = code_at(br.keep);
   }
   // Upper end: first infeasible grid point after `inside`, then bisection.
   const int k_in = static_cast<int>(std::floor(inside / top * kGrid));
@@ -230,13 +217,10 @@ PeRange pe_phi_range(const QuadFaultModel& q) noexcept {
     out.phi_max = top;
     out.limiting_constraint = 0;
   } else {
-    double lo = std::max(inside, grid(first_bad - 1)), hi = grid(first_bad);
-    while (hi - lo > 1e-14) {
-      const double mid = 0.5 * (lo + hi);
-      (feasible(mid) ? lo : hi) = mid;
-    }
-    out.phi_max = lo;
-    out.limiting_constraint = code_at(hi);
+    const double lo = std::max(inside, grid(first_bad - 1)), hi = grid(first_bad);
+    const numerics::Bracket br = numerics::bisect(feasible, lo, hi, true, 1e-14);
+    out.phi_max = br.keep;
+    out.limiting_constraint = code_at(br.flip);
     out.connected = true;
     for (int k = first_bad + 1; k <= kGrid; ++k)
       if (feasible(grid(k))) {

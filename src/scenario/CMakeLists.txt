@@ -14,5 +14,6 @@ ftmr_add_module(NAME scenario
     scenario.cpp
     published.cpp
     upstream.cpp
+    work.cpp
   DEPS ftmr::control ftmr::baselines ftmr::pathplan
   PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)

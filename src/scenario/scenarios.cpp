@@ -100,6 +100,37 @@ WaypointSide waypoint_side(const ScenarioRunReport& r) {
 
 }  // namespace
 
+const char* to_string(ScenarioStatus s) noexcept {
+  switch (s) {
+    case ScenarioStatus::kOk: return "ok";
+    case ScenarioStatus::kPartial: return "partial";
+    case ScenarioStatus::kNoResult: return "no_result";
+  }
+  return "?";
+}
+
+namespace {
+
+bool rejected(const RunFigures& f) noexcept { return f.status == ClosedLoopStatus::kSimulatorRejected; }
+
+/// Counts the runs the simulator rejected; prefixes the message and downgrades the status:
+/// kNoResult when every run was rejected, kPartial when some were.
+template <class Status>
+void account_rejections(long n_rejected, long n_runs, Status* status, std::string* message) {
+  if (n_rejected == 0) return;
+  const std::string what = std::to_string(n_rejected) + " of " + std::to_string(n_runs) +
+                           " runs were rejected by the simulator (non-finite command or state; no figures)";
+  if (n_rejected >= n_runs) {
+    *status = ScenarioStatus::kNoResult;
+    *message = "no result: " + what;
+  } else {
+    *status = ScenarioStatus::kPartial;
+    *message = (*message == "ok" || message->empty()) ? what : what + "; " + *message;
+  }
+}
+
+}  // namespace
+
 GridMeans grid_means(const std::vector<const RunFigures*>& v, double duration) {
   GridMeans m;
   m.n = static_cast<int>(v.size());
@@ -232,6 +263,9 @@ HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const Scen
   } else {
     rep.message = "ok";
   }
+  long n_rejected = 0;
+  for (size_t k = 0; k < sa.size(); ++k) n_rejected += rejected(sa[k]) + rejected(pl[k]);
+  account_rejections(n_rejected, static_cast<long>(2 * sa.size()), &rep.status, &rep.message);
   return rep;
 }
 
@@ -353,6 +387,13 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
     rep.status = ScenarioStatus::kPartial;
   }
   rep.message = msg.str().empty() ? "ok" : msg.str();
+  long n_rejected = 0, n_runs = 0;
+  for (const GridCell& gc : all) {
+    n_rejected += rejected(gc.standalone);
+    for (const RunFigures& f : gc.planner) n_rejected += rejected(f);
+    n_runs += 1 + static_cast<long>(gc.planner.size());
+  }
+  account_rejections(n_rejected, n_runs, &rep.status, &rep.message);
   return rep;
 }
 
@@ -403,6 +444,16 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpe
   } else {
     rep.message = "ok";
   }
+  long n_rejected = 0, n_runs = 0;
+  for (const WaypointController& wc : rep.controllers) {
+    n_rejected += rejected(wc.planner.figures);
+    ++n_runs;
+    if (wc.standalone) {
+      n_rejected += rejected(wc.standalone->figures);
+      ++n_runs;
+    }
+  }
+  account_rejections(n_rejected, n_runs, &rep.status, &rep.message);
   return rep;
 }
 

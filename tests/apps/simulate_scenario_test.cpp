@@ -182,7 +182,25 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       {"--scenario II --dt 0", "error: --dt: expected > 0 s"},
       {"--scenario II --asmp-horizon -1", "error: --asmp-horizon: expected a horizon > 0 s"},
       {"--scenario II --heading-tol -1", "error: --heading-tol: expected 0 <= tolerance < 180"},
-      {"--scenario II --threads 0", "error: --threads: expected >= 1"},
+      {"--scenario II --threads 0", "error: --threads: expected 1..256, got 0"},
+      // Resource bounds (README "Limits on work", include/ftmr/scenario/work.hpp), refused before
+      // anything runs; the figures are hand counts: 120 s / 1e-9 s = 1.2e11 steps per run.
+      {"--scenario II --threads 100000", "error: --threads: expected 1..256, got 100000"},
+      {"--scenario II --dt 1e-9", "error: loop.duration 120 s at --dt 1e-09 s gives 1.2e+11 steps per run; the limit is 1e+08"},
+      {"--scenario II --dt 1e-7", "error: loop.duration 120 s at --dt 1e-07 s gives 1.2e+09 steps per run"},
+      // 120 s / 5e-6 s = 2.4e7 steps to record (--out) > 2e7.
+      {"--scenario II --dt 5e-6", "to record in memory (--out); the limit for a recorded run is 2e+07 steps"},
+      {"--scenario II --duration 1e9", "error: --duration 1e+09 s at loop.dt 0.001 s gives 1e+12 steps per run"},
+      // 80 deg / 1e-9 deg + 1 = 8e10 per side, 6.4e21 cells.
+      {"--scenario I-2 --grid-step 1e-9", "error: --grid-step 1e-09 deg over grid.lo / grid.hi [-40, 40] deg gives 8e+10 x 8e+10 = 6.4e+21 cells; the limit is 1e+06 cells"},
+      // 1e6 runs x 3 laws x 2 x 1e4 steps = 6e10 steps > 1e10.
+      {"--scenario I --runs 1000000", "x 6e+06 runs = 6e+10 steps; the limit is 1e+10 steps"},
+      {"--scenario III --waypoints rrtstar --rrt-iterations 2000000", "error: --rrt-iterations 2000000: the limit is 1000000"},
+      // Seeds: digits that fit, never wrapped.
+      {"--scenario I --seed -1", "--seed: expected a 64-bit seed: decimal digits, 0..18446744073709551615, got '-1'"},
+      {"--scenario I --seed 18446744073709551616", "--seed: expected a 64-bit seed"},
+      {"--scenario I --seed 1e3", "--seed: expected a 64-bit seed"},
+      {"--scenario III --waypoints rrtstar --rrt-seed 4294967296", "--rrt-seed: expected a 32-bit seed"},
       {"--scenario II --scenario-file x.toml", "error: --scenario-file: expected either --scenario or --scenario-file"},
       {"--scenario-file /nonexistent/field.toml", "error: --scenario-file: /nonexistent/field.toml: cannot open"},
       {"--scenario-file /dev/zero", "error: --scenario-file: /dev/zero: not a regular file"},

@@ -38,7 +38,7 @@ function(ftmr_boundary_headers mod)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_include.cmake)
 endfunction()
 
-foreach(mod core sim planner control analysis optim equilibrium baselines pathplan scenario io)
+foreach(mod core solvers sim planner control analysis optim equilibrium baselines pathplan scenario io)
   ftmr_boundary_headers(${mod})
 endforeach()
 

@@ -20,6 +20,10 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitRuntimeError = 1;
 inline constexpr int kExitBadInput = 2;
 
+/// Largest --threads any CLI accepts (results never depend on the thread count; more threads
+/// than this only cost memory and start-up time).
+inline constexpr int kMaxThreads = 256;
+
 
 /// Parses the command line. Returns std::nullopt to go on, or the exit code to return:
 /// 0 after --help, 2 after a parse error (message on stderr, prefixed with `prog`).
@@ -41,6 +45,15 @@ inline constexpr int kExitBadInput = 2;
 /// 0-based indices of a comma-separated list of 1-based rotor numbers ("2,5"), sorted, no
 /// duplicates; BadInput naming `flag` on anything else.
 [[nodiscard]] std::vector<int> rotors_from_cli(std::string_view list, int num_rotors, std::string_view flag);
+
+/// CLI11 validators for unsigned integer flags (seeds, counts): the text must be decimal digits
+/// only (no sign, no exponent) and fit the type, so "-1" or 2^64 are refused instead of wrapping.
+/// `max` is the largest accepted value (inclusive).
+[[nodiscard]] CLI::Validator unsigned_text(unsigned long long max, std::string_view what);
+/// A seed of `bits` (32 or 64) bits.
+[[nodiscard]] inline CLI::Validator seed_text(int bits) {
+  return unsigned_text(bits >= 64 ? ~0ULL : (1ULL << bits) - 1, bits >= 64 ? "a 64-bit seed" : "a 32-bit seed");
+}
 
 /// The 1-based number shown to a user for the 0-based rotor index `index`.
 [[nodiscard]] inline int rotor_to_cli(int index) { return index + 1; }

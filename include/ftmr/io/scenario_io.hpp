@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ftmr/scenario/work.hpp"
 #include "ftmr/scenario/scenario.hpp"
 #include "ftmr/sim/recorder.hpp"
 
@@ -46,6 +47,10 @@ struct ScenarioOverrides {
 /// Applies `o` to `spec`; BadInput naming the flag and its condition for a bad value or a flag
 /// the scenario's kind has no use for (e.g. --grid-step for II).
 void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& spec);
+
+/// The names a work-limit message uses (scenario/work.hpp): the flag where `o` sets the value,
+/// the scenario-file key otherwise.
+WorkKeyNames work_key_names(const ScenarioOverrides& o);
 
 /// The JSON summary of the CLI (one object, pretty-printed with a trailing newline).
 std::string scenario_json(const ScenarioReport& r);

@@ -80,7 +80,10 @@ struct HoverMonteCarloController {
   std::optional<double> paper_standalone_rmse_deg, paper_planner_rmse_deg;
 };
 
-enum class ScenarioStatus { kOk, kPartial };  ///< kPartial: some runs crashed / failed
+/// kPartial: some runs crashed / failed / were rejected; kNoResult: the simulator rejected every
+/// run (the figures describe nothing: never reported as ok).
+enum class ScenarioStatus { kOk, kPartial, kNoResult };
+const char* to_string(ScenarioStatus s) noexcept;  ///< "ok", "partial", "no_result"
 struct [[nodiscard]] HoverMonteCarloReport {
   ScenarioStatus status = ScenarioStatus::kOk;
   std::string message;

@@ -1,0 +1,114 @@
+// Work estimate and limits of a scenario (include/ftmr/scenario/work.hpp).
+#include "ftmr/scenario/work.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "ftmr/core/constants.hpp"
+
+namespace ftmr {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// 6 significant digits: a limit message is read, not parsed.
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+bool WorkLimits::IsValid(std::string* why) const {
+  auto fail = [&](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(max_steps_per_run >= 1)) return fail("max_steps_per_run: expected >= 1");
+  if (!(max_total_steps >= max_steps_per_run)) return fail("max_total_steps: expected >= max_steps_per_run");
+  if (!(max_grid_cells >= 1)) return fail("max_grid_cells: expected >= 1");
+  if (!(max_runs >= 1)) return fail("max_runs: expected >= 1");
+  if (!(max_recorded_steps >= 1)) return fail("max_recorded_steps: expected >= 1");
+  if (max_rrt_iterations < 1) return fail("max_rrt_iterations: expected >= 1");
+  return true;
+}
+
+ScenarioWork estimate_work(const ScenarioSpec& spec) noexcept {
+  ScenarioWork w;
+  const double dt = spec.loop.dt, T = spec.loop.duration;
+  w.steps_per_run = (dt > 0 && std::isfinite(dt) && T >= 0 && std::isfinite(T)) ? std::ceil(T / dt) : kInf;
+  const double nc = static_cast<double>(spec.controllers.size());
+  switch (spec.kind) {
+    case ScenarioKind::kHoverMonteCarlo:
+      w.runs = static_cast<double>(spec.monte_carlo.runs) * nc * 2;
+      break;
+    case ScenarioKind::kGrid: {
+      const GridSpec& g = spec.grid;
+      const double span = g.hi - g.lo;
+      w.grid_side = (g.step > 0 && std::isfinite(g.step) && span >= 0 && std::isfinite(span))
+                        ? std::floor(span / g.step + 1e-9) + 1
+                        : kInf;
+      w.grid_cells = w.grid_side * w.grid_side;
+      w.runs = w.grid_cells * nc * (static_cast<double>(g.phi_pe.size()) + 1);
+      break;
+    }
+    case ScenarioKind::kWaypoint:
+      w.runs = (spec.compare_governor && spec.governor_comparison)
+                   ? 2.0 * spec.governor_comparison->runs
+                   : nc * (spec.waypoint.run_standalone ? 2 : 1);
+      break;
+  }
+  w.total_steps = w.runs * w.steps_per_run;
+  return w;
+}
+
+std::string work_limit_violation(const ScenarioSpec& spec, bool recording, const WorkLimits& limits,
+                                 const WorkKeyNames& keys) {
+  const ScenarioWork w = estimate_work(spec);
+  std::ostringstream m;
+  const std::string steps_of = keys.duration + " " + num(spec.loop.duration) + " s at " + keys.dt + " " +
+                               num(spec.loop.dt) + " s gives " + num(w.steps_per_run) + " steps per run";
+  if (spec.kind == ScenarioKind::kGrid && !(w.grid_cells <= limits.max_grid_cells)) {
+    const double k = keys.grid_in_degrees ? 1 / kRadPerDeg : 1.0;
+    const char* unit = keys.grid_in_degrees ? " deg" : " rad";
+    m << keys.grid_step << " " << num(k * spec.grid.step) << unit << " over " << keys.grid_range << " ["
+      << num(k * spec.grid.lo) << ", " << num(k * spec.grid.hi) << "]" << unit << " gives " << num(w.grid_side) << " x "
+      << num(w.grid_side) << " = " << num(w.grid_cells) << " cells; the limit is " << num(limits.max_grid_cells)
+      << " cells: use a larger step or a smaller range";
+    return m.str();
+  }
+  if (spec.kind == ScenarioKind::kHoverMonteCarlo && !(spec.monte_carlo.runs <= limits.max_runs)) {
+    m << keys.runs << " " << spec.monte_carlo.runs << ": the limit is " << num(limits.max_runs) << " runs";
+    return m.str();
+  }
+  if (spec.compare_governor && spec.governor_comparison && !(spec.governor_comparison->runs <= limits.max_runs)) {
+    m << keys.comparison_runs << " " << spec.governor_comparison->runs << ": the limit is " << num(limits.max_runs)
+      << " runs";
+    return m.str();
+  }
+  if (spec.kind == ScenarioKind::kWaypoint && spec.waypoint.rrt_star &&
+      spec.waypoint.rrt_star->max_iterations > limits.max_rrt_iterations) {
+    m << keys.rrt_iterations << " " << spec.waypoint.rrt_star->max_iterations << ": the limit is "
+      << limits.max_rrt_iterations << " iterations";
+    return m.str();
+  }
+  if (!(w.steps_per_run <= limits.max_steps_per_run)) {
+    m << steps_of << "; the limit is " << num(limits.max_steps_per_run) << " steps per run";
+    return m.str();
+  }
+  if (recording && spec.kind == ScenarioKind::kWaypoint && !(w.steps_per_run <= limits.max_recorded_steps)) {
+    m << steps_of << " to record in memory (--out); the limit for a recorded run is "
+      << num(limits.max_recorded_steps) << " steps: use a larger " << keys.dt << " or a shorter " << keys.duration;
+    return m.str();
+  }
+  if (!(w.total_steps <= limits.max_total_steps)) {
+    m << steps_of << ", x " << num(w.runs) << " runs = " << num(w.total_steps) << " steps; the limit is "
+      << num(limits.max_total_steps) << " steps in one invocation";
+    return m.str();
+  }
+  return "";
+}
+
+}  // namespace ftmr

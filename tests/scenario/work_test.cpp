@@ -1,0 +1,94 @@
+// scenario/work.hpp: the work a scenario implies (hand counts of the shipped files) and the
+// limit messages, checked before anything runs.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "ftmr/scenario/scenario_file.hpp"
+#include "ftmr/core/airframe_io.hpp"
+#include "ftmr/scenario/scenario.hpp"
+#include "ftmr/scenario/work.hpp"
+
+using namespace ftmr;
+
+namespace {
+ScenarioSpec shipped(const char* name) { return load_scenario_file(std::string(FTMR_DATA_DIR) + "/scenarios/" + name + ".toml"); }
+}  // namespace
+
+TEST_CASE("estimate_work of the shipped scenarios (hand counts from the files)", "[scenario][work]") {
+  // I: 100 runs x 3 laws x 2 (stand-alone, planner), 10 s / 1 ms = 1e4 steps each.
+  const ScenarioWork i = estimate_work(shipped("I"));
+  CHECK(i.steps_per_run == 1e4);
+  CHECK(i.runs == 600);
+  CHECK(i.total_steps == 6e6);
+  // I-2: n = 80 deg / 1 deg + 1 = 81, 6561 cells x 3 laws x (4 phi_PE + stand-alone),
+  // 15 s / 10 ms = 1500 steps.
+  const ScenarioWork g = estimate_work(shipped("I-2"));
+  CHECK(g.grid_side == 81);
+  CHECK(g.grid_cells == 6561);
+  CHECK(g.runs == 6561.0 * 3 * 5);
+  CHECK(g.steps_per_run == 1500);
+  // II: 3 laws x 2, 120 s / 1 ms.
+  const ScenarioWork w = estimate_work(shipped("II"));
+  CHECK(w.runs == 6);
+  CHECK(w.steps_per_run == 120000);
+  for (const char* n : {"I", "I-2", "II", "III"}) {
+    INFO(n);
+    CHECK(work_limit_violation(shipped(n), true).empty());
+  }
+}
+
+TEST_CASE("work limits name the setting, the value, the limit and the implied work", "[scenario][work]") {
+  ScenarioSpec g = shipped("I-2");
+  g.grid.step = 1e-9;  // rad: 1.396 / 1e-9 + 1 = 1.4e9 per side, 1.9e18 cells
+  const std::string m = work_limit_violation(g, false);
+  CHECK(m.find("grid.step 1e-09 rad") != std::string::npos);
+  CHECK(m.find("cells; the limit is 1e+06") != std::string::npos);
+  WorkKeyNames flags;
+  flags.grid_step = "--grid-step";
+  flags.grid_in_degrees = true;
+  const std::string f = work_limit_violation(g, false, {}, flags);
+  CHECK(f.find("--grid-step 5.72958e-08 deg") != std::string::npos);  // 1e-9 rad in degrees
+
+  ScenarioSpec ii = shipped("II");
+  ii.loop.dt = 1e-7;  // 120 s / 1e-7 s = 1.2e9 steps per run > 1e8
+  CHECK(work_limit_violation(ii, false).find("gives 1.2e+09 steps per run; the limit is 1e+08") != std::string::npos);
+  ii.loop.dt = 1e-5;  // 1.2e7 steps: inside the run limit, but > 2e7? no: 1.2e7 < 2e7, passes
+  CHECK(work_limit_violation(ii, true).empty());
+  ii.loop.dt = 5e-6;  // 2.4e7 steps: over the recording limit only
+  CHECK(work_limit_violation(ii, false).empty());
+  CHECK(work_limit_violation(ii, true).find("to record in memory") != std::string::npos);
+
+  ScenarioSpec i = shipped("I");
+  i.monte_carlo.runs = 1000000;  // 6e6 runs x 1e4 steps = 6e10 steps > 1e10
+  CHECK(work_limit_violation(i, false).find("x 6e+06 runs = 6e+10 steps; the limit is 1e+10") != std::string::npos);
+  i.monte_carlo.runs = 2000000;
+  CHECK(work_limit_violation(i, false).find("monte_carlo.runs 2000000: the limit is 1e+06 runs") != std::string::npos);
+
+  ScenarioSpec bad = shipped("I");
+  bad.loop.dt = 0;  // not finite work: refused, never a division by zero
+  CHECK_FALSE(work_limit_violation(bad, false).empty());
+
+  std::string why;
+  WorkLimits l;
+  CHECK(l.IsValid(&why));
+  l.max_total_steps = 1;
+  CHECK_FALSE(l.IsValid(&why));
+  CHECK(why.find("max_total_steps") != std::string::npos);
+}
+
+TEST_CASE("a scenario whose every run the simulator rejects reports no_result, never ok", "[scenario][status]") {
+  ScenarioSpec s = shipped("II");
+  s.controllers = {VirtualControl::kPD};
+  s.loop.duration = 0.05;
+  // A roll rate of 1e200 rad/s: omega x I omega overflows to inf in the first step, so the
+  // simulator refuses every run at t = 0 (ClosedLoopStatus::kSimulatorRejected).
+  s.x0(kP) = 1e200;
+  const Airframe a = load_airframe(s.airframe);
+  const ScenarioReport r = run_scenario(s, a);
+  REQUIRE(r.waypoint);
+  CHECK(r.waypoint->controllers.at(0).planner.figures.status == ClosedLoopStatus::kSimulatorRejected);
+  CHECK(r.status == ScenarioStatus::kNoResult);
+  CHECK(r.message.find("no result: 2 of 2 runs were rejected by the simulator") == 0);
+  CHECK(std::string(to_string(r.status)) == "no_result");
+}

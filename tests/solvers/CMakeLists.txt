@@ -1,0 +1,4 @@
+ftmr_add_test(NAME test_solvers
+  SOURCES
+    nlopt_solver_test.cpp
+  LIBS ftmr::solvers)
