@@ -70,7 +70,13 @@ int run(Cli c) {
     recs.emplace(spec, thrusts ? "N" : "");
     hooks.recorders = [&recs](ftmr::VirtualControl law, bool planner) { return (*recs)(law, planner); };
   }
-  const ftmr::ScenarioReport report = ftmr::run_scenario(spec, airframe, hooks);
+  const ftmr::ScenarioReport report = [&] {
+    try {
+      return ftmr::run_scenario(spec, airframe, hooks);
+    } catch (const std::invalid_argument& e) {  // an option the library refuses for this vehicle
+      throw ftmr::io::scenario_input_error(e, c.set);
+    }
+  }();
   if (!c.out.empty())
     for (const auto& p : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every))
       std::cerr << "wrote " << p.string() << "\n";

@@ -2,6 +2,7 @@
 // moved here from apps/simulate-scenario.cpp with the same JSON keys, text and CSV columns.
 #include "ftmr/io/scenario_io.hpp"
 
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -432,6 +433,34 @@ std::vector<VirtualControl> laws_of(const std::string& s) {
 }
 
 }  // namespace
+
+BadInput scenario_input_error(const std::invalid_argument& e, const ScenarioOverrides& o) {
+  std::string m = e.what();
+  struct Name {
+    const char* internal;  ///< the library's option name, as it starts a message
+    const char* flag;
+    const char* file_key;  ///< the scenario-file key (data/scenarios/*.toml)
+    std::optional<double> typed;
+    const char* unit;
+  };
+  const Name names[] = {
+      {"PlannerOptions.phi_pe", "--phi-pe", "planner.phi_pe_deg", o.phi_pe_deg, "deg"},
+      {"PlannerOptions.heading_tolerance", "--heading-tol", "planner.heading_tolerance_deg", o.heading_tol_deg, "deg"},
+      {"ClosedLoopOptions.metrics_end", "--window-end", "loop.metrics_window_s", o.window_end, "s"},
+      {"ClosedLoopOptions.dt", "--dt", "loop.step_s", o.dt, "s"},
+      {"ClosedLoopOptions.duration", "--duration", "loop.duration_s", o.duration, "s"},
+  };
+  for (const Name& n : names) {
+    const size_t at = m.find(n.internal);
+    if (at == std::string::npos) continue;
+    const std::string rest = m.substr(at + std::strlen(n.internal));
+    std::string who = n.typed ? std::string(n.flag) + " " + format_number(*n.typed) + " " + n.unit
+                              : std::string(n.file_key) + " (scenario file)";
+    m = m.substr(0, at) + who + rest;
+    break;
+  }
+  return BadInput(m);
+}
 
 WorkKeyNames work_key_names(const ScenarioOverrides& o) {
   WorkKeyNames k;

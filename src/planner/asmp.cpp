@@ -1,11 +1,11 @@
 #include "ftmr/planner/asmp.hpp"
-#include "ftmr/core/numerics.hpp"
 
 #include "ftmr/planner/inverse_dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/numerics.hpp"
 
 namespace ftmr {
 namespace {

@@ -196,6 +196,10 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       // 1e6 runs x 3 laws x 2 x 1e4 steps = 6e10 steps > 1e10.
       {"--scenario I --runs 1000000", "x 6e+06 runs = 6e+10 steps; the limit is 1e+10 steps"},
       {"--scenario III --waypoints rrtstar --rrt-iterations 2000000", "error: --rrt-iterations 2000000: the limit is 1000000"},
+      // A value the library refuses for this vehicle is reported with the flag as typed, not the
+      // library's option name (PlannerOptions.phi_pe in rad): the paper's quadrotor has its PE
+      // range below 89 deg (docs/papers.md, the phi_PE range of Remark 4).
+      {"--scenario II --phi-pe 89", "error: --phi-pe 89 deg: expected a feasible periodic equilibrium"},
       // Seeds: digits that fit, never wrapped.
       {"--scenario I --seed -1", "--seed: expected a 64-bit seed: decimal digits, 0..18446744073709551615, got '-1'"},
       {"--scenario I --seed 18446744073709551616", "--seed: expected a 64-bit seed"},

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ftmr/io/errors.hpp"
 #include "ftmr/scenario/work.hpp"
 #include "ftmr/scenario/scenario.hpp"
 #include "ftmr/sim/recorder.hpp"
@@ -51,6 +52,11 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& spec);
 /// The names a work-limit message uses (scenario/work.hpp): the flag where `o` sets the value,
 /// the scenario-file key otherwise.
 WorkKeyNames work_key_names(const ScenarioOverrides& o);
+
+/// The bad-input error of a library std::invalid_argument raised while running a scenario, with
+/// the library's option names ("PlannerOptions.phi_pe ... rad") replaced by the flag the user
+/// typed (and its value in the flag's unit) or by the scenario-file key.
+BadInput scenario_input_error(const std::invalid_argument& e, const ScenarioOverrides& o);
 
 /// The JSON summary of the CLI (one object, pretty-printed with a trailing newline).
 std::string scenario_json(const ScenarioReport& r);
