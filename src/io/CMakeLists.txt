@@ -6,6 +6,7 @@
 ftmr_add_module(NAME io
   SOURCES
     output.cpp
+    interrupt.cpp
     escape.cpp
     gnuplot.cpp
     cli.cpp

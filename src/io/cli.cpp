@@ -7,6 +7,7 @@
 #include <new>
 
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/io/interrupt.hpp"
 #include "ftmr/io/output.hpp"
 
 namespace ftmr::io {
@@ -31,6 +32,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, std:
 }
 
 int run_cli(std::string_view prog, const std::function<int()>& body) {
+  install_interrupt_handlers(prog);
   int rc = kExitRuntimeError;
   try {
     rc = body();

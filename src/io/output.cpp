@@ -1,5 +1,7 @@
 #include "ftmr/io/output.hpp"
 
+#include <memory>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -8,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "ftmr/io/interrupt.hpp"
+
 namespace ftmr::io {
 namespace fs = std::filesystem;
 
@@ -15,10 +19,11 @@ namespace {
 
 std::string os_reason(int err) { return std::strerror(err); }
 
-/// Closes and unlinks a temporary unless released.
+/// Closes and unlinks a temporary unless released; removed by the interrupt handler too.
 struct TempFile {
   std::string path;
   int fd = -1;
+  std::unique_ptr<PendingTemporary> pending;
   ~TempFile() {
     if (fd >= 0) ::close(fd);
     if (!path.empty()) ::unlink(path.c_str());
@@ -41,6 +46,7 @@ void write_file_atomic(const fs::path& target, std::string_view bytes) {
   tmp.fd = ::mkstemp(tmpl.data());
   if (tmp.fd < 0) throw IoError(where + ": cannot create a temporary file in " + dir.string() + ": " + os_reason(errno));
   tmp.path = tmpl;
+  tmp.pending = std::make_unique<PendingTemporary>(tmp.path.c_str());
 
   const char* p = bytes.data();
   size_t left = bytes.size();
@@ -61,6 +67,7 @@ void write_file_atomic(const fs::path& target, std::string_view bytes) {
   if (::rename(tmp.path.c_str(), where.c_str()) != 0)
     throw IoError(where + ": cannot rename the temporary onto it: " + os_reason(errno));
   tmp.path.clear();  // renamed: nothing to clean up
+  tmp.pending.reset();
 }
 
 void ensure_directory(const fs::path& dir, std::string_view flag) {

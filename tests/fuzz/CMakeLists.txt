@@ -18,7 +18,7 @@ add_executable(fuzz_airframe fuzz_airframe.cpp
 target_include_directories(fuzz_airframe PRIVATE ${ROOT}/include)
 target_link_libraries(fuzz_airframe PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus)
 
-add_executable(fuzz_rotor_list fuzz_rotor_list.cpp ${ROOT}/src/io/cli.cpp ${ROOT}/src/io/output.cpp
+add_executable(fuzz_rotor_list fuzz_rotor_list.cpp ${ROOT}/src/io/cli.cpp ${ROOT}/src/io/output.cpp ${ROOT}/src/io/interrupt.cpp
   ${ROOT}/src/core/airframe.cpp ${ROOT}/src/core/airframe_io.cpp ${ROOT}/src/core/effectiveness.cpp)
 target_include_directories(fuzz_rotor_list PRIVATE ${ROOT}/include)
 target_link_libraries(fuzz_rotor_list PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus CLI11::CLI11)
