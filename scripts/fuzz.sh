@@ -19,7 +19,7 @@ B=$(realpath -m "${FTMR_FUZZ_BUILD_DIR:-build-fuzz}")
 cmake -S tests/fuzz -B "$B" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >&2
 cmake --build "$B" -j "$(nproc)" >&2
 status=0
-for target in airframe rotor_list; do
+for target in airframe rotor_list px4 sdf; do
   work=$(mktemp -d)
   cp tests/fuzz/corpus/$target/* "$work/" 2>/dev/null || true
   echo "fuzz: $target for ${SECONDS_PER_TARGET} s" >&2

@@ -16,7 +16,7 @@ function(ftmr_add_test)
   catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
-foreach(mod core sim planner control analysis optim equilibrium baselines pathplan scenario io apps boundaries)
+foreach(mod core import sim planner control analysis optim equilibrium baselines pathplan scenario io apps boundaries)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
     add_subdirectory(${mod})
   endif()

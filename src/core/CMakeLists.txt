@@ -4,6 +4,7 @@ ftmr_add_module(NAME core
   SOURCES
     airframe.cpp
     airframe_io.cpp
+    airframe_format.cpp
     effectiveness.cpp
     report.cpp
   DEPS Eigen3::Eigen

@@ -14,5 +14,6 @@ ftmr_add_module(NAME io
     failed_quad_study_io.cpp
     scenario_io.cpp
     hover_after_failure_io.cpp
-  DEPS ftmr::analysis ftmr::optim ftmr::equilibrium ftmr::scenario CLI11::CLI11
+    import_io.cpp
+  DEPS ftmr::analysis ftmr::optim ftmr::equilibrium ftmr::scenario ftmr::import CLI11::CLI11
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -44,4 +44,13 @@ inline constexpr unsigned long long kMaxAirframeFileBytes = 1ull << 20;
 /// AirframeError (also for an unreadable, non-regular or oversized file).
 Airframe load_airframe(const std::string& path);
 
+/// The TOML text of `airframe` in the format above: name, source, notes, [body] (inertia as a
+/// diagonal when it is one, else 3x3 rows), then one [[rotors]] table per rotor with every key
+/// written out (position, axis, spin, thrust_coefficient, moment_ratio, command_min, command_max).
+/// Numbers are written with the fewest digits that read back to the same double, so
+/// parse_airframe(format_airframe(a)) reproduces a valid `a` exactly, except that the loader
+/// re-normalises each axis (a change of at most a few ulp); strings are
+/// TOML basic strings (quotes, backslashes and control characters escaped).
+std::string format_airframe(const Airframe& airframe);
+
 }  // namespace ftmr

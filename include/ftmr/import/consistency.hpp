@@ -1,0 +1,54 @@
+#pragma once
+// Do two descriptions of one vehicle agree? Rotor-by-rotor comparison of imported rotor sets
+// (docs/importers.md "Consistency check"): position, axis, spin, relative thrust, moment ratio.
+#include <string>
+#include <vector>
+
+#include "ftmr/import/convert.hpp"
+
+namespace ftmr::import {
+
+enum class RotorMatching {
+  kByNumber,    ///< rotor k of A with rotor k of B (PX4 index k drives Gazebo motor k in SITL)
+  kByPosition,  ///< nearest positions first (greedy over all pairs by distance)
+};
+
+struct ConsistencyOptions {
+  RotorMatching matching = RotorMatching::kByNumber;
+  double position_tolerance_m = 0.01;     ///< |p_A - p_B| allowed, m (> 0)
+  double axis_tolerance_rad = 0.0174533;  ///< angle between the axes allowed, rad (1 deg; > 0)
+  double thrust_tolerance = 0.02;         ///< |relative thrust A - B| allowed (> 0, fraction of the largest)
+  double moment_ratio_tolerance_m = 0.002;  ///< |c_A - c_B| allowed, m (> 0)
+
+  /// False and "<field>: expected a finite value > 0, got <v>" in *why if invalid.
+  bool is_valid(std::string* why) const;
+};
+
+struct RotorComparison {
+  int index_a = -1, index_b = -1;  ///< 0-based, into the two rotor lists
+  std::string label_a, label_b;
+  Vec3 position_a = Vec3::Zero(), position_b = Vec3::Zero();
+  double position_difference_m = 0;
+  double axis_angle_rad = 0;
+  Spin spin_a = Spin::kCW, spin_b = Spin::kCW;
+  double relative_thrust_a = 0, relative_thrust_b = 0;
+  double moment_ratio_a = 0, moment_ratio_b = 0;
+  int nearest_b = -1;                     ///< index of B's rotor nearest to position_a
+  std::vector<std::string> differences;   ///< beyond tolerance, e.g. "position: 0.0495 m > 0.01 m"
+};
+
+struct ConsistencyReport {
+  RotorMatching matching = RotorMatching::kByNumber;
+  ConsistencyOptions options;
+  int rotors_a = 0, rotors_b = 0;
+  std::vector<RotorComparison> rotors;      ///< one per matched pair, in A's order
+  std::vector<std::string> differences;     ///< vehicle-level (rotor counts differ)
+  int rotors_differing = 0;                 ///< pairs with at least one difference
+  bool consistent() const { return differences.empty() && rotors_differing == 0; }
+};
+
+/// Compares rotor set `a` with `b`. Throws std::invalid_argument for invalid options.
+[[nodiscard]] ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std::vector<ImportedRotor>& b,
+                                               const ConsistencyOptions& options = {});
+
+}  // namespace ftmr::import

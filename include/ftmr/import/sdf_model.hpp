@@ -1,0 +1,77 @@
+#pragma once
+// Gazebo SDF models (and expanded URDF) -> ftmr rotors and rigid body. Details and the frame
+// argument: docs/importers.md ("Gazebo SDF").
+//
+// Read from the model (tinyxml2):
+//   * <link name="base_link">: <inertial> <mass> (kg), <inertia> ixx..izz (kg m^2), its <pose>
+//     (centre of mass in the link); the ftmr body frame B is base_link's frame moved to the centre
+//     of mass (Gazebo is z up, x forward, y left: FLU, as ftmr);
+//   * every <plugin> named "...MulticopterMotorModel" (gz-sim; also the Gazebo-classic
+//     "gazebo_motor_model" file): <linkName>, <motorNumber> (0..n-1, each once),
+//     <turningDirection> cw|ccw, <motorConstant> (N/(rad/s)^2, > 0), <momentConstant> (m, >= 0),
+//     <maxRotVelocity> (rad/s, > 0). Max thrust = motorConstant * maxRotVelocity^2 N, moment ratio
+//     = momentConstant;
+//   * the rotor link's <pose> "x y z roll pitch yaw" (model frame, R = Rz(yaw) Ry(pitch) Rx(roll),
+//     degrees="true" honoured): position = its origin, axis = its +z, both expressed in B.
+//   * <include merge="true"><uri>model://NAME</uri>[<pose>]</include>: NAME/model.sdf found in the
+//     first directory of the model path that has it (or a path relative to the including file, or
+//     file:///abs); the included model is placed at the include's <pose>, else at its own <pose>.
+//     At most SdfOptions::max_include_depth levels; a file that includes itself (directly or not)
+//     is refused.
+// URDF (<robot>): links placed by the chain of <joint><origin xyz rpy> from base_link, inertial
+// from base_link's <inertial> (<origin>, <mass value>, <inertia ixx=...>), the same plugins inside
+// <gazebo> elements.
+// Refused (ImportError "<file>:<line>: <element>: <condition>"): malformed XML (tinyxml2's line),
+// no <model>/<robot>, no base_link or no inertial, an include that cannot be resolved, is not
+// merge="true", is too deep or cyclic, a plugin whose link does not exist ("plugin without its
+// link"), a missing or bad plugin value, duplicate or missing motor numbers, fewer than one motor
+// plugin, a pose relative_to another frame, an unsupported rotation format.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ftmr/core/airframe.hpp"
+#include "ftmr/import/import_error.hpp"
+
+namespace ftmr::import {
+
+struct SdfOptions {
+  std::vector<std::string> model_path;  ///< directories searched for model://NAME (in order); default none
+  int max_include_depth = 8;            ///< nesting levels of <include> (>= 0; 0 = no include allowed)
+
+  /// Returns false and a message ("max_include_depth: expected ..., got ...") in *why if invalid.
+  bool is_valid(std::string* why) const;
+};
+
+/// One MulticopterMotorModel rotor, in the ftmr body frame B (FLU, origin at the centre of mass).
+struct SdfRotor {
+  int motor_number = 0;
+  std::string link;
+  Vec3 position_B = Vec3::Zero();  ///< m
+  Vec3 axis_B = Vec3::UnitZ();     ///< unit, the link's +z
+  Spin spin = Spin::kCW;           ///< turningDirection
+  double motor_constant = 0;       ///< N/(rad/s)^2
+  double max_rot_velocity = 0;     ///< rad/s
+  double moment_ratio = 0;         ///< m (momentConstant)
+  double max_thrust() const { return motor_constant * max_rot_velocity * max_rot_velocity; }  ///< N
+};
+
+struct SdfModel {
+  std::string source;                  ///< the top file
+  std::string model_name;              ///< <model name> / <robot name>
+  std::string format;                  ///< "sdf" or "urdf"
+  double mass = 0;                     ///< kg (base_link)
+  Mat3 inertia = Mat3::Identity();     ///< kg m^2 about the centre of mass, axes of B
+  std::vector<SdfRotor> rotors;        ///< ordered by motor number (rotors[k].motor_number == k)
+  std::vector<std::string> files;      ///< every file read, the top one first
+};
+
+/// Reads the model file at `path` (regular, at most kMaxImportFileBytes each) and its includes.
+/// Throws ImportError (std::invalid_argument for invalid options).
+SdfModel load_sdf_model(const std::string& path, const SdfOptions& options = {});
+
+/// The same for the text of the top file; `path` names it in messages and anchors relative
+/// include URIs (its directory).
+SdfModel parse_sdf_model(std::string_view text, const std::string& path, const SdfOptions& options = {});
+
+}  // namespace ftmr::import

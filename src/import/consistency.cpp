@@ -1,0 +1,118 @@
+// Rotor-by-rotor comparison of two descriptions (include/ftmr/import/consistency.hpp).
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "ftmr/core/format.hpp"
+#include "ftmr/import/consistency.hpp"
+
+namespace ftmr::import {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+const char* spin_name(Spin s) { return s == Spin::kCW ? "cw" : "ccw"; }
+
+}  // namespace
+
+bool ConsistencyOptions::is_valid(std::string* why) const {
+  const auto check = [&](double v, const char* name) {
+    if (std::isfinite(v) && v > 0) return true;
+    if (why) *why = std::string(name) + ": expected a finite value > 0, got " + format_number(v);
+    return false;
+  };
+  return check(position_tolerance_m, "position_tolerance_m") && check(axis_tolerance_rad, "axis_tolerance_rad") &&
+         check(thrust_tolerance, "thrust_tolerance") && check(moment_ratio_tolerance_m, "moment_ratio_tolerance_m");
+}
+
+ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std::vector<ImportedRotor>& b,
+                                 const ConsistencyOptions& o) {
+  std::string why;
+  if (!o.is_valid(&why)) throw std::invalid_argument("ConsistencyOptions: " + why);
+  ConsistencyReport rep;
+  rep.matching = o.matching;
+  rep.options = o;
+  rep.rotors_a = static_cast<int>(a.size());
+  rep.rotors_b = static_cast<int>(b.size());
+  if (a.size() != b.size())
+    rep.differences.push_back("rotor count: " + std::to_string(a.size()) + " vs " + std::to_string(b.size()));
+
+  // Pairs (i, j).
+  std::vector<std::pair<int, int>> pairs;
+  const int n = static_cast<int>(std::min(a.size(), b.size()));
+  if (o.matching == RotorMatching::kByNumber) {
+    for (int i = 0; i < n; ++i) pairs.emplace_back(i, i);
+  } else {
+    struct Cand {
+      double d;
+      int i, j;
+    };
+    std::vector<Cand> all;
+    for (int i = 0; i < static_cast<int>(a.size()); ++i)
+      for (int j = 0; j < static_cast<int>(b.size()); ++j)
+        all.push_back({(a[static_cast<size_t>(i)].position_B - b[static_cast<size_t>(j)].position_B).norm(), i, j});
+    std::stable_sort(all.begin(), all.end(), [](const Cand& x, const Cand& y) { return x.d < y.d; });
+    std::vector<bool> used_a(a.size()), used_b(b.size());
+    for (const Cand& c : all) {
+      if (used_a[static_cast<size_t>(c.i)] || used_b[static_cast<size_t>(c.j)]) continue;
+      used_a[static_cast<size_t>(c.i)] = used_b[static_cast<size_t>(c.j)] = true;
+      pairs.emplace_back(c.i, c.j);
+    }
+    std::sort(pairs.begin(), pairs.end());
+  }
+
+  for (const auto& [i, j] : pairs) {
+    const ImportedRotor& ra = a[static_cast<size_t>(i)];
+    const ImportedRotor& rb = b[static_cast<size_t>(j)];
+    RotorComparison c;
+    c.index_a = i;
+    c.index_b = j;
+    c.label_a = ra.label;
+    c.label_b = rb.label;
+    c.position_a = ra.position_B;
+    c.position_b = rb.position_B;
+    c.position_difference_m = (ra.position_B - rb.position_B).norm();
+    const double cosang = std::clamp(ra.axis_B.normalized().dot(rb.axis_B.normalized()), -1.0, 1.0);
+    c.axis_angle_rad = std::acos(cosang);
+    c.spin_a = ra.spin;
+    c.spin_b = rb.spin;
+    c.relative_thrust_a = ra.relative_thrust;
+    c.relative_thrust_b = rb.relative_thrust;
+    c.moment_ratio_a = ra.moment_ratio;
+    c.moment_ratio_b = rb.moment_ratio;
+    double best = INFINITY;
+    for (size_t k = 0; k < b.size(); ++k) {
+      const double d = (ra.position_B - b[k].position_B).norm();
+      if (d < best) {
+        best = d;
+        c.nearest_b = static_cast<int>(k);
+      }
+    }
+    if (c.position_difference_m > o.position_tolerance_m) {
+      std::string s = "position: " + num(c.position_difference_m) + " m apart > " + num(o.position_tolerance_m) + " m";
+      if (c.nearest_b != j) s += " (nearest rotor of the other description: " + b[static_cast<size_t>(c.nearest_b)].label + ")";
+      c.differences.push_back(s);
+    }
+    if (c.axis_angle_rad > o.axis_tolerance_rad)
+      c.differences.push_back("axis: " + num(c.axis_angle_rad * 180.0 / M_PI) + " deg apart > " +
+                              num(o.axis_tolerance_rad * 180.0 / M_PI) + " deg");
+    if (c.spin_a != c.spin_b) c.differences.push_back(std::string("spin: ") + spin_name(c.spin_a) + " vs " + spin_name(c.spin_b));
+    if (std::abs(c.relative_thrust_a - c.relative_thrust_b) > o.thrust_tolerance)
+      c.differences.push_back("relative thrust: " + num(c.relative_thrust_a) + " vs " + num(c.relative_thrust_b) +
+                              " (tolerance " + num(o.thrust_tolerance) + ")");
+    if (std::abs(c.moment_ratio_a - c.moment_ratio_b) > o.moment_ratio_tolerance_m)
+      c.differences.push_back("moment ratio: " + num(c.moment_ratio_a) + " m vs " + num(c.moment_ratio_b) +
+                              " m (tolerance " + num(o.moment_ratio_tolerance_m) + " m)");
+    if (!c.differences.empty()) ++rep.rotors_differing;
+    rep.rotors.push_back(c);
+  }
+  return rep;
+}
+
+}  // namespace ftmr::import

@@ -1,0 +1,121 @@
+// Imported descriptions -> ftmr rotors and airframes (include/ftmr/import/convert.hpp; the frame
+// conversion is derived in docs/importers.md "Frame conversion").
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ftmr/core/format.hpp"
+#include "ftmr/import/convert.hpp"
+
+namespace ftmr::import {
+namespace {
+
+/// FRD -> FLU: T = diag(1, -1, -1), a rotation by pi about x.
+Vec3 frd_to_flu(const Vec3& v) { return Vec3(v.x(), -v.y(), -v.z()); }
+
+void gate(Airframe& a, const std::string& source) {
+  std::string why;
+  if (!is_valid(a, &why)) throw ImportError(source + ": imported airframe: " + why);
+  const Plausibility p = check_plausibility(a);
+  if (!p.errors.empty()) throw ImportError(source + ": imported airframe fails the plausibility gate: " + p.errors.front());
+}
+
+double required(const std::optional<double>& v, const char* key, const char* flag, const char* unit) {
+  if (!v)
+    throw ImportError(std::string(key) + ": required: PX4 parameters carry no " + key + "; give " + flag + " " + unit +
+                      " or " + key + " = ... in the --overlay file");
+  if (!(std::isfinite(*v) && *v > 0))
+    throw ImportError(std::string(key) + " (" + flag + "): expected a finite value > 0 " + unit + ", got " + format_number(*v));
+  return *v;
+}
+
+}  // namespace
+
+std::vector<ImportedRotor> rotors_from_px4(const Px4Geometry& g) {
+  double ct_max = 0;
+  for (const Px4Rotor& r : g.rotors) ct_max = std::max(ct_max, r.thrust_coefficient);
+  std::vector<ImportedRotor> out;
+  for (size_t i = 0; i < g.rotors.size(); ++i) {
+    const Px4Rotor& r = g.rotors[i];
+    ImportedRotor o;
+    o.label = "CA_ROTOR" + std::to_string(i);
+    o.position_B = frd_to_flu(r.position_FRD);
+    o.axis_B = frd_to_flu(r.axis_FRD).normalized();
+    o.spin = r.moment_ratio > 0 ? Spin::kCCW : Spin::kCW;
+    o.moment_ratio = std::abs(r.moment_ratio);
+    o.relative_thrust = r.thrust_coefficient / ct_max;
+    out.push_back(o);
+  }
+  return out;
+}
+
+std::vector<ImportedRotor> rotors_from_sdf(const SdfModel& m) {
+  double t_max = 0;
+  for (const SdfRotor& r : m.rotors) t_max = std::max(t_max, r.max_thrust());
+  std::vector<ImportedRotor> out;
+  for (const SdfRotor& r : m.rotors) {
+    ImportedRotor o;
+    o.label = "motorNumber " + std::to_string(r.motor_number) + " (" + r.link + ")";
+    o.position_B = r.position_B;
+    o.axis_B = r.axis_B;
+    o.spin = r.spin;
+    o.moment_ratio = r.moment_ratio;
+    o.relative_thrust = r.max_thrust() / t_max;
+    out.push_back(o);
+  }
+  return out;
+}
+
+Airframe airframe_from_px4(const Px4Geometry& g, const VehicleOverlay& overlay, const AirframeLabel& label) {
+  if (label.name.empty()) throw ImportError("name: must not be empty");
+  Airframe a;
+  a.name = label.name;
+  a.source = label.source;
+  a.notes = label.notes;
+  a.body.mass = required(overlay.mass, "mass", "--mass", "kg");
+  if (!overlay.inertia)
+    throw ImportError(
+        "inertia: required: PX4 parameters carry no inertia; give --inertia IXX,IYY,IZZ (or 9 values) kg m^2 or "
+        "inertia = [...] in the --overlay file");
+  a.body.inertia = *overlay.inertia;
+  const double f_max = required(overlay.max_thrust_per_rotor, "max_thrust_per_rotor", "--max-thrust-per-rotor", "N");
+  if (overlay.gravity) a.body.gravity = *overlay.gravity;
+  for (const ImportedRotor& r : rotors_from_px4(g)) {
+    Rotor rot;
+    rot.position_B = r.position_B;
+    rot.axis_B = r.axis_B;
+    rot.spin = r.spin;
+    rot.moment_ratio = r.moment_ratio;
+    rot.thrust_coefficient = 1.0;
+    rot.command_min = 0.0;
+    rot.command_max = f_max * r.relative_thrust;
+    a.rotors.push_back(rot);
+  }
+  gate(a, g.source);
+  return a;
+}
+
+Airframe airframe_from_sdf(const SdfModel& m, const AirframeLabel& label) {
+  if (label.name.empty()) throw ImportError("name: must not be empty");
+  Airframe a;
+  a.name = label.name;
+  a.source = label.source;
+  a.notes = label.notes;
+  a.body.mass = m.mass;
+  a.body.inertia = m.inertia;
+  for (const SdfRotor& r : m.rotors) {
+    Rotor rot;
+    rot.position_B = r.position_B;
+    rot.axis_B = r.axis_B;
+    rot.spin = r.spin;
+    rot.moment_ratio = r.moment_ratio;
+    rot.thrust_coefficient = 1.0;
+    rot.command_min = 0.0;
+    rot.command_max = r.max_thrust();
+    a.rotors.push_back(rot);
+  }
+  gate(a, m.source);
+  return a;
+}
+
+}  // namespace ftmr::import

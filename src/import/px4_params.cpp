@@ -1,0 +1,279 @@
+// PX4 parameter files (format and rules: include/ftmr/import/px4_params.hpp, docs/importers.md).
+// Strategy: read every row into (name, value, line), keep the CA_ROTOR* ones (plus
+// CA_SV_TL_COUNT), check names, duplicates and values, then assemble the rotors below
+// CA_ROTOR_COUNT with PX4's defaults for what the file leaves out.
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "ftmr/core/format.hpp"
+#include "ftmr/import/px4_params.hpp"
+
+namespace ftmr::import {
+namespace {
+
+constexpr std::array<const char*, 9> kRotorKeys = {"PX", "PY", "PZ", "AX", "AY", "AZ", "CT", "KM", "TILT"};
+// PX4 module.yaml defaults, in kRotorKeys order.
+constexpr std::array<double, 9> kRotorDefaults = {0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 6.5, 0.05, 0.0};
+
+struct Param {
+  double value = 0;
+  int line = 0;
+};
+
+std::string trim(std::string_view s) {
+  size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t end = s.find(sep, start);
+    out.push_back(trim(std::string_view(s).substr(start, end == std::string::npos ? std::string::npos : end - start)));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+std::vector<std::string> words(const std::string& s) {
+  std::istringstream in(s);
+  std::vector<std::string> out;
+  std::string w;
+  while (in >> w) out.push_back(w);
+  return out;
+}
+
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(int line, const std::string& key, const std::string& condition) const {
+    std::ostringstream s;
+    s << file_;
+    if (line > 0) s << ':' << line;
+    s << ": " << key << ": " << condition;
+    throw ImportError(s.str());
+  }
+
+  double number(const std::string& text, int line, const std::string& key) const {
+    if (text.empty()) fail(line, key, "expected a number, got nothing");
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + text.size()) fail(line, key, "expected a number, got \"" + text + "\"");
+    if (!std::isfinite(v) || errno == ERANGE) fail(line, key, "expected a finite number, got \"" + text + "\"");
+    return v;
+  }
+
+  long long integer(const std::string& text, int line, const std::string& key) const {
+    const double v = number(text, line, key);
+    if (v != std::floor(v) || std::abs(v) > 1e9) fail(line, key, "expected an integer, got \"" + text + "\"");
+    return static_cast<long long>(v);
+  }
+
+  /// Records NAME = VALUE of `line` if it belongs to what the importer reads.
+  void add(const std::string& name, const std::string& value, int line) {
+    const bool ours = name.rfind("CA_ROTOR", 0) == 0 || name == "CA_SV_TL_COUNT";
+    if (!ours) return;
+    if (name.rfind("CA_ROTOR", 0) == 0 && name != "CA_ROTOR_COUNT") check_rotor_name(name, line);
+    const auto it = params_.find(name);
+    if (it != params_.end())
+      fail(line, name, "given twice (first on line " + std::to_string(it->second.line) + ")");
+    params_[name] = Param{number(value, line, name), line};
+  }
+
+  Px4Geometry finish(std::string format) const {
+    Px4Geometry g;
+    g.source = file_;
+    g.format = std::move(format);
+    const auto count_it = params_.find("CA_ROTOR_COUNT");
+    if (count_it == params_.end())
+      fail(0, "CA_ROTOR_COUNT", "required parameter is missing (the number of rotors PX4 allocates to)");
+    const Param& count_p = count_it->second;
+    const double count_v = count_p.value;
+    if (count_v != std::floor(count_v) || count_v < 1 || count_v > kPx4MaxRotors)
+      fail(count_p.line, "CA_ROTOR_COUNT",
+           "expected an integer 1.." + std::to_string(kPx4MaxRotors) + ", got " + format_number(count_v));
+    const int n = static_cast<int>(count_v);
+    std::optional<Param> tilt_count;
+    if (const auto it = params_.find("CA_SV_TL_COUNT"); it != params_.end()) tilt_count = it->second;
+
+    for (const auto& [name, p] : params_) {
+      if (name == "CA_ROTOR_COUNT" || name == "CA_SV_TL_COUNT") continue;
+      if (rotor_index(name) >= n) ++g.ignored_rotor_parameters;
+    }
+    for (int i = 0; i < n; ++i) {
+      const std::string prefix = "CA_ROTOR" + std::to_string(i) + "_";
+      std::array<double, 9> v = kRotorDefaults;
+      std::array<int, 9> line{};
+      bool any = false;
+      for (size_t k = 0; k < kRotorKeys.size(); ++k) {
+        const auto it = params_.find(prefix + kRotorKeys[k]);
+        if (it != params_.end()) {
+          v[k] = it->second.value;
+          line[k] = it->second.line;
+          any = true;
+        } else if (k < 8) {
+          g.defaulted.push_back(prefix + kRotorKeys[k] + " = " + format_number(kRotorDefaults[k]));
+        }
+      }
+      if (!any)
+        fail(count_p.line, prefix + "*",
+             "no parameter of rotor " + std::to_string(i) + " although CA_ROTOR_COUNT = " + std::to_string(n) +
+                 " (rotors 0.." + std::to_string(n - 1) + " must each be described: missing rotor)");
+      Px4Rotor r;
+      r.position_FRD = Vec3(v[0], v[1], v[2]);
+      const Vec3 axis(v[3], v[4], v[5]);
+      const double len = axis.norm();
+      if (!(len > 1e-9)) {
+        const int l = std::max({line[3], line[4], line[5]});
+        fail(l, prefix + "AX/AY/AZ",
+             "thrust axis must be non-zero, got (" + format_number(v[3]) + ", " + format_number(v[4]) + ", " +
+                 format_number(v[5]) + ")");
+      }
+      r.axis_FRD = axis / len;
+      r.thrust_coefficient = v[6];
+      if (!(r.thrust_coefficient > 0))
+        fail(line[6], prefix + "CT", "must be > 0 (a rotor with CT = 0 has no column in PX4's matrix), got " +
+                                         format_number(r.thrust_coefficient));
+      r.moment_ratio = v[7];
+      const double tilt = v[8];
+      if (tilt != std::floor(tilt) || tilt < 0)
+        fail(line[8], prefix + "TILT", "expected 0 (no tilt) or a tilt servo number k >= 1, got " + format_number(tilt));
+      if (tilt > 0) {
+        const int k = static_cast<int>(tilt);
+        if (!tilt_count || tilt_count->value < k)
+          fail(line[8], prefix + "TILT",
+               "refers to tilt servo " + std::to_string(k) + ", which the file does not define (CA_SV_TL_COUNT = " +
+                   (tilt_count ? format_number(tilt_count->value) : std::string("not set")) + ")");
+        fail(line[8], prefix + "TILT",
+             "tilt servo " + std::to_string(k) +
+                 ": tilting rotors are not supported (ftmr imports fixed rotor axes only; set TILT = 0 to import the "
+                 "axis CA_ROTORi_AX/AY/AZ as fixed)");
+      }
+      g.rotors.push_back(r);
+    }
+    return g;
+  }
+
+ private:
+  /// The rotor index of a checked CA_ROTORi_XX name.
+  static int rotor_index(const std::string& name) {
+    return std::atoi(name.c_str() + 8);
+  }
+
+  void check_rotor_name(const std::string& name, int line) const {
+    size_t pos = 8;  // after "CA_ROTOR"
+    size_t digits = 0;
+    while (pos + digits < name.size() && digits < 3 && name[pos + digits] >= '0' && name[pos + digits] <= '9') ++digits;
+    const auto unknown = [&](const std::string& why) {
+      fail(line, name,
+           "unknown parameter in the CA_ROTOR namespace (" + why +
+               "; known: CA_ROTOR_COUNT, CA_ROTORi_PX/PY/PZ/AX/AY/AZ/CT/KM/TILT with i = 0..11)");
+    };
+    if (digits == 0 || digits > 2 || pos + digits >= name.size() || name[pos + digits] != '_')
+      unknown("not CA_ROTOR<index>_<key>");
+    if (digits == 2 && name[pos] == '0') unknown("leading zero in the rotor index");
+    const int index = std::atoi(name.substr(pos, digits).c_str());
+    if (index >= kPx4MaxRotors) unknown("rotor index " + std::to_string(index) + " beyond PX4's 12 rotors");
+    const std::string key = name.substr(pos + digits + 1);
+    bool known = false;
+    for (const char* k : kRotorKeys) known = known || key == k;
+    if (!known) unknown("no key " + key);
+  }
+
+  std::string file_;
+  std::map<std::string, Param> params_;
+};
+
+enum class Format { kUnknown, kQgc, kMissionPlanner, kScript };
+
+bool is_param_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (const char c : s)
+    if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  return true;
+}
+
+}  // namespace
+
+Px4Geometry parse_px4_params(std::string_view text, std::string_view source_name) {
+  Parser p{std::string(source_name)};
+  Format format = Format::kUnknown;
+  int line_no = 0;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = text.find('\n', start);
+    const std::string raw(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+    ++line_no;
+    start = end == std::string_view::npos ? text.size() + 1 : end + 1;
+    if (raw.find('\0') != std::string::npos) p.fail(line_no, "line", "contains a NUL byte (not a text file)");
+    const std::string line = trim(raw);
+    if (line.empty() || line[0] == '#') continue;
+    if (format == Format::kUnknown) {
+      const std::vector<std::string> w = words(line);
+      if (line.find('\t') != std::string::npos && split(line, '\t').size() == 5) {
+        format = Format::kQgc;
+      } else if (!w.empty() && w[0] == "param") {
+        format = Format::kScript;
+      } else if (line.find(',') != std::string::npos && is_param_name(trim(line.substr(0, line.find(','))))) {
+        format = Format::kMissionPlanner;
+      } else {
+        format = Format::kScript;  // a shell script: lines other than "param set..." are ignored
+      }
+    }
+    switch (format) {
+      case Format::kQgc: {
+        const std::vector<std::string> f = split(line, '\t');
+        if (f.size() != 5)
+          p.fail(line_no, "row",
+                 "expected 5 tab-separated fields (vehicle-id, component-id, name, value, type), got " +
+                     std::to_string(f.size()));
+        (void)p.integer(f[0], line_no, "vehicle-id");
+        (void)p.integer(f[1], line_no, "component-id");
+        if (!is_param_name(f[2])) p.fail(line_no, "name", "expected a parameter name, got \"" + f[2] + "\"");
+        const long long type = p.integer(f[4], line_no, f[2] + " type");
+        if (type < 1 || type > 10)
+          p.fail(line_no, f[2] + " type", "expected a MAVLink parameter type 1..10 (6 = INT32, 9 = REAL32), got " + f[4]);
+        p.add(f[2], f[3], line_no);
+        break;
+      }
+      case Format::kMissionPlanner: {
+        const std::vector<std::string> f = split(line, ',');
+        if (f.size() != 2 || !is_param_name(f[0]))
+          p.fail(line_no, "row", "expected NAME,VALUE (Mission Planner format), got \"" + line + "\"");
+        p.add(f[0], f[1], line_no);
+        break;
+      }
+      case Format::kScript: {
+        std::vector<std::string> w = words(line);
+        if (w.empty() || w[0] != "param" || w.size() < 2 || (w[1] != "set-default" && w[1] != "set")) break;
+        for (size_t k = 2; k < w.size(); ++k)
+          if (w[k][0] == '#') {
+            w.resize(k);
+            break;
+          }
+        if (w.size() != 4 || !is_param_name(w[2]))
+          p.fail(line_no, "param " + w[1], "expected \"param " + w[1] + " NAME VALUE\", got \"" + line + "\"");
+        p.add(w[2], w[3], line_no);
+        break;
+      }
+      case Format::kUnknown: break;
+    }
+  }
+  const char* name = format == Format::kQgc ? "qgc" : format == Format::kMissionPlanner ? "mission_planner" : "airframe_script";
+  return p.finish(name);
+}
+
+Px4Geometry load_px4_params(const std::string& path) { return parse_px4_params(read_import_file(path), path); }
+
+}  // namespace ftmr::import

@@ -1,0 +1,3 @@
+ftmr_add_test(NAME test_import
+  SOURCES px4_params_test.cpp convert_test.cpp sdf_model_test.cpp consistency_test.cpp fuzz_regression_test.cpp
+  LIBS ftmr::import)

@@ -1,0 +1,157 @@
+// Gazebo SDF / URDF models (import/sdf_model.hpp). Expected values: the numbers written in the
+// shipped files (data/vehicles/x500/README.md) and hand derivations in the comments.
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "ftmr/core/airframe_io.hpp"
+#include "ftmr/import/convert.hpp"
+
+using namespace ftmr;
+using namespace ftmr::import;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kX500 = std::string(FTMR_DATA_DIR) + "/vehicles/x500/";
+const std::string kSdf = std::string(FTMR_TEST_DIR) + "/data/sdf/";
+
+SdfOptions with_path(const std::string& dir) {
+  SdfOptions o;
+  o.model_path = {dir};
+  return o;
+}
+
+std::string error_of(const std::string& file, const SdfOptions& o = with_path(kSdf + "models")) {
+  try {
+    (void)load_sdf_model(file, o);
+  } catch (const ImportError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("sdf: the Gazebo x500 through its merged include", "[import][sdf]") {
+  const SdfModel m = load_sdf_model(kX500 + "models/x500/model.sdf", with_path(kX500 + "models"));
+  CHECK(m.format == "sdf");
+  CHECK(m.model_name == "x500");
+  REQUIRE(m.files.size() == 2);
+  CHECK_THAT(m.files[1], Catch::EndsWith("x500_base/model.sdf"));
+  CHECK(m.mass == 2.0);
+  CHECK(m.inertia == Vec3(0.02166666666666667, 0.02166666666666667, 0.04000000000000001).asDiagonal().toDenseMatrix());
+  REQUIRE(m.rotors.size() == 4);
+  // rotor_k link poses (README table), relative to base_link (both under the same model pose
+  // 0 0 .24, which cancels); ccw, ccw, cw, cw.
+  const Vec3 p[4] = {{0.174, -0.174, 0.06}, {-0.174, 0.174, 0.06}, {0.174, 0.174, 0.06}, {-0.174, -0.174, 0.06}};
+  const Spin s[4] = {Spin::kCCW, Spin::kCCW, Spin::kCW, Spin::kCW};
+  for (int k = 0; k < 4; ++k) {
+    const SdfRotor& r = m.rotors[static_cast<size_t>(k)];
+    INFO("rotor " << k);
+    CHECK(r.motor_number == k);
+    CHECK(r.link == "rotor_" + std::to_string(k));
+    CHECK((r.position_B - p[k]).norm() < 1e-15);
+    CHECK(r.axis_B == Vec3::UnitZ());
+    CHECK(r.spin == s[k]);
+    CHECK(r.moment_ratio == 0.016);
+    // motorConstant * maxRotVelocity^2 = 8.54858e-6 * 1000^2 = 8.54858 N.
+    CHECK(r.max_thrust() == Approx(8.54858).epsilon(1e-14));
+  }
+  const Airframe a = airframe_from_sdf(m, {"x500_gz", "src", ""});
+  CHECK(a.rotors[0].command_max == Approx(8.54858).epsilon(1e-14));
+  CHECK(check_plausibility(a).warnings.empty());
+}
+
+TEST_CASE("sdf: include depth is bounded", "[import][sdf][errors]") {
+  SdfOptions o = with_path(kX500 + "models");
+  o.max_include_depth = 1;
+  CHECK_NOTHROW(load_sdf_model(kX500 + "models/x500/model.sdf", o));  // one level: x500 -> x500_base
+  o.max_include_depth = 0;
+  CHECK_THAT(error_of(kX500 + "models/x500/model.sdf", o), Catch::Contains("x500/model.sdf:6: include model://x500_base: include depth exceeds 0 levels"));
+  o.max_include_depth = -1;
+  CHECK_THROWS_AS(load_sdf_model(kX500 + "models/x500/model.sdf", o), std::invalid_argument);
+}
+
+TEST_CASE("sdf: poses, tilted rotors, base_link and centre-of-mass offsets", "[import][sdf]") {
+  const SdfModel m = load_sdf_model(kSdf + "tilted.sdf");
+  // base_link at (1, 2, 3), centre of mass (0.01, 0, -0.02) in it: B's origin at (1.01, 2, 2.98).
+  CHECK(m.mass == 1.5);
+  Mat3 I;
+  I << 0.03, 0.001, 0, 0.001, 0.03, 0, 0, 0, 0.05;
+  CHECK(m.inertia == I);
+  REQUIRE(m.rotors.size() == 4);
+  // r0 at (1.2, 1.8, 3.05) pitched 0.3 rad: p = (0.19, -0.2, 0.07), axis Ry(0.3) z = (sin 0.3, 0, cos 0.3).
+  CHECK((m.rotors[0].position_B - Vec3(0.19, -0.2, 0.07)).norm() < 1e-14);
+  CHECK((m.rotors[0].axis_B - Vec3(std::sin(0.3), 0, std::cos(0.3))).norm() < 1e-15);
+  CHECK((m.rotors[1].position_B - Vec3(-0.21, 0.2, 0.07)).norm() < 1e-14);
+  // r2 rolled -20 degrees (degrees="true"): Rx(phi) z = (0, -sin phi, cos phi) = (0, sin 20deg, cos 20deg).
+  const double phi = 20.0 * M_PI / 180.0;
+  CHECK((m.rotors[2].axis_B - Vec3(0, std::sin(phi), std::cos(phi))).norm() < 1e-15);
+  CHECK((m.rotors[3].position_B - Vec3(-0.21, -0.2, 0.07)).norm() < 1e-14);
+}
+
+TEST_CASE("sdf: an expanded URDF of the x500 gives the SDF's rotors", "[import][sdf][urdf]") {
+  const SdfModel u = load_sdf_model(kSdf + "x500.urdf");
+  const SdfModel s = load_sdf_model(kX500 + "models/x500/model.sdf", with_path(kX500 + "models"));
+  CHECK(u.format == "urdf");
+  CHECK(u.model_name == "x500_urdf");
+  CHECK(u.mass == s.mass);
+  CHECK(u.inertia == s.inertia);
+  REQUIRE(u.rotors.size() == 4);
+  for (size_t k = 0; k < 4; ++k) {
+    // rotor_k joint origin (x, y, 0.03) on arm at (0, 0, 0.03): the SDF's (x, y, 0.06).
+    CHECK((u.rotors[k].position_B - s.rotors[k].position_B).norm() < 1e-15);
+    CHECK(u.rotors[k].axis_B == s.rotors[k].axis_B);
+    CHECK(u.rotors[k].spin == s.rotors[k].spin);
+    CHECK(u.rotors[k].max_thrust() == s.rotors[k].max_thrust());
+  }
+}
+
+TEST_CASE("sdf: bad models name the file, line, element and condition", "[import][sdf][errors]") {
+  struct Case {
+    std::string file, message;
+  };
+  const std::vector<Case> cases = {
+      {"malformed.sdf", "malformed.sdf:5: XML: malformed: XML_ERROR_MISMATCHED_ELEMENT"},
+      {"unresolved_include.sdf", "unresolved_include.sdf:5: include/uri: cannot resolve \"model://no_such_model\" (searched: "},
+      {"plugin_without_link.sdf", "plugin_without_link.sdf:39: plugin/linkName: plugin without its link: no link named \"rotor_3\""},
+      {"duplicate_motor.sdf", "duplicate_motor.sdf:44: plugin/motorNumber: 1 used twice (also at "},
+      {"duplicate_motor.sdf", "duplicate_motor.sdf:28)"},
+      {"missing_motor.sdf", "missing_motor.sdf: plugin/motorNumber: motor numbers must be 0..3 for 4 motor plugins; 3 is missing"},
+      {"no_base_link.sdf", "no_base_link.sdf: base_link: no link named base_link"},
+      {"bad_direction.sdf", "bad_direction.sdf:32: plugin/turningDirection: expected cw or ccw, got \"clockwise\""},
+      {"negative_motor_constant.sdf", "negative_motor_constant.sdf:18: plugin/motorConstant: must be > 0"},
+      {"no_plugin.sdf", "no_plugin.sdf: plugin: no MulticopterMotorModel plugin"},
+      {"relative_to.sdf", "relative_to.sdf:12: link r2/pose: relative_to=\"r0\" is not supported"},
+      {"not_merged_include.sdf", "not_merged_include.sdf:4: include: only <include merge=\"true\"> is supported"},
+      {"cycle.sdf", "include model://cycle_a: include cycle: "},
+  };
+  for (const Case& c : cases) {
+    INFO(c.file);
+    const std::string e = error_of(kSdf + c.file);
+    CHECK_THAT(e, Catch::Contains(c.message));
+    CHECK_THAT(e, Catch::StartsWith(kSdf) || Catch::StartsWith(kSdf + "models/"));
+  }
+  CHECK_THAT(error_of(kSdf + "no_such.sdf"), Catch::Contains("no_such.sdf: cannot open for reading"));
+  // Without --model-path the include cannot be found, and the message says where to look.
+  CHECK_THAT(error_of(kX500 + "models/x500/model.sdf", SdfOptions{}),
+             Catch::Contains("cannot resolve \"model://x500_base\" (searched: nothing; give --model-path DIR)"));
+}
+
+TEST_CASE("sdf: a model including itself is a cycle", "[import][sdf][errors]") {
+  const fs::path d = fs::temp_directory_path() / ("ftmr_sdf_self_" + std::to_string(::getpid())) / "self";
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "model.sdf");
+    f << "<sdf version='1.9'><model name='self'>\n<include merge='true'><uri>model://self</uri></include>\n</model></sdf>\n";
+  }
+  SdfOptions o;
+  o.model_path = {d.parent_path().string()};
+  CHECK_THAT(error_of((d / "model.sdf").string(), o), Catch::Contains(":2: include model://self: include cycle: "));
+  fs::remove_all(d.parent_path());
+}
