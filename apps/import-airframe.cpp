@@ -174,7 +174,10 @@ int run(const Cli& c) {
     }
     label.notes = notes;
     const ftmr::Airframe a = im::airframe_from_px4(g, overlay, label);
-    for (const std::string& d : g.defaulted) std::cerr << "note: " << c.px4 << ": PX4 default " << d << "\n";
+    if (!g.defaulted.empty()) {
+      std::cerr << "note: " << c.px4 << ": not in the file, PX4's default used:";
+      for (const std::string& d : g.defaulted) std::cerr << " " << d << (&d == &g.defaulted.back() ? "\n" : ",");
+    }
     if (g.ignored_rotor_parameters > 0)
       std::cerr << "note: " << c.px4 << ": " << g.ignored_rotor_parameters
                 << " parameter(s) of rotors at or above CA_ROTOR_COUNT ignored\n";

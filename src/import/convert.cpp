@@ -10,8 +10,9 @@
 namespace ftmr::import {
 namespace {
 
-/// FRD -> FLU: T = diag(1, -1, -1), a rotation by pi about x.
-Vec3 frd_to_flu(const Vec3& v) { return Vec3(v.x(), -v.y(), -v.z()); }
+/// FRD -> FLU: T = diag(1, -1, -1), a rotation by pi about x. (0 - v, not -v: a zero stays +0,
+/// so written files never show "-0.0".)
+Vec3 frd_to_flu(const Vec3& v) { return Vec3(v.x(), 0.0 - v.y(), 0.0 - v.z()); }
 
 void gate(Airframe& a, const std::string& source) {
   std::string why;

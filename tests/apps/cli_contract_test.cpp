@@ -176,8 +176,9 @@ TEST_CASE("ftmr-report JSON parses and carries every preset", "[apps][contract]"
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j.at("airframes").is_array());
-  // data/airframes/ ships 8 presets (README "Layout"); each has a 6-row effectiveness matrix.
-  CHECK(j["airframes"].size() == 8);
+  // data/airframes/ ships 10 presets (README "Layout"; x500_px4 and x500_gz from import-airframe);
+  // each has a 6-row effectiveness matrix.
+  CHECK(j["airframes"].size() == 10);
   for (const auto& a : j["airframes"]) {
     CHECK(a.at("effectiveness").size() == 6);
     CHECK(a.at("single_failures").size() == a.at("num_rotors").get<size_t>());

@@ -90,8 +90,9 @@ TEST_CASE("every shipped preset loads and passes is_valid", "[airframe_io][prese
     CHECK(!a.notes.empty());
   }
   // 2 paper presets + the X variant of Table 1 (quadrotor_paper_x) + 5 vehicles (crazyflie2x,
-  // px4_iris, rotors_hummingbird, rotors_firefly, mrs_f450).
-  CHECK(count >= 8);
+  // px4_iris, rotors_hummingbird, rotors_firefly, mrs_f450) + the two x500 imports (x500_px4,
+  // x500_gz; data/vehicles/x500/README.md).
+  CHECK(count >= 10);
 }
 
 TEST_CASE("quadrotor preset holds Nam et al. Table 1", "[airframe_io][presets]") {

@@ -1,0 +1,236 @@
+// import-airframe end to end (apps/import-airframe.cpp, docs/importers.md): bad input exits 2 with
+// the file/line/key/condition and writes nothing; an import loads with the ordinary loader and
+// passes the plausibility gate; --check exits 3 on the published x500 pair (the documented
+// "inconsistent" code) and 0 when the tolerances cover the differences; the shipped presets are
+// what the importer makes of the shipped data.
+#include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <spawn.h>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+#include "ftmr/core/airframe_io.hpp"
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("ftmr_import_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+/// Starts import-airframe without a shell; stdout to a file, /dev/full or closed (`stdout_mode` 0, 1, 2).
+Result run(const std::vector<std::string>& args, int stdout_mode = 0) {
+  static int counter = 0;
+  const fs::path d = scratch("run" + std::to_string(counter++));
+  const std::string out = (d / "out").string(), err = (d / "err").string(), exe = FTMR_IMPORT_AIRFRAME_EXE;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (stdout_mode == 0) posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (stdout_mode == 1) posix_spawn_file_actions_addopen(&fa, 1, "/dev/full", O_WRONLY, 0);
+  if (stdout_mode == 2) posix_spawn_file_actions_addclose(&fa, 1);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  Result r;
+  if (::posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) return r;
+  posix_spawn_file_actions_destroy(&fa);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+const std::string kV = std::string(FTMR_DATA_DIR) + "/vehicles/x500/";
+const std::string kScript = kV + "4001_gz_x500", kParams = kV + "x500.params", kOverlay = kV + "px4_overlay.toml";
+const std::string kSdfFile = kV + "models/x500/model.sdf", kModels = kV + "models";
+const std::string kBadSdf = std::string(FTMR_SOURCE_DIR) + "/tests/import/data/sdf/";
+
+}  // namespace
+
+TEST_CASE("import-airframe: bad input exits 2 naming file, line, key and condition, writes nothing", "[apps][import]") {
+  const fs::path out = scratch("import_out_stays_empty");
+  const std::string o = (out / "v.toml").string();
+  const fs::path bad = scratch("import_bad_inputs");
+  const auto file = [&](const std::string& name, const std::string& text) {
+    std::ofstream(bad / name) << text;
+    return (bad / name).string();
+  };
+  const std::string gap = file("gap.params", "CA_ROTOR_COUNT,4\nCA_ROTOR0_PX,1\nCA_ROTOR1_PX,-1\nCA_ROTOR3_PY,1\n");
+  const std::string dup = file("dup.params", "CA_ROTOR_COUNT,4\nCA_ROTOR0_PX,1\nCA_ROTOR0_PX,2\n");
+  const std::string unknown = file("unknown.params", "CA_ROTOR_COUNT,4\nCA_ROTOR0_PXX,1\n");
+  const std::string zero_axis = file("axis.params", "CA_ROTOR_COUNT,1\nCA_ROTOR0_AZ,0\n");
+  const std::string tilt = file("tilt.params", "CA_ROTOR_COUNT,1\nCA_ROTOR0_TILT,1\n");
+  const std::string bad_overlay = file("overlay.toml", "mass = 2.0\nmas = 1\n");
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {{"--no-such-flag"}, "no-such-flag"},
+      {{"--out", o}, "give --px4 FILE or --sdf FILE"},
+      {{"--px4", kScript}, "--out: required"},
+      {{"--px4", kScript, "--overlay", kOverlay, "--mass", "-1", "--out", o}, "mass (--mass): expected a finite value > 0 kg"},
+      {{"--px4", kScript, "--mass", "2", "--inertia", "0.02,0.02,0.04", "--out", o}, "max_thrust_per_rotor: required"},
+      {{"--px4", kScript, "--inertia", "0.02,0.02,0.04", "--max-thrust-per-rotor", "8", "--out", o}, "mass: required"},
+      {{"--px4", kScript, "--mass", "2", "--max-thrust-per-rotor", "8", "--out", o}, "inertia: required"},
+      {{"--px4", kScript, "--mass", "2", "--inertia", "1,2", "--max-thrust-per-rotor", "8", "--out", o}, "--inertia: expected 3 values"},
+      {{"--px4", kScript, "--overlay", bad_overlay, "--out", o}, "--overlay: " + bad_overlay + ":2: mas: unknown key"},
+      {{"--px4", kScript, "--overlay", kV + "none.toml", "--out", o}, "none.toml: cannot open for reading"},
+      {{"--px4", gap, "--overlay", kOverlay, "--out", o}, "--px4: " + gap + ":1: CA_ROTOR2_*: no parameter of rotor 2"},
+      {{"--px4", dup, "--overlay", kOverlay, "--out", o}, dup + ":3: CA_ROTOR0_PX: given twice (first on line 2)"},
+      {{"--px4", unknown, "--overlay", kOverlay, "--out", o}, unknown + ":2: CA_ROTOR0_PXX: unknown parameter"},
+      {{"--px4", zero_axis, "--overlay", kOverlay, "--out", o}, zero_axis + ":2: CA_ROTOR0_AX/AY/AZ: thrust axis must be non-zero"},
+      {{"--px4", tilt, "--overlay", kOverlay, "--out", o}, tilt + ":2: CA_ROTOR0_TILT: refers to tilt servo 1, which the file does not define"},
+      {{"--sdf", kSdfFile, "--out", o}, "--sdf: " + kSdfFile + ":7: include/uri: cannot resolve \"model://x500_base\""},
+      {{"--sdf", kSdfFile, "--model-path", (out / "none").string(), "--out", o}, "--model-path: "},
+      {{"--sdf", kBadSdf + "malformed.sdf", "--out", o}, "malformed.sdf:5: XML: malformed"},
+      {{"--sdf", kBadSdf + "plugin_without_link.sdf", "--out", o}, "plugin_without_link.sdf:39: plugin/linkName: plugin without its link"},
+      {{"--sdf", kBadSdf + "cycle.sdf", "--model-path", kBadSdf + "models", "--out", o}, "include cycle: "},
+      {{"--sdf", kSdfFile, "--model-path", kModels, "--mass", "2", "--out", o}, "apply to --px4 only"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--out", o}, "need --check"},
+      {{"--px4", kScript, "--check"}, "--check: needs both"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--out", o}, "--out: not with --check"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--match", "name"}, "--match: expected number or position"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--position-tolerance", "0"}, "--position-tolerance: expected"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--axis-tolerance", "nan"}, "--axis-tolerance"},
+      {{"--px4", kScript, "--overlay", kOverlay, "--out", "/dev/full"}, "/dev/full: exists and is not a regular file"},
+  };
+  for (const Case& c : cases) {
+    std::string line = "import-airframe";
+    for (const auto& a : c.args) line += " " + a;
+    INFO(line);
+    const Result r = run(c.args);
+    INFO("stderr: " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(c.message) != std::string::npos);
+    CHECK(r.err.find("terminate called") == std::string::npos);
+    CHECK(fs::is_empty(out));  // nothing written, no temporary left behind
+  }
+}
+
+TEST_CASE("import-airframe: PX4 and SDF imports load, pass the gate, and name their source", "[apps][import]") {
+  const fs::path d = scratch("import_ok");
+  struct Import {
+    std::vector<std::string> args;
+    std::string file, source;
+  };
+  const std::vector<Import> imports = {
+      {{"--px4", kScript, "--overlay", kOverlay}, "px4_script.toml", kScript},
+      {{"--px4", kParams, "--mass", "2.0", "--inertia", "0.02166666666666667,0.02166666666666667,0.04000000000000001",
+        "--max-thrust-per-rotor", "8.54858"},
+       "px4_qgc.toml",
+       kParams},
+      {{"--sdf", kSdfFile, "--model-path", kModels}, "gz.toml", kSdfFile},
+  };
+  for (const Import& im : imports) {
+    std::vector<std::string> args = im.args;
+    args.push_back("--out");
+    args.push_back((d / im.file).string());
+    const Result r = run(args);
+    INFO(im.file << "\nstderr: " << r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find("wrote " + (d / im.file).string()) != std::string::npos);
+    const ftmr::Airframe a = ftmr::load_airframe((d / im.file).string());
+    CHECK(a.name == fs::path(im.file).stem().string());  // default name: the --out stem
+    CHECK(a.source.find(im.source) != std::string::npos);
+    CHECK(ftmr::check_plausibility(a).warnings.empty());
+    CHECK(a.num_rotors() == 4);
+    CHECK(a.body.mass == 2.0);
+    // x500 spins (README table): rotors 1, 2 ccw, 3, 4 cw, from KM signs and turningDirection alike.
+    CHECK(a.rotors[0].spin == ftmr::Spin::kCCW);
+    CHECK(a.rotors[3].spin == ftmr::Spin::kCW);
+  }
+  // The QGC export and the airframe script describe the same rotors (REAL32 rounding aside).
+  const ftmr::Airframe s = ftmr::load_airframe((d / "px4_script.toml").string());
+  const ftmr::Airframe q = ftmr::load_airframe((d / "px4_qgc.toml").string());
+  for (size_t i = 0; i < 4; ++i) CHECK((s.rotors[i].position_B - q.rotors[i].position_B).norm() < 1e-7);
+  // --name, and an existing target is replaced.
+  const Result named = run({"--sdf", kSdfFile, "--model-path", kModels, "--name", "my_x500", "--out", (d / "gz.toml").string()});
+  REQUIRE(named.code == 0);
+  CHECK(ftmr::load_airframe((d / "gz.toml").string()).name == "my_x500");
+}
+
+TEST_CASE("import-airframe: the x500 presets are what the importer makes of the shipped data", "[apps][import][presets]") {
+  const fs::path d = scratch("import_presets");
+  REQUIRE(run({"--px4", kScript, "--overlay", kOverlay, "--out", (d / "x500_px4.toml").string()}).code == 0);
+  REQUIRE(run({"--sdf", kSdfFile, "--model-path", kModels, "--out", (d / "x500_gz.toml").string()}).code == 0);
+  for (const char* name : {"x500_px4.toml", "x500_gz.toml"}) {
+    INFO(name);
+    const ftmr::Airframe fresh = ftmr::load_airframe((d / name).string());
+    const ftmr::Airframe preset = ftmr::load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/" + name);
+    CHECK(preset.name == fresh.name);
+    CHECK(preset.body.mass == fresh.body.mass);
+    CHECK(preset.body.inertia == fresh.body.inertia);
+    REQUIRE(preset.num_rotors() == fresh.num_rotors());
+    for (int i = 0; i < fresh.num_rotors(); ++i) {
+      const auto &p = preset.rotors[static_cast<size_t>(i)], &f = fresh.rotors[static_cast<size_t>(i)];
+      CHECK(p.position_B == f.position_B);
+      CHECK(p.axis_B == f.axis_B);
+      CHECK(p.spin == f.spin);
+      CHECK(p.moment_ratio == f.moment_ratio);
+      CHECK(p.command_max == f.command_max);
+    }
+  }
+}
+
+TEST_CASE("import-airframe --check: the published x500 pair is inconsistent (exit 3), JSON parses", "[apps][import][check]") {
+  const std::vector<std::string> base = {"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check"};
+  const Result text = run(base);
+  INFO(text.err);
+  CHECK(text.code == 3);
+  CHECK(text.out.find("verdict: INCONSISTENT (4 of 4 rotor pairs differ)") != std::string::npos);
+  CHECK(text.out.find("rotors matched by number") != std::string::npos);
+  std::vector<std::string> json_args = base;
+  json_args.push_back("--json");
+  const Result js = run(json_args);
+  CHECK(js.code == 3);
+  const auto j = nlohmann::json::parse(js.out);
+  CHECK(j.at("consistent") == false);
+  CHECK(j.at("matching") == "number");
+  REQUIRE(j.at("rotors").size() == 4);
+  // Rotor 1: (0.13, -0.22, 0) vs (0.174, -0.174, 0.06): sqrt(0.044^2 + 0.046^2 + 0.06^2) m.
+  CHECK(j["rotors"][0].at("position_difference_m").get<double>() == Approx(std::sqrt(0.007652)).epsilon(1e-12));
+  CHECK(j["rotors"][0].at("spin_a") == "ccw");
+  CHECK(j["rotors"][0].at("rotor_a") == 1);
+  // Tolerances wider than every difference (0.0875 m, 0.034 m): consistent, exit 0.
+  std::vector<std::string> loose = base;
+  for (const char* a : {"--position-tolerance", "0.1", "--moment-tolerance", "0.04", "--match", "position"}) loose.push_back(a);
+  const Result ok = run(loose);
+  CHECK(ok.code == 0);
+  CHECK(ok.out.find("verdict: consistent") != std::string::npos);
+  CHECK(ok.out.find("rotors matched by position") != std::string::npos);
+  // Lost standard output is a run-time failure (exit 1), whatever the verdict.
+  for (int mode : {1, 2}) {
+    const Result lost = run(base, mode);
+    CHECK(lost.code == 1);
+    CHECK(lost.err.find("standard output: write failed") != std::string::npos);
+  }
+}
