@@ -376,3 +376,44 @@ TEST_CASE("plausibility: every preset passes without warnings, unusual models wa
   REQUIRE(heavy.warnings.size() == 1);
   CHECK_THAT(heavy.warnings[0], Catch::Contains("total upward thrust 20 N is below the weight"));
 }
+
+TEST_CASE("format_airframe: every preset reads back to the same airframe", "[airframe_io][format]") {
+  // The loader is the reference: parse(format(a)) must reproduce a; axes are re-normalised on load.
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(FTMR_DATA_DIR) / "airframes")) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path().string());
+    const Airframe a = load_airframe(e.path().string());
+    const Airframe b = parse_airframe(format_airframe(a), "formatted.toml");
+    CHECK(b.name == a.name);
+    CHECK(b.source == a.source);
+    CHECK(b.notes == a.notes);
+    CHECK(b.body.mass == a.body.mass);
+    CHECK(b.body.inertia == a.body.inertia);
+    CHECK(b.body.gravity == a.body.gravity);
+    CHECK(b.body.drag_translational == a.body.drag_translational);
+    CHECK(b.body.drag_yaw == a.body.drag_yaw);
+    REQUIRE(b.num_rotors() == a.num_rotors());
+    for (int i = 0; i < a.num_rotors(); ++i) {
+      const Rotor &ra = a.rotors[static_cast<size_t>(i)], &rb = b.rotors[static_cast<size_t>(i)];
+      CHECK(rb.position_B == ra.position_B);
+      CHECK((rb.axis_B - ra.axis_B).norm() < 4e-16);
+      CHECK(rb.spin == ra.spin);
+      CHECK(rb.thrust_coefficient == ra.thrust_coefficient);
+      CHECK(rb.moment_ratio == ra.moment_ratio);
+      CHECK(rb.command_min == ra.command_min);
+      CHECK(rb.command_max == ra.command_max);
+    }
+    ++n;
+  }
+  CHECK(n >= 10);
+  // Strings with quotes, backslashes, newlines and control characters survive; inertia off-diagonals too.
+  Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
+  a.name = "odd \"name\" \\ with\ttab";
+  a.notes = "line 1\nline 2\x01";
+  a.body.inertia(0, 1) = a.body.inertia(1, 0) = 1e-4;
+  const Airframe b = parse_airframe(format_airframe(a), "odd.toml");
+  CHECK(b.name == a.name);
+  CHECK(b.notes == a.notes);
+  CHECK(b.body.inertia == a.body.inertia);
+}
