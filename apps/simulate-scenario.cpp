@@ -17,6 +17,7 @@
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/scenario_io.hpp"
 #include "ftmr/scenario/scenario_file.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace {
 
@@ -49,7 +50,7 @@ int run(Cli c) {
   }
   c.set.upstream = c.upstream;
   ftmr::io::apply_overrides(c.set, spec);
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   const ftmr::Airframe airframe =
       ftmr::io::load_airframe_arg(spec.airframe, c.set.airframe ? "--airframe" : "airframe (of " + file + ")");
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");

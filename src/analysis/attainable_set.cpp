@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -119,15 +120,11 @@ void check_direction(const Vec3& d) {
 
 }  // namespace
 
-bool AttainableSetOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& msg) {
-    if (why) *why = msg;
-    return false;
-  };
+bool AttainableSetOptions::IsValid(std::string* why) const {
   if (!std::isfinite(required_thrust))
-    return fail("required_thrust: expected a finite value (negative = m g), got " + fmt(required_thrust));
+    return InvalidBecause(why, "required_thrust: expected a finite value (negative = m g), got " + fmt(required_thrust));
   if (!(boundary_tolerance > 0.0 && boundary_tolerance <= 1e-3))
-    return fail("boundary_tolerance: expected a value in (0, 1e-3], got " + fmt(boundary_tolerance));
+    return InvalidBecause(why, "boundary_tolerance: expected a value in (0, 1e-3], got " + fmt(boundary_tolerance));
   return true;
 }
 
@@ -144,8 +141,7 @@ const char* to_string(AttainableStatus s) {
 
 AttainableSetReport attainable_torque_set(const TorqueMap& A, const RotorVec& a, const RotorVec& lo,
                                           const RotorVec& hi, double v, const AttainableSetOptions& options) {
-  std::string why;
-  if (!options.is_valid(&why)) throw std::invalid_argument("AttainableSetOptions: " + why);
+  ValidateOrThrow(options, "AttainableSetOptions");
   check_arguments(A, a, lo, hi, v);
   const int m = static_cast<int>(A.cols());
   if (m > kMaxRotors)
@@ -308,8 +304,8 @@ AttainableSetReport attainable_torque_set(const TorqueMap& A, const RotorVec& a,
 AttainableSetReport attainable_torque_set(const Airframe& airframe, RotorMask failed,
                                           const AttainableSetOptions& options) {
   std::string why;
-  if (!is_valid(airframe, &why)) throw std::invalid_argument("attainable_torque_set: airframe: " + why);
-  if (!options.is_valid(&why)) throw std::invalid_argument("AttainableSetOptions: " + why);
+  if (!IsValid(airframe, &why)) throw std::invalid_argument("attainable_torque_set: airframe: " + why);
+  ValidateOrThrow(options, "AttainableSetOptions");
   const int n = airframe.num_rotors();
   if (failed & ~all_rotors(n))
     throw std::invalid_argument("attainable_torque_set: failed: expected rotor indices < " + std::to_string(n) +

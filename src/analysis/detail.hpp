@@ -22,7 +22,7 @@ inline int checked_rotor(std::optional<int> failed_rotor, int n, const char* whe
 
 inline void check_airframe(const Airframe& a, const char* where) {
   std::string why;
-  if (!is_valid(a, &why)) throw std::invalid_argument(std::string(where) + ": airframe: " + why);
+  if (!IsValid(a, &why)) throw std::invalid_argument(std::string(where) + ": airframe: " + why);
 }
 
 inline std::string bad(const std::string& key, const char* cond, double got) {

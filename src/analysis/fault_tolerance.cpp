@@ -13,6 +13,7 @@
 
 #include "detail.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -32,15 +33,16 @@ const char* to_string(KernelStatus s) {
   return "unknown";
 }
 
-void PositiveKernelOptions::validate() const {
+bool PositiveKernelOptions::IsValid(std::string* why) const {
   if (!(rank_tolerance > 0 && rank_tolerance < 1))
-    throw std::invalid_argument(detail::bad("PositiveKernelOptions.rank_tolerance", "in (0, 1)", rank_tolerance));
+    return InvalidBecause(why, detail::bad("rank_tolerance", "in (0, 1)", rank_tolerance));
   if (!(margin_tolerance >= 0) || !std::isfinite(margin_tolerance))
-    throw std::invalid_argument(detail::bad("PositiveKernelOptions.margin_tolerance", "finite and >= 0", margin_tolerance));
+    return InvalidBecause(why, detail::bad("margin_tolerance", "finite and >= 0", margin_tolerance));
+  return true;
 }
 
 PositiveKernelReport positive_kernel_test(const TorqueMap& A, const PositiveKernelOptions& o) {
-  o.validate();
+  ValidateOrThrow(o, "PositiveKernelOptions");
   const int m = static_cast<int>(A.cols());
   if (m < 1) throw std::invalid_argument("positive_kernel_test: A: expected at least one column, got 0");
   if (!A.allFinite()) throw std::invalid_argument("positive_kernel_test: A: expected finite entries");

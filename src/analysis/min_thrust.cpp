@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/validation.hpp"
 #include "detail.hpp"
 
 namespace ftmr::analysis {
@@ -80,17 +81,16 @@ const char* to_string(HoverStatus s) {
   return "unknown";
 }
 
-void MinThrustOptions::validate() const {
-  if (!std::isfinite(q_max) || !(q_max > 0))
-    throw std::invalid_argument(fmt_bad("MinThrustOptions.q_max", "finite and > 0 [N m]", q_max));
+bool MinThrustOptions::IsValid(std::string* why) const {
+  if (!std::isfinite(q_max) || !(q_max > 0)) return InvalidBecause(why, fmt_bad("q_max", "finite and > 0 [N m]", q_max));
   if (!(rank_tolerance > 0 && rank_tolerance < 1))
-    throw std::invalid_argument(fmt_bad("MinThrustOptions.rank_tolerance", "in (0, 1)", rank_tolerance));
-  if (!(n_tolerance >= 0 && n_tolerance < 1))
-    throw std::invalid_argument(fmt_bad("MinThrustOptions.n_tolerance", "in [0, 1)", n_tolerance));
+    return InvalidBecause(why, fmt_bad("rank_tolerance", "in (0, 1)", rank_tolerance));
+  if (!(n_tolerance >= 0 && n_tolerance < 1)) return InvalidBecause(why, fmt_bad("n_tolerance", "in [0, 1)", n_tolerance));
+  return true;
 }
 
 MinThrustReport min_vertical_thrust(const WrenchMap& W, int failed_rotor, const MinThrustOptions& o) {
-  o.validate();
+  ValidateOrThrow(o, "MinThrustOptions");
   const int n = static_cast<int>(W.cols());
   if (n < 1) throw std::invalid_argument("min_vertical_thrust: W: expected at least one column, got 0");
   check_rotor_index(failed_rotor, n, "min_vertical_thrust");

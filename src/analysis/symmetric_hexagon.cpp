@@ -6,29 +6,28 @@
 
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::analysis {
 namespace {
 
-void require_positive(const char* key, double v) {
-  if (!std::isfinite(v) || !(v > 0)) {
-    std::ostringstream s;
-    s << "HexagonParams." << key << ": expected finite and > 0, got " << v;
-    throw std::invalid_argument(s.str());
-  }
+bool require_positive(const char* key, double v, std::string* why) {
+  if (std::isfinite(v) && v > 0) return true;
+  std::ostringstream s;
+  s << key << ": expected finite and > 0, got " << v;
+  return InvalidBecause(why, s.str());
 }
 
 
 }  // namespace
 
-void HexagonParams::validate() const {
-  require_positive("arm_length", arm_length);
-  require_positive("k_f", k_f);
-  require_positive("k_t", k_t);
+bool HexagonParams::IsValid(std::string* why) const {
+  return require_positive("arm_length", arm_length, why) && require_positive("k_f", k_f, why) &&
+         require_positive("k_t", k_t, why);
 }
 
 Airframe make_symmetric_hexagon(const HexagonParams& p, double theta) {
-  p.validate();
+  ValidateOrThrow(p, "HexagonParams");
   Airframe a;
   a.name = "symmetric_hexagon";
   a.source = "Giribet et al. Sec. III-A geometry, Table I body";

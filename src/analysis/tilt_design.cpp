@@ -7,6 +7,7 @@
 
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::analysis {
 
@@ -29,7 +30,7 @@ TiltDesignReport design_tilt(const Airframe& airframe, const TiltDesignOptions& 
     o.worst_case.variant = WorstCaseVariant::kTorqueAndThrust;
     o.worst_case.thrust = airframe.weight();
   }
-  o.validate();
+  ValidateOrThrow(o, "TiltSweepOptions");
   d.sweep_options = o;
   for (int j = 0; j < airframe.num_rotors(); ++j)
     if (!o.failed_rotor || *o.failed_rotor == j) d.analysed_rotors.push_back(j);

@@ -10,6 +10,7 @@
 #include "ftmr/analysis/symmetric_hexagon.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -215,33 +216,37 @@ const char* to_string(SweepStatus s) {
   return "unknown";
 }
 
-void TiltSweepOptions::validate() const {
-  const std::string p = "TiltSweepOptions.";
+bool TiltSweepOptions::IsValid(std::string* why) const {
+  const auto fail = [why](const char* key, const char* cond, double got) {
+    return InvalidBecause(why, detail::bad(key, cond, got));
+  };
   if (!std::isfinite(theta_min) || !(theta_min > 0 && theta_min < kPi))
-    throw std::invalid_argument(detail::bad(p + "theta_min", "finite, in (0, pi) rad", theta_min));
+    return fail("theta_min", "finite, in (0, pi) rad", theta_min);
   if (!std::isfinite(theta_max) || !(theta_max > 0 && theta_max < kPi))
-    throw std::invalid_argument(detail::bad(p + "theta_max", "finite, in (0, pi) rad", theta_max));
+    return fail("theta_max", "finite, in (0, pi) rad", theta_max);
   if (!(theta_max > theta_min))
-    throw std::invalid_argument(detail::bad(p + "theta_max", "> theta_min (non-empty range)", theta_max));
+    return fail("theta_max", "> theta_min (non-empty range)", theta_max);
   if (!std::isfinite(theta_step) || !(theta_step > 0) || theta_step > theta_max - theta_min)
-    throw std::invalid_argument(detail::bad(p + "theta_step", "> 0 and <= theta_max - theta_min", theta_step));
+    return fail("theta_step", "> 0 and <= theta_max - theta_min", theta_step);
   if ((theta_max - theta_min) / theta_step > 1e6)
-    throw std::invalid_argument(detail::bad(p + "theta_step", "at most 1e6 grid points", theta_step));
-  if (!std::isfinite(q_max) || !(q_max > 0)) throw std::invalid_argument(detail::bad(p + "q_max", "finite and > 0 [N m]", q_max));
+    return fail("theta_step", "at most 1e6 grid points", theta_step);
+  if (!std::isfinite(q_max) || !(q_max > 0)) return fail("q_max", "finite and > 0 [N m]", q_max);
   if (!std::isfinite(refine_tolerance) || !(refine_tolerance > 0))
-    throw std::invalid_argument(detail::bad(p + "refine_tolerance", "finite and > 0 [rad]", refine_tolerance));
-  kernel.validate();
+    return fail("refine_tolerance", "finite and > 0 [rad]", refine_tolerance);
+  std::string w;
+  if (!kernel.IsValid(&w)) return InvalidBecause(why, "kernel." + w);
   MinThrustOptions m = min_thrust;
   m.q_max = q_max;
-  m.validate();
-  WorstCaseTorqueOptions w = worst_case;
-  w.q_max = q_max;
-  if (w.variant == WorstCaseVariant::kTorqueAndThrust && !(w.thrust > 0)) w.thrust = 1.0;  // m g used
-  w.validate();
+  if (!m.IsValid(&w)) return InvalidBecause(why, "min_thrust." + w);
+  WorstCaseTorqueOptions c = worst_case;
+  c.q_max = q_max;
+  if (c.variant == WorstCaseVariant::kTorqueAndThrust && !(c.thrust > 0)) c.thrust = 1.0;  // m g used
+  if (!c.IsValid(&w)) return InvalidBecause(why, "worst_case." + w);
+  return true;
 }
 
 TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) {
-  o.validate();
+  ValidateOrThrow(o, "TiltSweepOptions");
   detail::check_airframe(airframe, "tilt_sweep");
   detail::checked_rotor(o.failed_rotor, airframe.num_rotors(), "tilt_sweep");
   for (const Rotor& r : airframe.rotors) arm_direction(r);  // throws if a rotor has no arm

@@ -14,6 +14,7 @@
 #include "detail.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::analysis {
 namespace {
@@ -241,21 +242,21 @@ const char* to_string(WorstCaseStatus s) {
   return "unknown";
 }
 
-void WorstCaseTorqueOptions::validate() const {
-  const std::string p = "WorstCaseTorqueOptions.";
-  if (!std::isfinite(q_max) || !(q_max > 0)) throw std::invalid_argument(detail::bad(p + "q_max", "finite and > 0 [N m]", q_max));
+bool WorstCaseTorqueOptions::IsValid(std::string* why) const {
+  if (!std::isfinite(q_max) || !(q_max > 0)) return InvalidBecause(why, detail::bad("q_max", "finite and > 0 [N m]", q_max));
   if (variant == WorstCaseVariant::kTorqueAndThrust && (!std::isfinite(thrust) || !(thrust > 0)))
-    throw std::invalid_argument(detail::bad(p + "thrust", "finite and > 0 [N] for the torque_and_thrust variant", thrust));
-  if (global_evaluations < 10) throw std::invalid_argument(detail::bad(p + "global_evaluations", ">= 10", global_evaluations));
-  if (local_evaluations < 0) throw std::invalid_argument(detail::bad(p + "local_evaluations", ">= 0", local_evaluations));
+    return InvalidBecause(why, detail::bad("thrust", "finite and > 0 [N] for the torque_and_thrust variant", thrust));
+  if (global_evaluations < 10) return InvalidBecause(why, detail::bad("global_evaluations", ">= 10", global_evaluations));
+  if (local_evaluations < 0) return InvalidBecause(why, detail::bad("local_evaluations", ">= 0", local_evaluations));
   if (!(infeasibility_tolerance >= 0 && infeasibility_tolerance < 1))
-    throw std::invalid_argument(detail::bad(p + "infeasibility_tolerance", "in [0, 1)", infeasibility_tolerance));
+    return InvalidBecause(why, detail::bad("infeasibility_tolerance", "in [0, 1)", infeasibility_tolerance));
   if (!(rank_tolerance > 0 && rank_tolerance < 1))
-    throw std::invalid_argument(detail::bad(p + "rank_tolerance", "in (0, 1)", rank_tolerance));
+    return InvalidBecause(why, detail::bad("rank_tolerance", "in (0, 1)", rank_tolerance));
+  return true;
 }
 
 WorstCaseTorqueReport worst_case_torque(const WrenchMap& W, int failed_rotor, const WorstCaseTorqueOptions& o) {
-  o.validate();
+  ValidateOrThrow(o, "WorstCaseTorqueOptions");
   const int n = static_cast<int>(W.cols());
   if (n < 1) throw std::invalid_argument("worst_case_torque: W: expected at least one column, got 0");
   if (failed_rotor < -1 || failed_rotor >= n)

@@ -1,5 +1,6 @@
 // Reference-governor baseline (reference_governor.hpp): NLopt C API, objects created once.
 #include "ftmr/baselines/reference_governor.hpp"
+#include "ftmr/core/validation.hpp"
 
 #include <nlopt.h>
 
@@ -14,10 +15,10 @@
 namespace ftmr {
 namespace {
 
-[[noreturn]] void bad(const char* key, const char* cond, double got) {
+bool bad(std::string* why, const char* key, const char* cond, double got) {
   std::ostringstream s;
-  s << "ReferenceGovernorOptions." << key << ": expected " << cond << ", got " << got;
-  throw std::invalid_argument(s.str());
+  s << key << ": expected " << cond << ", got " << got;
+  return InvalidBecause(why, s.str());
 }
 
 const char* result_name(nlopt_result r) noexcept {
@@ -101,19 +102,20 @@ const char* to_string(GovernorStatus s) noexcept {
   return "?";
 }
 
-void ReferenceGovernorOptions::validate() const {
-  if (!(std::isfinite(period) && period > 0)) bad("period", "finite and > 0 (s)", period);
-  if (!(std::isfinite(horizon) && horizon > 0)) bad("horizon", "finite and > 0 (s)", horizon);
-  if (!(std::isfinite(roll_min) && roll_min >= 0)) bad("roll_min", "finite and >= 0 (rad)", roll_min);
+bool ReferenceGovernorOptions::IsValid(std::string* why) const {
+  if (!(std::isfinite(period) && period > 0)) return bad(why, "period", "finite and > 0 (s)", period);
+  if (!(std::isfinite(horizon) && horizon > 0)) return bad(why, "horizon", "finite and > 0 (s)", horizon);
+  if (!(std::isfinite(roll_min) && roll_min >= 0)) return bad(why, "roll_min", "finite and >= 0 (rad)", roll_min);
   if (!(std::isfinite(roll_max) && roll_max > roll_min && roll_max < 0.5 * M_PI))
-    bad("roll_max", "finite, > roll_min and < pi/2 (rad)", roll_max);
-  if (!(std::isfinite(weight_roll) && weight_roll > 0)) bad("weight_roll", "finite and > 0 (1/rad^2)", weight_roll);
+    return bad(why, "roll_max", "finite, > roll_min and < pi/2 (rad)", roll_max);
+  if (!(std::isfinite(weight_roll) && weight_roll > 0)) return bad(why, "weight_roll", "finite and > 0 (1/rad^2)", weight_roll);
   if (!(std::isfinite(weight_pitch) && weight_pitch >= 0))
-    bad("weight_pitch", "finite and >= 0 (1/rad^2)", weight_pitch);
+    return bad(why, "weight_pitch", "finite and >= 0 (1/rad^2)", weight_pitch);
   if (!(std::isfinite(weight_altitude) && weight_altitude >= 0))
-    bad("weight_altitude", "finite and >= 0 (1/m^2)", weight_altitude);
-  if (!(std::isfinite(xtol) && xtol > 0)) bad("xtol", "finite and > 0", xtol);
-  if (!(max_evaluations >= 1)) bad("max_evaluations", ">= 1", max_evaluations);
+    return bad(why, "weight_altitude", "finite and >= 0 (1/m^2)", weight_altitude);
+  if (!(std::isfinite(xtol) && xtol > 0)) return bad(why, "xtol", "finite and > 0", xtol);
+  if (!(max_evaluations >= 1)) return bad(why, "max_evaluations", ">= 1", max_evaluations);
+  return true;
 }
 
 GovernorOneStep governor_one_step(const QuadFaultModel& m, const State& xp, double u_f, double u_p, double u_q,
@@ -221,7 +223,7 @@ struct ReferenceGovernor::Impl {
 ReferenceGovernor::ReferenceGovernor(const QuadFaultModel& model, const ReferenceGovernorOptions& options,
                                      std::vector<Waypoint> waypoints, double switching_radius)
     : impl_(std::make_unique<Impl>()) {
-  options.validate();
+  ValidateOrThrow(options, "ReferenceGovernorOptions");
   if (waypoints.empty()) throw std::invalid_argument("ReferenceGovernor.waypoints: expected >= 1 waypoint, got 0");
   if (!(std::isfinite(switching_radius) && switching_radius > 0))
     throw std::invalid_argument("ReferenceGovernor.switching_radius: expected finite and > 0 (m), got " +

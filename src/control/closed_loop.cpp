@@ -6,6 +6,7 @@
 
 #include "ftmr/sim/recorder.hpp"
 #include "ftmr/sim/simulator.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -56,8 +57,7 @@ const char* to_string(ClosedLoopStatus s) noexcept {
 ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& controller,
                                  const State& x0, const ReferenceFn& reference,
                                  const ClosedLoopOptions& options, const ClosedLoopHooks& hooks) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("ClosedLoopOptions." + why);
+  ValidateOrThrow(options, "ClosedLoopOptions");
   if (!reference) throw std::invalid_argument("reference: expected a callable, got an empty function");
   if (!x0.allFinite()) throw std::invalid_argument("x0: expected finite state, got a non-finite entry");
   const QuadFaultModelResult qm = quad_fault_model(airframe, options.failed_rotor);

@@ -1,4 +1,5 @@
 #include "ftmr/control/ndi_ftc.hpp"
+#include "ftmr/core/validation.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
@@ -26,33 +27,33 @@ inline double sgn(double s) noexcept { return s > 0 ? 1.0 : (s < 0 ? -1.0 : 0.0)
 // ---------------------------------------------------------------- option validation
 
 bool PdGains::IsValid(std::string* why) const {
-  if (!positive(kp_attitude)) return fail(why, "pd.kp_attitude", "> 0", kp_attitude);
-  if (!positive(kd_attitude)) return fail(why, "pd.kd_attitude", "> 0", kd_attitude);
-  if (!positive(kp_altitude)) return fail(why, "pd.kp_altitude", "> 0", kp_altitude);
-  if (!positive(kd_altitude)) return fail(why, "pd.kd_altitude", "> 0", kd_altitude);
+  if (!positive(kp_attitude)) return fail(why, "kp_attitude", "> 0", kp_attitude);
+  if (!positive(kd_attitude)) return fail(why, "kd_attitude", "> 0", kd_attitude);
+  if (!positive(kp_altitude)) return fail(why, "kp_altitude", "> 0", kp_altitude);
+  if (!positive(kd_altitude)) return fail(why, "kd_altitude", "> 0", kd_altitude);
   return true;
 }
 
 bool SmcGains::IsValid(std::string* why) const {
-  if (!positive(k_attitude)) return fail(why, "smc.k_attitude", "> 0", k_attitude);
-  if (!positive(lambda_attitude)) return fail(why, "smc.lambda_attitude", "> 0", lambda_attitude);
-  if (!positive(k_altitude)) return fail(why, "smc.k_altitude", "> 0", k_altitude);
-  if (!positive(lambda_altitude)) return fail(why, "smc.lambda_altitude", "> 0", lambda_altitude);
-  if (!positive(boundary_layer)) return fail(why, "smc.boundary_layer", "> 0", boundary_layer);
+  if (!positive(k_attitude)) return fail(why, "k_attitude", "> 0", k_attitude);
+  if (!positive(lambda_attitude)) return fail(why, "lambda_attitude", "> 0", lambda_attitude);
+  if (!positive(k_altitude)) return fail(why, "k_altitude", "> 0", k_altitude);
+  if (!positive(lambda_altitude)) return fail(why, "lambda_altitude", "> 0", lambda_altitude);
+  if (!positive(boundary_layer)) return fail(why, "boundary_layer", "> 0", boundary_layer);
   return true;
 }
 
 bool BscGains::IsValid(std::string* why) const {
-  if (!positive(k_attitude)) return fail(why, "bsc.k_attitude", "> 0", k_attitude);
-  if (!positive(k_altitude)) return fail(why, "bsc.k_altitude", "> 0", k_altitude);
-  if (!positive(c1_attitude)) return fail(why, "bsc.c1_attitude", "> 0", c1_attitude);
-  if (!positive(c1_altitude)) return fail(why, "bsc.c1_altitude", "> 0", c1_altitude);
-  if (!positive(filter_bandwidth)) return fail(why, "bsc.filter_bandwidth", "> 0", filter_bandwidth);
+  if (!positive(k_attitude)) return fail(why, "k_attitude", "> 0", k_attitude);
+  if (!positive(k_altitude)) return fail(why, "k_altitude", "> 0", k_altitude);
+  if (!positive(c1_attitude)) return fail(why, "c1_attitude", "> 0", c1_attitude);
+  if (!positive(c1_altitude)) return fail(why, "c1_altitude", "> 0", c1_altitude);
+  if (!positive(filter_bandwidth)) return fail(why, "filter_bandwidth", "> 0", filter_bandwidth);
   return true;
 }
 
 bool NdiFtcOptions::IsValid(std::string* why) const {
-  if (!pd.IsValid(why) || !smc.IsValid(why) || !bsc.IsValid(why)) return false;
+  if (!IsMemberValid(pd, "pd", why) || !IsMemberValid(smc, "smc", why) || !IsMemberValid(bsc, "bsc", why)) return false;
   if (!(singular_tolerance > 0 && singular_tolerance < 1))
     return fail(why, "singular_tolerance", "in (0, 1)", singular_tolerance);
   return true;
@@ -76,32 +77,29 @@ const char* to_string(NdiStatus s) noexcept {
   return "?";
 }
 
-void validate_model(const QuadFaultModel& q) {
-  std::string why;
-  auto check = [&](bool ok) {
-    if (!ok) throw std::invalid_argument("QuadFaultModel." + why);
-  };
-  check(positive(q.m) || fail(&why, "m", "> 0 (kg)", q.m));
-  check(positive(q.g) || fail(&why, "g", "> 0 (m/s^2)", q.g));
-  check(positive(q.l) || fail(&why, "l", "> 0 (m)", q.l));
-  check(positive(q.Ix) || fail(&why, "Ix", "> 0 (kg m^2)", q.Ix));
-  check(positive(q.Iy) || fail(&why, "Iy", "> 0 (kg m^2)", q.Iy));
-  check(positive(q.Iz) || fail(&why, "Iz", "> 0 (kg m^2)", q.Iz));
-  check(positive(q.Fmax) || fail(&why, "Fmax", "> 0 (N)", q.Fmax));
-  check((std::isfinite(q.kt) && q.kt >= 0) || fail(&why, "kt", ">= 0 (N s/m)", q.kt));
-  check((std::isfinite(q.kr) && q.kr >= 0) || fail(&why, "kr", ">= 0 (N m s/rad)", q.kr));
-  check((std::isfinite(q.b) && q.b != 0) || fail(&why, "b", "finite and != 0 (m)", q.b));
-  check(std::isfinite(q.yaw_offset) || fail(&why, "yaw_offset", "finite (rad)", q.yaw_offset));
+bool IsValid(const QuadFaultModel& q, std::string* why) {
+  if (!positive(q.m)) return fail(why, "m", "> 0 (kg)", q.m);
+  if (!positive(q.g)) return fail(why, "g", "> 0 (m/s^2)", q.g);
+  if (!positive(q.l)) return fail(why, "l", "> 0 (m)", q.l);
+  if (!positive(q.Ix)) return fail(why, "Ix", "> 0 (kg m^2)", q.Ix);
+  if (!positive(q.Iy)) return fail(why, "Iy", "> 0 (kg m^2)", q.Iy);
+  if (!positive(q.Iz)) return fail(why, "Iz", "> 0 (kg m^2)", q.Iz);
+  if (!positive(q.Fmax)) return fail(why, "Fmax", "> 0 (N)", q.Fmax);
+  if (!(std::isfinite(q.kt) && q.kt >= 0)) return fail(why, "kt", ">= 0 (N s/m)", q.kt);
+  if (!(std::isfinite(q.kr) && q.kr >= 0)) return fail(why, "kr", ">= 0 (N m s/rad)", q.kr);
+  if (!(std::isfinite(q.b) && q.b != 0)) return fail(why, "b", "finite and != 0 (m)", q.b);
+  if (!std::isfinite(q.yaw_offset)) return fail(why, "yaw_offset", "finite (rad)", q.yaw_offset);
   int seen = 0;
   for (int k = 0; k < 4; ++k) {
     const int i = q.airframe_rotor[static_cast<size_t>(k)];
     if (i < 0 || i > 3 || (seen & (1 << i))) {
       std::ostringstream s;
-      s << "QuadFaultModel.airframe_rotor[" << k << "]: expected a permutation of 0..3, got " << i;
-      throw std::invalid_argument(s.str());
+      s << "airframe_rotor[" << k << "]: expected a permutation of 0..3, got " << i;
+      return InvalidBecause(why, s.str());
     }
     seen |= 1 << i;
   }
+  return true;
 }
 
 // ---------------------------------------------------------------- pure building blocks
@@ -201,9 +199,8 @@ double yaw_torque(const QuadFaultModel& q, const Vec3& u) noexcept {
 
 NdiFtc::NdiFtc(const QuadFaultModel& model, const NdiFtcOptions& options)
     : model_(model), options_(options) {
-  validate_model(model_);
-  std::string why;
-  if (!options_.IsValid(&why)) throw std::invalid_argument("NdiFtcOptions." + why);
+  ValidateOrThrow(model_, "QuadFaultModel");
+  ValidateOrThrow(options_, "NdiFtcOptions");
 }
 
 NdiOutput NdiFtc::compute(const State& x, const AttitudeReference& ref, double dt) noexcept {

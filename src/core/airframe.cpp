@@ -22,7 +22,7 @@ std::string got(double v, const char* what = "") {
 
 }  // namespace
 
-bool is_valid(const Airframe& a, std::string* why) {
+bool IsValid(const Airframe& a, std::string* why) {
   const Body& b = a.body;
   if (!std::isfinite(b.mass) || b.mass <= 0) return fail(why, "body.mass: must be finite and > 0" + got(b.mass));
   if (!std::isfinite(b.gravity) || b.gravity <= 0) return fail(why, "body.gravity: must be finite and > 0" + got(b.gravity));

@@ -1,6 +1,6 @@
 // TOML airframe loader (format: include/ftmr/core/airframe_io.hpp). toml++ stays private to
 // this translation unit. Strategy: parse the whole document, check every key, type and
-// physical condition while filling a local Airframe, then run is_valid() as a final gate and
+// physical condition while filling a local Airframe, then run IsValid() as a final gate and
 // only then return it. Any error throws AirframeError("<file>:<line>: <key>: <condition>").
 #include "ftmr/core/airframe_io.hpp"
 
@@ -260,7 +260,7 @@ Airframe read_airframe(const Reader& r, const toml::table& root) {
 
   // Final gate: the model-level checks (airframe.hpp) must agree.
   std::string why;
-  if (!is_valid(a, &why)) throw AirframeError(r.file() + ": " + why);
+  if (!IsValid(a, &why)) throw AirframeError(r.file() + ": " + why);
   const Plausibility plausible = check_plausibility(a);
   if (!plausible.errors.empty()) throw AirframeError(r.file() + ": " + plausible.errors.front());
   return a;

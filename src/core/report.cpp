@@ -10,6 +10,7 @@
 
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -40,17 +41,13 @@ double binomial(int n, int k) {
 
 }  // namespace
 
-bool ReportOptions::is_valid(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why) *why = m;
-    return false;
-  };
+bool ReportOptions::IsValid(std::string* why) const {
   if (!(rank_tolerance > 0) || !std::isfinite(rank_tolerance))
-    return fail("rank_tolerance: expected a finite value > 0, got " + fmt(rank_tolerance));
+    return InvalidBecause(why, "rank_tolerance: expected a finite value > 0, got " + fmt(rank_tolerance));
   if (!(tolerance > 0) || !std::isfinite(tolerance))
-    return fail("tolerance: expected a finite value > 0, got " + fmt(tolerance));
+    return InvalidBecause(why, "tolerance: expected a finite value > 0, got " + fmt(tolerance));
   if (max_vertex_candidates < 1)
-    return fail("max_vertex_candidates: expected >= 1, got " + std::to_string(max_vertex_candidates));
+    return InvalidBecause(why, "max_vertex_candidates: expected >= 1, got " + std::to_string(max_vertex_candidates));
   return true;
 }
 
@@ -81,8 +78,7 @@ int numerical_rank(const Eigen::MatrixXd& M, double rank_tolerance) {
 }
 
 HoverCheck check_hover(const Airframe& a, RotorMask failed, const ReportOptions& opt) {
-  std::string why;
-  if (!opt.is_valid(&why)) throw std::invalid_argument("ReportOptions." + why);
+  ValidateOrThrow(opt, "ReportOptions");
   const int n = a.num_rotors();
   std::vector<int> healthy;
   for (int i = 0; i < n; ++i)
@@ -170,9 +166,9 @@ HoverCheck check_hover(const Airframe& a, RotorMask failed, const ReportOptions&
 }
 
 AirframeReport analyse_airframe(const Airframe& a, const ReportOptions& opt) {
+  ValidateOrThrow(opt, "ReportOptions");
   std::string why;
-  if (!opt.is_valid(&why)) throw std::invalid_argument("ReportOptions." + why);
-  if (!is_valid(a, &why)) throw std::invalid_argument("airframe \"" + a.name + "\": " + why);
+  if (!IsValid(a, &why)) throw std::invalid_argument("airframe \"" + a.name + "\": " + why);
   AirframeReport r;
   r.name = a.name;
   r.source = a.source;

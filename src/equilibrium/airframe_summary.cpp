@@ -5,13 +5,14 @@
 #include <stdexcept>
 
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::equilibrium {
 
 std::vector<AirframeSummary> summarise_directory(const std::string& directory, const ReportOptions& ro,
                                                  const HoverAfterFailureOptions& ho) {
   namespace fs = std::filesystem;
-  ho.validate();
+  ValidateOrThrow(ho, "HoverAfterFailureOptions");
   std::error_code ec;
   if (!fs::is_directory(directory, ec))
     throw std::invalid_argument("airframes directory \"" + directory + "\": not a readable directory");

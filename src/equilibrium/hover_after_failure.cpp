@@ -14,6 +14,7 @@
 #include "ftmr/equilibrium/hover_nlp.hpp"
 #include "ftmr/optim/phi_pe_optimiser.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr::equilibrium {
 namespace {
@@ -439,24 +440,26 @@ ThetaPeZero theta_pe_zero(const Airframe& a, int failed) {
 
 }  // namespace
 
-void HoverAfterFailureOptions::validate() const {
-  auto bad = [](const std::string& key, const std::string& cond, double got) {
-    throw std::invalid_argument("HoverAfterFailureOptions." + key + ": expected " + cond + ", got " + format_number(got));
+bool HoverAfterFailureOptions::IsValid(std::string* why) const {
+  auto bad = [why](const std::string& key, const std::string& cond, double got) {
+    return InvalidBecause(why, key + ": expected " + cond + ", got " + format_number(got));
   };
-  if (!(std::isfinite(max_rate) && max_rate > 0)) bad("max_rate", "a finite value > 0 rad/s", max_rate);
+  if (!(std::isfinite(max_rate) && max_rate > 0)) return bad("max_rate", "a finite value > 0 rad/s", max_rate);
   if (!(std::isfinite(max_orbit_radius) && max_orbit_radius > 0))
-    bad("max_orbit_radius", "a finite value > 0 m", max_orbit_radius);
-  if (starts < 1 || starts > 100) bad("starts", "in [1, 100]", starts);
-  if (ipopt_starts < 1 || ipopt_starts > starts) bad("ipopt_starts", "in [1, starts]", ipopt_starts);
+    return bad("max_orbit_radius", "a finite value > 0 m", max_orbit_radius);
+  if (starts < 1 || starts > 100) return bad("starts", "in [1, 100]", starts);
+  if (ipopt_starts < 1 || ipopt_starts > starts) return bad("ipopt_starts", "in [1, starts]", ipopt_starts);
   if (!(std::isfinite(agreement_tolerance) && agreement_tolerance > 0))
-    bad("agreement_tolerance", "a finite value > 0 N", agreement_tolerance);
-  if (!(solver_tolerance > 0 && solver_tolerance <= 1e-3)) bad("solver_tolerance", "in (0, 1e-3]", solver_tolerance);
-  if (max_iterations < 1) bad("max_iterations", ">= 1", max_iterations);
-  if (scan_tilts < 0 || scan_tilts > 50) bad("scan_tilts", "in [0, 50]", scan_tilts);
-  if (!(scan_max_tilt > 0 && scan_max_tilt < kHalfPi)) bad("scan_max_tilt", "in (0, pi/2) rad", scan_max_tilt);
-  if (scan_azimuths < 1 || scan_azimuths > 360) bad("scan_azimuths", "in [1, 360]", scan_azimuths);
-  if (scan_rates < 1 || scan_rates > 1000) bad("scan_rates", "in [1, 1000]", scan_rates);
-  kernel.validate();
+    return bad("agreement_tolerance", "a finite value > 0 N", agreement_tolerance);
+  if (!(solver_tolerance > 0 && solver_tolerance <= 1e-3)) return bad("solver_tolerance", "in (0, 1e-3]", solver_tolerance);
+  if (max_iterations < 1) return bad("max_iterations", ">= 1", max_iterations);
+  if (scan_tilts < 0 || scan_tilts > 50) return bad("scan_tilts", "in [0, 50]", scan_tilts);
+  if (!(scan_max_tilt > 0 && scan_max_tilt < kHalfPi)) return bad("scan_max_tilt", "in (0, pi/2) rad", scan_max_tilt);
+  if (scan_azimuths < 1 || scan_azimuths > 360) return bad("scan_azimuths", "in [1, 360]", scan_azimuths);
+  if (scan_rates < 1 || scan_rates > 1000) return bad("scan_rates", "in [1, 1000]", scan_rates);
+  std::string w;
+  if (!kernel.IsValid(&w)) return InvalidBecause(why, "kernel." + w);
+  return true;
 }
 
 const char* to_string(Verdict v) {
@@ -491,7 +494,7 @@ std::vector<std::vector<int>> failure_sets(int n, int max_failures) {
 }
 
 FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_in, const HoverAfterFailureOptions& o) {
-  o.validate();
+  ValidateOrThrow(o, "HoverAfterFailureOptions");
   std::vector<int> failed = failed_in;
   std::sort(failed.begin(), failed.end());
   const HoverModel m = make_hover_model(a, failed);  // validates airframe and indices
@@ -560,7 +563,7 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
 
 HoverAfterFailureReport hover_after_failure(const Airframe& a, const std::vector<std::vector<int>>& sets,
                                             const HoverAfterFailureOptions& o) {
-  o.validate();
+  ValidateOrThrow(o, "HoverAfterFailureOptions");
   HoverAfterFailureReport r;
   r.airframe = a.name;
   r.num_rotors = a.num_rotors();

@@ -47,7 +47,7 @@ const char* to_string(LpStatus s) {
 
 HoverModel make_hover_model(const Airframe& a, const std::vector<int>& failed) {
   std::string why;
-  if (!is_valid(a, &why)) throw std::invalid_argument("airframe \"" + a.name + "\": " + why);
+  if (!IsValid(a, &why)) throw std::invalid_argument("airframe \"" + a.name + "\": " + why);
   const int n = a.num_rotors();
   RotorMask mask = 0;
   for (int j : failed) {

@@ -529,11 +529,11 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     s.waypoint.plan_route = w == "rrtstar";
   }
   if (s.waypoint.rrt_star) {
-    // The RRT* options validate themselves (RrtStarOptions::invalid_reason); the flag is named.
+    // The RRT* options validate themselves (RrtStarOptions::IsValid); the flag is named.
     RrtStarOptions& r = *s.waypoint.rrt_star;
     auto check = [&r](const char* flag) {
-      const std::string why = r.invalid_reason();
-      if (!why.empty()) throw BadInput(std::string(flag) + ": " + why);
+      std::string why;
+      if (!r.IsValid(&why)) throw BadInput(std::string(flag) + ": RrtStarOptions." + why);
     };
     if (o.rrt_seed) {
       r.seed = *o.rrt_seed;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 
@@ -47,8 +48,7 @@ bool FailedQuadStudyOptions::IsValid(std::string* why) const {
 
 FailedQuadStudyReport study_failed_quadrotor(const Airframe& airframe, const FailedQuadStudyOptions& options,
                                              void (*progress)(const char*)) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("FailedQuadStudyOptions." + why);
+  ValidateOrThrow(options, "FailedQuadStudyOptions");
   auto say = [&](const char* line) {
     if (progress) progress(line);
   };

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ftmr/optim/maxmin_1d.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -164,9 +165,8 @@ const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
 
 MaxMin1dResult maximise_min_ipopt(const MaxMin1dProblem& problem,
                                   const MaxMin1dOptions& options) {
-  std::string why;
-  if (!problem.IsValid(&why)) throw std::invalid_argument("MaxMin1dProblem: " + why);
-  if (!options.IsValid(&why)) throw std::invalid_argument("MaxMin1dOptions: " + why);
+  ValidateOrThrow(problem, "MaxMin1dProblem");
+  ValidateOrThrow(options, "MaxMin1dOptions");
 
   MaxMin1dResult r;
   r.solver = "ipopt";

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ftmr/optim/maxmin_1d.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -60,9 +61,8 @@ const char* nlopt_result_name(nlopt::result r) {
 
 MaxMin1dResult maximise_min_nlopt(const MaxMin1dProblem& problem,
                                   const MaxMin1dOptions& options) {
-  std::string why;
-  if (!problem.IsValid(&why)) throw std::invalid_argument("MaxMin1dProblem: " + why);
-  if (!options.IsValid(&why)) throw std::invalid_argument("MaxMin1dOptions: " + why);
+  ValidateOrThrow(problem, "MaxMin1dProblem");
+  ValidateOrThrow(options, "MaxMin1dOptions");
 
   const bool slsqp = options.nlopt_method == NloptMethod::kSlsqp;
   MaxMin1dResult r;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -118,8 +119,7 @@ bool PhiPeOptimiserOptions::IsValid(std::string* why) const {
 }
 
 PhiPeOptimum optimise_phi_pe(const QuadFaultModel& q, const PhiPeOptimiserOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("PhiPeOptimiserOptions: " + why);
+  ValidateOrThrow(options, "PhiPeOptimiserOptions");
   PhiPeOptimum out;
   out.range = pe_phi_range(q);
   if (!out.range) {

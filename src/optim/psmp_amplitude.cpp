@@ -11,6 +11,7 @@
 #include "ftmr/planner/psmp.hpp"
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -65,8 +66,7 @@ const char* to_string(PsmpAmplitudeStatus s) {
 
 PsmpThrustProfile psmp_reference_thrusts(const QuadFaultModel& q, double phi_pe, double a,
                                          const PsmpThrustOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("PsmpThrustOptions: " + why);
+  ValidateOrThrow(options, "PsmpThrustOptions");
   if (!(std::isfinite(a) && a >= 0))
     throw std::invalid_argument("a: expected a finite amplitude >= 0 rad, got " + num(a));
   PsmpThrustProfile out;
@@ -144,8 +144,7 @@ double psmp_bound_at(const QuadFaultModel& q, double phi_pe, double a) {
 
 PsmpAmplitudeReport psmp_amplitude(const QuadFaultModel& q, double phi_pe,
                                    const PsmpAmplitudeOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument("PsmpAmplitudeOptions: " + why);
+  ValidateOrThrow(o, "PsmpAmplitudeOptions");
   PsmpAmplitudeReport rep;
   rep.phi_pe = phi_pe;
   const PeriodicEquilibrium pe = periodic_equilibrium(q, phi_pe);

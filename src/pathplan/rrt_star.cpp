@@ -1,6 +1,7 @@
 // RRT* waypoint planning in a 2-D rectangle field (see rrt_star.hpp). The only OMPL translation
 // unit of the toolkit.
 #include "ftmr/pathplan/rrt_star.hpp"
+#include "ftmr/core/validation.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -26,10 +27,10 @@ namespace {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-std::string fail(const char* key, const char* cond, double got) {
+bool fail(std::string* why, const char* key, const char* cond, double got) {
   std::ostringstream s;
-  s << "RrtStarOptions." << key << ": expected " << cond << ", got " << got;
-  return s.str();
+  s << key << ": expected " << cond << ", got " << got;
+  return InvalidBecause(why, s.str());
 }
 
 // Local seeds of the three random streams of one run (all derived from options.seed; distinct so
@@ -99,39 +100,35 @@ const char* to_string(PathStatus s) noexcept {
   return "unknown";
 }
 
-std::string RrtStarOptions::invalid_reason() const {
+bool RrtStarOptions::IsValid(std::string* why) const {
   const auto fin = [](double v) { return std::isfinite(v); };
-  if (!(fin(x_min) && fin(x_max) && x_min < x_max)) return fail("x_max", "finite and > x_min (m)", x_max);
-  if (!(fin(y_min) && fin(y_max) && y_min < y_max)) return fail("y_max", "finite and > y_min (m)", y_max);
+  if (!(fin(x_min) && fin(x_max) && x_min < x_max)) return fail(why, "x_max", "finite and > x_min (m)", x_max);
+  if (!(fin(y_min) && fin(y_max) && y_min < y_max)) return fail(why, "y_max", "finite and > y_min (m)", y_max);
   for (const Obstacle& r : obstacles) {
-    if (!(fin(r.x_min) && fin(r.y_min))) return fail("obstacles.x_min/y_min", "finite (m)", r.x_min);
-    if (!(fin(r.width) && r.width > 0)) return fail("obstacles.width", "finite and > 0 (m)", r.width);
-    if (!(fin(r.height) && r.height > 0)) return fail("obstacles.height", "finite and > 0 (m)", r.height);
+    if (!(fin(r.x_min) && fin(r.y_min))) return fail(why, "obstacles.x_min/y_min", "finite (m)", r.x_min);
+    if (!(fin(r.width) && r.width > 0)) return fail(why, "obstacles.width", "finite and > 0 (m)", r.width);
+    if (!(fin(r.height) && r.height > 0)) return fail(why, "obstacles.height", "finite and > 0 (m)", r.height);
   }
-  if (!(fin(inflation) && inflation >= 0)) return fail("inflation", "finite and >= 0 (m)", inflation);
-  if (!(fin(start.x) && fin(start.y))) return fail("start", "finite coordinates (m)", start.x);
-  if (!(fin(goal.x) && fin(goal.y))) return fail("goal", "finite coordinates (m)", goal.x);
-  if (!(fin(goal_tolerance) && goal_tolerance > 0)) return fail("goal_tolerance", "finite and > 0 (m)", goal_tolerance);
-  if (!(fin(range) && range > 0)) return fail("range", "finite and > 0 (m)", range);
-  if (!(goal_bias >= 0 && goal_bias <= 1)) return fail("goal_bias", "in [0, 1]", goal_bias);
-  if (max_iterations < 1) return fail("max_iterations", ">= 1", max_iterations);
-  if (!(fin(time_limit) && time_limit > 0)) return fail("time_limit", "finite and > 0 (s)", time_limit);
-  if (seed < 1) return fail("seed", ">= 1", seed);
+  if (!(fin(inflation) && inflation >= 0)) return fail(why, "inflation", "finite and >= 0 (m)", inflation);
+  if (!(fin(start.x) && fin(start.y))) return fail(why, "start", "finite coordinates (m)", start.x);
+  if (!(fin(goal.x) && fin(goal.y))) return fail(why, "goal", "finite coordinates (m)", goal.x);
+  if (!(fin(goal_tolerance) && goal_tolerance > 0)) return fail(why, "goal_tolerance", "finite and > 0 (m)", goal_tolerance);
+  if (!(fin(range) && range > 0)) return fail(why, "range", "finite and > 0 (m)", range);
+  if (!(goal_bias >= 0 && goal_bias <= 1)) return fail(why, "goal_bias", "in [0, 1]", goal_bias);
+  if (max_iterations < 1) return fail(why, "max_iterations", ">= 1", max_iterations);
+  if (!(fin(time_limit) && time_limit > 0)) return fail(why, "time_limit", "finite and > 0 (s)", time_limit);
+  if (seed < 1) return fail(why, "seed", ">= 1", seed);
   if (!(fin(collision_resolution) && collision_resolution > 0))
-    return fail("collision_resolution", "finite and > 0 (m)", collision_resolution);
-  return {};
-}
-
-void RrtStarOptions::validate() const {
-  const std::string why = invalid_reason();
-  if (!why.empty()) throw std::invalid_argument(why);
+    return fail(why, "collision_resolution", "finite and > 0 (m)", collision_resolution);
+  return true;
 }
 
 PathReport plan_rrt_star(const RrtStarOptions& o) {
   PathReport rep;
-  rep.message = o.invalid_reason();
-  if (!rep.message.empty()) {
+  std::string why;
+  if (!o.IsValid(&why)) {
     rep.status = PathStatus::kInvalidInput;
+    rep.message = "RrtStarOptions." + why;
     return rep;
   }
   // Sample spacing h <= collision_resolution; the validity margin inflation + h/2 makes every

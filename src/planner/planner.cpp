@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -16,10 +17,10 @@ double wrap_pi(double x) noexcept {
   return x - kPi;
 }
 
-[[noreturn]] void bad(const char* key, const char* cond, double got) {
+bool bad(std::string* why, const char* key, const char* cond, double got) {
   std::ostringstream s;
-  s << "PlannerOptions." << key << ": expected " << cond << ", got " << got;
-  throw std::invalid_argument(s.str());
+  s << key << ": expected " << cond << ", got " << got;
+  return InvalidBecause(why, s.str());
 }
 
 }  // namespace
@@ -35,42 +36,43 @@ const char* to_string(PlannerPhase p) noexcept {
   return "unknown";
 }
 
-void PlannerOptions::validate() const {
+bool PlannerOptions::IsValid(std::string* why) const {
   auto fin = [](double v) { return std::isfinite(v); };
-  if (!fin(phi_pe) || !(std::abs(phi_pe) < 0.5 * kPi)) bad("phi_pe", "finite |phi_pe| < pi/2", phi_pe);
+  if (!fin(phi_pe) || !(std::abs(phi_pe) < 0.5 * kPi)) return bad(why, "phi_pe", "finite |phi_pe| < pi/2", phi_pe);
   if (asmp_horizon && !(fin(*asmp_horizon) && *asmp_horizon > 0))
-    bad("asmp_horizon", "finite and > 0 (s; std::nullopt = minimal certified)", *asmp_horizon);
+    return bad(why, "asmp_horizon", "finite and > 0 (s; std::nullopt = minimal certified)", *asmp_horizon);
   if (!fin(asmp_horizon_fallback) || !(asmp_horizon_fallback > 0))
-    bad("asmp_horizon_fallback", "> 0", asmp_horizon_fallback);
+    return bad(why, "asmp_horizon_fallback", "> 0", asmp_horizon_fallback);
   const HorizonSearch& h = horizon_search;
-  if (!(h.T_min > 0)) bad("horizon_search.T_min", "> 0", h.T_min);
-  if (!(h.T_max > h.T_min) || !fin(h.T_max)) bad("horizon_search.T_max", "finite > T_min", h.T_max);
-  if (h.grid < 2) bad("horizon_search.grid", ">= 2", h.grid);
-  if (!(h.tol > 0)) bad("horizon_search.tol", "> 0", h.tol);
+  if (!(h.T_min > 0)) return bad(why, "horizon_search.T_min", "> 0", h.T_min);
+  if (!(h.T_max > h.T_min) || !fin(h.T_max)) return bad(why, "horizon_search.T_max", "finite > T_min", h.T_max);
+  if (h.grid < 2) return bad(why, "horizon_search.grid", ">= 2", h.grid);
+  if (!(h.tol > 0)) return bad(why, "horizon_search.tol", "> 0", h.tol);
   if (num_waypoints < 0 || num_waypoints > kMaxWaypoints)
-    bad("num_waypoints", "0 <= n <= 32", num_waypoints);
+    return bad(why, "num_waypoints", "0 <= n <= 32", num_waypoints);
   for (int i = 0; i < num_waypoints; ++i)
     if (!fin(waypoints[static_cast<size_t>(i)].x) || !fin(waypoints[static_cast<size_t>(i)].y))
-      bad("waypoints", "finite coordinates", static_cast<double>(i));
-  if (!fin(safe_zone_radius) || !(safe_zone_radius > 0)) bad("safe_zone_radius", "> 0", safe_zone_radius);
-  if (!fin(switching_radius) || !(switching_radius > 0)) bad("switching_radius", "> 0", switching_radius);
-  if (!fin(hold_time) || !(hold_time >= 0)) bad("hold_time", ">= 0", hold_time);
-  if (!fin(eps_attitude) || !(eps_attitude > 0)) bad("eps_attitude", "> 0", eps_attitude);
-  if (!fin(eps_pe) || !(eps_pe > 0)) bad("eps_pe", "> 0", eps_pe);
-  if (!fin(eps_position) || !(eps_position > 0)) bad("eps_position", "> 0", eps_position);
+      return bad(why, "waypoints", "finite coordinates", static_cast<double>(i));
+  if (!fin(safe_zone_radius) || !(safe_zone_radius > 0)) return bad(why, "safe_zone_radius", "> 0", safe_zone_radius);
+  if (!fin(switching_radius) || !(switching_radius > 0)) return bad(why, "switching_radius", "> 0", switching_radius);
+  if (!fin(hold_time) || !(hold_time >= 0)) return bad(why, "hold_time", ">= 0", hold_time);
+  if (!fin(eps_attitude) || !(eps_attitude > 0)) return bad(why, "eps_attitude", "> 0", eps_attitude);
+  if (!fin(eps_pe) || !(eps_pe > 0)) return bad(why, "eps_pe", "> 0", eps_pe);
+  if (!fin(eps_position) || !(eps_position > 0)) return bad(why, "eps_position", "> 0", eps_position);
   if (!fin(min_replan_interval) || !(min_replan_interval >= 0))
-    bad("min_replan_interval", ">= 0", min_replan_interval);
+    return bad(why, "min_replan_interval", ">= 0", min_replan_interval);
   if (!(amplitude_fraction > 0 && amplitude_fraction <= 1))
-    bad("amplitude_fraction", "0 < fraction <= 1", amplitude_fraction);
-  if (!fin(psmp_leg_time)) bad("psmp_leg_time", "finite (<= 0 = fastest)", psmp_leg_time);
+    return bad(why, "amplitude_fraction", "0 < fraction <= 1", amplitude_fraction);
+  if (!fin(psmp_leg_time)) return bad(why, "psmp_leg_time", "finite (<= 0 = fastest)", psmp_leg_time);
   if (!fin(heading_tolerance) || !(heading_tolerance >= 0 && heading_tolerance < kPi))
-    bad("heading_tolerance", "0 <= tol < pi", heading_tolerance);
+    return bad(why, "heading_tolerance", "0 <= tol < pi", heading_tolerance);
   if (!fin(lookahead_distance) || !(lookahead_distance >= 0))
-    bad("lookahead_distance", "finite >= 0", lookahead_distance);
+    return bad(why, "lookahead_distance", "finite >= 0", lookahead_distance);
+  return true;
 }
 
 Planner::Planner(const QuadFaultModel& model, const PlannerOptions& options) : q_(model), opt_(options) {
-  opt_.validate();
+  ValidateOrThrow(opt_, "PlannerOptions");
   pe_ = periodic_equilibrium(q_, opt_.phi_pe);
   if (!pe_) {
     std::ostringstream s;

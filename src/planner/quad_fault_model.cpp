@@ -24,7 +24,7 @@ QuadFaultModelResult fail(QuadFaultModelStatus s, const std::string& msg) {
 QuadFaultModelResult quad_fault_model(const Airframe& a, int failed_rotor) {
   using S = QuadFaultModelStatus;
   std::string why;
-  if (!is_valid(a, &why)) return fail(S::kNotSymmetricQuadrotor, "invalid airframe: " + why);
+  if (!IsValid(a, &why)) return fail(S::kNotSymmetricQuadrotor, "invalid airframe: " + why);
   if (a.num_rotors() != 4) {
     return fail(S::kNotSymmetricQuadrotor,
                 "rotors: expected 4 rotors, got " + std::to_string(a.num_rotors()));

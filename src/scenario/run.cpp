@@ -11,14 +11,15 @@
 
 #include "ftmr/sim/dynamics.hpp"
 #include "ftmr/sim/recorder.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
 
-[[noreturn]] void bad(const char* key, const char* cond, double got) {
+bool bad(std::string* why, const char* key, const char* cond, double got) {
   std::ostringstream s;
-  s << "ScenarioRunOptions." << key << ": expected " << cond << ", got " << got;
-  throw std::invalid_argument(s.str());
+  s << key << ": expected " << cond << ", got " << got;
+  return InvalidBecause(why, s.str());
 }
 
 /// Distance (m) from (x, y) to the rectangle o (0 inside).
@@ -45,33 +46,33 @@ const char* to_string(ReferenceSource s) noexcept {
   return "?";
 }
 
-void ScenarioRunOptions::validate() const {
-  std::string why;
-  if (!controller.IsValid(&why)) throw std::invalid_argument("ScenarioRunOptions.controller." + why);
-  if (!loop.IsValid(&why)) throw std::invalid_argument("ScenarioRunOptions.loop." + why);
-  planner.validate();  // the route of every source
+bool ScenarioRunOptions::IsValid(std::string* why) const {
+  if (!IsMemberValid(controller, "controller", why)) return false;
+  if (!IsMemberValid(loop, "loop", why)) return false;
+  if (!IsMemberValid(planner, "planner", why)) return false;  // the route of every source
   if (reference == ReferenceSource::kGovernor) {
-    governor.options.validate();
-    if (!has_route()) bad("planner.num_waypoints", ">= 1 (the governor's route)", planner.num_waypoints);
+    if (!IsMemberValid(governor.options, "governor.options", why)) return false;
+    if (!has_route()) return bad(why, "planner.num_waypoints", ">= 1 (the governor's route)", planner.num_waypoints);
   }
   if (reference == ReferenceSource::kStandalonePosition && !has_route())
-    bad("planner.num_waypoints", ">= 1 (the position law's goal)", planner.num_waypoints);
+    return bad(why, "planner.num_waypoints", ">= 1 (the position law's goal)", planner.num_waypoints);
   if (!(std::isfinite(governor.filter_wn) && governor.filter_wn > 0))
-    bad("governor.filter_wn", "finite and > 0 (rad/s)", governor.filter_wn);
-  if (!(std::isfinite(noise.sd) && noise.sd >= 0)) bad("noise.sd", "finite and >= 0 (m)", noise.sd);
-  if (!(std::isfinite(noise.period) && noise.period > 0)) bad("noise.period", "finite and > 0 (s)", noise.period);
+    return bad(why, "governor.filter_wn", "finite and > 0 (rad/s)", governor.filter_wn);
+  if (!(std::isfinite(noise.sd) && noise.sd >= 0)) return bad(why, "noise.sd", "finite and >= 0 (m)", noise.sd);
+  if (!(std::isfinite(noise.period) && noise.period > 0)) return bad(why, "noise.period", "finite and > 0 (s)", noise.period);
   if (!(std::isfinite(position_gain) && position_gain > 0))
-    bad("position_gain", "finite and > 0 (rad/m)", position_gain);
-  if (z_ref && !std::isfinite(*z_ref)) bad("z_ref", "finite (m; unset = z(0))", *z_ref);
+    return bad(why, "position_gain", "finite and > 0 (rad/m)", position_gain);
+  if (z_ref && !std::isfinite(*z_ref)) return bad(why, "z_ref", "finite (m; unset = z(0))", *z_ref);
   if (!(std::isfinite(field.inflation) && field.inflation >= 0))
-    bad("field.inflation", "finite and >= 0 (m)", field.inflation);
-  if (!(stop.after_arrival >= 0)) bad("stop.after_arrival", ">= 0 (s; +inf = never)", stop.after_arrival);
+    return bad(why, "field.inflation", "finite and >= 0 (m)", field.inflation);
+  if (!(stop.after_arrival >= 0)) return bad(why, "stop.after_arrival", ">= 0 (s; +inf = never)", stop.after_arrival);
   for (size_t i = 0; i < field.obstacles.size(); ++i) {
     const Obstacle& o = field.obstacles[i];
     if (!(std::isfinite(o.x_min) && std::isfinite(o.y_min) && std::isfinite(o.width) &&
           std::isfinite(o.height) && o.width > 0 && o.height > 0))
-      bad("field.obstacles", "finite x_min, y_min and width, height > 0 (m) at index", static_cast<double>(i));
+      return bad(why, "field.obstacles", "finite x_min, y_min and width, height > 0 (m) at index", static_cast<double>(i));
   }
+  return true;
 }
 
 State state_in_paper_frame(const QuadFaultModel& model, const State& x) noexcept {
@@ -302,7 +303,7 @@ class RunBookkeeping {
 
 ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
                                Recorder* recorder) {
-  options.validate();
+  ValidateOrThrow(options, "ScenarioRunOptions");
   if (!x0.allFinite()) throw std::invalid_argument("x0: expected a finite state, got a non-finite entry");
   const QuadFaultModelResult qm = quad_fault_model(airframe, options.loop.failed_rotor);
   if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 
@@ -42,7 +43,7 @@ RoutePlan plan_route(ScenarioSpec& spec, const ScenarioHooks& hooks) {
 }  // namespace
 
 ScenarioReport run_scenario(const ScenarioSpec& spec, const Airframe& airframe, const ScenarioHooks& hooks) {
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   ScenarioReport rep;
   rep.spec = spec;
   auto take = [&rep](ScenarioStatus status, const std::string& message) {

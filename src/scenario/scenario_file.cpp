@@ -1,6 +1,6 @@
 // TOML scenario loader (format: include/ftmr/scenario/scenario_file.hpp). toml++ stays private to
 // this translation unit. Strategy as in core/airframe_io.cpp: parse the whole document, check
-// every key, type and condition while filling a local ScenarioSpec, run ScenarioSpec::validate()
+// every key, type and condition while filling a local ScenarioSpec, run ScenarioSpec::IsValid()
 // as a final gate and only then return it. Any error throws
 // ScenarioFileError("<file>:<line>: <key>: <condition>").
 #include "ftmr/scenario/scenario_file.hpp"
@@ -17,6 +17,7 @@
 #include <toml++/toml.h>
 
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -501,11 +502,8 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
       break;
   }
   // Final gate: the model-level checks must agree.
-  try {
-    s.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ScenarioFileError(r.file() + ": " + e.what());
-  }
+  std::string why;
+  if (!s.IsValid(&why)) throw ScenarioFileError(r.file() + ": ScenarioSpec." + why);
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "ftmr/sim/recorder.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -179,7 +180,7 @@ std::vector<double> hover_initial_rolls(const MonteCarloSpec& o) {
 
 HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const ScenarioSpec& spec,
                                             const ScenarioHooks& hooks) {
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   const MonteCarloSpec& o = spec.monte_carlo;
   const QuadFaultModel model = fault_model(airframe, spec);
   const PlannerOptions planner = planner_options(spec, spec.planner.phi_pe);
@@ -243,7 +244,7 @@ int grid_count(const GridSpec& o) noexcept {
 }
 
 GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks) {
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   const GridSpec& o = spec.grid;
   const QuadFaultModel model = fault_model(airframe, spec);
   GridReport rep;
@@ -359,7 +360,7 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
 // ------------------------------------------------------------------------- scenario II / III
 
 WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks) {
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   if (spec.planner.num_waypoints < 1)
     throw std::invalid_argument("ScenarioSpec.planner.waypoints: expected at least one waypoint, got none");
   const WaypointSpec& o = spec.waypoint;
@@ -493,7 +494,7 @@ double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoint
 
 GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,
                                                  const ScenarioHooks& hooks) {
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   if (!spec.governor_comparison)
     throw std::invalid_argument(
         "ScenarioSpec.governor_comparison: expected a comparison ([governor_comparison] table), got none");

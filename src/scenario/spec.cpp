@@ -7,12 +7,13 @@
 
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
 
-[[noreturn]] void bad(const std::string& key, const std::string& cond, double got) {
-  throw std::invalid_argument("ScenarioSpec." + key + ": expected " + cond + ", got " + format_number(got));
+bool bad(std::string* why, const std::string& key, const std::string& cond, double got) {
+  return InvalidBecause(why, key + ": expected " + cond + ", got " + format_number(got));
 }
 
 bool finite_angle(double a) { return std::isfinite(a) && std::abs(a) < kHalfPi; }
@@ -49,85 +50,74 @@ PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
   return p;
 }
 
-void ScenarioSpec::validate() const {
-  if (name.empty()) bad("name", "a non-empty name", 0);
+bool ScenarioSpec::IsValid(std::string* why) const {
+  if (name.empty()) return bad(why, "name", "a non-empty name", 0);
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-      throw std::invalid_argument("ScenarioSpec.name: expected letters, digits, '_', '-', '.', got \"" + name + "\"");
-  if (controllers.empty()) bad("controllers", "at least one law", 0);
-  if (!x0.allFinite()) bad("x0", "a finite state", 0);
-  if (!(x0(kZ) > 0)) bad("x0.z", "> 0 (m)", x0(kZ));
-  std::string why;
-  if (!loop.IsValid(&why)) throw std::invalid_argument("ScenarioSpec.loop." + why);
-  if (!(loop.duration >= loop.dt)) bad("loop.duration", ">= loop.dt (s)", loop.duration);
-  try {
-    planner.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("ScenarioSpec.planner.") + e.what());
-  }
+      return InvalidBecause(why, "name: expected letters, digits, '_', '-', '.', got \"" + name + "\"");
+  if (controllers.empty()) return bad(why, "controllers", "at least one law", 0);
+  if (!x0.allFinite()) return bad(why, "x0", "a finite state", 0);
+  if (!(x0(kZ) > 0)) return bad(why, "x0.z", "> 0 (m)", x0(kZ));
+  if (!IsMemberValid(loop, "loop", why)) return false;
+  if (!(loop.duration >= loop.dt)) return bad(why, "loop.duration", ">= loop.dt (s)", loop.duration);
+  if (!IsMemberValid(planner, "planner", why)) return false;
   const bool hover = kind != ScenarioKind::kWaypoint;
   if (hover && planner.num_waypoints != 0)
-    bad("planner.num_waypoints", std::string("0 for kind ") + to_string(kind) + " (a hover)", planner.num_waypoints);
+    return bad(why, "planner.num_waypoints", std::string("0 for kind ") + to_string(kind) + " (a hover)", planner.num_waypoints);
   switch (kind) {
     case ScenarioKind::kHoverMonteCarlo: {
       const MonteCarloSpec& m = monte_carlo;
-      if (m.runs < 1) bad("monte_carlo.runs", ">= 1", m.runs);
-      if (!std::isfinite(m.phi0_mean)) bad("monte_carlo.phi0_mean", "finite (rad)", m.phi0_mean);
-      if (!(std::isfinite(m.phi0_sd) && m.phi0_sd >= 0)) bad("monte_carlo.phi0_sd", "finite and >= 0 (rad)", m.phi0_sd);
-      if (!finite_angle(m.theta0)) bad("monte_carlo.theta0", "finite, |theta0| < pi/2 (rad)", m.theta0);
+      if (m.runs < 1) return bad(why, "monte_carlo.runs", ">= 1", m.runs);
+      if (!std::isfinite(m.phi0_mean)) return bad(why, "monte_carlo.phi0_mean", "finite (rad)", m.phi0_mean);
+      if (!(std::isfinite(m.phi0_sd) && m.phi0_sd >= 0)) return bad(why, "monte_carlo.phi0_sd", "finite and >= 0 (rad)", m.phi0_sd);
+      if (!finite_angle(m.theta0)) return bad(why, "monte_carlo.theta0", "finite, |theta0| < pi/2 (rad)", m.theta0);
       break;
     }
     case ScenarioKind::kGrid: {
       const GridSpec& g = grid;
-      if (!finite_angle(g.lo)) bad("grid.lo", "finite, |lo| < pi/2 (rad)", g.lo);
-      if (!(finite_angle(g.hi) && g.hi >= g.lo)) bad("grid.hi", "finite, >= lo, |hi| < pi/2 (rad)", g.hi);
-      if (!(std::isfinite(g.step) && g.step > 0)) bad("grid.step", "finite and > 0 (rad)", g.step);
-      if (g.phi_pe.empty()) bad("grid.phi_pe", "at least one candidate", 0);
+      if (!finite_angle(g.lo)) return bad(why, "grid.lo", "finite, |lo| < pi/2 (rad)", g.lo);
+      if (!(finite_angle(g.hi) && g.hi >= g.lo)) return bad(why, "grid.hi", "finite, >= lo, |hi| < pi/2 (rad)", g.hi);
+      if (!(std::isfinite(g.step) && g.step > 0)) return bad(why, "grid.step", "finite and > 0 (rad)", g.step);
+      if (g.phi_pe.empty()) return bad(why, "grid.phi_pe", "at least one candidate", 0);
       for (double p : g.phi_pe)
-        if (!finite_angle(p)) bad("grid.phi_pe", "finite, |phi_pe| < pi/2 (rad)", p);
+        if (!finite_angle(p)) return bad(why, "grid.phi_pe", "finite, |phi_pe| < pi/2 (rad)", p);
       break;
     }
     case ScenarioKind::kWaypoint: {
       const WaypointSpec& w = waypoint;
-      if (planner.num_waypoints < 1 && !w.plan_route) bad("planner.num_waypoints", ">= 1 (the route)", 0);
+      if (planner.num_waypoints < 1 && !w.plan_route) return bad(why, "planner.num_waypoints", ">= 1 (the route)", 0);
       if (!(std::isfinite(w.field.inflation) && w.field.inflation >= 0))
-        bad("waypoint.field.inflation", "finite and >= 0 (m)", w.field.inflation);
+        return bad(why, "waypoint.field.inflation", "finite and >= 0 (m)", w.field.inflation);
       for (size_t i = 0; i < w.field.obstacles.size(); ++i) {
         const Obstacle& o = w.field.obstacles[i];
         if (!(std::isfinite(o.x_min) && std::isfinite(o.y_min) && std::isfinite(o.width) && std::isfinite(o.height)))
-          bad("waypoint.field.obstacles[" + std::to_string(i) + "]", "finite numbers (m)", o.x_min);
+          return bad(why, "waypoint.field.obstacles[" + std::to_string(i) + "]", "finite numbers (m)", o.x_min);
         if (!(o.width > 0 && o.height > 0))
-          bad("waypoint.field.obstacles[" + std::to_string(i) + "]", "width and height > 0 (m)", std::fmin(o.width, o.height));
+          return bad(why, "waypoint.field.obstacles[" + std::to_string(i) + "]", "width and height > 0 (m)", std::fmin(o.width, o.height));
       }
       if (!(std::isfinite(w.position_gain) && w.position_gain > 0))
-        bad("waypoint.position_gain", "finite and > 0 (rad/m)", w.position_gain);
-      if (!(w.stop_after_arrival >= 0)) bad("waypoint.stop_after_arrival", ">= 0 (s)", w.stop_after_arrival);
-      if (w.plan_route && !w.rrt_star) bad("waypoint.rrt_star", "an RRT* problem to plan the route with", 0);
-      if (w.rrt_star) {
-        const std::string r = w.rrt_star->invalid_reason();
-        if (!r.empty()) throw std::invalid_argument("ScenarioSpec.waypoint.rrt_star: " + r);
-      }
+        return bad(why, "waypoint.position_gain", "finite and > 0 (rad/m)", w.position_gain);
+      if (!(w.stop_after_arrival >= 0)) return bad(why, "waypoint.stop_after_arrival", ">= 0 (s)", w.stop_after_arrival);
+      if (w.plan_route && !w.rrt_star) return bad(why, "waypoint.rrt_star", "an RRT* problem to plan the route with", 0);
+      if (w.rrt_star && !IsMemberValid(*w.rrt_star, "waypoint.rrt_star", why)) return false;
       break;
     }
   }
   if (compare_governor && !governor_comparison)
-    bad("governor_comparison", "a comparison set-up (a waypoint scenario with [governor_comparison])", 0);
+    return bad(why, "governor_comparison", "a comparison set-up (a waypoint scenario with [governor_comparison])", 0);
   if (governor_comparison) {
     const GovernorComparisonSpec& g = *governor_comparison;
-    if (kind != ScenarioKind::kWaypoint) bad("governor_comparison", "kind waypoint", 0);
-    if (g.runs < 1) bad("governor_comparison.runs", ">= 1", g.runs);
-    if (!(std::isfinite(g.noise.sd) && g.noise.sd >= 0)) bad("governor_comparison.noise.sd", "finite and >= 0 (m)", g.noise.sd);
+    if (kind != ScenarioKind::kWaypoint) return bad(why, "governor_comparison", "kind waypoint", 0);
+    if (g.runs < 1) return bad(why, "governor_comparison.runs", ">= 1", g.runs);
+    if (!(std::isfinite(g.noise.sd) && g.noise.sd >= 0)) return bad(why, "governor_comparison.noise.sd", "finite and >= 0 (m)", g.noise.sd);
     if (!(std::isfinite(g.noise.period) && g.noise.period > 0))
-      bad("governor_comparison.noise.period", "finite and > 0 (s)", g.noise.period);
-    try {
-      g.governor.options.validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("ScenarioSpec.governor_comparison.governor.") + e.what());
-    }
+      return bad(why, "governor_comparison.noise.period", "finite and > 0 (s)", g.noise.period);
+    if (!IsMemberValid(g.governor.options, "governor_comparison.governor.options", why)) return false;
     if (!(std::isfinite(g.governor.filter_wn) && g.governor.filter_wn > 0))
-      bad("governor_comparison.governor.filter_wn", "finite and > 0 (rad/s)", g.governor.filter_wn);
-    if (!(g.stop.after_arrival >= 0)) bad("governor_comparison.stop.after_arrival", ">= 0 (s)", g.stop.after_arrival);
+      return bad(why, "governor_comparison.governor.filter_wn", "finite and > 0 (rad/s)", g.governor.filter_wn);
+    if (!(g.stop.after_arrival >= 0)) return bad(why, "governor_comparison.stop.after_arrival", ">= 0 (s)", g.stop.after_arrival);
   }
+  return true;
 }
 
 }  // namespace ftmr

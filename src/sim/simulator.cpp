@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ftmr/core/effectiveness.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -29,8 +30,8 @@ namespace {
 
 const Airframe& checked(const Airframe& airframe, const SimOptions& options) {
   std::string why;
-  if (!is_valid(airframe, &why)) throw std::invalid_argument("Simulator: airframe '" + airframe.name + "': " + why);
-  if (!options.IsValid(&why)) throw std::invalid_argument("Simulator: SimOptions." + why);
+  if (!IsValid(airframe, &why)) throw std::invalid_argument("Simulator: airframe '" + airframe.name + "': " + why);
+  ValidateOrThrow(options, "Simulator: SimOptions");
   return airframe;
 }
 

@@ -9,6 +9,7 @@
 #include "ftmr/baselines/reference_governor.hpp"
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/core/constants.hpp"
+#include "ftmr/core/validation.hpp"
 
 using namespace ftmr;
 
@@ -134,10 +135,10 @@ TEST_CASE("governor: the roll choice minimises the predicted distance (grid sear
 TEST_CASE("governor: invalid options name the key", "[baselines][governor]") {
   ReferenceGovernorOptions o;
   o.roll_max = 2.0;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ReferenceGovernorOptions.roll_max"));
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "ReferenceGovernorOptions"), Catch::Contains("ReferenceGovernorOptions.roll_max"));
   o = ReferenceGovernorOptions{};
   o.period = 0;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ReferenceGovernorOptions.period"));
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "ReferenceGovernorOptions"), Catch::Contains("ReferenceGovernorOptions.period"));
   CHECK_THROWS_WITH(ReferenceGovernor(paper_model(), ReferenceGovernorOptions{}, {}, 1.5),
                     Catch::Contains("waypoints"));
 }

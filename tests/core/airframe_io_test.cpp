@@ -72,7 +72,7 @@ command_min = -1
 
 }  // namespace
 
-TEST_CASE("every shipped preset loads and passes is_valid", "[airframe_io][presets]") {
+TEST_CASE("every shipped preset loads and passes IsValid", "[airframe_io][presets]") {
   const fs::path dir = fs::path(FTMR_DATA_DIR) / "airframes";
   int count = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -82,7 +82,7 @@ TEST_CASE("every shipped preset loads and passes is_valid", "[airframe_io][prese
     Airframe a;
     REQUIRE_NOTHROW(a = load_airframe(e.path().string()));
     std::string why;
-    CHECK(is_valid(a, &why));
+    CHECK(IsValid(a, &why));
     CHECK(why.empty());
     // Convention of the data folder: name = file stem; source and notes are mandatory there.
     CHECK(a.name == e.path().stem().string());
@@ -313,26 +313,26 @@ TEST_CASE("unreadable file is an AirframeError naming the path", "[airframe_io][
   CHECK(msg.rfind(path + ": cannot open", 0) == 0);
 }
 
-TEST_CASE("is_valid names the field and the offending value", "[airframe]") {
-  // Code-built airframes bypass the loader; is_valid is their gate (airframe.hpp).
+TEST_CASE("IsValid(airframe) names the field and the offending value", "[airframe]") {
+  // Code-built airframes bypass the loader; IsValid is their gate (airframe.hpp).
   Airframe a = parse_airframe(kMinimal, "minimal.toml");
   std::string why;
-  REQUIRE(is_valid(a, &why));
+  REQUIRE(IsValid(a, &why));
   Airframe b = a;
   b.body.mass = -2;
-  CHECK_FALSE(is_valid(b, &why));
+  CHECK_FALSE(IsValid(b, &why));
   CHECK(why == "body.mass: must be finite and > 0, got -2");
   b = a;
   b.rotors[2].axis_B = Vec3(0, 0, 2);
-  CHECK_FALSE(is_valid(b, &why));
+  CHECK_FALSE(IsValid(b, &why));
   CHECK(why == "rotors[2].axis: must be a unit vector, got norm 2");
   b = a;
   b.rotors.pop_back();
-  CHECK_FALSE(is_valid(b, &why));
+  CHECK_FALSE(IsValid(b, &why));
   CHECK(why == "rotors: at least 4 rotors required, got 3");
   b = a;
   b.body.inertia(0, 0) = -1;
-  CHECK_FALSE(is_valid(b, &why));
+  CHECK_FALSE(IsValid(b, &why));
   CHECK(why.rfind("body.inertia: must be positive definite", 0) == 0);
 }
 

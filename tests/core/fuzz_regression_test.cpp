@@ -24,7 +24,7 @@ TEST_CASE("fuzz corpus and regressions: airframe parser gives an airframe or an 
       try {
         const ftmr::Airframe a = ftmr::parse_airframe(s.str(), e.path().string());
         std::string why;
-        CHECK(ftmr::is_valid(a, &why));
+        CHECK(ftmr::IsValid(a, &why));
       } catch (const ftmr::AirframeError&) {
         // rejected with a message: fine
       }

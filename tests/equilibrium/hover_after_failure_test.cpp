@@ -7,6 +7,7 @@
 #include "ftmr/optim/phi_pe_optimiser.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
+#include "ftmr/core/validation.hpp"
 
 using namespace ftmr;
 using namespace ftmr::equilibrium;
@@ -27,13 +28,17 @@ TEST_CASE("failure_sets: singles, then pairs, lexicographic", "[equilibrium]") {
 TEST_CASE("options are validated naming the field", "[equilibrium]") {
   HoverAfterFailureOptions o;
   o.max_rate = 0;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("max_rate"));
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("HoverAfterFailureOptions.max_rate"));
   o = {};
   o.ipopt_starts = o.starts + 1;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ipopt_starts"));
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("ipopt_starts"));
   o = {};
   o.max_orbit_radius = -1;
-  CHECK_THROWS_WITH(o.validate(), Catch::Contains("max_orbit_radius"));
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("max_orbit_radius"));
+  o = {};
+  o.kernel.rank_tolerance = 2;  // a nested member: its path
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("HoverAfterFailureOptions.kernel.rank_tolerance"));
+  CHECK(HoverAfterFailureOptions{}.IsValid(nullptr));
 }
 
 TEST_CASE("Nam et al.'s quadrotor: the spinning optimum is optimise-phiPE's; the wider family does not beat it",

@@ -1,5 +1,5 @@
 // libFuzzer target: the TOML airframe loader (core/airframe_io.hpp). Any input must give an
-// Airframe that passes is_valid, or an AirframeError; anything else (another exception, a crash,
+// Airframe that passes IsValid, or an AirframeError; anything else (another exception, a crash,
 // a sanitizer report) is a bug.
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const ftmr::Airframe a = ftmr::parse_airframe(text, "fuzz.toml");
     std::string why;
-    if (!ftmr::is_valid(a, &why)) std::abort();  // the loader promised a valid airframe
+    if (!ftmr::IsValid(a, &why)) std::abort();  // the loader promised a valid airframe
   } catch (const ftmr::AirframeError&) {
   }
   return 0;

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "ftmr/pathplan/rrt_star.hpp"
+#include "ftmr/core/validation.hpp"
 
 using namespace ftmr;
 
@@ -222,7 +223,7 @@ TEST_CASE("invalid input is a status with the key named", "[pathplan]") {
   PathReport r = plan_rrt_star(o);
   CHECK(r.status == PathStatus::kInvalidInput);
   CHECK(r.message.find("RrtStarOptions.range") != std::string::npos);
-  CHECK_THROWS_AS(o.validate(), std::invalid_argument);
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "RrtStarOptions"), Catch::StartsWith("RrtStarOptions.range: expected"));
   o = RrtStarOptions{};
   o.obstacles = {{0.5, 0.5, 1, 1}};
   o.start = {1, 1};  // inside the obstacle
@@ -236,5 +237,8 @@ TEST_CASE("invalid input is a status with the key named", "[pathplan]") {
   CHECK(r.message.find("RrtStarOptions.goal") != std::string::npos);
   o = RrtStarOptions{};
   o.max_iterations = 0;
-  CHECK(o.invalid_reason().find("max_iterations") != std::string::npos);
+  std::string why;
+  CHECK_FALSE(o.IsValid(&why));
+  CHECK(why.find("max_iterations") != std::string::npos);
+  CHECK(RrtStarOptions{}.IsValid(nullptr));
 }

@@ -239,7 +239,10 @@ TEST_CASE("Scenario parser: every line prefix and byte flip of the shipped and b
     ++inputs;
     try {
       const ScenarioSpec s = parse_scenario(text, name);
-      CHECK_NOTHROW(s.validate());
+      std::string why;
+      const bool valid = s.IsValid(&why);
+      INFO(why);
+      CHECK(valid);
       ++accepted;
     } catch (const ScenarioFileError&) {
       // rejected with a message: fine

@@ -51,7 +51,7 @@ struct AttainableSetOptions {
   double boundary_tolerance = 1e-9;
 
   /// True if every field is valid; otherwise false and a message naming the field in *why.
-  bool is_valid(std::string* why) const;
+  bool IsValid(std::string* why) const;
 };
 
 enum class AttainableStatus {

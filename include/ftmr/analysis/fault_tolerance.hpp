@@ -33,8 +33,9 @@ struct PositiveKernelOptions {
   /// Required margin: fault tolerant iff t* > margin_tolerance (dimensionless, t* <= 1/m).
   /// Default 1e-9 (cos(pi/2) = 6e-17 in double: the vertical rotor must fail). Must be >= 0.
   double margin_tolerance = 1e-9;
-  /// Throws std::invalid_argument naming the field if a condition above is violated.
-  void validate() const;
+  /// true if the conditions above hold; else false and "<field>: expected ..., got ..." in *why
+  /// (core/validation.hpp).
+  bool IsValid(std::string* why) const;
 };
 
 /// Result of one positive-kernel test.

@@ -35,7 +35,7 @@ struct MinThrustOptions {
   /// n_i <= n_tolerance * max_k |n_k| is treated as n_i <= 0 (at the singular angle and at
   /// theta = pi/2 the exact n_i is 0 but rounds to ~1e-17). Default 1e-9, in [0, 1).
   double n_tolerance = 1e-9;
-  void validate() const;  ///< throws std::invalid_argument naming the field
+  bool IsValid(std::string* why) const;  ///< else false and the field in *why (core/validation.hpp)
 };
 
 struct [[nodiscard]] MinThrustReport {

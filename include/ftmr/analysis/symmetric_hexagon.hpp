@@ -13,7 +13,7 @@ struct HexagonParams {
   double arm_length = 0.275;       ///< l [m] (Table I)
   double k_f = 0.0667;             ///< thrust per command unit [N/%] (Table I)
   double k_t = 0.0346;             ///< reaction torque per command unit [N m/%] (Table I)
-  void validate() const;           ///< all finite and > 0, else std::invalid_argument naming the field
+  bool IsValid(std::string* why) const;  ///< all finite and > 0, else false and the field in *why
 };
 
 /// Airframe with the hexagon geometry above at tilt theta [rad]; body from Table I

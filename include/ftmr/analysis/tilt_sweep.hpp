@@ -31,7 +31,7 @@ struct TiltSweepOptions {
   /// Branch edges and singular angles are where the tolerance-based classification switches
   /// (e.g. n_tolerance, margin_tolerance), so they can sit ~1e-8..1e-3 rad from the exact point.
   double refine_tolerance = 1e-9;
-  void validate() const;                  ///< throws std::invalid_argument naming the field
+  bool IsValid(std::string* why) const;  ///< else false and the field in *why (core/validation.hpp)
 };
 
 /// One failed rotor at one angle.

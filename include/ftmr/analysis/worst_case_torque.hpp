@@ -74,7 +74,7 @@ struct WorstCaseTorqueOptions {
   std::uint64_t seed = 1;
   double infeasibility_tolerance = 1e-10;  ///< see min_norm_nonnegative_allocation, in [0, 1)
   double rank_tolerance = 1e-9;            ///< in (0, 1)
-  void validate() const;                   ///< throws std::invalid_argument naming the field
+  bool IsValid(std::string* why) const;  ///< else false and the field in *why (core/validation.hpp)
 };
 
 struct [[nodiscard]] WorstCaseTorqueReport {

@@ -39,6 +39,7 @@
 // COBYLA malloc internally), so step() is NOT heap-allocation free, and it is not noexcept-
 // critical real-time code. No exception escapes step(): NLopt errors become a status.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ftmr/core/state.hpp"
@@ -68,8 +69,8 @@ struct ReferenceGovernorOptions {
   double weight_altitude = 1.0;            ///< 1/m^2, >= 0
   double xtol = 1e-8;                      ///< > 0, NLopt xtol_abs in the scaled variables
   int max_evaluations = 200;               ///< >= 1 per solve
-  /// Throws std::invalid_argument "ReferenceGovernorOptions.<key>: expected ..., got ...".
-  void validate() const;
+  /// true if valid, else false and "<key>: expected ..., got ..." in *why (core/validation.hpp).
+  bool IsValid(std::string* why) const;
 };
 
 enum class GovernorStatus { kOk, kMaxEvaluations, kFailed };

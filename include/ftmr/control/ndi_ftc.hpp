@@ -199,7 +199,8 @@ class NdiFtc {
   bool filter_initialised_ = false;
 };
 
-/// Throws std::invalid_argument ("<key>: expected ..., got ...") for an unusable model.
-void validate_model(const QuadFaultModel& model);
+/// true for a usable model, else false and "<key>: expected ..., got ..." in *why
+/// (ValidateOrThrow(model, "QuadFaultModel"), core/validation.hpp).
+bool IsValid(const QuadFaultModel& model, std::string* why);
 
 }  // namespace ftmr

@@ -47,9 +47,9 @@ struct Airframe {
 /// Checks every physical condition (mass > 0, inertia SPD, finite numbers, unit axes,
 /// command_min < command_max, thrust_coefficient > 0, moment_ratio >= 0, 4 <= rotors <= kMaxRotors).
 /// Returns true if valid; otherwise false and a message naming the field in *why.
-bool is_valid(const Airframe& airframe, std::string* why);
+bool IsValid(const Airframe& airframe, std::string* why);
 
-/// Plausibility gate for a multirotor (on top of is_valid). The ranges, in SI units:
+/// Plausibility gate for a multirotor (on top of IsValid). The ranges, in SI units:
 ///   errors (the model is meaningless): mass outside [1e-3, 1e4] kg; gravity outside [0.1, 100]
 ///   m/s^2; a principal moment of inertia outside [1e-9, 1e5] kg m^2; a drag coefficient above 1e3; a rotor farther than
 ///   100 m from the centre of mass; a thrust limit k_i command_max_i outside [1e-5, 1e6] N; a

@@ -14,7 +14,7 @@
 // with position and spin, and for every rotor all four rotor_default keys (from [rotor_default] or
 // the rotor itself). axis defaults to [0, 0, 1]. Numbers may be TOML integers or floats and must be
 // finite. Conditions: mass > 0, gravity > 0, drags >= 0, inertia symmetric positive definite,
-// axis non-zero, thrust_coefficient > 0, moment_ratio >= 0, command_min < command_max; is_valid()
+// axis non-zero, thrust_coefficient > 0, moment_ratio >= 0, command_min < command_max; IsValid()
 // is applied last. Rotor keys in messages are 0-based: rotors[0] is the first [[rotors]].
 //
 // Unknown keys are rejected. Every error names the file, the key (with line where known) and

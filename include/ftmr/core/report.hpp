@@ -35,7 +35,7 @@ struct ReportOptions {
   long max_vertex_candidates = 2'000'000;
 
   /// Returns true if valid; else false and "<key>: expected ..., got ..." in *why.
-  bool is_valid(std::string* why) const;
+  bool IsValid(std::string* why) const;
 };
 
 enum class HoverStatus {

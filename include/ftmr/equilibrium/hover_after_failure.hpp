@@ -63,8 +63,9 @@ struct HoverAfterFailureOptions {
   /// Compare with optimise_phi_pe where quad_fault_model applies.
   bool compare_theta_pe_zero = true;
 
-  /// Throws std::invalid_argument naming the field if a condition above is violated.
-  void validate() const;
+  /// true if the conditions above hold, else false and "<field>: expected ..., got ..." in *why
+  /// (core/validation.hpp).
+  bool IsValid(std::string* why) const;
 };
 
 enum class Verdict { kControllable, kStill, kSpinning, kNone };

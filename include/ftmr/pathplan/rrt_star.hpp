@@ -42,10 +42,10 @@ struct RrtStarOptions {
   /// Shortcut the raw RRT* path (OMPL PathSimplifier: reduceVertices, shortcutPath,
   /// collapseCloseVertices), checked with the same motion validator: fewer waypoints, shorter.
   bool simplify = true;
-  /// Empty if valid, else "RrtStarOptions.<key>: expected <condition>, got <value>" (first
+  /// true if valid, else false and "<key>: expected <condition>, got <value>" in *why (first
   /// violation; numbers only, the geometry of start/goal is checked by plan_rrt_star).
-  std::string invalid_reason() const;
-  void validate() const;              ///< std::invalid_argument(invalid_reason()) if not valid
+  /// ValidateOrThrow(o, "RrtStarOptions") throws it (core/validation.hpp).
+  bool IsValid(std::string* why) const;
 };
 
 enum class PathStatus {

@@ -16,6 +16,7 @@
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
 #include <optional>
+#include <string>
 
 #include "ftmr/core/geometry2d.hpp"
 #include "ftmr/core/state.hpp"
@@ -29,7 +30,7 @@ namespace ftmr {
 
 inline constexpr int kMaxWaypoints = 32;
 
-/// Planner configuration. validate() throws std::invalid_argument naming the field.
+/// Planner configuration. IsValid names the first invalid field (core/validation.hpp).
 struct PlannerOptions {
   double phi_pe = 0.6981317007977318;  ///< rad, phi_PE (default 40 deg); must be PE-feasible
   /// s, fixed ASMP horizon T^A (> 0); std::nullopt selects the minimal certified horizon
@@ -81,7 +82,8 @@ struct PlannerOptions {
   /// miss the switch and loop back).
   bool switch_on_closest_approach = false;
 
-  void validate() const;
+  /// true if valid, else false and "<field>: expected <condition>, got <value>" in *why.
+  bool IsValid(std::string* why) const;
 };
 
 enum class PlannerPhase { kIdle, kAsmp, kPeHold, kPsmp, kArrived };

@@ -111,9 +111,9 @@ struct ScenarioRunOptions {
 
   /// True if the run has a route (goal figures are reported).
   bool has_route() const noexcept { return planner.num_waypoints > 0; }
-  /// Throws std::invalid_argument "ScenarioRunOptions.<key>: expected ..., got ..." (also for
-  /// invalid loop / controller / planner options, with their key).
-  void validate() const;
+  /// true if valid, else false and "<key>: expected ..., got ..." in *why (also for invalid
+  /// loop / controller / planner / governor options, with their member path: "loop.dt: ...").
+  bool IsValid(std::string* why) const;
 };
 
 struct [[nodiscard]] ScenarioRunReport {

@@ -119,9 +119,10 @@ struct ScenarioSpec {
   std::optional<GovernorComparisonSpec> governor_comparison;  ///< kWaypoint, Table 4
   bool compare_governor = false;  ///< run governor_comparison instead of the waypoint flights
 
-  /// Throws std::invalid_argument "ScenarioSpec.<key>: expected ..., got ..." (also for the
-  /// nested loop / planner / RRT* / governor options, with their key).
-  void validate() const;
+  /// true if valid, else false and "<key>: expected ..., got ..." in *why (also for the nested
+  /// loop / planner / RRT* / governor options, with their member path: "planner.phi_pe: ...").
+  /// ValidateOrThrow(spec, "ScenarioSpec") throws it (core/validation.hpp).
+  bool IsValid(std::string* why) const;
 };
 
 /// The planner options of one run of `spec` with phi_PE `phi_pe` (rad): spec.planner with

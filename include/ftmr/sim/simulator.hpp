@@ -30,7 +30,7 @@ struct SimOptions {
 
 class Simulator {
  public:
-  /// Throws std::invalid_argument if the airframe fails is_valid() or the options fail IsValid().
+  /// Throws std::invalid_argument if the airframe fails IsValid() or the options fail IsValid().
   /// Initial state zero, time 0, no failures.
   explicit Simulator(const Airframe& airframe, const SimOptions& options = SimOptions{});
 
