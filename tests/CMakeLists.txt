@@ -1,13 +1,18 @@
-# ftmr_add_test(NAME <exe> SOURCES <files...> LIBS <targets...> [ALLOC_COUNTER])
+# ftmr_add_test(NAME <exe> SOURCES <files...> LIBS <targets...> [ALLOC_COUNTER] [RUN_PROCESS])
 # One Catch2 v2 executable per module; ctest discovers each TEST_CASE. ALLOC_COUNTER links the
 # heap-allocation counter of tests/support/alloc_counter.hpp (operator new + wrapped malloc).
+# RUN_PROCESS links the shell-free process runner of tests/support/run_process.hpp. The header-only
+# tests/support/fuzz_inputs.hpp (corpus / regression replay) needs nothing.
 function(ftmr_add_test)
-  cmake_parse_arguments(T "ALLOC_COUNTER" "NAME" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "ALLOC_COUNTER;RUN_PROCESS" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_include_directories(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   if(T_ALLOC_COUNTER)
     target_sources(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/alloc_counter.cpp)
     target_link_options(${T_NAME} PRIVATE -Wl,--wrap=malloc)
+  endif()
+  if(T_RUN_PROCESS)
+    target_sources(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/run_process.cpp)
   endif()
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Catch2::Catch2WithMain ftmr_warnings)
   target_compile_definitions(${T_NAME} PRIVATE

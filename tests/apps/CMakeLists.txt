@@ -5,6 +5,7 @@ if(TARGET design-tilt-angle AND TARGET optimise-phiPE AND TARGET ftmr-report AND
       design_tilt_angle_test.cpp
       cli_contract_test.cpp
       simulate_scenario_test.cpp
+    RUN_PROCESS
     LIBS nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
   add_dependencies(test_apps design-tilt-angle optimise-phiPE ftmr-report simulate-scenario hover-after-failure)
   target_compile_definitions(test_apps PRIVATE

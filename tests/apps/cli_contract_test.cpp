@@ -1,71 +1,33 @@
 // The contract every CLI keeps (README "The CLIs"): bad input -> exit 2 with a message naming the
 // flag or file/key/condition; run-time failure (lost stdout, unwritable target) -> exit 1; no
-// output file left behind; JSON parses. The CLIs are started without a shell (posix_spawn with an
-// argument vector), stdout/stderr captured in files, or stdout sent to /dev/full or closed.
+// output file left behind; JSON parses. The CLIs are started without a shell (tests/support/
+// run_process.hpp: posix_spawn with an argument vector), stdout/stderr captured, or stdout sent to
+// /dev/full or closed.
 #include <catch2/catch.hpp>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <spawn.h>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <tinyxml2.h>
 #include <unistd.h>
 #include <vector>
 
-extern char** environ;
+#include "run_process.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-enum class Stdout { kCapture, kDevFull, kClosed };
+using ftmr::test::Stdout;
+using Result = ftmr::test::RunResult;
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using ftmr::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ftmr_cli_contract_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path scratch(const std::string& name) { return ftmr::test::scratch_dir("cli_contract", name); }
 
 Result run(const std::string& exe, const std::vector<std::string>& args, Stdout mode = Stdout::kCapture) {
-  static int counter = 0;
-  const fs::path d = scratch("run" + std::to_string(counter++));
-  const std::string out = (d / "out").string(), err = (d / "err").string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  if (mode == Stdout::kCapture) posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (mode == Stdout::kDevFull) posix_spawn_file_actions_addopen(&fa, 1, "/dev/full", O_WRONLY, 0);
-  if (mode == Stdout::kClosed) posix_spawn_file_actions_addclose(&fa, 1);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(exe.c_str()));
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  Result r;
-  if (::posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) return r;
-  posix_spawn_file_actions_destroy(&fa);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return ftmr::test::run_process(exe, args, {mode, {}});
 }
 
 const std::string kAf = std::string(FTMR_DATA_DIR) + "/airframes/";

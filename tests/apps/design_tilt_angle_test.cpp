@@ -4,7 +4,6 @@
 // naming the flag/file and leave no partial output.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +11,9 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
+
+#include "run_process.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -20,41 +22,25 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
+using ftmr::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
+fs::path scratch(const std::string& name) { return ftmr::test::scratch_dir("dta", name); }
+
+using ftmr::test::concat;
+using ftmr::test::joined;
+using ftmr::test::words;
+using Run = ftmr::test::RunResult;
+using Args = std::vector<std::string>;
+
+/// Runs the CLI with the argument vector `args` (no shell), `env` = "VAR=value" entries replacing
+/// the inherited ones.
+Run run_with_env(const Args& env, const Args& args) {
+  return ftmr::test::run_process(FTMR_DESIGN_TILT_ANGLE_EXE, args, {ftmr::test::Stdout::kCapture, env});
 }
+Run run(const Args& args) { return run_with_env({}, args); }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ftmr_dta_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
-/// Runs the CLI with `args` (already shell-quoted where needed), `env` = "VAR=value ..." prefix.
-Run run_with_env(const std::string& env, const std::string& args) {
-  static int counter = 0;
-  const fs::path d = scratch("run" + std::to_string(counter++));
-  const std::string cmd = env + " '" + FTMR_DESIGN_TILT_ANGLE_EXE + "' " + args + " > '" +
-                          (d / "out").string() + "' 2> '" + (d / "err").string() + "'";
-  const int rc = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(d / "out");
-  r.err = slurp(d / "err");
-  return r;
-}
-Run run(const std::string& args) { return run_with_env("", args); }
-
-const std::string kHexa = std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/hexacopter_paper.toml'";
+const Args kHexa = {"--airframe", std::string(FTMR_DATA_DIR) + "/airframes/hexacopter_paper.toml"};
 
 /// No NaN / inf token anywhere (JSON must use null + reason).
 bool has_nonfinite_token(const std::string& s) {
@@ -70,7 +56,7 @@ bool no_files_left(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("design-tilt-angle: paper hexacopter, default sweep", "[apps][design-tilt-angle]") {
-  const Run r = run(kHexa + " --json");
+  const Run r = run(concat({kHexa, {"--json"}}));
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_FALSE(has_nonfinite_token(r.out));
@@ -139,7 +125,7 @@ TEST_CASE("design-tilt-angle: paper hexacopter, default sweep", "[apps][design-t
 
 TEST_CASE("design-tilt-angle: --out writes curves.csv atomically (and plots)", "[apps][design-tilt-angle]") {
   const fs::path dir = scratch("out") / "nested";
-  const Run r = run(kHexa + " --theta-min 70 --theta-max 76 --step 1 --out '" + dir.string() + "' --plot");
+  const Run r = run(concat({kHexa, words("--theta-min 70 --theta-max 76 --step 1 --plot"), {"--out", dir.string()}}));
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_FALSE(has_nonfinite_token(r.out));
@@ -151,7 +137,7 @@ TEST_CASE("design-tilt-angle: --out writes curves.csv atomically (and plots)", "
   CHECK(lines == 2 + 7);  // comment + header + 70..76 step 1
   for (const auto& e : fs::directory_iterator(dir))
     CHECK(e.path().filename().string()[0] != '.');  // no temporary files left
-  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+  if (ftmr::test::on_path("gnuplot")) {
     for (const char* f : {"f_theta.svg", "min_thrust.svg", "thrust_loss.svg"}) {
       INFO(f);
       CHECK(fs::exists(dir / f));
@@ -167,8 +153,8 @@ TEST_CASE("design-tilt-angle: ranges through 90 deg and the singular angle stay 
   const double ts = std::atan(0.0346 / (std::sqrt(3.0) * 0.275 * 0.0667)) * 180.0 / kPi;
   std::ostringstream a;
   a.precision(17);
-  a << kHexa << " --json --theta-min " << ts << " --theta-max 90 --step 0.5";
-  const Run r = run(a.str());
+  a << ts;
+  const Run r = run(concat({kHexa, {"--json", "--theta-min", a.str()}, words("--theta-max 90 --step 0.5")}));
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_FALSE(has_nonfinite_token(r.out));
@@ -182,7 +168,7 @@ TEST_CASE("design-tilt-angle: ranges through 90 deg and the singular angle stay 
   CHECK(j["curves"]["v_min_status"].front() == "unbounded");
 
   SECTION("a single failed rotor") {
-    const Run r1 = run(kHexa + " --json --failed 2 --theta-min 72 --theta-max 74 --step 1");
+    const Run r1 = run(concat({kHexa, words("--json --failed 2 --theta-min 72 --theta-max 74 --step 1")}));
     REQUIRE(r1.code == 0);
     const json j1 = json::parse(r1.out);
     REQUIRE(j1["per_rotor"].size() == 1);
@@ -190,7 +176,7 @@ TEST_CASE("design-tilt-angle: ranges through 90 deg and the singular angle stay 
     CHECK(j1["sweep"]["failed"] == 2);
   }
   SECTION("table output") {
-    const Run r2 = run(kHexa + " --theta-min 72 --theta-max 74 --step 1 --torque-plus-thrust");
+    const Run r2 = run(concat({kHexa, words("--theta-min 72 --theta-max 74 --step 1 --torque-plus-thrust")}));
     REQUIRE(r2.code == 0);
     CHECK(r2.out.find("DESIGN ANGLE") != std::string::npos);
     CHECK_FALSE(has_nonfinite_token(r2.out));
@@ -199,7 +185,8 @@ TEST_CASE("design-tilt-angle: ranges through 90 deg and the singular angle stay 
 
 TEST_CASE("design-tilt-angle: bad input exits non-zero, names the flag, leaves no output", "[apps][design-tilt-angle]") {
   struct Case {
-    std::string args, must_contain;
+    Args args;
+    std::string must_contain;
   };
   const fs::path bad_toml = scratch("bad") / "negative_mass.toml";
   {
@@ -215,23 +202,23 @@ TEST_CASE("design-tilt-angle: bad input exits non-zero, names the flag, leaves n
     f << t;
   }
   const std::vector<Case> cases{
-      {kHexa + " --qmax 0", "--qmax"},
-      {kHexa + " --qmax -1", "--qmax"},
-      {kHexa + " --theta-min 100 --theta-max 80", "--theta-min"},
-      {kHexa + " --theta-min 80 --theta-max 80", "--theta-min"},
-      {kHexa + " --step 0", "--step"},
-      {kHexa + " --step -0.5", "--step"},
-      {kHexa + " --failed 7", "unknown rotor"},
-      {kHexa + " --failed 0", "--failed"},
-      {kHexa + " --failed two", "--failed"},
-      {"--airframe /nonexistent/x.toml", "/nonexistent/x.toml"},
-      {"--airframe '" + bad_toml.string() + "'", "mass"},
-      {kHexa + " --qmax abc", "--qmax"},
+      {concat({kHexa, words("--qmax 0")}), "--qmax"},
+      {concat({kHexa, words("--qmax -1")}), "--qmax"},
+      {concat({kHexa, words("--theta-min 100 --theta-max 80")}), "--theta-min"},
+      {concat({kHexa, words("--theta-min 80 --theta-max 80")}), "--theta-min"},
+      {concat({kHexa, words("--step 0")}), "--step"},
+      {concat({kHexa, words("--step -0.5")}), "--step"},
+      {concat({kHexa, words("--failed 7")}), "unknown rotor"},
+      {concat({kHexa, words("--failed 0")}), "--failed"},
+      {concat({kHexa, words("--failed two")}), "--failed"},
+      {{"--airframe", "/nonexistent/x.toml"}, "/nonexistent/x.toml"},
+      {{"--airframe", bad_toml.string()}, "mass"},
+      {concat({kHexa, words("--qmax abc")}), "--qmax"},
   };
   for (const Case& c : cases) {
     const fs::path dir = scratch("badout");
-    const Run r = run(c.args + " --json --out '" + dir.string() + "'");
-    INFO(c.args << "\nstderr: " << r.err);
+    const Run r = run(concat({c.args, {"--json", "--out", dir.string()}}));
+    INFO(joined(c.args) << "\nstderr: " << r.err);
     CHECK(r.code == 2);
     CHECK(r.err.find(c.must_contain) != std::string::npos);
     CHECK(r.out.empty());
@@ -242,7 +229,7 @@ TEST_CASE("design-tilt-angle: bad input exits non-zero, names the flag, leaves n
 TEST_CASE("design-tilt-angle: a quadrotor gets a labelled 'no angle works', not a crash", "[apps][design-tilt-angle]") {
   // Nam et al. Table 1 quadrotor: after one failure 3 rotors remain, rank(B~) = 3 < 4 at every
   // tilt (hand: 3 columns), and the 3 x 3 torque map has no kernel, so no angle is fault tolerant.
-  const Run r = run(std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/quadrotor_paper.toml' --json --step 2");
+  const Run r = run({"--airframe", std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml", "--json", "--step", "2"});
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_FALSE(has_nonfinite_token(r.out));
@@ -266,7 +253,7 @@ TEST_CASE("design-tilt-angle: a quadrotor gets a labelled 'no angle works', not 
 TEST_CASE("design-tilt-angle: realistic torque/thrust ratio says that no swept angle works", "[apps][design-tilt-angle]") {
   // RotorS firefly preset: k_t/k_f = 0.016 m (docs/papers.md H12). Over the default 60..120 deg
   // the failure-case v_min exceeds m g everywhere; the least-bad angle lies at the range edge.
-  const Run r = run(std::string("--airframe '") + FTMR_DATA_DIR + "/airframes/rotors_firefly.toml' --json --step 2");
+  const Run r = run({"--airframe", std::string(FTMR_DATA_DIR) + "/airframes/rotors_firefly.toml", "--json", "--step", "2"});
   INFO(r.err);
   REQUIRE(r.code == 0);
   const json j = json::parse(r.out);
@@ -280,11 +267,11 @@ TEST_CASE("design-tilt-angle: realistic torque/thrust ratio says that no swept a
 }
 
 TEST_CASE("design-tilt-angle: plots have labelled axes with units, without gnuplot CSV only", "[apps][design-tilt-angle]") {
-  const std::string args = kHexa + " --theta-min 85 --theta-max 95 --step 1 --json";
+  const Args args = concat({kHexa, words("--theta-min 85 --theta-max 95 --step 1 --json")});
   // Progress goes to stderr, the JSON alone to stdout.
   {
     const fs::path dir = scratch("plots");
-    const Run r = run(args + " --out '" + dir.string() + "' --plot");
+    const Run r = run(concat({args, {"--out", dir.string(), "--plot"}}));
     INFO(r.err);
     REQUIRE(r.code == 0);
     CHECK(r.err.find("sweeping") != std::string::npos);
@@ -292,7 +279,7 @@ TEST_CASE("design-tilt-angle: plots have labelled axes with units, without gnupl
     // gnuplot-nox is one of the packages scripts/setup.sh installs: without it the plot checks
     // below could not run, so its absence is a failure here (the no-gnuplot path is the next block).
     INFO("gnuplot on PATH (package gnuplot-nox, scripts/setup.sh)");
-    REQUIRE(std::system("command -v gnuplot > /dev/null 2>&1") == 0);
+    REQUIRE(ftmr::test::on_path("gnuplot"));
     const std::string v = slurp(dir / "min_thrust.svg"), f = slurp(dir / "f_theta.svg"),
                       l = slurp(dir / "thrust_loss.svg");
     for (const std::string* s : {&v, &f, &l}) CHECK(s->find("theta [deg]") != std::string::npos);
@@ -303,7 +290,7 @@ TEST_CASE("design-tilt-angle: plots have labelled axes with units, without gnupl
   }
   {  // PATH without gnuplot: a message on stderr, exit 0, curves.csv but no SVG.
     const fs::path dir = scratch("noplot");
-    const Run r = run_with_env("PATH=/nonexistent", args + " --out '" + dir.string() + "' --plot");
+    const Run r = run_with_env({"PATH=/nonexistent"}, concat({args, {"--out", dir.string(), "--plot"}}));
     INFO(r.err);
     REQUIRE(r.code == 0);
     CHECK(r.err.find("gnuplot not found") != std::string::npos);

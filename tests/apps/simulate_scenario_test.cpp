@@ -4,63 +4,46 @@
 // against the paper's claims (Nam et al. Section 5); bad input (flags, scenario files) must exit
 // with 2, name the flag / file:line: key, and leave no output file.
 #include <catch2/catch.hpp>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
+
+#include "run_process.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
+using ftmr::test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+fs::path scratch(const std::string& name) { return ftmr::test::scratch_dir("sim", name); }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ftmr_sim_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using ftmr::test::concat;
+using ftmr::test::joined;
+using ftmr::test::words;
+using Run = ftmr::test::RunResult;
+using Args = std::vector<std::string>;
 
-/// Runs the CLI with `args` (already shell-quoted where needed).
-Run run(const std::string& args) {
-  static int counter = 0;
-  const fs::path d = scratch("run" + std::to_string(counter++));
-  const std::string cmd = std::string("'") + FTMR_SIMULATE_SCENARIO_EXE + "' " + args + " > '" + (d / "out").string() +
-                          "' 2> '" + (d / "err").string() + "'";
-  const int rc = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = slurp(d / "out");
-  r.err = slurp(d / "err");
-  return r;
-}
+/// Runs the CLI with the argument vector `args` (no shell).
+Run run(const Args& args) { return ftmr::test::run_process(FTMR_SIMULATE_SCENARIO_EXE, args); }
 
-/// Runs and parses stdout as one JSON object (exit 0 required).
-json run_json(const std::string& args) {
-  const Run r = run(args + " --json");
-  INFO(args << "\n" << r.err);
+
+/// Runs with --json and parses stdout as one JSON object (exit 0 required).
+json run_json(const Args& args) {
+  const Run r = run(concat({args, {"--json"}}));
+  INFO(joined(args) << "\n" << r.err);
   REQUIRE(r.code == 0);
   const json j = json::parse(r.out);
   REQUIRE(j.is_object());
   return j;
 }
 
-std::string user_field() { return std::string("'") + FTMR_TEST_DIR + "/../scenario/data/single_obstacle.toml'"; }
+std::string user_field() { return std::string(FTMR_TEST_DIR) + "/../scenario/data/single_obstacle.toml"; }
 
 bool empty_dir(const fs::path& dir) { return !fs::exists(dir) || fs::directory_iterator(dir) == fs::directory_iterator(); }
 
@@ -77,7 +60,7 @@ bool has_null(const json& j) {
 
 TEST_CASE("simulate-scenario II: the planner reaches the safe zone (PD), stand-alone does not", "[apps][simulate-scenario]") {
   const fs::path out = scratch("ii");
-  const json j = run_json("--scenario II --controller PD --duration 45 --out '" + out.string() + "'");
+  const json j = run_json(concat({words("--scenario II --controller PD --duration 45"), {"--out", out.string()}}));
   CHECK(j.at("scenario") == "II");
   CHECK(j.at("settings").at("duration_s") == 45.0);             // flag overrides the file's 120 s
   CHECK(j.at("settings").at("safe_zone_radius_m") == 2.0);      // the file's value
@@ -97,7 +80,7 @@ TEST_CASE("simulate-scenario II: the planner reaches the safe zone (PD), stand-a
 
 TEST_CASE("simulate-scenario III: authors' waypoints and an RRT* route, PD, no collision", "[apps][simulate-scenario]") {
   // Table 4: 0 % collisions with the proposed planner.
-  const json a = run_json("--scenario III --controller PD --duration 110");
+  const json a = run_json(words("--scenario III --controller PD --duration 110"));
   CHECK(a.at("route").at("source") == "file");
   CHECK(a.at("settings").at("obstacles") == 10);
   const json& pa = a.at("controllers").at("PD").at("planner");
@@ -105,7 +88,7 @@ TEST_CASE("simulate-scenario III: authors' waypoints and an RRT* route, PD, no c
   CHECK(pa.at("inside_at_end") == true);
   CHECK(pa.at("min_clearance_m").get<double>() > 0.2);
 
-  const json b = run_json("--scenario III --controller PD --waypoints rrtstar --rrt-seed 1 --duration 130");
+  const json b = run_json(words("--scenario III --controller PD --waypoints rrtstar --rrt-seed 1 --duration 130"));
   CHECK(b.at("route").at("source") == "rrtstar");
   CHECK(b.at("route").at("rrt_status") == "solved");
   CHECK(b.at("route").at("rrt_seed") == 1);
@@ -116,7 +99,7 @@ TEST_CASE("simulate-scenario III: authors' waypoints and an RRT* route, PD, no c
 }
 
 TEST_CASE("simulate-scenario III --compare-governor: Table 4 as JSON with finite figures", "[apps][simulate-scenario]") {
-  const json j = run_json("--scenario III --compare-governor --runs 2 --noise-seed 3 --duration 20");
+  const json j = run_json(words("--scenario III --compare-governor --runs 2 --noise-seed 3 --duration 20"));
   CHECK_FALSE(has_null(j.at("comparison")));
   CHECK(j.at("settings").at("runs") == 2);
   CHECK(j.at("settings").at("noise_seed") == 3);
@@ -129,14 +112,14 @@ TEST_CASE("simulate-scenario III --compare-governor: Table 4 as JSON with finite
 }
 
 TEST_CASE("simulate-scenario I and I-2: short runs pair the published figures", "[apps][simulate-scenario]") {
-  const json i = run_json("--scenario I --runs 3 --seed 1 --controller BSC --duration 2 --window-end 2");
+  const json i = run_json(words("--scenario I --runs 3 --seed 1 --controller BSC --duration 2 --window-end 2"));
   CHECK(i.at("settings").at("runs") == 3);
   CHECK(i.at("settings").at("rmse_window_s") == json::array({0.0, 2.0}));
   const json& bsc = i.at("controllers").at("BSC");
   CHECK(bsc.at("standalone").at("rmse_deg").at("n") == 3);
   CHECK(bsc.at("standalone").at("paper_table3_rmse_deg") == 6.3579);
   CHECK(bsc.at("planner").at("paper_table3_rmse_deg") == 5.7648);
-  const json g = run_json("--scenario I-2 --grid-step 40 --controller PD --duration 2 --upstream /nonexistent.json");
+  const json g = run_json(words("--scenario I-2 --grid-step 40 --controller PD --duration 2 --upstream /nonexistent.json"));
   CHECK(g.at("settings").at("cells_per_axis") == 3);
   CHECK(g.at("controllers").at("PD").at("authors_81x81").at("planner_att_err_deg") == 20.8);
   CHECK(g.at("upstream").at("status") == "file_missing");
@@ -144,7 +127,7 @@ TEST_CASE("simulate-scenario I and I-2: short runs pair the published figures", 
 
 TEST_CASE("simulate-scenario --scenario-file: a user's obstacle field", "[apps][simulate-scenario]") {
   // One block on the straight line start -> goal: the report states the collision honestly ...
-  const json s = run_json("--scenario-file " + user_field());
+  const json s = run_json({"--scenario-file", user_field()});
   CHECK(s.at("scenario") == "single_obstacle");
   CHECK(s.at("status") == "partial");
   const json& ps = s.at("controllers").at("PD").at("planner");
@@ -153,13 +136,13 @@ TEST_CASE("simulate-scenario --scenario-file: a user's obstacle field", "[apps][
   CHECK(ps.at("collision_time_s").is_number());
   CHECK_FALSE(ps.contains("paper_table3_rmse_deg"));  // published = "none"
   // ... and RRT* (the file's [rrt_star] table) flies around it.
-  const json r = run_json("--scenario-file " + user_field() + " --waypoints rrtstar");
+  const json r = run_json({"--scenario-file", user_field(), "--waypoints", "rrtstar"});
   CHECK(r.at("status") == "ok");
   const json& pr = r.at("controllers").at("PD").at("planner");
   CHECK(pr.at("collided") == false);
   CHECK(pr.at("inside_at_end") == true);
   // Flags override the file's values.
-  const json d = run_json("--scenario-file " + user_field() + " --duration 5 --inflation 0.5");
+  const json d = run_json(concat({{"--scenario-file", user_field()}, words("--duration 5 --inflation 0.5")}));
   CHECK(d.at("settings").at("duration_s") == 5.0);
   CHECK(d.at("settings").at("obstacle_inflation_m") == 0.5);
 }
@@ -190,7 +173,7 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
   };
   for (const Case& c : cases) {
     const fs::path out = scratch("bad");
-    const Run r = run(std::string(c.args) + " --json --out '" + (out / "o").string() + "'");
+    const Run r = run(concat({words(c.args), {"--json", "--out", (out / "o").string()}}));
     INFO(c.args << ": " << r.err);
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Catch::Contains(c.message));
@@ -214,7 +197,7 @@ TEST_CASE("simulate-scenario: a bad scenario file exits 2 naming file, line and 
   for (const Case& c : cases) {
     const fs::path out = scratch("badfile");
     const std::string path = dir + c.file + ".toml";
-    const Run r = run("--scenario-file '" + path + "' --json --out '" + (out / "o").string() + "'");
+    const Run r = run({"--scenario-file", path, "--json", "--out", (out / "o").string()});
     INFO(r.err);
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Catch::Contains("error: --scenario-file: " + path + ":" + c.message));

@@ -1,13 +1,11 @@
 // The CLI edge: rotor numbers (1-based outside, 0-based inside) and exit-code mapping.
 #include <catch2/catch.hpp>
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/output.hpp"
+#include "fuzz_inputs.hpp"
 
 using namespace ftmr::io;
 
@@ -56,24 +54,14 @@ TEST_CASE("parse_command_line: parse errors exit 2, --help exits 0", "[io][cli]"
 }
 
 TEST_CASE("fuzz corpus and regressions: rotor lists give sorted indices or BadInput", "[io][cli][fuzz]") {
-  namespace fs = std::filesystem;
-  int inputs = 0;
-  for (const char* sub : {"corpus/rotor_list", "regressions/rotor_list"}) {
-    const fs::path dir = fs::path(FTMR_TEST_DIR) / ".." / "fuzz" / sub;
-    REQUIRE(fs::is_directory(dir));
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (!e.is_regular_file() || e.path().filename() == ".gitkeep") continue;
-      std::ifstream f(e.path(), std::ios::binary);
-      std::ostringstream s;
-      s << f.rdbuf();
-      INFO(e.path().string());
-      try {
-        const auto v = rotors_from_cli(s.str(), 6, "--failed");
-        CHECK(std::is_sorted(v.begin(), v.end()));
-      } catch (const BadInput&) {
-      }
-      ++inputs;
+  const auto inputs = ftmr::test::fuzz_inputs({"corpus/rotor_list", "regressions/rotor_list"});
+  for (const ftmr::test::FuzzInput& in : inputs) {
+    INFO(in.path);
+    try {
+      const auto v = rotors_from_cli(in.text, 6, "--failed");
+      CHECK(std::is_sorted(v.begin(), v.end()));
+    } catch (const BadInput&) {
     }
   }
-  CHECK(inputs >= 3);
+  CHECK(inputs.size() >= 3);
 }

@@ -46,7 +46,9 @@ struct Airframe {
 
 /// Checks every physical condition (mass > 0, inertia SPD, finite numbers, unit axes,
 /// command_min < command_max, thrust_coefficient > 0, moment_ratio >= 0, 4 <= rotors <= kMaxRotors).
-/// Returns true if valid; otherwise false and a message naming the field in *why.
+/// Returns true if valid; otherwise false and a message naming the field in *why ("body.mass: ...").
+/// A free function, as every non-options object of the validation convention (core/validation.hpp):
+/// ValidateOrThrow(airframe, "airframe") throws it.
 bool IsValid(const Airframe& airframe, std::string* why);
 
 /// Plausibility gate for a multirotor (on top of IsValid). The ranges, in SI units:

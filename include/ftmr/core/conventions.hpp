@@ -19,6 +19,9 @@
 //
 // Wrench ordering: [tau_x, tau_y, tau_z, f_x, f_y, f_z] in B, per command unit.
 //
+// Option validation: bool IsValid(std::string* why) const on every options struct, and the one
+// throwing wrapper ValidateOrThrow; stated in core/validation.hpp.
+//
 // Uniform tilt (Giribet et al., eq. (2) and docs/papers.md H1): rotor axis
 //   a_i(theta) = -cos(theta) * d_i + sin(theta) * z_B,
 // with d_i the unit horizontal arm direction of rotor i. theta = pi/2 is the vertical rotor;
