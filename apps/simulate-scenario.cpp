@@ -17,6 +17,7 @@
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/scenario_io.hpp"
 #include "ftmr/scenario/scenario_file.hpp"
+#include "ftmr/core/validation.hpp"
 #include "ftmr/scenario/work.hpp"
 
 namespace {
@@ -51,7 +52,7 @@ int run(Cli c) {
   }
   c.set.upstream = c.upstream;
   ftmr::io::apply_overrides(c.set, spec);
-  spec.validate();
+  ValidateOrThrow(spec, "ScenarioSpec");
   if (const std::string over = ftmr::work_limit_violation(spec, !c.out.empty(), {}, ftmr::io::work_key_names(c.set));
       !over.empty())
     throw BadInput(over);

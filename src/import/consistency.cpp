@@ -21,7 +21,7 @@ const char* spin_name(Spin s) { return s == Spin::kCW ? "cw" : "ccw"; }
 
 }  // namespace
 
-bool ConsistencyOptions::is_valid(std::string* why) const {
+bool ConsistencyOptions::IsValid(std::string* why) const {
   const auto check = [&](double v, const char* name) {
     if (std::isfinite(v) && v > 0) return true;
     if (why) *why = std::string(name) + ": expected a finite value > 0, got " + format_number(v);
@@ -34,7 +34,7 @@ bool ConsistencyOptions::is_valid(std::string* why) const {
 ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std::vector<ImportedRotor>& b,
                                  const ConsistencyOptions& o) {
   std::string why;
-  if (!o.is_valid(&why)) throw std::invalid_argument("ConsistencyOptions: " + why);
+  if (!o.IsValid(&why)) throw std::invalid_argument("ConsistencyOptions: " + why);
   ConsistencyReport rep;
   rep.matching = o.matching;
   rep.options = o;

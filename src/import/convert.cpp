@@ -16,7 +16,7 @@ Vec3 frd_to_flu(const Vec3& v) { return Vec3(v.x(), 0.0 - v.y(), 0.0 - v.z()); }
 
 void gate(Airframe& a, const std::string& source) {
   std::string why;
-  if (!is_valid(a, &why)) throw ImportError(source + ": imported airframe: " + why);
+  if (!IsValid(a, &why)) throw ImportError(source + ": imported airframe: " + why);
   const Plausibility p = check_plausibility(a);
   if (!p.errors.empty()) throw ImportError(source + ": imported airframe fails the plausibility gate: " + p.errors.front());
 }

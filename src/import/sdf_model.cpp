@@ -402,7 +402,7 @@ PluginValues read_plugin(const Plugin& p) {
 
 }  // namespace
 
-bool SdfOptions::is_valid(std::string* why) const {
+bool SdfOptions::IsValid(std::string* why) const {
   if (max_include_depth < 0 || max_include_depth > 64) {
     if (why) *why = "max_include_depth: expected 0..64, got " + std::to_string(max_include_depth);
     return false;
@@ -412,13 +412,13 @@ bool SdfOptions::is_valid(std::string* why) const {
 
 SdfModel load_sdf_model(const std::string& path, const SdfOptions& options) {
   std::string why;
-  if (!options.is_valid(&why)) throw std::invalid_argument("SdfOptions: " + why);
+  if (!options.IsValid(&why)) throw std::invalid_argument("SdfOptions: " + why);
   return parse_sdf_model(read_import_file(path), path, options);
 }
 
 SdfModel parse_sdf_model(std::string_view text, const std::string& path, const SdfOptions& options) {
   std::string why;
-  if (!options.is_valid(&why)) throw std::invalid_argument("SdfOptions: " + why);
+  if (!options.IsValid(&why)) throw std::invalid_argument("SdfOptions: " + why);
   const Resolver resolver{options};
   Collected c;
   SdfModel m;

@@ -11,6 +11,7 @@
 
 #include "ftmr/optim/maxmin_1d.hpp"
 #include "ftmr/solvers/nlopt_solver.hpp"
+#include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
@@ -57,9 +58,8 @@ void constraints(unsigned m, double* result, unsigned /*n*/, const double* z, do
 
 MaxMin1dResult maximise_min_nlopt(const MaxMin1dProblem& problem,
                                   const MaxMin1dOptions& options) {
-  std::string why;
-  if (!problem.IsValid(&why)) throw std::invalid_argument("MaxMin1dProblem: " + why);
-  if (!options.IsValid(&why)) throw std::invalid_argument("MaxMin1dOptions: " + why);
+  ValidateOrThrow(problem, "MaxMin1dProblem");
+  ValidateOrThrow(options, "MaxMin1dOptions");
 
   const bool slsqp = options.nlopt_method == NloptMethod::kSlsqp;
   MaxMin1dResult r;

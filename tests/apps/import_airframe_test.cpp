@@ -4,68 +4,32 @@
 // "inconsistent" code) and 0 when the tolerances cover the differences; the shipped presets are
 // what the importer makes of the shipped data.
 #include <catch2/catch.hpp>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <spawn.h>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 #include "ftmr/core/airframe_io.hpp"
-
-extern char** environ;
+#include "run_process.hpp"
 
 namespace fs = std::filesystem;
+using ftmr::test::RunResult;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+std::string slurp(const fs::path& p) { return ftmr::test::slurp(p); }
+fs::path scratch(const std::string& name) { return ftmr::test::scratch_dir("import_cli", name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("ftmr_import_cli_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-/// Starts import-airframe without a shell; stdout to a file, /dev/full or closed (`stdout_mode` 0, 1, 2).
-Result run(const std::vector<std::string>& args, int stdout_mode = 0) {
-  static int counter = 0;
-  const fs::path d = scratch("run" + std::to_string(counter++));
-  const std::string out = (d / "out").string(), err = (d / "err").string(), exe = FTMR_IMPORT_AIRFRAME_EXE;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  if (stdout_mode == 0) posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (stdout_mode == 1) posix_spawn_file_actions_addopen(&fa, 1, "/dev/full", O_WRONLY, 0);
-  if (stdout_mode == 2) posix_spawn_file_actions_addclose(&fa, 1);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  Result r;
-  if (::posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ) != 0) return r;
-  posix_spawn_file_actions_destroy(&fa);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+/// Runs import-airframe without a shell (tests/support/run_process.hpp); stdout captured, on
+/// /dev/full or closed (`stdout_mode` 0, 1, 2).
+RunResult run(const std::vector<std::string>& args, int stdout_mode = 0) {
+  ftmr::test::RunOptions o;
+  o.stdout_mode = stdout_mode == 1 ? ftmr::test::Stdout::kDevFull
+                  : stdout_mode == 2 ? ftmr::test::Stdout::kClosed
+                                     : ftmr::test::Stdout::kCapture;
+  return ftmr::test::run_process(FTMR_IMPORT_AIRFRAME_EXE, args, o);
 }
 
 const std::string kV = std::string(FTMR_DATA_DIR) + "/vehicles/x500/";
@@ -127,7 +91,7 @@ TEST_CASE("import-airframe: bad input exits 2 naming file, line, key and conditi
     std::string line = "import-airframe";
     for (const auto& a : c.args) line += " " + a;
     INFO(line);
-    const Result r = run(c.args);
+    const RunResult r = run(c.args);
     INFO("stderr: " << r.err);
     CHECK(r.code == 2);
     CHECK(r.err.find(c.message) != std::string::npos);
@@ -154,7 +118,7 @@ TEST_CASE("import-airframe: PX4 and SDF imports load, pass the gate, and name th
     std::vector<std::string> args = im.args;
     args.push_back("--out");
     args.push_back((d / im.file).string());
-    const Result r = run(args);
+    const RunResult r = run(args);
     INFO(im.file << "\nstderr: " << r.err);
     REQUIRE(r.code == 0);
     CHECK(r.out.find("wrote " + (d / im.file).string()) != std::string::npos);
@@ -173,7 +137,7 @@ TEST_CASE("import-airframe: PX4 and SDF imports load, pass the gate, and name th
   const ftmr::Airframe q = ftmr::load_airframe((d / "px4_qgc.toml").string());
   for (size_t i = 0; i < 4; ++i) CHECK((s.rotors[i].position_B - q.rotors[i].position_B).norm() < 1e-7);
   // --name, and an existing target is replaced.
-  const Result named = run({"--sdf", kSdfFile, "--model-path", kModels, "--name", "my_x500", "--out", (d / "gz.toml").string()});
+  const RunResult named = run({"--sdf", kSdfFile, "--model-path", kModels, "--name", "my_x500", "--out", (d / "gz.toml").string()});
   REQUIRE(named.code == 0);
   CHECK(ftmr::load_airframe((d / "gz.toml").string()).name == "my_x500");
 }
@@ -203,14 +167,14 @@ TEST_CASE("import-airframe: the x500 presets are what the importer makes of the 
 
 TEST_CASE("import-airframe --check: the published x500 pair is inconsistent (exit 3), JSON parses", "[apps][import][check]") {
   const std::vector<std::string> base = {"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check"};
-  const Result text = run(base);
+  const RunResult text = run(base);
   INFO(text.err);
   CHECK(text.code == 3);
   CHECK(text.out.find("verdict: INCONSISTENT (4 of 4 rotor pairs differ)") != std::string::npos);
   CHECK(text.out.find("rotors matched by number") != std::string::npos);
   std::vector<std::string> json_args = base;
   json_args.push_back("--json");
-  const Result js = run(json_args);
+  const RunResult js = run(json_args);
   CHECK(js.code == 3);
   const auto j = nlohmann::json::parse(js.out);
   CHECK(j.at("consistent") == false);
@@ -223,13 +187,13 @@ TEST_CASE("import-airframe --check: the published x500 pair is inconsistent (exi
   // Tolerances wider than every difference (0.0875 m, 0.034 m): consistent, exit 0.
   std::vector<std::string> loose = base;
   for (const char* a : {"--position-tolerance", "0.1", "--moment-tolerance", "0.04", "--match", "position"}) loose.push_back(a);
-  const Result ok = run(loose);
+  const RunResult ok = run(loose);
   CHECK(ok.code == 0);
   CHECK(ok.out.find("verdict: consistent") != std::string::npos);
   CHECK(ok.out.find("rotors matched by position") != std::string::npos);
   // Lost standard output is a run-time failure (exit 1), whatever the verdict.
   for (int mode : {1, 2}) {
-    const Result lost = run(base, mode);
+    const RunResult lost = run(base, mode);
     CHECK(lost.code == 1);
     CHECK(lost.err.find("standard output: write failed") != std::string::npos);
   }

@@ -1,6 +1,6 @@
 // libFuzzer target: the PX4 parameter parser and the FRD -> FLU conversion (import/px4_params.hpp,
 // import/convert.hpp). Any input must give rotors with unit axes (and an airframe that passes
-// is_valid, or an ImportError from the gate), or an ImportError; anything else is a bug.
+// IsValid, or an ImportError from the gate), or an ImportError; anything else is a bug.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.max_thrust_per_rotor = 10.0;
     const ftmr::Airframe a = ftmr::import::airframe_from_px4(g, o, {"fuzz", "fuzz", ""});
     std::string why;
-    if (!ftmr::is_valid(a, &why)) std::abort();
+    if (!ftmr::IsValid(a, &why)) std::abort();
   } catch (const ftmr::import::ImportError&) {
   }
   return 0;

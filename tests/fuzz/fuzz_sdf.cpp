@@ -1,6 +1,6 @@
 // libFuzzer target: the SDF / URDF reader (import/sdf_model.hpp) on one file's text. Includes are
 // not followed (max_include_depth 0: no file is read). Any input must give a model with rotors in
-// motor-number order (and an airframe that passes is_valid, or an ImportError from the gate), or an
+// motor-number order (and an airframe that passes IsValid, or an ImportError from the gate), or an
 // ImportError; anything else is a bug.
 #include <cmath>
 #include <cstddef>
@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         std::abort();
     const ftmr::Airframe a = ftmr::import::airframe_from_sdf(m, {"fuzz", "fuzz", ""});
     std::string why;
-    if (!ftmr::is_valid(a, &why)) std::abort();
+    if (!ftmr::IsValid(a, &why)) std::abort();
   } catch (const ftmr::import::ImportError&) {
   }
   return 0;

@@ -21,7 +21,7 @@ struct ConsistencyOptions {
   double moment_ratio_tolerance_m = 0.002;  ///< |c_A - c_B| allowed, m (> 0)
 
   /// False and "<field>: expected a finite value > 0, got <v>" in *why if invalid.
-  bool is_valid(std::string* why) const;
+  bool IsValid(std::string* why) const;
 };
 
 struct RotorComparison {

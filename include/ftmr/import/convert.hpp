@@ -46,7 +46,7 @@ struct AirframeLabel {
 /// The airframe of PX4 parameters plus an overlay. Requires overlay.mass, .inertia and
 /// .max_thrust_per_rotor: a missing one is ImportError "<flag or key>: required ..." naming the
 /// overlay key and the CLI flag. Rotor i gets command_max = max_thrust_per_rotor * CT_i / max CT.
-/// The result passes is_valid and the plausibility gate, else ImportError with the gate's message.
+/// The result passes IsValid and the plausibility gate, else ImportError with the gate's message.
 Airframe airframe_from_px4(const Px4Geometry& geometry, const VehicleOverlay& overlay, const AirframeLabel& label);
 
 /// The airframe of an SDF model: mass and inertia of base_link, rotors in motor-number order with

@@ -40,7 +40,7 @@ struct SdfOptions {
   int max_include_depth = 8;            ///< nesting levels of <include> (>= 0; 0 = no include allowed)
 
   /// Returns false and a message ("max_include_depth: expected ..., got ...") in *why if invalid.
-  bool is_valid(std::string* why) const;
+  bool IsValid(std::string* why) const;
 };
 
 /// One MulticopterMotorModel rotor, in the ftmr body frame B (FLU, origin at the centre of mass).
