@@ -19,7 +19,6 @@ using ftmr::test::RunResult;
 
 namespace {
 
-std::string slurp(const fs::path& p) { return ftmr::test::slurp(p); }
 fs::path scratch(const std::string& name) { return ftmr::test::scratch_dir("import_cli", name); }
 
 /// Runs import-airframe without a shell (tests/support/run_process.hpp); stdout captured, on
