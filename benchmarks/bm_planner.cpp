@@ -99,3 +99,72 @@ static void BM_PeriodicEquilibrium(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_PeriodicEquilibrium);
+
+static void BM_AsmpFeasibility(benchmark::State& st) {  // one eq. (29) certificate
+  const QuadFaultModel q = table1();
+  const AsmpTrajectory tr = make_asmp(0, 1.5, RollInitial{0.2, 0, 0}, 0.6981317007977318);
+  for (auto _ : st) {
+    AsmpFeasibility f = asmp_feasibility(q, tr, 0.0);
+    benchmark::DoNotOptimize(f);
+  }
+}
+BENCHMARK(BM_AsmpFeasibility);
+
+static void BM_DesignPsmp(benchmark::State& st) {
+  const QuadFaultModel q = table1();
+  const PeriodicEquilibrium pe = periodic_equilibrium(q, 0.7);
+  for (auto _ : st) {
+    PsmpPlan p = design_psmp(q, pe, 0, 0, 0, 0, 25, -10, 1.5, 0, 0.8);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_DesignPsmp);
+
+// The horizon search alone, from the BM_ReplanMinimalHorizon state (phi0 = 0.2 rad at rest,
+// phi_PE = 40 deg, r0 = 0); counters: certificates and interval bounds evaluated per search.
+static void horizon_search_bench(benchmark::State& st, HorizonMethod method) {
+  const QuadFaultModel q = table1();
+  HorizonSearch hs;
+  hs.method = method;
+  AsmpHorizon h;
+  for (auto _ : st) {
+    h = minimal_certified_horizon(q, 0.0, RollInitial{0.2, 0, 0}, 0.6981317007977318, 0.0, hs);
+    benchmark::DoNotOptimize(h);
+  }
+  st.counters["T_s"] = h.T;
+  st.counters["certificates"] = h.certificates;
+  st.counters["bounds"] = h.bounds;
+}
+static void BM_HorizonSearchPruned(benchmark::State& st) { horizon_search_bench(st, HorizonMethod::kPruned); }
+static void BM_HorizonSearchDense(benchmark::State& st) { horizon_search_bench(st, HorizonMethod::kDenseGrid); }
+BENCHMARK(BM_HorizonSearchPruned);
+BENCHMARK(BM_HorizonSearchDense);
+
+// Envelope cells: one cell = one certified-horizon search from a post-failure state on a
+// phi0 x theta0 grid (-40..40 deg, 5 deg steps: 17 x 17 cells), body rates p = q = 0, yaw rate
+// r = 2 rad/s (so theta0 enters phi_dot0 = r cos(phi0) tan(theta0), eq. (2)), phi_PE = 40 deg.
+// items_per_second = cells per second on one core.
+static void envelope_bench(benchmark::State& st, HorizonMethod method) {
+  const QuadFaultModel q = table1();
+  HorizonSearch hs;
+  hs.method = method;
+  const double deg = 3.14159265358979323846 / 180, r = 2.0;
+  long cells = 0, certified = 0;
+  for (auto _ : st) {
+    for (int i = 0; i <= 16; ++i)
+      for (int j = 0; j <= 16; ++j) {
+        const double phi0 = (-40 + 5 * i) * deg, theta0 = (-40 + 5 * j) * deg;
+        const RollInitial in{phi0, r * std::cos(phi0) * std::tan(theta0), 0};
+        const AsmpHorizon h = minimal_certified_horizon(q, 0.0, in, 40 * deg, r, hs);
+        benchmark::DoNotOptimize(h);
+        certified += h ? 1 : 0;
+        ++cells;
+      }
+  }
+  st.SetItemsProcessed(cells);
+  st.counters["certified_share"] = cells ? static_cast<double>(certified) / cells : 0.0;
+}
+static void BM_EnvelopeCellsPruned(benchmark::State& st) { envelope_bench(st, HorizonMethod::kPruned); }
+static void BM_EnvelopeCellsDense(benchmark::State& st) { envelope_bench(st, HorizonMethod::kDenseGrid); }
+BENCHMARK(BM_EnvelopeCellsPruned)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EnvelopeCellsDense)->Unit(benchmark::kMillisecond);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/numerics.hpp"
 
@@ -99,6 +100,11 @@ void roll_extrema(const AsmpTrajectory& tr, RollExtrema* e) noexcept {
   double s0 = 0, d0 = poly_dphi(a, 0);
   for (int k = 1; k <= kSamples; ++k) {
     const double s1 = k * h, d1 = poly_dphi(a, s1);
+    // The sampled values bound the extrema too (a pair of stationary points inside one sample
+    // interval has no sign change of phi_a' at the samples): docs/asmp-horizon.md relies on it.
+    const double p1 = poly_phi(a, s1);
+    e->max = std::max(e->max, p1);
+    e->min = std::min(e->min, p1);
     if ((d0 < 0 && d1 > 0) || (d0 > 0 && d1 < 0)) {
       double lo = s0, hi = s1, flo = d0, x = 0.5 * (s0 + s1);
       for (int it = 0; it < 40; ++it) {
@@ -106,7 +112,7 @@ void roll_extrema(const AsmpTrajectory& tr, RollExtrema* e) noexcept {
         if ((f < 0) == (flo < 0)) { lo = x; flo = f; } else { hi = x; }
         double xn = (df != 0) ? x - f / df : 0.5 * (lo + hi);
         if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
-        if (std::abs(xn - x) <= 1e-15 * tr.T) { x = xn; break; }
+        if (std::abs(xn - x) <= 1e-13 * tr.T) { x = xn; break; }
         x = xn;
       }
       if (e->n < 24) e->s[e->n++] = x;
@@ -179,8 +185,14 @@ CriticalTimes critical_times(const AsmpTrajectory& tr) noexcept {
     if (r[i] > 0 && r[i] < T) cand[n++] = r[i];
   c.tc1 = c.tc3 = 0;
   c.ddphi_max = c.ddphi_min = poly_ddphi(a, 0);
+  // phi_a''(T) = 0 by (26) for make_asmp() trajectories; the evaluated cubic returns round-off of
+  // either sign there, which made line 3 flip between certified and not from one T to the next
+  // when the minimum of phi_a'' is at T (docs/asmp-horizon.md). Snap round-off to 0.
+  const double coef_scale = std::abs(2 * a[2]) + std::abs(6 * a[3] * T) + std::abs(12 * a[4] * T * T) +
+                            std::abs(20 * a[5] * T * T * T);
   for (int i = 1; i < n; ++i) {
-    const double v = poly_ddphi(a, cand[i]);
+    double v = poly_ddphi(a, cand[i]);
+    if (i == 1 && std::abs(v) <= 1e-12 * coef_scale) v = 0;
     if (v > c.ddphi_max) { c.ddphi_max = v; c.tc1 = cand[i]; }
     if (v < c.ddphi_min) { c.ddphi_min = v; c.tc3 = cand[i]; }
   }
@@ -273,6 +285,7 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
       lineA = std::min(lineA, D / q.Ix * rmag * rmag * std::tan(ph) + poly_ddphi(tr.a, s));
     }
   }
+  f.line3_neg = lineA;
   if (r_inf_lo < -r_bar) {
     f.status = PlanStatus::kInfeasible;
     f.message = "Lemma 2: yaw-rate bounds do not close (underline u_r / k_r < -bar r)";
@@ -297,10 +310,29 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
   return f;
 }
 
+double asmp_margin(const QuadFaultModel& q, const AsmpFeasibility& f) noexcept {
+  if (f.status == PlanStatus::kInvalidInput || !(q.Ix > 0) || !(q.kr > 0))
+    return -std::numeric_limits<double>::infinity();
+  double g = f.line1_limit - f.line1;                      // rad
+  g = std::min(g, (f.line2_limit - f.line2) / q.Ix);       // rad/s^2
+  g = std::min(g, f.line3);                                // rad/s^2
+  g = std::min(g, f.line3_neg);                            // rad/s^2
+  g = std::min(g, f.u_r_min / q.kr + f.r_max);             // rad/s, Lemma 2 closure
+  if (f.status == PlanStatus::kOk) return std::max(g, 0.0);
+  return std::min(g, -std::numeric_limits<double>::min());  // phi_PE < 0 case: no own margin
+}
+
 namespace {
 
 bool search_ok(const HorizonSearch& s) noexcept {
   return s.T_min > 0 && s.T_max > s.T_min && s.grid >= 2 && s.tol > 0 && std::isfinite(s.T_max);
+}
+
+/// Grid point k of the geometric grid (shared by both searches, so they see the same T_k).
+inline double grid_T(const HorizonSearch& s, double log_ratio, int k) noexcept {
+  if (k <= 0) return s.T_min;
+  if (k >= s.grid - 1) return s.T_max;
+  return s.T_min * std::exp(log_ratio * k);
 }
 
 template <class Pred>
@@ -311,33 +343,313 @@ AsmpHorizon minimal_horizon(const HorizonSearch& s, Pred ok) noexcept {
     h.message = "HorizonSearch: expected 0 < T_min < T_max, grid >= 2, tol > 0";
     return h;
   }
-  const double ratio = std::pow(s.T_max / s.T_min, 1.0 / (s.grid - 1));
-  double prev = 0, T = s.T_min;
-  for (int k = 0; k < s.grid; ++k, prev = T, T *= ratio) {
-    if (k == s.grid - 1) T = s.T_max;
-    if (!ok(T)) continue;
+  const double lr = std::log(s.T_max / s.T_min) / (s.grid - 1);
+  int evals = 0;
+  auto counted = [&](double T) { ++evals; return static_cast<bool>(ok(T)); };
+  for (int k = 0; k < s.grid; ++k) {
+    const double T = grid_T(s, lr, k);
+    if (!counted(T)) continue;
+    h.status = PlanStatus::kOk;
     if (k == 0) {
-      h.status = PlanStatus::kOk;
       h.T = T;
       h.message = "T_min already feasible";
-      return h;
+    } else {
+      h.T = numerics::bisect(counted, grid_T(s, lr, k - 1), T, false, s.tol).flip;  // first feasible end
     }
-    h.status = PlanStatus::kOk;
-    h.T = numerics::bisect(ok, prev, T, false, s.tol).flip;  // first feasible end of the bracket
+    h.certificates = evals;
     return h;
   }
   h.status = PlanStatus::kInfeasible;
   h.message = "no horizon in [T_min, T_max] is feasible";
+  h.certificates = evals;
   return h;
 }
 
+// ---- Pruned search (docs/asmp-horizon.md) ------------------------------------------------
+// With s = tau / T in [0, 1], u = 1 / T and d = phi_PE - phi0, the quintic (25)/(27) is
+//   phi_a(s; T)   = phi0 + d H_d(s) + phi_dot0 T H_v(s) + phi_ddot0 T^2 H_a(s),
+//   phi_a''(s; u) = d u^2 H_d''(s) + phi_dot0 u H_v''(s) + phi_ddot0 H_a''(s),
+// so at a fixed s the roll is a quadratic in T and the roll acceleration a quadratic in u.
+
+inline double Hd(double s) noexcept { return s * s * s * (10 + s * (-15 + 6 * s)); }
+inline double Hv(double s) noexcept { return s * (1 + s * s * (-6 + s * (8 - 3 * s))); }
+inline double Ha(double s) noexcept { return 0.5 * s * s * (1 + s * (-3 + s * (3 - s))); }
+inline double Hd2(double s) noexcept { return s * (60 + s * (-180 + 120 * s)); }
+inline double Hv2(double s) noexcept { return s * (-36 + s * (96 - 60 * s)); }
+inline double Ha2(double s) noexcept { return 1 + s * (-9 + s * (18 - 10 * s)); }
+
+/// min and max of A x^2 + B x + C over [x0, x1] (x0 <= x1).
+inline void quad_range(double A, double B, double C, double x0, double x1, double* lo, double* hi) noexcept {
+  const double f0 = (A * x0 + B) * x0 + C, f1 = (A * x1 + B) * x1 + C;
+  *lo = std::min(f0, f1);
+  *hi = std::max(f0, f1);
+  if (A != 0) {
+    const double xv = -B / (2 * A);
+    if (xv > x0 && xv < x1) {
+      const double fv = (A * xv + B) * xv + C;
+      *lo = std::min(*lo, fv);
+      *hi = std::max(*hi, fv);
+    }
+  }
+}
+
+/// Closed-form bounds of lines 1-3 of (29) over T-intervals (T-independent parts precomputed).
+struct CertificateBounds {
+  double phi0 = 0, d = 0, v = 0, acc = 0;
+  double Ix = 0, D = 0, lF = 0, l_arm = 1, k = 0, r0a = 0, phi_lim = -1, tan_lim = 0;
+  double ends_abs_max = 0;      // max(|phi0|, |phi_PE|) <= max |phi_a|
+  double ends_max = 0;          // max(phi0, phi_PE) <= max phi_a
+  double r_lb = 0;              // <= bar r (Lemma 2) for any T
+  double ur_coef = 0;           // |b| / k_r
+  double mg_over_cos_absmin_ub = 0;  // >= m g / cos(min |phi_a|)
+  double sample_s[3] = {0.25, 0.5, 0.75};  // = 6/24, 12/24, 18/24: samples of roll_extrema()
+  double phi_c0[3] = {0, 0, 0}, phi_c1[3] = {0, 0, 0}, phi_c2[3] = {0, 0, 0};
+
+  void init(const QuadFaultModel& q, const RollInitial& in, double phi_pe, double r0) noexcept {
+    phi0 = in.phi;
+    d = phi_pe - in.phi;
+    v = in.phi_dot;
+    acc = in.phi_ddot;
+    Ix = q.Ix;
+    D = q.Iz - q.Iy;
+    lF = q.l * q.Fmax;
+    l_arm = q.l;
+    k = q.kr / q.Iz;
+    r0a = q.b > 0 ? r0 : -r0;
+    const double mg = q.m * q.g, ratio = mg / (2 * q.Fmax), babs = std::abs(q.b);
+    phi_lim = (ratio >= 0 && ratio <= 1) ? std::acos(ratio) : -1.0;
+    tan_lim = phi_lim > 0 ? std::tan(phi_lim) : 0.0;
+    ends_abs_max = std::max(std::abs(phi0), std::abs(phi_pe));
+    ends_max = std::max(phi0, phi_pe);
+    ur_coef = babs / q.kr;
+    const double c_hi = ends_abs_max < 0.5 * kPi ? std::cos(ends_abs_max) : 0.0;
+    r_lb = std::max(c_hi > 0 ? ur_coef * mg / c_hi : 0.0, std::abs(r0a));
+    const double c_lo = std::cos(std::min(std::abs(phi0), std::abs(phi_pe)));
+    mg_over_cos_absmin_ub = c_lo > 0 ? mg / c_lo : std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      const double sv = sample_s[i];
+      phi_c0[i] = phi0 + d * Hd(sv);
+      phi_c1[i] = v * Hv(sv);
+      phi_c2[i] = acc * Ha(sv);
+    }
+  }
+
+  /// phi_a''(s; u) as a quadratic in u: coefficients at s.
+  void dd_coef(double s, double* A, double* B, double* C) const noexcept {
+    *A = d * Hd2(s);
+    *B = v * Hv2(s);
+    *C = acc * Ha2(s);
+  }
+  double dd(double s, double u) const noexcept {
+    double A, B, C;
+    dd_coef(s, &A, &B, &C);
+    return (A * u + B) * u + C;
+  }
+
+  /// True if NO T in [Ta, Tb] satisfies (29) as asmp_feasibility() evaluates it (a sufficient
+  /// test: false means "not excluded"). Lines 1-3 only; docs/asmp-horizon.md derives each bound.
+  bool excludes(double Ta, double Tb) const noexcept {
+    const double slack = 1e-9;
+    // Line 1: max |phi_a| >= |phi0|, |phi_PE| and >= |phi_a| at the samples s = 1/4, 1/2, 3/4.
+    if (!(phi_lim > 0) || ends_abs_max > phi_lim + slack) return true;
+    double phimax_lb = ends_max;
+    for (int i = 0; i < 3; ++i) {
+      double lo, hi;
+      quad_range(phi_c2[i], phi_c1[i], phi_c0[i], Ta, Tb, &lo, &hi);
+      const double abs_lb = lo > 0 ? lo : (hi < 0 ? -hi : 0.0);
+      if (abs_lb > phi_lim + slack) return true;
+      phimax_lb = std::max(phimax_lb, lo);
+    }
+    // phi_a'' at the middle of the interval: a cubic in s, extrema at the roots of its derivative.
+    const double ua = 1 / Tb, ub = 1 / Ta, um = 2 / (Ta + Tb);
+    const double A = d * um * um, B = v * um;
+    const double p1 = 60 * A - 36 * B - 9 * acc, p2 = -180 * A + 96 * B + 18 * acc, p3 = 120 * A - 60 * B - 10 * acc;
+    double cand[4] = {0, 1, 0, 0}, roots[2];
+    int nc = 2;
+    const int nr = quadratic_roots(3 * p3, 2 * p2, p1, roots);
+    for (int i = 0; i < nr; ++i)
+      if (roots[i] > 0 && roots[i] < 1) cand[nc++] = roots[i];
+    double s_max = 0, s_min = 1, v_max = -1e300, v_min = 1e300;
+    for (int i = 0; i < nc; ++i) {
+      const double val = dd(cand[i], um);
+      if (val > v_max) { v_max = val; s_max = cand[i]; }
+      if (val < v_min) { v_min = val; s_min = cand[i]; }
+    }
+    double Aq, Bq, Cq, lo, hi;
+    // max phi_a'' >= phi_a''(0) = phi_ddot0 and >= inf over u of phi_a''(s_max; u).
+    dd_coef(s_max, &Aq, &Bq, &Cq);
+    quad_range(Aq, Bq, Cq, ua, ub, &lo, &hi);
+    const double ddmax_lb = std::max(acc, lo);
+    // min phi_a'' <= phi_a''(1) = 0 and <= sup over u of phi_a''(s_min; u).
+    dd_coef(s_min, &Aq, &Bq, &Cq);
+    quad_range(Aq, Bq, Cq, ua, ub, &lo, &hi);
+    const double ddmin_ub = std::min(0.0, hi);
+    // Line 2: bar u_p = D bar r^2 max(tan max phi_a, 0) + I_x max phi_a'' <= l F_max.
+    const double tmax_lb = phimax_lb > 0 ? std::tan(std::min(phimax_lb, phi_lim)) : 0.0;
+    const double up_lb = D >= 0 ? D * r_lb * r_lb * tmax_lb + Ix * ddmax_lb
+                                : -std::numeric_limits<double>::infinity();
+    if (up_lb > lF + slack * (std::abs(lF) + std::abs(up_lb))) return true;
+    if (!(D >= 0)) return false;
+    // Line 3: find s* whose phi_a''(s*; u) < 0 for every u of the interval, so t_c2 <= s* T
+    // (phi_a'' turned negative before s*): then min phi_a on [t_c2, T] <= phi_a(s*) and the
+    // clamped lower yaw rate min(r_low(t_c2), r_low(T)) <= r_low(s* T). s* = 1 always works
+    // (phi_a(T) = phi_PE, r_low(T)).
+    const double neg = -1e-9 * (std::abs(A) * 60 + std::abs(B) * 36 + std::abs(acc) * 9 + 1e-300);
+    double s_star = 1;
+    if (v_min < 0) {
+      // first sign change of phi_a''(.; u_m) before s_min: bisection between a non-negative point and s_min
+      double sa = -1;
+      if (acc >= 0) sa = 0;
+      if (s_max < s_min && v_max >= 0) sa = std::max(sa, s_max);
+      double try_s[3] = {s_min, 0.5 * (s_min + 1), 1};
+      if (sa >= 0) {
+        double a0 = sa, b0 = s_min;
+        for (int it = 0; it < 6; ++it) {
+          const double m = 0.5 * (a0 + b0);
+          if (dd(m, um) >= 0) a0 = m; else b0 = m;
+        }
+        try_s[0] = b0;
+        try_s[1] = std::min(s_min, b0 + 0.05);
+        try_s[2] = s_min;
+      } else {
+        try_s[0] = 0;  // phi_a''(0) = phi_ddot0 < 0: t_c2 = 0
+        try_s[1] = s_min;
+        try_s[2] = 1;
+      }
+      for (double sc : try_s) {
+        dd_coef(sc, &Aq, &Bq, &Cq);
+        quad_range(Aq, Bq, Cq, ua, ub, &lo, &hi);
+        if (hi < neg) { s_star = sc; break; }
+      }
+    }
+    double phis_hi;
+    quad_range(acc * Ha(s_star), v * Hv(s_star), phi0 + d * Hd(s_star), Ta, Tb, &lo, &phis_hi);
+    const double tB = phis_hi > 0 ? std::tan(std::min(phis_hi, phi_lim)) : 0.0;
+    double rl_ub = 0;
+    if (tB > 0) {
+      // underline r(t) = R + (r0 - R) exp(-k t) grows with R = underline u_r / k_r <= R_ub.
+      const double Rub = ur_coef * (mg_over_cos_absmin_ub - 2 * up_lb / l_arm);
+      const double Ea = std::exp(-k * s_star * Tb), Eb = std::exp(-k * s_star * Ta);
+      rl_ub = std::max({Rub + (r0a - Rub) * Ea, Rub + (r0a - Rub) * Eb, 0.0});
+    }
+    const double line3_ub = D / Ix * rl_ub * rl_ub * tB + ddmin_ub;
+    return line3_ub < -slack * (1 + std::abs(ddmin_ub));
+  }
+};
+
 }  // namespace
+
+AsmpHorizon minimal_certified_horizon_dense(const QuadFaultModel& q, double t0, const RollInitial& init,
+                                            double phi_pe, double r0, const HorizonSearch& s) noexcept {
+  AsmpFeasibility last;
+  AsmpHorizon h = minimal_horizon(s, [&](double T) {
+    last = asmp_feasibility(q, make_asmp(t0, T, init, phi_pe), r0);
+    return static_cast<bool>(last);
+  });
+  if (h) h.feasibility = asmp_feasibility(q, make_asmp(t0, h.T, init, phi_pe), r0);
+  return h;
+}
 
 AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
                                       double phi_pe, double r0, const HorizonSearch& s) noexcept {
-  return minimal_horizon(s, [&](double T) {
-    return static_cast<bool>(asmp_feasibility(q, make_asmp(t0, T, init, phi_pe), r0));
-  });
+  if (s.method == HorizonMethod::kDenseGrid) return minimal_certified_horizon_dense(q, t0, init, phi_pe, r0, s);
+  AsmpHorizon h;
+  if (!search_ok(s)) {
+    h.status = PlanStatus::kInvalidInput;
+    h.message = "HorizonSearch: expected 0 < T_min < T_max, grid >= 2, tol > 0";
+    return h;
+  }
+  // Inputs the certificate refuses (kInvalidInput at every T): the dense search's answer.
+  if (!std::isfinite(init.phi) || !std::isfinite(init.phi_dot) || !std::isfinite(init.phi_ddot) ||
+      !std::isfinite(phi_pe) || !std::isfinite(r0) || !(q.kr > 0) || !(q.Iz > 0) || !(q.Ix > 0) ||
+      !(q.l > 0) || q.b == 0 || !(q.Fmax > 0) || !std::isfinite(q.m * q.g))
+    return minimal_certified_horizon_dense(q, t0, init, phi_pe, r0, s);
+  CertificateBounds cb;
+  cb.init(q, init, phi_pe, r0);
+  const double lr = std::log(s.T_max / s.T_min) / (s.grid - 1);
+  auto cert = [&](double T, AsmpFeasibility* f) {
+    ++h.certificates;
+    *f = asmp_feasibility(q, make_asmp(t0, T, init, phi_pe), r0);
+    return static_cast<bool>(*f);
+  };
+  // Leftmost-first depth-first search over grid index ranges: a range is dropped when the
+  // bounds exclude its whole T-interval, a single point is otherwise certified. The first
+  // certified leaf is the smallest certified grid index (every dropped index is uncertified).
+  struct Range { int i, j; };
+  Range stack[80];
+  int top = 0, found = -1, last_eval = -1;
+  double g_last = 0;
+  AsmpFeasibility f_found, f_tmp;
+  stack[top++] = {0, s.grid - 1};
+  while (top > 0) {
+    const Range r = stack[--top];
+    ++h.bounds;
+    if (cb.excludes(grid_T(s, lr, r.i), grid_T(s, lr, r.j))) continue;
+    if (r.i == r.j) {
+      if (cert(grid_T(s, lr, r.i), &f_tmp)) {
+        found = r.i;
+        f_found = f_tmp;
+        break;
+      }
+      last_eval = r.i;
+      g_last = asmp_margin(q, f_tmp);
+      continue;
+    }
+    const int m = r.i + (r.j - r.i) / 2;
+    stack[top++] = {m + 1, r.j};
+    stack[top++] = {r.i, m};
+  }
+  if (found < 0) {
+    h.status = PlanStatus::kInfeasible;
+    h.message = "no horizon in [T_min, T_max] is feasible";
+    return h;
+  }
+  h.status = PlanStatus::kOk;
+  double b = grid_T(s, lr, found);
+  if (found == 0) {
+    h.T = b;
+    h.message = "T_min already feasible";
+    h.feasibility = f_found;
+    return h;
+  }
+  // Bracket [T_(k-1) uncertified, T_k certified], closed to tol by Illinois regula falsi on the
+  // margin (bisection step when one end is kept twice in a row).
+  double a = grid_T(s, lr, found - 1);
+  double fa;
+  if (last_eval == found - 1) {
+    fa = g_last;
+  } else {
+    (void)cert(a, &f_tmp);
+    fa = asmp_margin(q, f_tmp);
+  }
+  double fb = asmp_margin(q, f_found);
+  fa = std::min(fa, -std::numeric_limits<double>::min());
+  int side = 0, same = 0;
+  for (int it = 0; it < 200 && b - a > s.tol; ++it) {
+    const bool bisection = same >= 2;
+    double x = bisection ? 0.5 * (a + b) : (a * fb - b * fa) / (fb - fa);
+    const double hgap = 0.5 * s.tol;
+    if (!(x > a + hgap)) x = a + hgap;
+    if (!(x < b - hgap)) x = b - hgap;
+    const bool ok = cert(x, &f_tmp);
+    const double g = asmp_margin(q, f_tmp);
+    if (ok) {
+      b = x;
+      fb = g;
+      f_found = f_tmp;
+      if (side == 1) { fa *= 0.5; ++same; } else { same = 0; }
+      side = 1;
+    } else {
+      a = x;
+      fa = std::min(g, -std::numeric_limits<double>::min());
+      if (side == -1) { fb *= 0.5; ++same; } else { same = 0; }
+      side = -1;
+    }
+    if (bisection) same = 0;  // after a bisection step, regula falsi again
+  }
+  h.T = b;
+  h.feasibility = f_found;
+  return h;
 }
 
 InverseDynamicsCheck asmp_inverse_dynamics(const QuadFaultModel& q, const AsmpTrajectory& tr, double r0,

@@ -106,17 +106,20 @@ PlanReport Planner::replan(double t, const State& x, double phi_ddot0) noexcept 
   in.phi_ddot = std::isfinite(phi_ddot0) ? phi_ddot0 : 0.0;
   double T = opt_.asmp_horizon.value_or(0.0);
   const char* msg = "";
+  bool have_feas = false;
   if (!opt_.asmp_horizon) {
     const AsmpHorizon h = minimal_certified_horizon(q_, t, in, opt_.phi_pe, x(kR), opt_.horizon_search);
     if (h) {
       T = h.T;
+      feas_ = h.feasibility;  // the certificate at T, already evaluated by the search
+      have_feas = true;
     } else {
       T = opt_.asmp_horizon_fallback;
       msg = "no certified ASMP horizon: fallback horizon used";
     }
   }
   asmp_ = make_asmp(t, T, in, opt_.phi_pe);
-  feas_ = asmp_feasibility(q_, asmp_, x(kR));
+  if (!have_feas) feas_ = asmp_feasibility(q_, asmp_, x(kR));
   certified_ = static_cast<bool>(feas_);
   if (!certified_ && *msg == '\0') msg = feas_.message;
   phase_ = PlannerPhase::kAsmp;

@@ -65,8 +65,17 @@ struct [[nodiscard]] AsmpFeasibility {
   double line1 = 0, line1_limit = 0;  ///< phi_max <= acos(m g / (2 F_max))
   double line2 = 0, line2_limit = 0;  ///< I_x((I_z-I_y)/I_x r_max^2 tan(phi_max) + phi''(tc1)) <= l F_max
   double line3 = 0;                   ///< (I_z-I_y)/I_x r_low^2 tan(phi_min after tc2) + phi''(tc3) >= 0
+  /// Line 3 before t_c2 where phi_a < 0 (rad/s^2, >= 0 required); 1 when phi_a >= 0 on [0, t_c2].
+  double line3_neg = 1;
   explicit operator bool() const noexcept { return status == PlanStatus::kOk; }
 };
+
+/// Signed margin of the certificate (>= 0 iff f is kOk, for any f from asmp_feasibility with
+/// valid inputs): the smallest of the margins of the conditions, each in its own unit (rad for
+/// line 1, rad/s^2 for lines 2, 3 and the negative-roll part, rad/s for the Lemma 2 closure).
+/// Continuous in T wherever the binding condition is; used as the root-finding function of the
+/// horizon search (docs/asmp-horizon.md).
+double asmp_margin(const QuadFaultModel& q, const AsmpFeasibility& f) noexcept;
 
 /// Certified feasibility of `traj` per Lemma 2 / Proposition 2 (eq. (29)), generalised as
 /// follows (each reduces to the printed formula for a rest-to-rest quintic from r(t0) = 0,
@@ -86,7 +95,24 @@ struct [[nodiscard]] AsmpHorizon {
   PlanStatus status = PlanStatus::kInvalidInput;
   const char* message = "";
   double T = 0;  ///< s, minimal horizon (valid if status == kOk), to within `tol`
+  int certificates = 0;  ///< full evaluations of the certificate (or of the inverse dynamics)
+  int bounds = 0;        ///< interval-bound evaluations (HorizonMethod::kPruned only)
+  /// The certificate at T (minimal_certified_horizon with status kOk: feasibility.status == kOk),
+  /// so a re-plan need not evaluate it again.
+  AsmpFeasibility feasibility;
   explicit operator bool() const noexcept { return status == PlanStatus::kOk; }
+};
+
+/// How minimal_certified_horizon searches (docs/asmp-horizon.md).
+enum class HorizonMethod {
+  /// Same geometric grid as kDenseGrid, but whole ranges of grid points are discarded by
+  /// closed-form bounds of lines 1-3 of (29) over T-intervals (sound: a discarded T is never
+  /// certified), so the first certified grid point is the dense search's; the bracket below it
+  /// is then closed by Illinois regula falsi on asmp_margin() instead of bisection.
+  kPruned,
+  /// Reference: certificate at every grid point in increasing T, then bisection of the first
+  /// feasible bracket (about 60 certificates for a typical state).
+  kDenseGrid,
 };
 
 /// Options of the horizon searches.
@@ -94,17 +120,20 @@ struct HorizonSearch {
   double T_min = 0.05;  ///< s, shortest horizon tried (> 0)
   double T_max = 30.0;  ///< s, longest horizon tried (> T_min)
   int grid = 120;       ///< geometric grid points between T_min and T_max (>= 2)
-  double tol = 1e-4;    ///< s, bisection tolerance on T (> 0)
+  double tol = 1e-4;    ///< s, tolerance on T of the final bracket (> 0)
+  HorizonMethod method = HorizonMethod::kPruned;  ///< certified search only (inverse dynamics: dense)
 };
 
-/// Minimal certified horizon: smallest T (on the geometric grid, then bisected to `tol`
-/// between the last infeasible and the first feasible grid point) with asmp_feasibility() ok.
+/// Minimal certified horizon: smallest T (on the geometric grid T_k = T_min (T_max/T_min)^(k/(grid-1)),
+/// then refined to `tol` between the last infeasible and the first feasible grid point) with
+/// asmp_feasibility() ok. search.method selects the pruned search (default) or the dense
+/// reference; both find the same first feasible grid point (docs/asmp-horizon.md).
 /// kInfeasible if no T in [T_min, T_max] is certified. The returned T is always certified.
 /// The certified set is NOT an interval in general (e.g. phi0 = -10 deg -> phi_PE = 30 deg from
 /// rest is certified only for T in [1.66, 2.06] s): a 16-point grid misses it, so the
 /// grid stays fine (120 points, ratio 1.055) and no monotone bisection over [T_min, T_max] is used.
-/// Cost: about 60 certificate evaluations (bm_planner BM_ReplanMinimalHorizon; measured times in
-/// docs/results.md). noexcept and allocation free, but the REAL-TIME PATH is a fixed horizon
+/// Cost: kDenseGrid about 60 certificate evaluations; kPruned a few interval bounds and about 5
+/// certificates (bm_planner BM_HorizonSearch*, docs/asmp-horizon.md). noexcept and allocation free, but the REAL-TIME PATH is a fixed horizon
 /// (PlannerOptions::asmp_horizon > 0: one make_asmp + one certificate per re-plan);
 /// asmp_horizon = std::nullopt runs this search at every ASMP re-plan (event-triggered, not per step).
 AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const RollInitial& init,
@@ -124,7 +153,12 @@ struct [[nodiscard]] InverseDynamicsCheck {
 InverseDynamicsCheck asmp_inverse_dynamics(const QuadFaultModel& q, const AsmpTrajectory& traj,
                                            double r0, double dt = 1e-3) noexcept;
 
-/// Smallest horizon (same search as minimal_certified_horizon) for which the inverse dynamics
+/// The dense reference search (HorizonMethod::kDenseGrid whatever search.method says).
+AsmpHorizon minimal_certified_horizon_dense(const QuadFaultModel& q, double t0, const RollInitial& init,
+                                            double phi_pe, double r0,
+                                            const HorizonSearch& search = HorizonSearch{}) noexcept;
+
+/// Smallest horizon (the dense grid search of minimal_certified_horizon_dense) for which the inverse dynamics
 /// of the reference stays within 0 <= F_i <= F_max: the horizon at which an NDI-tracked ASMP
 /// reference first leaves U, the non-conservative counterpart of eq. (29).
 AsmpHorizon minimal_inverse_dynamics_horizon(const QuadFaultModel& q, double t0,
