@@ -399,6 +399,7 @@ struct CertificateBounds {
   double Ix = 0, D = 0, lF = 0, l_arm = 1, k = 0, r0a = 0, phi_lim = -1, tan_lim = 0;
   double ends_abs_max = 0;      // max(|phi0|, |phi_PE|) <= max |phi_a|
   double ends_max = 0;          // max(phi0, phi_PE) <= max phi_a
+  double tan_ends_max = 0;      // max(tan(min(ends_max, phi_lim)), 0)
   double r_lb = 0;              // <= bar r (Lemma 2) for any T
   double ur_coef = 0;           // |b| / k_r
   double mg_over_cos_absmin_ub = 0;  // >= m g / cos(min |phi_a|)
@@ -421,6 +422,7 @@ struct CertificateBounds {
     tan_lim = phi_lim > 0 ? std::tan(phi_lim) : 0.0;
     ends_abs_max = std::max(std::abs(phi0), std::abs(phi_pe));
     ends_max = std::max(phi0, phi_pe);
+    tan_ends_max = ends_max > 0 && phi_lim > 0 ? std::tan(std::min(ends_max, phi_lim)) : 0.0;
     ur_coef = babs / q.kr;
     const double c_hi = ends_abs_max < 0.5 * kPi ? std::cos(ends_abs_max) : 0.0;
     r_lb = std::max(c_hi > 0 ? ur_coef * mg / c_hi : 0.0, std::abs(r0a));
@@ -471,7 +473,7 @@ struct CertificateBounds {
       if (roots[i] > 0 && roots[i] < 1) cand[nc++] = roots[i];
     double s_max = 0, s_min = 1, v_max = -1e300, v_min = 1e300;
     for (int i = 0; i < nc; ++i) {
-      const double val = dd(cand[i], um);
+      const double sc = cand[i], val = acc + sc * (p1 + sc * (p2 + sc * p3));
       if (val > v_max) { v_max = val; s_max = cand[i]; }
       if (val < v_min) { v_min = val; s_min = cand[i]; }
     }
@@ -485,7 +487,8 @@ struct CertificateBounds {
     quad_range(Aq, Bq, Cq, ua, ub, &lo, &hi);
     const double ddmin_ub = std::min(0.0, hi);
     // Line 2: bar u_p = D bar r^2 max(tan max phi_a, 0) + I_x max phi_a'' <= l F_max.
-    const double tmax_lb = phimax_lb > 0 ? std::tan(std::min(phimax_lb, phi_lim)) : 0.0;
+    const double tmax_lb = phimax_lb <= ends_max ? tan_ends_max
+                           : (phimax_lb > 0 ? std::tan(std::min(phimax_lb, phi_lim)) : 0.0);
     const double up_lb = D >= 0 ? D * r_lb * r_lb * tmax_lb + Ix * ddmax_lb
                                 : -std::numeric_limits<double>::infinity();
     if (up_lb > lF + slack * (std::abs(lF) + std::abs(up_lb))) return true;
@@ -504,9 +507,9 @@ struct CertificateBounds {
       double try_s[3] = {s_min, 0.5 * (s_min + 1), 1};
       if (sa >= 0) {
         double a0 = sa, b0 = s_min;
-        for (int it = 0; it < 6; ++it) {
+        for (int it = 0; it < 5; ++it) {  // phi_a''(s; u_m) = acc + p1 s + p2 s^2 + p3 s^3
           const double m = 0.5 * (a0 + b0);
-          if (dd(m, um) >= 0) a0 = m; else b0 = m;
+          if (acc + m * (p1 + m * (p2 + m * p3)) >= 0) a0 = m; else b0 = m;
         }
         try_s[0] = b0;
         try_s[1] = std::min(s_min, b0 + 0.05);
@@ -575,18 +578,18 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   // Leftmost-first depth-first search over grid index ranges: a range is dropped when the
   // bounds exclude its whole T-interval, a single point is otherwise certified. The first
   // certified leaf is the smallest certified grid index (every dropped index is uncertified).
-  struct Range { int i, j; };
-  Range stack[80];
+  struct Range { int i, j; double Ti, Tj; };
+  Range stack[80];  // depth-first: at most 2 log2(grid) + 2 entries (grid < 2^31)
   int top = 0, found = -1, last_eval = -1;
   double g_last = 0;
   AsmpFeasibility f_found, f_tmp;
-  stack[top++] = {0, s.grid - 1};
+  stack[top++] = {0, s.grid - 1, s.T_min, s.T_max};
   while (top > 0) {
     const Range r = stack[--top];
     ++h.bounds;
-    if (cb.excludes(grid_T(s, lr, r.i), grid_T(s, lr, r.j))) continue;
+    if (cb.excludes(r.Ti, r.Tj)) continue;
     if (r.i == r.j) {
-      if (cert(grid_T(s, lr, r.i), &f_tmp)) {
+      if (cert(r.Ti, &f_tmp)) {
         found = r.i;
         f_found = f_tmp;
         break;
@@ -596,8 +599,9 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
       continue;
     }
     const int m = r.i + (r.j - r.i) / 2;
-    stack[top++] = {m + 1, r.j};
-    stack[top++] = {r.i, m};
+    const double Tm = grid_T(s, lr, m), Tm1 = m + 1 == r.j ? r.Tj : grid_T(s, lr, m + 1);
+    stack[top++] = {m + 1, r.j, Tm1, r.Tj};
+    stack[top++] = {r.i, m, r.Ti, r.i == m ? r.Ti : Tm};
   }
   if (found < 0) {
     h.status = PlanStatus::kInfeasible;

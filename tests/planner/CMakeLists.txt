@@ -6,6 +6,7 @@ ftmr_add_test(NAME test_planner
     asmp_psmp_test.cpp
     inverse_dynamics_test.cpp
     alloc_free_test.cpp
+    horizon_search_test.cpp
     planner_test.cpp psmp_direction_test.cpp
   # ftmr::control: the closed-loop cases fly the planner with the NDI FTC (a fixture here).
   LIBS ftmr::planner ftmr::control
