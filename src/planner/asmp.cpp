@@ -47,39 +47,6 @@ int quadratic_roots(double c2, double c1, double c0, double* r) noexcept {
   return 2;
 }
 
-/// Real roots of c3 s^3 + c2 s^2 + c1 s + c0 = 0 in closed form (Cardano / trigonometric),
-/// each polished by two Newton steps. Returns the count (<= 3).
-int cubic_roots(double c3, double c2, double c1, double c0, double* r) noexcept {
-  const double scale = std::max({std::abs(c3), std::abs(c2), std::abs(c1), std::abs(c0)});
-  if (!(scale > 0)) return 0;
-  if (std::abs(c3) <= 1e-12 * scale) return quadratic_roots(c2, c1, c0, r);
-  const double A = c2 / c3, B = c1 / c3, C = c0 / c3;
-  // s = y - A/3: y^3 + p y + q = 0.
-  const double p = B - A * A / 3, q = 2 * A * A * A / 27 - A * B / 3 + C;
-  const double disc = q * q / 4 + p * p * p / 27;
-  int n = 0;
-  if (disc > 0) {
-    const double sq = std::sqrt(disc);
-    const double u = std::cbrt(-q / 2 + sq), v = std::cbrt(-q / 2 - sq);
-    r[n++] = u + v - A / 3;
-  } else if (p == 0) {
-    r[n++] = -A / 3;
-  } else {
-    const double m = 2 * std::sqrt(-p / 3);
-    const double arg = std::clamp(3 * q / (p * m), -1.0, 1.0);
-    const double th = std::acos(arg) / 3;
-    for (int k = 0; k < 3; ++k) r[n++] = m * std::cos(th - 2 * kPi * k / 3) - A / 3;
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int it = 0; it < 2; ++it) {
-      const double s = r[i];
-      const double f = ((c3 * s + c2) * s + c1) * s + c0, df = (3 * c3 * s + 2 * c2) * s + c1;
-      if (df != 0) r[i] = s - f / df;
-    }
-  }
-  return n;
-}
-
 struct RollExtrema {
   double max = 0, min = 0;
   // interior stationary points of phi_a (for sub-interval extrema)
@@ -96,6 +63,19 @@ void roll_extrema(const AsmpTrajectory& tr, RollExtrema* e) noexcept {
   e->n = 0;
   e->max = std::max(poly_phi(a, 0), poly_phi(a, tr.T));
   e->min = std::min(poly_phi(a, 0), poly_phi(a, tr.T));
+  {
+    // phi_a'(s T) = sum_j c_j s^j on s in [0, 1]: if its Bernstein coefficients share a strict sign,
+    // phi_a' has no zero there, phi_a is monotone and its extrema are the end values.
+    double c[5], tp = 1, sc = 0;
+    for (int j = 0; j < 5; ++j, tp *= tr.T) {
+      c[j] = (j + 1) * a[j + 1] * tp;
+      sc += std::abs(c[j]);
+    }
+    const double b[5] = {c[0], c[0] + 0.25 * c[1], c[0] + 0.5 * c[1] + c[2] / 6,
+                         c[0] + 0.75 * c[1] + 0.5 * c[2] + 0.25 * c[3], c[0] + c[1] + c[2] + c[3] + c[4]};
+    const double bmin = std::min({b[0], b[1], b[2], b[3], b[4]}), bmax = std::max({b[0], b[1], b[2], b[3], b[4]});
+    if (bmin > 1e-12 * sc || bmax < -1e-12 * sc) return;
+  }
   const double h = tr.T / kSamples;
   double s0 = 0, d0 = poly_dphi(a, 0);
   for (int k = 1; k <= kSamples; ++k) {
@@ -190,38 +170,83 @@ CriticalTimes critical_times(const AsmpTrajectory& tr) noexcept {
   // when the minimum of phi_a'' is at T (docs/asmp-horizon.md). Snap round-off to 0.
   const double coef_scale = std::abs(2 * a[2]) + std::abs(6 * a[3] * T) + std::abs(12 * a[4] * T * T) +
                             std::abs(20 * a[5] * T * T * T);
+  double val[4] = {c.ddphi_max, 0, 0, 0};
   for (int i = 1; i < n; ++i) {
     double v = poly_ddphi(a, cand[i]);
     if (i == 1 && std::abs(v) <= 1e-12 * coef_scale) v = 0;
+    val[i] = v;
     if (v > c.ddphi_max) { c.ddphi_max = v; c.tc1 = cand[i]; }
     if (v < c.ddphi_min) { c.ddphi_min = v; c.tc3 = cand[i]; }
   }
   // t_c2: first zero of phi_a'' in (0, T) after which it is negative.
   const double scale = std::max(std::abs(c.ddphi_max), std::abs(c.ddphi_min));
-  const double eps_s = 1e-9 * T;
   // phi_a'' already negative at 0, or zero at 0 and turning negative (phi_a'''(0) < 0).
-  const double dd0 = poly_ddphi(a, 0);
+  const double dd0 = val[0];
   if (dd0 < -1e-12 * scale || (dd0 <= 1e-12 * scale && poly_dddphi(a, 0) < 0)) {
     c.tc2 = 0;
     return c;
   }
-  double z[3];
-  const int nz = cubic_roots(20 * a[5], 12 * a[4], 6 * a[3], 2 * a[2], z);
-  for (int i = 1; i < nz; ++i)  // insertion sort of <= 3 roots
-    for (int j = i; j > 0 && z[j] < z[j - 1]; --j) std::swap(z[j], z[j - 1]);
-  c.tc2 = T;
-  for (int i = 0; i < nz; ++i) {
-    if (!(z[i] > eps_s && z[i] < T - eps_s)) continue;
-    const double after = poly_ddphi(a, std::min(T, z[i] + 1e-6 * T));
-    if (after < 0) {
-      c.tc2 = z[i];
-      break;
+  // phi_a'' is monotone between consecutive points of {0, T, roots of phi_a'''}: the first
+  // segment that starts >= 0 and ends < 0 holds t_c2 (safeguarded Newton on the cubic: the same
+  // root as the closed-form cubic formula, without its trigonometric functions).
+  for (int i = 1; i < n; ++i)  // insertion sort of the <= 4 points (with their values)
+    for (int j = i; j > 0 && cand[j] < cand[j - 1]; --j) {
+      std::swap(cand[j], cand[j - 1]);
+      std::swap(val[j], val[j - 1]);
     }
+  c.tc2 = T;
+  for (int i = 0; i + 1 < n; ++i) {
+    if (!(val[i] >= (i == 0 ? -1e-12 * scale : 0.0) && val[i + 1] < 0)) continue;
+    double lo = cand[i], hi = cand[i + 1], x = 0.5 * (lo + hi);
+    for (int it = 0; it < 60; ++it) {
+      const double f = poly_ddphi(a, x), df = poly_dddphi(a, x);
+      if (f == 0) break;  // the root itself (rest-to-rest: T/2)
+      if (f > 0) lo = x; else hi = x;
+      double xn = df != 0 ? x - f / df : 0.5 * (lo + hi);
+      if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+      const bool done = std::abs(xn - x) <= 1e-12 * T || hi - lo <= 1e-12 * T;
+      x = xn;
+      if (done) break;
+    }
+    c.tc2 = x;
+    break;
   }
   return c;
 }
 
+namespace {
+
+/// Last argument and value of each elementary function of the certificate: a horizon search
+/// certifies many quintics of one initial state, whose extrema are often the same end values
+/// (from rest: for every T), so the same cos / tan / acos would be recomputed. Bit-identical.
+struct CertificateMemo {
+  double in[5] = {NAN, NAN, NAN, NAN, NAN};
+  double out[5] = {0, 0, 0, 0, 0};
+  template <class F>
+  double get(int k, double x, F fn) noexcept {
+    if (!(x == in[k])) {
+      in[k] = x;
+      out[k] = fn(x);
+    }
+    return out[k];
+  }
+};
+
+AsmpFeasibility certify(const QuadFaultModel& q, const AsmpTrajectory& tr, double r0, CertificateMemo& mm) noexcept;
+
+}  // namespace
+
 AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& tr, double r0) noexcept {
+  CertificateMemo mm;
+  return certify(q, tr, r0, mm);
+}
+
+namespace {
+
+AsmpFeasibility certify(const QuadFaultModel& q, const AsmpTrajectory& tr, double r0, CertificateMemo& mm) noexcept {
+  auto m_acos = [](double x) { return std::acos(x); };
+  auto m_cos = [](double x) { return std::cos(x); };
+  auto m_tan = [](double x) { return std::tan(x); };
   AsmpFeasibility f;
   if (!(tr.T > 0) || !std::isfinite(tr.T) || !std::isfinite(r0) || !(q.kr > 0) || !(q.Iz > 0) ||
       !(q.Ix > 0) || !(q.l > 0) || q.b == 0) {
@@ -246,7 +271,7 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
   // Line 1 (eq. (29), with (22)): max |phi_a| <= acos(m g / (2 F_max)).
   const double ratio = mg / (2 * q.Fmax);
   f.line1 = abs_max;
-  f.line1_limit = (ratio >= 0 && ratio <= 1) ? std::acos(ratio) : -1.0;
+  f.line1_limit = (ratio >= 0 && ratio <= 1) ? mm.get(0, ratio, m_acos) : -1.0;
   if (!(abs_max < 0.5 * kPi)) {
     f.status = PlanStatus::kInfeasible;
     f.message = "ASMP roll reaches +-90 deg";
@@ -254,12 +279,12 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
   }
   // Lemma 2 (D.1)-(D.3), with the actual r0 (aligned with sign(b)).
   const double r0a = q.b > 0 ? r0 : -r0;
-  f.u_r_max = babs * mg / std::cos(abs_max);
+  f.u_r_max = babs * mg / mm.get(1, abs_max, m_cos);
   const double r_inf_hi = f.u_r_max / q.kr;
   const double r_bar = std::max(r_inf_hi, std::abs(r0a));
   f.r_max = r_bar;
-  f.u_p_max = q.Ix * (D / q.Ix * r_bar * r_bar * std::max(std::tan(e.max), 0.0) + f.tc.ddphi_max);
-  f.u_r_min = babs * (mg / std::cos(abs_min) - 2.0 / q.l * f.u_p_max);
+  f.u_p_max = q.Ix * (D / q.Ix * r_bar * r_bar * std::max(mm.get(2, e.max, m_tan), 0.0) + f.tc.ddphi_max);
+  f.u_r_min = babs * (mg / mm.get(3, abs_min, m_cos) - 2.0 / q.l * f.u_p_max);
   const double r_inf_lo = f.u_r_min / q.kr;
   auto r_low = [&](double s) { return r_inf_lo + (r0a - r_inf_lo) * std::exp(-q.kr * s / q.Iz); };
   // Line 2: bar u_p <= l F_max.
@@ -269,7 +294,7 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
   const double rl = std::max(std::min(r_low(f.tc.tc2), r_low(tr.T)), 0.0);
   f.r_low_tc2 = std::max(r_low(f.tc.tc2), 0.0);
   const double phi_min_B = roll_min_on(tr, e, f.tc.tc2, tr.T);
-  const double tanB = std::tan(phi_min_B);
+  const double tanB = mm.get(4, phi_min_B, m_tan);
   const double rho = tanB >= 0 ? rl * rl : r_bar * r_bar;
   f.line3 = D / q.Ix * rho * tanB + f.tc.ddphi_min;
   // Negative roll before t_c2 (phi_a'' >= 0 there): pointwise on the sample grid.
@@ -309,6 +334,8 @@ AsmpFeasibility asmp_feasibility(const QuadFaultModel& q, const AsmpTrajectory& 
   }
   return f;
 }
+
+}  // namespace
 
 double asmp_margin(const QuadFaultModel& q, const AsmpFeasibility& f) noexcept {
   if (f.status == PlanStatus::kInvalidInput || !(q.Ix > 0) || !(q.kr > 0))
@@ -450,16 +477,25 @@ struct CertificateBounds {
 
   /// True if NO T in [Ta, Tb] satisfies (29) as asmp_feasibility() evaluates it (a sufficient
   /// test: false means "not excluded"). Lines 1-3 only; docs/asmp-horizon.md derives each bound.
-  bool excludes(double Ta, double Tb) const noexcept {
+  /// *margin_ub: an upper bound of asmp_margin() over the interval, from the conditions bounded
+  /// before the test stopped (+inf if none), used as the regula falsi value of an excluded point.
+  bool excludes(double Ta, double Tb, double* margin_ub) const noexcept {
     const double slack = 1e-9;
+    *margin_ub = std::numeric_limits<double>::infinity();
     // Line 1: max |phi_a| >= |phi0|, |phi_PE| and >= |phi_a| at the samples s = 1/4, 1/2, 3/4.
-    if (!(phi_lim > 0) || ends_abs_max > phi_lim + slack) return true;
+    if (!(phi_lim > 0) || ends_abs_max > phi_lim + slack) {
+      *margin_ub = phi_lim - ends_abs_max;
+      return true;
+    }
     double phimax_lb = ends_max;
     for (int i = 0; i < 3; ++i) {
       double lo, hi;
       quad_range(phi_c2[i], phi_c1[i], phi_c0[i], Ta, Tb, &lo, &hi);
       const double abs_lb = lo > 0 ? lo : (hi < 0 ? -hi : 0.0);
-      if (abs_lb > phi_lim + slack) return true;
+      if (abs_lb > phi_lim + slack) {
+        *margin_ub = phi_lim - abs_lb;
+        return true;
+      }
       phimax_lb = std::max(phimax_lb, lo);
     }
     // phi_a'' at the middle of the interval: a cubic in s, extrema at the roots of its derivative.
@@ -491,6 +527,7 @@ struct CertificateBounds {
                            : (phimax_lb > 0 ? std::tan(std::min(phimax_lb, phi_lim)) : 0.0);
     const double up_lb = D >= 0 ? D * r_lb * r_lb * tmax_lb + Ix * ddmax_lb
                                 : -std::numeric_limits<double>::infinity();
+    *margin_ub = (lF - up_lb) / Ix;
     if (up_lb > lF + slack * (std::abs(lF) + std::abs(up_lb))) return true;
     if (!(D >= 0)) return false;
     // Line 3: find s* whose phi_a''(s*; u) < 0 for every u of the interval, so t_c2 <= s* T
@@ -507,12 +544,18 @@ struct CertificateBounds {
       double try_s[3] = {s_min, 0.5 * (s_min + 1), 1};
       if (sa >= 0) {
         double a0 = sa, b0 = s_min;
-        for (int it = 0; it < 5; ++it) {  // phi_a''(s; u_m) = acc + p1 s + p2 s^2 + p3 s^3
+        // phi_a''(s; u_m) = acc + p1 s + p2 s^2 + p3 s^3: 3 bisection steps, then Newton in the bracket
+        for (int it = 0; it < 3; ++it) {
           const double m = 0.5 * (a0 + b0);
           if (acc + m * (p1 + m * (p2 + m * p3)) >= 0) a0 = m; else b0 = m;
         }
-        try_s[0] = b0;
-        try_s[1] = std::min(s_min, b0 + 0.05);
+        double x = b0;
+        for (int it = 0; it < 3; ++it) {
+          const double f = acc + x * (p1 + x * (p2 + x * p3)), df = p1 + x * (2 * p2 + x * 3 * p3);
+          x = std::clamp(df != 0 ? x - f / df : x, a0, b0);
+        }
+        try_s[0] = std::min(s_min, x + 1e-3);
+        try_s[1] = std::min(s_min, x + 0.05);
         try_s[2] = s_min;
       } else {
         try_s[0] = 0;  // phi_a''(0) = phi_ddot0 < 0: t_c2 = 0
@@ -532,10 +575,12 @@ struct CertificateBounds {
     if (tB > 0) {
       // underline r(t) = R + (r0 - R) exp(-k t) grows with R = underline u_r / k_r <= R_ub.
       const double Rub = ur_coef * (mg_over_cos_absmin_ub - 2 * up_lb / l_arm);
-      const double Ea = std::exp(-k * s_star * Tb), Eb = std::exp(-k * s_star * Ta);
-      rl_ub = std::max({Rub + (r0a - Rub) * Ea, Rub + (r0a - Rub) * Eb, 0.0});
+      // linear in E = exp(-k s* T): the largest E (at Ta) if r0 >= R_ub, else the smallest (at Tb)
+      const double E = std::exp(-k * s_star * (r0a >= Rub ? Ta : Tb));
+      rl_ub = std::max(Rub + (r0a - Rub) * E, 0.0);
     }
     const double line3_ub = D / Ix * rl_ub * rl_ub * tB + ddmin_ub;
+    *margin_ub = std::min(*margin_ub, line3_ub);
     return line3_ub < -slack * (1 + std::abs(ddmin_ub));
   }
 };
@@ -570,38 +615,63 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   CertificateBounds cb;
   cb.init(q, init, phi_pe, r0);
   const double lr = std::log(s.T_max / s.T_min) / (s.grid - 1);
+  CertificateMemo memo;
   auto cert = [&](double T, AsmpFeasibility* f) {
     ++h.certificates;
-    *f = asmp_feasibility(q, make_asmp(t0, T, init, phi_pe), r0);
+    *f = certify(q, make_asmp(t0, T, init, phi_pe), r0, memo);
     return static_cast<bool>(*f);
   };
-  // Leftmost-first depth-first search over grid index ranges: a range is dropped when the
-  // bounds exclude its whole T-interval, a single point is otherwise certified. The first
-  // certified leaf is the smallest certified grid index (every dropped index is uncertified).
-  struct Range { int i, j; double Ti, Tj; };
-  Range stack[80];  // depth-first: at most 2 log2(grid) + 2 entries (grid < 2^31)
-  int top = 0, found = -1, last_eval = -1;
-  double g_last = 0;
+  // Scan of the grid in increasing index: from the first unresolved index i, a binary search
+  // finds a j with [T_i, T_j] excluded by the bounds (every index i..j is uncertified), then the
+  // next index is tested alone (point bound, else the certificate). The first certified index is
+  // the smallest certified grid index: an index is skipped only inside an excluded range.
+  const int N = s.grid;
+  int i = 0, found = -1, last_leaf = -1;
+  double g_last = 0, ub = 0;
   AsmpFeasibility f_found, f_tmp;
-  stack[top++] = {0, s.grid - 1, s.T_min, s.T_max};
-  while (top > 0) {
-    const Range r = stack[--top];
+  auto excl = [&](int lo, int hi, double Tlo, double Thi) {
     ++h.bounds;
-    if (cb.excludes(r.Ti, r.Tj)) continue;
-    if (r.i == r.j) {
-      if (cert(r.Ti, &f_tmp)) {
-        found = r.i;
-        f_found = f_tmp;
-        break;
+    const bool e = cb.excludes(Tlo, Thi, &ub);
+#ifdef FTMR_HZ_TRACE
+    std::fprintf(stderr, "[%d,%d] %.4f..%.4f excl %d ub %.3g\n", lo, hi, Tlo, Thi, (int)e, ub);
+#else
+    (void)lo;
+    (void)hi;
+#endif
+    return e;
+  };
+  bool range_next = true;  // first a range search from index 0
+  while (i < N) {
+    const double Ti = grid_T(s, lr, i);
+    if (!range_next) {
+      if (!excl(i, i, Ti, Ti)) {
+        if (cert(Ti, &f_tmp)) {
+          found = i;
+          f_found = f_tmp;
+          break;
+        }
+        last_leaf = i;
+        g_last = asmp_margin(q, f_tmp);
+        ++i;
+        continue;
       }
-      last_eval = r.i;
-      g_last = asmp_margin(q, f_tmp);
-      continue;
+      last_leaf = i;
+      g_last = ub;  // >= asmp_margin there, < 0
     }
-    const int m = r.i + (r.j - r.i) / 2;
-    const double Tm = grid_T(s, lr, m), Tm1 = m + 1 == r.j ? r.Tj : grid_T(s, lr, m + 1);
-    stack[top++] = {m + 1, r.j, Tm1, r.Tj};
-    stack[top++] = {r.i, m, r.Ti, r.i == m ? r.Ti : Tm};
+    // Largest excluded [i, j]: good = last index known excluded from i (i - 1: none yet).
+    int good = range_next ? i - 1 : i, bad = N;
+    if (excl(i, N - 1, Ti, s.T_max)) {
+      good = N - 1;
+    } else {
+      bad = N - 1;
+      while (bad - good > 1) {
+        const int m = good + (bad - good) / 2;
+        if (excl(i, m, Ti, grid_T(s, lr, m))) good = m; else bad = m;
+      }
+    }
+    if (good >= i) last_leaf = -1;  // excluded as part of a range: no value at a point
+    i = good + 1;
+    range_next = false;
   }
   if (found < 0) {
     h.status = PlanStatus::kInfeasible;
@@ -620,11 +690,16 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   // margin (bisection step when one end is kept twice in a row).
   double a = grid_T(s, lr, found - 1);
   double fa;
-  if (last_eval == found - 1) {
-    fa = g_last;
+  if (last_leaf == found - 1) {
+    fa = g_last;  // certificate margin, or the bound of it when the point was excluded
   } else {
-    (void)cert(a, &f_tmp);
-    fa = asmp_margin(q, f_tmp);
+    ++h.bounds;
+    if (cb.excludes(a, a, &ub)) {
+      fa = ub;
+    } else {
+      (void)cert(a, &f_tmp);
+      fa = asmp_margin(q, f_tmp);
+    }
   }
   double fb = asmp_margin(q, f_found);
   fa = std::min(fa, -std::numeric_limits<double>::min());

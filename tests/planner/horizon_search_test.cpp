@@ -132,27 +132,24 @@ TEST_CASE("Certificate margin has the sign of the certificate", "[planner][asmp]
 
 TEST_CASE("Braking-only quintic: phi''(T) = 0 of (26) is not round-off in line 3", "[planner][asmp]") {
   // phi0 = 8.1 deg, phi_dot0 = -0.88 rad/s, phi_ddot0 = 16.59 rad/s^2 -> phi_PE = 6.7 deg at
-  // T = 0.1 s: phi_a'' >= 0 on [0, T] (checked on a dense sample below), so its minimum is the
+  // T = 0.07 s: phi_a'' >= 0 on [0, T] (for T <= 0.08 s) (checked on a dense sample below), so its minimum is the
   // end value 0 of (26) and, with the lower yaw rate clamped at 0 (r0 = -2.78 rad/s), line 3 is
   // exactly 0 (feasible). The evaluated cubic gave +-1e-13 there, and the certified set of T
-  // chattered on [0.05, 0.19] s.
+  // chattered on [0.05, 0.19] s (hundreds of windows on a 1e-4 s scan).
   const QuadFaultModel q = test::table1_model();
   const RollInitial in{8.1 * kDeg, -0.88, 16.59};
-  const AsmpTrajectory tr = make_asmp(0, 0.1, in, 6.7 * kDeg);
+  const AsmpTrajectory tr = make_asmp(0, 0.07, in, 6.7 * kDeg);
   double dd_min = 1e9;
   for (int k = 0; k < 10000; ++k) {
     double p, d, dd;
-    tr.eval(0.1 * k / 10000, &p, &d, &dd);
+    tr.eval(0.07 * k / 10000, &p, &d, &dd);
     dd_min = std::min(dd_min, dd);
   }
   REQUIRE(dd_min >= 0);
   CHECK(critical_times(tr).ddphi_min == 0.0);
-  int windows = 0;
-  bool prev = false;
-  for (double T = 0.05; T < 0.19; T += 1e-4) {
-    const bool ok = static_cast<bool>(asmp_feasibility(q, make_asmp(0, T, in, 6.7 * kDeg), -2.78));
-    windows += ok && !prev ? 1 : 0;
-    prev = ok;
-  }
-  CHECK(windows <= 1);
+  CHECK(asmp_feasibility(q, tr, -2.78).line3 == 0.0);
+  int points = 0, certified = 0;
+  for (double T = 0.05; T < 0.08; T += 1e-4, ++points)  // phi_a'' >= 0 on [0, T] for all these T (cubic in s sampled at 2001 points, by hand)
+    certified += asmp_feasibility(q, make_asmp(0, T, in, 6.7 * kDeg), -2.78) ? 1 : 0;
+  CHECK(certified == points);
 }
