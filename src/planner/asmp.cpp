@@ -64,8 +64,8 @@ void roll_extrema(const AsmpTrajectory& tr, RollExtrema* e) noexcept {
   e->max = std::max(poly_phi(a, 0), poly_phi(a, tr.T));
   e->min = std::min(poly_phi(a, 0), poly_phi(a, tr.T));
   {
-    // phi_a'(s T) = sum_j c_j s^j on s in [0, 1]: if its Bernstein coefficients share a strict sign,
-    // phi_a' has no zero there, phi_a is monotone and its extrema are the end values.
+    // phi_a'(s T) = sum_j c_j s^j on s in [0, 1]: if its Bernstein coefficients share a sign,
+    // phi_a is monotone and its extrema are the end values (no sampling needed).
     double c[5], tp = 1, sc = 0;
     for (int j = 0; j < 5; ++j, tp *= tr.T) {
       c[j] = (j + 1) * a[j + 1] * tp;
@@ -74,7 +74,9 @@ void roll_extrema(const AsmpTrajectory& tr, RollExtrema* e) noexcept {
     const double b[5] = {c[0], c[0] + 0.25 * c[1], c[0] + 0.5 * c[1] + c[2] / 6,
                          c[0] + 0.75 * c[1] + 0.5 * c[2] + 0.25 * c[3], c[0] + c[1] + c[2] + c[3] + c[4]};
     const double bmin = std::min({b[0], b[1], b[2], b[3], b[4]}), bmax = std::max({b[0], b[1], b[2], b[3], b[4]});
-    if (bmin > 1e-12 * sc || bmax < -1e-12 * sc) return;
+    // >= 0 (<= 0) coefficients: phi_a' >= 0 (<= 0) on [0, T] (convex hull), zeros at the ends
+    // included (rest-to-rest), so phi_a is monotone; round-off of 1e-12 of the scale is accepted.
+    if (sc > 0 && (bmin >= -1e-12 * sc || bmax <= 1e-12 * sc)) return;
   }
   const double h = tr.T / kSamples;
   double s0 = 0, d0 = poly_dphi(a, 0);
@@ -640,11 +642,17 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
 #endif
     return e;
   };
-  bool range_next = true;  // first a range search from index 0
+  // point_next: test index i alone first (after a certificate failure); after a range search the
+  // index just past the excluded range goes straight to the certificate (the range bound up to it
+  // failed, so its point bound would almost always fail too).
+  bool range_next = true, point_next = false;
   while (i < N) {
     const double Ti = grid_T(s, lr, i);
     if (!range_next) {
-      if (!excl(i, i, Ti, Ti)) {
+      if (point_next && excl(i, i, Ti, Ti)) {
+        last_leaf = i;
+        g_last = ub;  // >= asmp_margin there, < 0
+      } else {
         if (cert(Ti, &f_tmp)) {
           found = i;
           f_found = f_tmp;
@@ -653,25 +661,35 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
         last_leaf = i;
         g_last = asmp_margin(q, f_tmp);
         ++i;
+        point_next = true;
         continue;
       }
-      last_leaf = i;
-      g_last = ub;  // >= asmp_margin there, < 0
     }
     // Largest excluded [i, j]: good = last index known excluded from i (i - 1: none yet).
     int good = range_next ? i - 1 : i, bad = N;
+    double ub_good = g_last;
     if (excl(i, N - 1, Ti, s.T_max)) {
       good = N - 1;
     } else {
       bad = N - 1;
       while (bad - good > 1) {
         const int m = good + (bad - good) / 2;
-        if (excl(i, m, Ti, grid_T(s, lr, m))) good = m; else bad = m;
+        if (excl(i, m, Ti, grid_T(s, lr, m))) {
+          good = m;
+          ub_good = ub;
+        } else {
+          bad = m;
+        }
       }
     }
-    if (good >= i) last_leaf = -1;  // excluded as part of a range: no value at a point
+    if (good >= i) {
+      // excluded as part of a range: the range's bound of the margin also bounds it at `good`
+      last_leaf = good;
+      g_last = ub_good;
+    }
     i = good + 1;
     range_next = false;
+    point_next = false;
   }
   if (found < 0) {
     h.status = PlanStatus::kInfeasible;
