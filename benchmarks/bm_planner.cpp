@@ -149,7 +149,7 @@ static void envelope_bench(benchmark::State& st, HorizonMethod method) {
   HorizonSearch hs;
   hs.method = method;
   const double deg = 3.14159265358979323846 / 180, r = 2.0;
-  long cells = 0, certified = 0;
+  long cells = 0, certified = 0, certs = 0, bounds = 0;
   for (auto _ : st) {
     for (int i = 0; i <= 16; ++i)
       for (int j = 0; j <= 16; ++j) {
@@ -158,11 +158,15 @@ static void envelope_bench(benchmark::State& st, HorizonMethod method) {
         const AsmpHorizon h = minimal_certified_horizon(q, 0.0, in, 40 * deg, r, hs);
         benchmark::DoNotOptimize(h);
         certified += h ? 1 : 0;
+        certs += h.certificates;
+        bounds += h.bounds;
         ++cells;
       }
   }
   st.SetItemsProcessed(cells);
   st.counters["certified_share"] = cells ? static_cast<double>(certified) / cells : 0.0;
+  st.counters["certificates_per_cell"] = cells ? static_cast<double>(certs) / cells : 0.0;
+  st.counters["bounds_per_cell"] = cells ? static_cast<double>(bounds) / cells : 0.0;
 }
 static void BM_EnvelopeCellsPruned(benchmark::State& st) { envelope_bench(st, HorizonMethod::kPruned); }
 static void BM_EnvelopeCellsDense(benchmark::State& st) { envelope_bench(st, HorizonMethod::kDenseGrid); }

@@ -631,16 +631,9 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   int i = 0, found = -1, last_leaf = -1;
   double g_last = 0, ub = 0;
   AsmpFeasibility f_found, f_tmp;
-  auto excl = [&](int lo, int hi, double Tlo, double Thi) {
+  auto excl = [&](double Tlo, double Thi) {
     ++h.bounds;
-    const bool e = cb.excludes(Tlo, Thi, &ub);
-#ifdef FTMR_HZ_TRACE
-    std::fprintf(stderr, "[%d,%d] %.4f..%.4f excl %d ub %.3g\n", lo, hi, Tlo, Thi, (int)e, ub);
-#else
-    (void)lo;
-    (void)hi;
-#endif
-    return e;
+    return cb.excludes(Tlo, Thi, &ub);
   };
   // point_next: test index i alone first (after a certificate failure); after a range search the
   // index just past the excluded range goes straight to the certificate (the range bound up to it
@@ -649,7 +642,7 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   while (i < N) {
     const double Ti = grid_T(s, lr, i);
     if (!range_next) {
-      if (point_next && excl(i, i, Ti, Ti)) {
+      if (point_next && excl(Ti, Ti)) {
         last_leaf = i;
         g_last = ub;  // >= asmp_margin there, < 0
       } else {
@@ -668,13 +661,13 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
     // Largest excluded [i, j]: good = last index known excluded from i (i - 1: none yet).
     int good = range_next ? i - 1 : i, bad = N;
     double ub_good = g_last;
-    if (excl(i, N - 1, Ti, s.T_max)) {
+    if (excl(Ti, s.T_max)) {
       good = N - 1;
     } else {
       bad = N - 1;
       while (bad - good > 1) {
         const int m = good + (bad - good) / 2;
-        if (excl(i, m, Ti, grid_T(s, lr, m))) {
+        if (excl(Ti, grid_T(s, lr, m))) {
           good = m;
           ub_good = ub;
         } else {

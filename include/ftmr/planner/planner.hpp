@@ -34,9 +34,11 @@ struct PlannerOptions {
   double phi_pe = 0.6981317007977318;  ///< rad, phi_PE (default 40 deg); must be PE-feasible
   /// s, fixed ASMP horizon T^A (> 0); std::nullopt selects the minimal certified horizon
   /// (eq. (29)) at every ASMP (re)plan, falling back to asmp_horizon_fallback when no horizon is
-  /// certified. A fixed horizon costs one certificate per re-plan, the minimal-horizon search
-  /// about 60 (minimal_certified_horizon); both run only at event-triggered re-plans, not in
-  /// every step(). Measured timings: docs/results.md (planner).
+  /// certified. A fixed horizon costs one certificate per re-plan; the minimal-horizon search
+  /// (minimal_certified_horizon, HorizonSearch::method kPruned by default) about 4-7 certificates
+  /// and 8-20 closed-form interval bounds (docs/asmp-horizon.md), the dense reference search
+  /// about 60-110 certificates; both run only at event-triggered re-plans, not in every step().
+  /// Measured timings: docs/results.md (planner).
   std::optional<double> asmp_horizon = 1.0;
   double asmp_horizon_fallback = 2.0;  ///< s, > 0
   HorizonSearch horizon_search;        ///< search used when asmp_horizon is std::nullopt
