@@ -179,6 +179,7 @@ TEST_CASE("Minimal certified horizon: default (coarse) search equals a fine grid
   const QuadFaultModel q = test::table1_model();
   HorizonSearch fine;
   fine.grid = 2000;
+  fine.method = HorizonMethod::kDenseGrid;  // every grid point certified (the reference)
   int compared = 0, feasible = 0;
   for (double phi0 : {-10.0, 0.0, 20.0, 35.0})
     for (double dphi0 : {-1.0, 0.0, 1.5})
