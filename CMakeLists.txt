@@ -26,9 +26,21 @@ option(FTMR_WERROR "Treat warnings as errors" OFF)
 option(FTMR_BUILD_TESTS "Build Catch2 tests" ON)
 option(FTMR_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
 option(FTMR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (any report aborts)" OFF)
+# FTMR_FUZZ (clang + FTMR_SANITIZE): the modules holding the parsers the fuzzers exercise
+# (FTMR_FUZZ_MODULES) also get libFuzzer's coverage instrumentation, and the libFuzzer targets of
+# tests/fuzz are built in the same tree, linked against the module libraries (scripts/fuzz.sh;
+# the test suite of that tree runs as usual). The numerical modules stay uninstrumented for
+# coverage: comparison tracing in their hot loops made the suite many times slower.
+option(FTMR_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang and FTMR_SANITIZE)" OFF)
 if(FTMR_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FTMR_FUZZ)
+  if(NOT FTMR_SANITIZE OR NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FTMR_FUZZ needs -DFTMR_SANITIZE=ON and clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  set(FTMR_FUZZ_MODULES core io import scenario)
 endif()
 
 enable_testing()
@@ -60,6 +72,9 @@ if(FTMR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(Catch)
   add_subdirectory(tests)
+endif()
+if(FTMR_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(FTMR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

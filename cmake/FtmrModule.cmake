@@ -32,4 +32,7 @@ function(ftmr_add_module)
   target_include_directories(ftmr_${M_NAME} PUBLIC $<BUILD_INTERFACE:${root}>)
   target_link_libraries(ftmr_${M_NAME} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS} ftmr_warnings)
   target_compile_features(ftmr_${M_NAME} PUBLIC cxx_std_17)
+  if(M_NAME IN_LIST FTMR_FUZZ_MODULES)
+    target_compile_options(ftmr_${M_NAME} PRIVATE -fsanitize=fuzzer-no-link)  # coverage for libFuzzer
+  endif()
 endfunction()

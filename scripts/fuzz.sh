@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of tests/fuzz with clang and runs each for a bounded time, seeded
+# Builds the libFuzzer targets of tests/fuzz (clang) and runs each for a bounded time, seeded
 # with the shipped data (tests/fuzz/corpus/<target>/). A crash input is copied into
 # tests/fuzz/regressions/<target>/ (replayed by every ordinary test run) and the script fails.
 #   scripts/fuzz.sh [SECONDS_PER_TARGET]      (default 30; e.g. 3600 for a long run)
@@ -8,18 +8,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET=${1:-30}
 JOBS=${FUZZ_JOBS:-1}
-for p in clang libclang-rt-14-dev; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-    $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang libclang-rt-14-dev >&2
-    break
-  fi
-done
-B=$(realpath -m "${FTMR_FUZZ_BUILD_DIR:-build-fuzz}")
-cmake -S tests/fuzz -B "$B" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >&2
-cmake --build "$B" -j "$(nproc)" >&2
+source scripts/sanitizer-flags.sh
+FTMR_EXTRA_PACKAGES="$SAN_PACKAGES" scripts/setup.sh --packages-only
+# The fuzz targets live in the sanitizer tree (clang, ASan + UBSan + libFuzzer coverage), the same
+# tree scripts/test.sh runs the test suite in: configured identically, nothing is built twice.
+B=$(realpath -m "$SAN_BUILD_DIR")
+cmake -S . -B "$B" -G Ninja "${SAN_CMAKE_ARGS[@]}" >&2
+cmake --build "$B" -j "$(nproc)" --target fuzz_airframe fuzz_rotor_list fuzz_px4 fuzz_sdf fuzz_scenario >&2
+B=$B/tests/fuzz
 status=0
-for target in airframe rotor_list px4 sdf; do
+for target in airframe rotor_list px4 sdf scenario; do
   work=$(mktemp -d)
   cp tests/fuzz/corpus/$target/* "$work/" 2>/dev/null || true
   echo "fuzz: $target for ${SECONDS_PER_TARGET} s" >&2

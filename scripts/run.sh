@@ -41,5 +41,9 @@ if [ -x "$B/apps/simulate-scenario" ]; then
     && mv "$OUT/scenario_II.json.tmp" "$OUT/scenario_II.json"
   "$B/apps/simulate-scenario" --scenario II --controller all 2>/dev/null
 fi
-echo "== done: results in $OUT/" >&2
+if [ -x "$B/apps/ftmr-html-report" ]; then
+  echo "== ftmr-html-report: one self-contained page of everything above -> $OUT/report.html" >&2
+  "$B/apps/ftmr-html-report" --in "$OUT" --out "$OUT/report.html"
+fi
+echo "== done: results in $OUT/ (open $OUT/report.html)" >&2
 ls -1 "$OUT" >&2

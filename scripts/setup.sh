@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages ftmr needs (only the missing ones), then configures and builds
-# with Ninja into ./build. Idempotent. Usage: scripts/setup.sh [extra cmake args...]
+# with Ninja into ./build (or $FTMR_BUILD_DIR). Idempotent.
+# Usage: scripts/setup.sh [extra cmake args...]
+#        scripts/setup.sh --packages-only          (install only; no configure/build)
+#   FTMR_EXTRA_PACKAGES="a b"  also install these Debian packages (the sanitizer tree: clang)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,6 +14,8 @@ PACKAGES=(
   catch2 libbenchmark-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtbb-dev
   gnuplot-nox libtinyxml2-dev
 )
+read -r -a extra <<< "${FTMR_EXTRA_PACKAGES:-}"
+PACKAGES+=("${extra[@]}")
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -23,6 +28,7 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
+[ "${1:-}" = --packages-only ] && exit 0
 BUILD_DIR=${FTMR_BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >&2
 cmake --build "$BUILD_DIR" -j "$(nproc)" >&2

@@ -12,7 +12,10 @@
 namespace ftmr::analysis {
 namespace {
 
-using BMap = Eigen::Matrix<double, 4, Eigen::Dynamic, 0, 4, kMaxRotors>;
+// Rows are Dynamic (always 4) with a fixed maximum: Eigen's JacobiSVD resizes internal vectors of
+// the row count to min(rows, cols) when cols < rows (a quadrotor with one rotor lost: 4 x 3), which
+// a fixed 4-row type cannot do (an Eigen assertion; silently wrong with NDEBUG). No heap use either way.
+using BMap = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, kMaxRotors>;
 using PinvMap = Eigen::Matrix<double, Eigen::Dynamic, 4, 0, kMaxRotors, 4>;
 
 std::string fmt_bad(const char* key, const char* cond, double got) {

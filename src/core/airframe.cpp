@@ -1,9 +1,13 @@
 #include "ftmr/core/airframe.hpp"
 
+#include <Eigen/SVD>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "ftmr/core/effectiveness.hpp"
 
 namespace ftmr {
 namespace {
@@ -102,6 +106,24 @@ Plausibility check_plausibility(const Airframe& a) {
     for (int j = 0; j < i; ++j)
       if ((a.rotors[static_cast<size_t>(j)].position_B - r.position_B).norm() < 1e-3)
         p.errors.push_back(at + "position: same as rotors[" + std::to_string(j) + "] (within 1 mm): duplicated rotor");
+  }
+  if (p.errors.empty()) {
+    // Conditioning of the hover allocation: the 4 x n map [tau_x; tau_y; tau_z; f_z] per command
+    // unit (effectiveness.hpp), as in the airframe report (core/report.hpp).
+    const WrenchMap W = effectiveness(a);
+    Eigen::MatrixXd H(4, W.cols());
+    H << W.topRows<3>(), W.row(5);
+    const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(H).singularValues();
+    const int k = static_cast<int>(sv.size()) - 1;
+    if (sv.size() < 4 || !(sv[k] > kRankTolerance * sv[0]))
+      p.warnings.push_back("rotors: the hover allocation [tau_x; tau_y; tau_z; f_z] has rank < 4 (singular values " +
+                           num(sv[0]) + " ... " + num(sv[k]) +
+                           "): thrust and the three torques are not independent (e.g. every moment_ratio 0, "
+                           "or every rotor on one line)");
+    else if (sv[0] / sv[k] > kNearSingularCondition)
+      p.warnings.push_back("rotors: the hover allocation [tau_x; tau_y; tau_z; f_z] is near singular: condition number " +
+                           num(sv[0] / sv[k]) + " > " + num(kNearSingularCondition) +
+                           " (sigma_max / sigma_min); allocation and margins are sensitive to the parameters");
   }
   if (!(up > 0)) p.errors.push_back("rotors: no rotor has an upward thrust component");
   else if (up < a.weight())

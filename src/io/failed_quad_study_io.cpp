@@ -99,7 +99,7 @@ void print_psmp_text(std::string& out, const char* label, const ftmr::PsmpAmplit
   pf(out, "  %-22s margin along the PSMP %.4f N, mean speed (F.7) %.4f m/s", "", r.margin_at_a_opt,
               r.mean_speed);
   if (r.travel_time > 0) pf(out, ", travel time %.4f s", r.travel_time);
-  pf(out, "\n");
+  out += "\n";
 }
 
 void print_text(std::string& out, const FailedQuadStudyRequest& cli, const FailedQuadStudyReport& rep) {
@@ -149,7 +149,7 @@ void print_text(std::string& out, const FailedQuadStudyRequest& cli, const Faile
               horizon_text(h_user).c_str(), horizon_text(hid_user).c_str());
   pf(out, "PSMP amplitude (Remark 5): margin %g N, distance %g m", cli.margin, cli.distance);
   if (cli.travel_time) pf(out, ", required travel time %g s", *cli.travel_time);
-  pf(out, "\n");
+  out += "\n";
   print_psmp_text(out, "at the optimum", ps_opt);
   print_psmp_text(out, deg_label("at", cli.phi_pe_deg).c_str(), ps_user);
 }

@@ -35,9 +35,23 @@ void pe_thrusts(const QuadFaultModel& q, double phi, double* F1, double* F2) noe
   *F1 = 0.5 * (uf - *F2);
 }
 
+/// Discriminant k^2 + 4 a c of (B.4) (see pe_yaw_rate): < 0 means no PE yaw rate exists at phi.
+/// It can be negative only if I_z < I_y (a < 0 for phi > 0).
+double pe_discriminant(const QuadFaultModel& q, double phi) noexcept {
+  const double a = 2.0 * (q.Iz - q.Iy) * std::tan(phi) / q.l;
+  const double k = q.kr / std::abs(q.b);
+  const double c = q.m * q.g / std::cos(phi);
+  return k * k + 4.0 * a * c;
+}
+
 /// Constraint values g_k >= 0 <=> feasible. Index: 0: F1 >= 0, 1: F2 >= 0, 2: F1 <= F_max,
-/// 3: F2 <= F_max. Returns the minimum and its index.
+/// 3: F2 <= F_max, 4: (B.4) has a real root (value -F_max when it has none: no PE at all, so
+/// the thrusts are undefined). Returns the minimum and its index.
 double pe_min_constraint(const QuadFaultModel& q, double phi, int* which) noexcept {
+  if (!(pe_discriminant(q, phi) >= 0)) {
+    if (which) *which = 4;
+    return -q.Fmax;
+  }
   double F1 = 0, F2 = 0;
   pe_thrusts(q, phi, &F1, &F2);
   const double g[4] = {F1, F2, q.Fmax - F1, q.Fmax - F2};
@@ -147,7 +161,7 @@ PeRange pe_phi_range(const QuadFaultModel& q) noexcept {
   const double tol = feas_tol(q);
   auto margin = [&](double phi) { return pe_min_constraint(q, phi, nullptr); };
   auto feasible = [&](double phi) { return margin(phi) >= -tol; };
-  static constexpr int kCode[4] = {1, 2, 11, 12};
+  static constexpr int kCode[5] = {1, 2, 11, 12, 20};
   auto code_at = [&](double phi) {
     int which = 0;
     pe_min_constraint(q, phi, &which);

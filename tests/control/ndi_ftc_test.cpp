@@ -15,8 +15,6 @@ using namespace ftmr;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
 Airframe paper_quad() { return load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml"); }
 
 QuadFaultModel model_for(const Airframe& a, int failed) {

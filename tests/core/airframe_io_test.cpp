@@ -377,6 +377,28 @@ TEST_CASE("plausibility: every preset passes without warnings, unusual models wa
   CHECK_THAT(heavy.warnings[0], Catch::Contains("total upward thrust 20 N is below the weight"));
 }
 
+TEST_CASE("plausibility: a singular or near-singular hover allocation is flagged with its condition number",
+          "[airframe][plausibility]") {
+  // good_control: "+" layout, arm 0.2 m, k = 1, spins cw/ccw/cw/ccw, moment ratio c. Hand
+  // derivation: the rows of the hover map [tau_x; tau_y; tau_z; f_z] are (0, .2, 0, -.2),
+  // (-.2, 0, .2, 0), c (-1, 1, -1, 1) up to sign, (1, 1, 1, 1): mutually orthogonal, so the
+  // singular values are the row norms 0.2 sqrt 2, 0.2 sqrt 2, 2 c, 2 and for c < 0.1414 the
+  // condition number is 2 / (2 c) = 1 / c.
+  Airframe a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
+  CHECK(check_plausibility(a).warnings.empty());  // c = 0.01: condition 100
+  for (Rotor& r : a.rotors) r.moment_ratio = 1e-5;  // condition 1e5 > kNearSingularCondition = 1e4
+  Plausibility p = check_plausibility(a);
+  CHECK(p.errors.empty());
+  REQUIRE(p.warnings.size() == 1);
+  CHECK_THAT(p.warnings[0], Catch::Contains("near singular: condition number 100000 > 10000"));
+  for (Rotor& r : a.rotors) r.moment_ratio = 2e-4;  // condition 5000: below the threshold
+  CHECK(check_plausibility(a).warnings.empty());
+  for (Rotor& r : a.rotors) r.moment_ratio = 0;  // no yaw torque at all: rank 3
+  p = check_plausibility(a);
+  REQUIRE(p.warnings.size() == 1);
+  CHECK_THAT(p.warnings[0], Catch::Contains("has rank < 4"));
+}
+
 TEST_CASE("format_airframe: every preset reads back to the same airframe", "[airframe_io][format]") {
   // The loader is the reference: parse(format(a)) must reproduce a; axes are re-normalised on load.
   int n = 0;

@@ -60,7 +60,12 @@ bool IsValid(const Airframe& airframe, std::string* why);
 ///   warnings (unusual, not wrong): a thrust axis pointing down (z-up body frame: check the
 ///   FRD->FLU conversion), a moment ratio above 1 m, total upward thrust below m g, principal
 ///   moments violating the rigid-body triangle inequality I_a + I_b >= I_c (the RotorS firefly
-///   model's published inertia does: 0.0348 + 0.0459 < 0.0977 kg m^2).
+///   model's published inertia does: 0.0348 + 0.0459 < 0.0977 kg m^2), a hover allocation
+///   [tau_x; tau_y; tau_z; f_z] (per command unit) of rank < 4 (singular values below
+///   kRankTolerance * sigma_max) or with condition number above kNearSingularCondition (the
+///   shipped presets: 5 to 152).
+inline constexpr double kNearSingularCondition = 1e4;
+inline constexpr double kRankTolerance = 1e-9;
 struct Plausibility {
   std::vector<std::string> errors;    ///< "<key>: <value> <condition>"
   std::vector<std::string> warnings;

@@ -78,8 +78,9 @@ struct [[nodiscard]] PeRange {
   /// true if no further feasible phi exists in (phi_max, pi/2) (checked on a 4000-point grid).
   bool connected = true;
   /// Which constraint ends the range at phi_max: 1..3 = rotor F1..F3, +10 for the upper limit
-  /// F_max, +0 for the lower limit 0 (e.g. 12 = F2 reaches F_max); 0 if phi_max is the end of
-  /// the domain.
+  /// F_max, +0 for the lower limit 0 (e.g. 12 = F2 reaches F_max); 20 if no PE yaw rate exists
+  /// beyond phi_max ((B.4) has no real root: possible only with I_z < I_y); 0 if phi_max is the
+  /// end of the domain.
   int limiting_constraint = 0;
   /// Same code for the constraint violated just below phi_min (2 = F2 >= 0 when phi_min = 0).
   int limiting_constraint_min = 2;

@@ -1,0 +1,82 @@
+// The HTML report renderer (io/html_report.hpp) on hand-written inputs: headline figures come
+// from the JSON, hostile text cannot close the embedded-data blocks or inject markup, envelope
+// shares are counted as derived by hand, bad JSON names its file, missing inputs are listed.
+// The real-browser check of a report built from real CLI output is tests/apps/html_report_test.cpp.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "ftmr/io/errors.hpp"
+#include "ftmr/io/html_report.hpp"
+
+using namespace ftmr::io;
+
+namespace {
+
+size_t count(const std::string& hay, const std::string& needle) {
+  size_t n = 0;
+  for (size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("html report: headline figures are the JSON's and hostile names stay text", "[io][html]") {
+  HtmlReportInputs in;
+  // A vehicle name that tries to end the data block and run a script, and to break the table.
+  // JSON allows a raw "</script>" inside a string (nlohmann writes "/" unescaped).
+  in.airframes = ReportFile{"out/report.json", R"({"airframes":[{"name":"</script><script>alert(1)</script><b>&amp;\"'","num_rotors":4,"nominal_hover":{"status":"attainable"},
+      "single_failures":[{"failed_rotor":1,"verdict":"spinning","spinning_hover_margin_N":2.2309},
+                         {"failed_rotor":2,"verdict":"none"}]}]})"};
+  in.phi_pe = ReportFile{"out/phipe.json", R"({"airframe":{"name":"quad"},"failed_rotor":4,"phi_pe_opt_deg":56.7213,
+      "saturation_margin_N":2.23092,"phi_pe_range_deg":[0,64.46],"solvers_agree":true})"};
+  const std::string html = render_html_report(in);
+
+  // Figures: %.4g of the JSON values (56.7213 -> 56.72, 2.2309 -> 2.231).
+  CHECK(html.find("id=\"phi-pe-opt\">56.72<") != std::string::npos);
+  CHECK(html.find("2.231") != std::string::npos);
+  CHECK(html.find("1 of 2") != std::string::npos);  // one of two single failures survived (spinning)
+  // The only <script> elements are the two data blocks and the checker: the hostile name neither
+  // closed a block nor opened a script, and appears escaped in the table.
+  CHECK(count(html, "<script") == 3);
+  CHECK(count(html, "</script>") == 3);
+  CHECK(html.find("alert(1)</script>") == std::string::npos);
+  CHECK(html.find("&lt;/script&gt;&lt;script&gt;alert(1)") != std::string::npos);
+  CHECK(html.find("<b>&amp;") == std::string::npos);
+  // Inputs not given are listed, not invented.
+  CHECK(html.find("Tilt-angle design (tilt.json, design-tilt-angle --json): not in this folder") != std::string::npos);
+  CHECK(html.find("Recovery envelopes (envelope*.json, verify-envelope --json): not in this folder") != std::string::npos);
+  CHECK(html.find("http") == html.find("http://www.w3.org"));  // no network reference (only SVG's namespace, if any)
+}
+
+TEST_CASE("html report: envelope shares counted per controller", "[io][html]") {
+  // Hand count, PD: cells (certified, recovered) = (1,1), (0,1), (0,0), (1,0): 2 recovered, 1 of
+  // them certified -> the certificate covers 50.0 % of the simulated-safe envelope; one cell is
+  // certified but not recovered. SMC: (1,1), (1,1): 100.0 %, none.
+  HtmlReportInputs in;
+  in.envelopes.push_back(ReportFile{"out/envelope.json", R"({"cells":[
+    {"phi0_deg":-10,"theta0_deg":0,"controller":"PD","certified":true,"simulated_recovered":true},
+    {"phi0_deg":10,"theta0_deg":0,"controller":"PD","certified":false,"simulated_recovered":true},
+    {"phi0_deg":-10,"theta0_deg":10,"controller":"PD","certified":false,"simulated_recovered":false},
+    {"phi0_deg":10,"theta0_deg":10,"controller":"PD","certified":true,"simulated_recovered":false},
+    {"phi0_deg":0,"theta0_deg":0,"controller":"SMC","certified":true,"simulated_recovered":true},
+    {"phi0_deg":5,"theta0_deg":0,"controller":"SMC","certified":true,"simulated_recovered":true}]})"});
+  const std::string html = render_html_report(in);
+  CHECK(html.find("<b>PD</b>: 4 cells, 2 recovered in simulation, 2 certified; the certificate covers <b>50.0 %</b>"
+                  " of the simulated-safe envelope; certified but not recovered: <b>1</b>") != std::string::npos);
+  CHECK(html.find("<b>SMC</b>: 2 cells, 2 recovered in simulation, 2 certified; the certificate covers <b>100.0 %</b>"
+                  " of the simulated-safe envelope; certified but not recovered: <b>0</b>") != std::string::npos);
+  CHECK(count(html, "data:image/svg+xml;base64,") == 2);  // one heat map per controller
+}
+
+TEST_CASE("html report: a JSON file that does not parse is bad input naming the file", "[io][html]") {
+  HtmlReportInputs in;
+  in.tilt = ReportFile{"results/tilt.json", "{\"theta_design_deg\": 87.7"};
+  try {
+    (void)render_html_report(in);
+    FAIL("expected BadInput");
+  } catch (const BadInput& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("results/tilt.json: not a JSON document"));
+  }
+  CHECK_THROWS_AS(read_results_folder("/no/such/folder"), BadInput);
+}
