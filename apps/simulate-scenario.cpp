@@ -4,6 +4,9 @@
 // data/scenarios/NAME.toml (I hover Monte Carlo, I-2 initial-condition grid, II waypoint flight,
 // III obstacle field), --scenario-file FILE a user's own file (format:
 // include/ftmr/scenario/scenario_file.hpp); every other flag overrides one value of the file.
+// phi_PE, the ASMP horizon and the PSMP amplitude a file does not give (or all of them, when
+// --airframe replaces the file's airframe) are derived for the airframe flown
+// (scenario/vehicle_values.hpp, docs/vehicle-defaults.md); the choices go to stderr and the JSON.
 // Library call: ftmr::run_scenario (scenario/scenario.hpp); output: io/scenario_io.hpp.
 //
 // stdout: a text table, or ONE JSON object with --json (never NaN: null + reason); stderr:
@@ -32,6 +35,7 @@ struct Cli {
   bool json = false;
   int threads = 2;
   int record_every = 10;
+  std::optional<std::string> phi_pe;  ///< --phi-pe DEG | paper | optimal
 };
 
 int run(Cli c) {
@@ -51,6 +55,7 @@ int run(Cli c) {
     throw BadInput(std::string(c.scenario_file ? "--scenario-file" : "--scenario") + ": " + e.what());
   }
   c.set.upstream = c.upstream;
+  if (c.phi_pe) ftmr::io::set_phi_pe_flag(*c.phi_pe, c.set);
   ftmr::io::apply_overrides(c.set, spec);
   ValidateOrThrow(spec, "ScenarioSpec");
   if (const std::string over = ftmr::work_limit_violation(spec, !c.out.empty(), {}, ftmr::io::work_key_names(c.set));
@@ -113,10 +118,25 @@ int main(int argc, char** argv) {
   app.add_option("--window-end", s.window_end, "I: RMSE window end (s from the fault; shipped 6)");
   app.add_option("--excess-threshold", s.excess_threshold, "N; a step is saturated if its excess is > this (shipped 1e-9)");
   app.add_option("--inflation", s.inflation, "II, III: obstacle inflation of the collision check (m; shipped III 0.2)");
-  app.add_option("--phi-pe", s.phi_pe_deg, "I, II, III: phi_PE (deg; shipped 40)");
+  app.add_option("--phi-pe", c.phi_pe,
+                 "I, II, III: phi_PE: degrees | paper (40 deg, Nam et al.) | optimal (Remark 4 optimum of this "
+                 "airframe and failed rotor). Default: the file's value (shipped: 40 = paper) for the file's airframe; "
+                 "optimal when the file has none or --airframe replaces its airframe");
+  app.add_option("--psmp-amplitude", s.psmp_amplitude,
+                 "II, III: margin (a <= 0.8 x bound (35) and keeps --margin along the PSMP) | bound35 (the paper's "
+                 "0.8 x bound (35) only) | DEG (a cap). Default: the file's (shipped: bound35) for its airframe, "
+                 "margin otherwise");
+  app.add_option("--bsc-filter", s.bsc_filter,
+                 "BSC command-filter bandwidth: spin_scaled (10 x the PE spin rate of this vehicle) | code (100 "
+                 "rad/s, authors' code A8) | RAD_S. Default: the file's (shipped: 100) for its airframe, "
+                 "spin_scaled otherwise");
+  app.add_option("--margin", s.margin,
+                 "II, III: saturation margin kept by --psmp-amplitude margin: newtons (0.5, 0.5N) or a "
+                 "percentage of the rotor limit F_max (10%); default: the file's, else 10%");
   app.add_option("--asmp-horizon", s.asmp_horizon,
                  "ASMP horizon: seconds > 0, or 0 / certified = the minimal certified horizon of eq. (29) "
-                 "(shipped I, I-2: 1 s; II, III: certified)");
+                 "(shipped I, I-2: 1 s; II, III: certified; certified when the file has none or --airframe "
+                 "replaces its airframe)");
   app.add_option("--heading-tol", s.heading_tol_deg,
                  "II, III: PSMP heading tolerance (deg, >= 0) at a leg start (PlannerOptions::heading_tolerance; "
                  "shipped II, III: 0)");

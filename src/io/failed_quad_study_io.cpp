@@ -147,7 +147,8 @@ void print_text(std::string& out, const FailedQuadStudyRequest& cli, const Faile
               horizon_text(hid_opt).c_str());
   pf(out, "  %-22s %s | %s\n", deg_label("to", cli.phi_pe_deg).c_str(),
               horizon_text(h_user).c_str(), horizon_text(hid_user).c_str());
-  pf(out, "PSMP amplitude (Remark 5): margin %g N, distance %g m", cli.margin, cli.distance);
+  pf(out, "PSMP amplitude (Remark 5): margin %g N%s, distance %g m", rep.margin_N,
+     cli.margin_text.empty() ? "" : (" (" + cli.margin_text + ")").c_str(), cli.distance);
   if (cli.travel_time) pf(out, ", required travel time %g s", *cli.travel_time);
   pf(out, "\n");
   print_psmp_text(out, "at the optimum", ps_opt);
@@ -205,12 +206,15 @@ std::string failed_quad_study_json(const FailedQuadStudyReport& rep, const Faile
   horizon_json(j, "asmp_inverse_dynamics_horizon_s", hid_opt);
   horizon_json(j, "asmp_inverse_dynamics_horizon_user_s", hid_user);
   j["user_phi_pe"] = pe_json(pe_user);
+  j["phi_pe_user_deg"] = num(rep.phi_pe_user * kDeg);
+  j["phi_pe_user_source"] = cli.phi_pe_source;
   const json pj = psmp_json(ps_opt);
   j["psmp_amplitude_max_deg"] = pj["amplitude_max_deg"];
   j["psmp_amplitude_opt_deg"] = pj["amplitude_opt_deg"];
   if (pj["amplitude_opt_deg"].is_null()) j["psmp_amplitude_opt_reason"] = ps_opt.message;
   j["psmp"] = {{"at_optimum", pj}, {"at_user_phi_pe", psmp_json(ps_user)},
-               {"margin_N", cli.margin}, {"distance_m", cli.distance},
+               {"margin_N", num(rep.margin_N)}, {"margin", cli.margin_text.empty() ? json(nullptr) : json(cli.margin_text)},
+               {"distance_m", cli.distance},
                {"travel_time_required_s", cli.travel_time ? json(*cli.travel_time) : json(nullptr)}};
   j["units"] = {{"angles", "deg (keys *_deg)"}, {"r", "rad/s"}, {"psi_dot", "rad/s"},
                 {"omega_p", "rad/s"}, {"u_f", "N"}, {"u_p", "N m"}, {"thrusts", "N"},

@@ -408,13 +408,58 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
 }
 
 /// JSON object + text of a report.
+/// settings.vehicle_values: which phi_PE, horizon and amplitude were flown and why.
+json vehicle_json(const ScenarioReport& rep) {
+  const VehicleValuesReport& v = rep.vehicle;
+  json j;
+  j["phi_pe_deg"] = num(v.phi_pe / kDeg);
+  j["phi_pe_source"] = to_string(v.phi_pe_source);
+  j["phi_pe_reason"] = v.phi_pe_reason;
+  if (v.defaults.optimum.status != PhiPeStatus::kInfeasible && rep.spec.kind != ScenarioKind::kGrid) {
+    j["phi_pe_optimal_deg"] = num(v.defaults.optimum.phi_opt / kDeg);
+    j["pe_margin_optimal_N"] = num(v.defaults.optimum.margin);
+  }
+  j["asmp_horizon"] = v.horizon_certified ? "minimal_certified" : "fixed";
+  j["asmp_horizon_source"] = rep.spec.vehicle.horizon_given ? "given" : "derived";
+  j["asmp_horizon_s"] = opt_json(v.horizon_s);
+  j["asmp_horizon_reason"] = v.horizon_reason;
+  if (rep.spec.kind == ScenarioKind::kWaypoint) {
+    j["psmp_amplitude_source"] = to_string(v.amplitude_source);
+    j["psmp_amplitude_cap_deg"] = v.amplitude_cap ? num(*v.amplitude_cap / kDeg) : json(nullptr);
+    j["psmp_amplitude_fraction"] = rep.spec.planner.amplitude_fraction;
+    j["psmp_margin_N"] = num(v.margin_N);
+    j["psmp_margin"] = v.margin_text;
+    j["psmp_amplitude_reason"] = v.amplitude_reason;
+  }
+  j["bsc_filter_rad_s"] = num(v.bsc_filter_rad_s);
+  j["bsc_filter_source"] = to_string(v.bsc_filter_source);
+  j["bsc_filter_reason"] = v.bsc_filter_reason;
+  j["replaced_airframe"] = rep.spec.vehicle.replaced_airframe.empty() ? json(nullptr)
+                                                                      : json(rep.spec.vehicle.replaced_airframe);
+  return j;
+}
+
+json progress_json(const ProgressEstimate& p) {
+  return {{"route_length_m", num(p.route_length_m)},
+          {"first_leg_amplitude_deg", num(p.first_leg_amplitude / kDeg)},
+          {"mean_speed_m_s", num(p.mean_speed_m_s)},
+          {"start_delay_s", num(p.start_delay_s)},
+          {"expected_arrival_s", opt_json(p.expected_arrival_s)},
+          {"duration_s", num(p.duration_s)},
+          {"expected_to_arrive", p.expected_to_arrive},
+          {"note", p.note}};
+}
+
 std::pair<json, std::string> render(const ScenarioReport& r) {
   json j = head_json(r);
   std::ostringstream text;
+  for (const std::string& line : r.vehicle.lines) text << line << "\n";
   if (r.monte_carlo) monte_carlo_out(r, j, text);
   if (r.grid) grid_out(r, j, text);
   if (r.waypoint) waypoint_out(r, j, text);
   if (r.governor_comparison) comparison_out(r, j, text);
+  j["settings"]["vehicle_values"] = vehicle_json(r);
+  if (r.vehicle.progress) j["progress"] = progress_json(*r.vehicle.progress);
   return {j, text.str()};
 }
 
@@ -474,9 +519,40 @@ WorkKeyNames work_key_names(const ScenarioOverrides& o) {
   return k;
 }
 
+void set_phi_pe_flag(const std::string& text, ScenarioOverrides& o) {
+  if (text == "paper" || text == "optimal") {
+    o.phi_pe_choice = text;
+    o.phi_pe_deg.reset();
+    return;
+  }
+  double v = 0;
+  size_t used = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    bad_flag("--phi-pe", "degrees, paper (40 deg) or optimal (this vehicle's optimum)", "'" + text + "'");
+  o.phi_pe_deg = v;
+  o.phi_pe_choice.reset();
+}
+
 void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   const bool wp = s.kind == ScenarioKind::kWaypoint;
-  if (o.airframe) s.airframe = *o.airframe;
+  if (o.airframe) {
+    std::error_code ec;
+    const bool same = fs::equivalent(fs::path(*o.airframe), fs::path(s.airframe), ec) && !ec;
+    if (!same) {
+      // The file's vehicle values were chosen for its own airframe: re-derive them.
+      s.vehicle.replaced_airframe = s.airframe;
+      s.vehicle.phi_pe = ValueSource::kDerived;
+      s.vehicle.horizon_given = false;
+      s.vehicle.amplitude = ValueSource::kDerived;
+      s.vehicle.bsc_filter = ValueSource::kDerived;
+    }
+    s.airframe = *o.airframe;
+  }
   if (o.controller) {
     s.controllers = laws_of(*o.controller);
     // --compare-governor flies one law: the one given, or the file's (Fig. 22: PD) for "all".
@@ -534,9 +610,66 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     if (!(std::isfinite(*o.phi_pe_deg) && std::abs(*o.phi_pe_deg) < 90))
       bad_flag("--phi-pe", "a finite |phi_PE| < 90 deg", format_number(*o.phi_pe_deg));
     s.planner.phi_pe = *o.phi_pe_deg * kDeg;
+    s.vehicle.phi_pe = ValueSource::kGiven;
+  }
+  if (o.phi_pe_choice) {
+    if (*o.phi_pe_choice == "paper") s.vehicle.phi_pe = ValueSource::kPaper;
+    else if (*o.phi_pe_choice == "optimal") s.vehicle.phi_pe = ValueSource::kDerived;
+    else bad_flag("--phi-pe", "degrees, paper or optimal", "'" + *o.phi_pe_choice + "'");
+  }
+  if (o.psmp_amplitude) {
+    const std::string& a = *o.psmp_amplitude;
+    if (!wp) bad_flag("--psmp-amplitude", "a waypoint scenario (II, III or a file of kind waypoint)", "'" + a + "'");
+    if (a == "margin") {
+      s.vehicle.amplitude = ValueSource::kDerived;
+    } else if (a == "bound35" || a == "paper") {
+      s.vehicle.amplitude = ValueSource::kPaper;
+    } else {
+      double v = 0;
+      size_t used = 0;
+      try {
+        v = std::stod(a, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != a.size() || !(v > 0 && v < 90))
+        bad_flag("--psmp-amplitude", "margin, bound35 or a cap in (0, 90) deg", "'" + a + "'");
+      s.planner.max_amplitude = v * kDeg;
+      s.vehicle.amplitude = ValueSource::kGiven;
+    }
+  }
+  if (o.bsc_filter) {
+    const std::string& b = *o.bsc_filter;
+    if (b == "spin_scaled") {
+      s.vehicle.bsc_filter = ValueSource::kDerived;
+    } else if (b == "code") {
+      s.vehicle.bsc_filter = ValueSource::kGiven;
+      s.bsc_filter_bandwidth.reset();
+    } else {
+      double v = 0;
+      size_t used = 0;
+      try {
+        v = std::stod(b, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != b.size() || !std::isfinite(v) || !(v > 0))
+        bad_flag("--bsc-filter", "spin_scaled, code (100 rad/s) or a bandwidth > 0 rad/s", "'" + b + "'");
+      s.vehicle.bsc_filter = ValueSource::kGiven;
+      s.bsc_filter_bandwidth = v;
+    }
+  }
+  if (o.margin) {
+    if (!wp) bad_flag("--margin", "a waypoint scenario (II, III or a file of kind waypoint)", "'" + *o.margin + "'");
+    try {
+      s.vehicle.margin = parse_thrust_margin(*o.margin);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(std::string("--margin: ") + e.what());
+    }
   }
   if (o.asmp_horizon) {
     const std::string& h = *o.asmp_horizon;
+    s.vehicle.horizon_given = true;
     if (h == "certified" || h == "minimal_certified") {
       s.planner.asmp_horizon = std::nullopt;
     } else {

@@ -9,6 +9,7 @@ ftmr_add_module(NAME optim
     phi_pe_optimiser.cpp
     psmp_amplitude.cpp
     failed_quad_study.cpp
+    vehicle_defaults.cpp
   DEPS ftmr::planner
   PRIVATE_DEPS ftmr::solvers PkgConfig::IPOPT)
 target_compile_definitions(ftmr_optim PRIVATE HAVE_CSTDDEF)

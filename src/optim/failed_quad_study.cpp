@@ -41,6 +41,7 @@ bool FailedQuadStudyOptions::IsValid(std::string* why) const {
   if (!(std::abs(phi_pe_user) < kHalfPi))
     return fail("phi_pe_user: expected |phi_pe_user| < pi/2 rad, got " + std::to_string(phi_pe_user));
   std::string w;
+  if (margin && !margin->IsValid(&w)) return fail("margin." + w);
   if (!optimiser.IsValid(&w)) return fail("optimiser." + w);
   if (!psmp.IsValid(&w)) return fail("psmp." + w);
   return true;
@@ -71,7 +72,8 @@ FailedQuadStudyReport study_failed_quadrotor(const Airframe& airframe, const Fai
     r.message = "vehicle cannot hover on three rotors: " + r.optimum.message;
     return r;
   }
-  const double phi_user = options.phi_pe_user;
+  const double phi_user = options.phi_pe_user_optimal ? r.optimum.phi_opt : options.phi_pe_user;
+  r.phi_pe_user = phi_user;
   if (!(phi_user >= r.optimum.range.phi_min && phi_user <= r.optimum.range.phi_max)) {
     std::ostringstream m;
     m << "phi_pe_user outside the allowable range [" << rad_to_deg(r.optimum.range.phi_min) << ", "
@@ -90,8 +92,11 @@ FailedQuadStudyReport study_failed_quadrotor(const Airframe& airframe, const Fai
   r.horizon_inverse_dynamics_user = minimal_inverse_dynamics_horizon(q, 0.0, init, phi_user, 0.0);
 
   say("PSMP amplitude...");
-  r.psmp_opt = psmp_amplitude(q, r.optimum.phi_opt, options.psmp);
-  r.psmp_user = psmp_amplitude(q, phi_user, options.psmp);
+  PsmpAmplitudeOptions po = options.psmp;
+  if (options.margin) po.margin = options.margin->newtons(q.Fmax);
+  r.margin_N = po.margin;
+  r.psmp_opt = psmp_amplitude(q, r.optimum.phi_opt, po);
+  r.psmp_user = psmp_amplitude(q, phi_user, po);
   r.status = FailedQuadStudyStatus::kOk;
   return r;
 }

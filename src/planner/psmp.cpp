@@ -46,7 +46,7 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x, double y,
                      double psi, double x_d, double y_d, double t_earliest, double duration,
-                     double frac) noexcept {
+                     double frac, double a_cap) noexcept {
   PsmpPlan p;
   p.phi_pe = pe.phi;
   if (!pe) {
@@ -55,9 +55,9 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
     return p;
   }
   if (!(q.kt > 0) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(psi) || !std::isfinite(x_d) ||
-      !std::isfinite(y_d) || !(frac > 0 && frac <= 1) || !std::isfinite(t0) || !std::isfinite(duration)) {
+      !std::isfinite(y_d) || !(frac > 0 && frac <= 1) || !std::isfinite(t0) || !std::isfinite(duration) || !(a_cap > 0)) {
     p.status = PlanStatus::kInvalidInput;
-    p.message = "PSMP: expected k_t > 0, finite positions/times, 0 < amplitude_fraction <= 1";
+    p.message = "PSMP: expected k_t > 0, finite positions/times, 0 < amplitude_fraction <= 1, max_amplitude > 0";
     return p;
   }
   const double dx = x_d - x, dy = y_d - y;
@@ -73,6 +73,7 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   const double c = std::cos(pe.phi);
   double a_req = duration > 0 ? 2 * q.kt * c * c * p.distance / (q.m * q.g * duration)
                               : std::numeric_limits<double>::infinity();
+  a_req = std::min(a_req, a_cap);
   double a = std::min(a_req, 0.5 * pe.phi);
   for (int it = 0; it < 8; ++it) {
     p.phi_psmp = pe.phi - a;

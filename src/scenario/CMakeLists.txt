@@ -4,6 +4,8 @@
 # PUBLIC: run.hpp holds ReferenceGovernorOptions, the governor baseline of scenario III (NLopt
 # stays private to ftmr_baselines); scenario III can plan its waypoints with RRT* (ftmr::pathplan,
 # PUBLIC: scenarios.hpp returns its PathReport; OMPL itself stays private to ftmr_pathplan).
+# ftmr::optim PUBLIC: spec.hpp holds the ThrustMargin of the vehicle-derived PSMP amplitude and
+# vehicle_values.hpp reports optim's VehicleDefaults (optimal phi_PE, horizon, amplitude).
 # nlohmann_json (header only) is private to upstream.cpp, toml++ to the scenario-file loader.
 ftmr_add_module(NAME scenario
   SOURCES
@@ -15,5 +17,6 @@ ftmr_add_module(NAME scenario
     published.cpp
     upstream.cpp
     work.cpp
-  DEPS ftmr::control ftmr::baselines ftmr::pathplan
+    vehicle_values.cpp
+  DEPS ftmr::control ftmr::baselines ftmr::pathplan ftmr::optim
   PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)

@@ -50,19 +50,27 @@ ScenarioReport run_scenario(const ScenarioSpec& spec, const Airframe& airframe, 
     rep.status = status;
     rep.message = message;
   };
+  auto resolve = [&] {
+    rep.vehicle = resolve_vehicle_values(rep.spec, airframe);
+    if (hooks.progress)
+      for (const std::string& line : rep.vehicle.lines) hooks.progress("scenario " + spec.name + ": " + line);
+  };
   switch (spec.kind) {
     case ScenarioKind::kHoverMonteCarlo:
-      rep.monte_carlo = run_hover_monte_carlo(airframe, spec, hooks);
+      resolve();
+      rep.monte_carlo = run_hover_monte_carlo(airframe, rep.spec, hooks);
       take(rep.monte_carlo->status, rep.monte_carlo->message);
       break;
     case ScenarioKind::kGrid:
-      rep.grid = run_grid(airframe, spec, hooks);
+      resolve();
+      rep.grid = run_grid(airframe, rep.spec, hooks);
       take(rep.grid->status, rep.grid->message);
       if (!spec.grid.upstream_grid.empty())
         rep.upstream = compare_with_upstream(*rep.grid, spec.loop.duration, spec.grid.upstream_grid);
       break;
     case ScenarioKind::kWaypoint:
       rep.route = plan_route(rep.spec, hooks);
+      resolve();
       if (spec.compare_governor) {
         rep.governor_comparison = run_governor_comparison(airframe, rep.spec, hooks);
         take(rep.governor_comparison->status, rep.governor_comparison->message);

@@ -239,10 +239,37 @@ void read_planner(const Reader& r, const toml::table& t, ScenarioSpec& s) {
                {"phi_pe_deg", "asmp_horizon_s", "asmp_horizon_fallback_s", "attitude_replanning",
                 "heading_tolerance_deg", "lookahead_distance_m", "switch_on_closest_approach", "hold_time_s",
                 "eps_attitude_rad", "eps_pe_rad", "eps_position_m", "replan_every_orbit", "min_replan_interval_s",
-                "amplitude_fraction"});
+                "amplitude_fraction", "psmp_amplitude", "psmp_max_amplitude_deg", "psmp_margin"});
   PlannerOptions& o = s.planner;
-  if (const toml::node* n = t.get("phi_pe_deg")) o.phi_pe = r.number(*n, p + "phi_pe_deg", below_90, "within (-90, 90) deg") * kDeg;
+  // Vehicle values (docs/vehicle-defaults.md): a number is given, "paper" the paper's choice, an
+  // absent key (or "optimal" / "margin") is derived for the airframe flown.
+  if (const toml::node* n = t.get("phi_pe_deg")) {
+    if (n->is_string()) {
+      s.vehicle.phi_pe = r.choice(*n, p + "phi_pe_deg", {"optimal", "paper"}) == 0 ? ValueSource::kDerived
+                                                                                  : ValueSource::kPaper;
+    } else {
+      o.phi_pe = r.number(*n, p + "phi_pe_deg", below_90, "within (-90, 90) deg (or \"optimal\", \"paper\")") * kDeg;
+      s.vehicle.phi_pe = ValueSource::kGiven;
+    }
+  }
+  if (const toml::node* n = t.get("psmp_amplitude"))
+    s.vehicle.amplitude = r.choice(*n, p + "psmp_amplitude", {"margin", "bound35"}) == 0 ? ValueSource::kDerived
+                                                                                        : ValueSource::kPaper;
+  if (const toml::node* n = t.get("psmp_max_amplitude_deg")) {
+    if (t.get("psmp_amplitude")) r.fail(n, p + "psmp_max_amplitude_deg", "not allowed together with psmp_amplitude");
+    o.max_amplitude = r.number(*n, p + "psmp_max_amplitude_deg", [](double v) { return v > 0 && v < 90; },
+                               "in (0, 90) deg") * kDeg;
+    s.vehicle.amplitude = ValueSource::kGiven;
+  }
+  if (const toml::node* n = t.get("psmp_margin")) {
+    try {
+      s.vehicle.margin = parse_thrust_margin(r.string(*n, p + "psmp_margin"));
+    } catch (const std::invalid_argument& e) {
+      r.fail(n, p + "psmp_margin", e.what());
+    }
+  }
   if (const toml::node* n = t.get("asmp_horizon_s")) {
+    s.vehicle.horizon_given = true;
     if (n->is_string()) {
       r.choice(*n, p + "asmp_horizon_s", {"minimal_certified"});
       o.asmp_horizon = std::nullopt;
@@ -422,7 +449,7 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
   s.file = r.file();
   r.check_keys(root, "",
                {"name", "source", "notes", "kind", "published", "airframe", "failed_rotor", "controllers", "gains",
-                "simulation", "start", "planner", "monte_carlo", "grid", "route", "field", "flight", "rrt_star",
+                "bsc_filter_bandwidth_rad_s", "simulation", "start", "planner", "monte_carlo", "grid", "route", "field", "flight", "rrt_star",
                 "governor_comparison"});
   {
     const toml::node* n = r.require(root, "", "name");
@@ -472,9 +499,23 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
   }
   if (const toml::node* n = root.get("gains"))
     s.gains = r.choice(*n, "gains", {"paper", "code"}) == 0 ? GainPreset::kPaper : GainPreset::kCode;
+  s.vehicle.bsc_filter = ValueSource::kDerived;  // absent: scaled to the flown PE spin
+  if (const toml::node* n = root.get("bsc_filter_bandwidth_rad_s")) {
+    if (n->is_string()) {
+      r.choice(*n, "bsc_filter_bandwidth_rad_s", {"spin_scaled"});
+    } else {
+      s.bsc_filter_bandwidth = r.number(*n, "bsc_filter_bandwidth_rad_s", [](double v) { return v > 0; },
+                                        "> 0 rad/s (or \"spin_scaled\")");
+      s.vehicle.bsc_filter = ValueSource::kGiven;
+    }
+  }
 
   read_simulation(r, r.table(*r.require(root, "", "simulation"), "simulation"), s);
   read_start(r, r.table(*r.require(root, "", "start"), "start"), s);
+  // A file's vehicle values are derived unless it gives them ([planner] below).
+  s.vehicle.phi_pe = ValueSource::kDerived;
+  s.vehicle.horizon_given = false;
+  s.vehicle.amplitude = ValueSource::kDerived;
   if (const toml::table* t = sub(r, root, "planner")) read_planner(r, *t, s);
 
   // Tables of one kind only.

@@ -232,7 +232,7 @@ HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const Scen
     const size_t i = static_cast<size_t>(k % nr);
     const State x0 = fault_state(model, rep.phi0_rad[i], o.theta0, spec.x0(kZ));
     ScenarioRunOptions ro;
-    ro.controller = controller_options(spec.controllers[c], spec.gains);
+    ro.controller = controller_options(spec, spec.controllers[c]);
     ro.loop = spec.loop;
     ro.reference = ReferenceSource::kStandaloneHover;
     sa[static_cast<size_t>(k)] = figures_of(simulate_run(airframe, x0, ro));
@@ -321,7 +321,7 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
         gc.theta0 = rep.values[static_cast<size_t>(cell % rep.n)];
         const State x0 = fault_state(model, gc.phi0, gc.theta0, spec.x0(kZ));
         ScenarioRunOptions ro;
-        ro.controller = controller_options(spec.controllers[c], spec.gains);
+        ro.controller = controller_options(spec, spec.controllers[c]);
         ro.loop = spec.loop;
         ro.reference = ReferenceSource::kStandaloneHover;
         gc.standalone = figures_of(simulate_run(airframe, x0, ro));
@@ -417,7 +417,7 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpe
         wc.paper_planner_rmse_deg = t->scen2_planner;
       }
     ScenarioRunOptions ro;
-    ro.controller = controller_options(law, spec.gains);
+    ro.controller = controller_options(spec, law);
     ro.loop = spec.loop;
     ro.planner = planner_options(spec, spec.planner.phi_pe);  // the route and the planner
     ro.position_gain = o.position_gain;
@@ -553,7 +553,7 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
   if (spec.planner.num_waypoints < 1)
     throw std::invalid_argument("ScenarioSpec.planner.waypoints: expected at least one waypoint, got none");
   ScenarioRunOptions ro;
-  ro.controller = controller_options(o.law, spec.gains);
+  ro.controller = controller_options(spec, o.law);
   ro.loop = spec.loop;
   ro.planner = planner_options(spec, spec.planner.phi_pe);  // the route of both sides
   ro.field = spec.waypoint.field;

@@ -43,11 +43,26 @@ const char* to_string(PaperFigures p) noexcept {
   return "?";
 }
 
+const char* to_string(ValueSource s) noexcept {
+  switch (s) {
+    case ValueSource::kGiven: return "given";
+    case ValueSource::kPaper: return "paper";
+    case ValueSource::kDerived: return "derived";
+  }
+  return "?";
+}
+
 PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
   PlannerOptions p = spec.planner;
   p.phi_pe = phi_pe;
   if (!spec.attitude_replanning) p.eps_attitude = kNoReplan;
   return p;
+}
+
+NdiFtcOptions controller_options(const ScenarioSpec& spec, VirtualControl law) {
+  NdiFtcOptions o = controller_options(law, spec.gains);
+  if (spec.bsc_filter_bandwidth) o.bsc.filter_bandwidth = *spec.bsc_filter_bandwidth;
+  return o;
 }
 
 bool ScenarioSpec::IsValid(std::string* why) const {
@@ -61,6 +76,9 @@ bool ScenarioSpec::IsValid(std::string* why) const {
   if (!IsMemberValid(loop, "loop", why)) return false;
   if (!(loop.duration >= loop.dt)) return bad(why, "loop.duration", ">= loop.dt (s)", loop.duration);
   if (!IsMemberValid(planner, "planner", why)) return false;
+  if (!IsMemberValid(vehicle.margin, "vehicle.margin", why)) return false;
+  if (bsc_filter_bandwidth && !(std::isfinite(*bsc_filter_bandwidth) && *bsc_filter_bandwidth > 0))
+    return bad(why, "bsc_filter_bandwidth", "finite and > 0 (rad/s)", *bsc_filter_bandwidth);
   const bool hover = kind != ScenarioKind::kWaypoint;
   if (hover && planner.num_waypoints != 0)
     return bad(why, "planner.num_waypoints", std::string("0 for kind ") + to_string(kind) + " (a hover)", planner.num_waypoints);

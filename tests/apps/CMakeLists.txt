@@ -6,6 +6,7 @@ if(TARGET design-tilt-angle AND TARGET optimise-phiPE AND TARGET ftmr-report AND
       cli_contract_test.cpp
       simulate_scenario_test.cpp
       import_airframe_test.cpp
+      vehicle_defaults_cli_test.cpp
     RUN_PROCESS
     LIBS nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ftmr::core)
   add_dependencies(test_apps design-tilt-angle optimise-phiPE ftmr-report simulate-scenario hover-after-failure import-airframe)

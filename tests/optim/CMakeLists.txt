@@ -3,6 +3,7 @@ ftmr_add_test(NAME test_optim
     maxmin_1d_test.cpp
     phi_pe_optimiser_test.cpp
     psmp_amplitude_test.cpp
+    vehicle_defaults_test.cpp
   LIBS ftmr::optim)
 
 # CLI tests: run the built optimise-phiPE binary (apps/optimise-phiPE.cmake).

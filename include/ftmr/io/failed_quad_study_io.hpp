@@ -15,9 +15,11 @@ struct FailedQuadStudyRequest {
   std::string airframe_file;
   int failed_rotor = 4;  ///< 1-based
   double phi0_deg = 20.0;
-  double phi_pe_deg = 40.0;
+  double phi_pe_deg = 40.0;  ///< the phi_PE compared with (set from the study when phi_pe_source is "optimal")
+  std::string phi_pe_source = "given";  ///< given | paper | optimal (--phi-pe DEG | paper | optimal)
   std::string solver = "both";
-  double margin = 1.0;   ///< N
+  double margin = 1.0;   ///< N (set from the study when margin_text is given)
+  std::string margin_text;  ///< --margin as typed ("10%", "0.5N"); empty = `margin` N
   double distance = 10.0;  ///< m
   std::optional<double> travel_time;  ///< s
 };

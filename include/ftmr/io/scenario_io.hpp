@@ -32,7 +32,11 @@ struct ScenarioOverrides {
   std::optional<double> window_end;            ///< --window-end (s)
   std::optional<double> excess_threshold;      ///< --excess-threshold (N)
   std::optional<double> inflation;             ///< --inflation (m)
-  std::optional<double> phi_pe_deg;            ///< --phi-pe
+  std::optional<double> phi_pe_deg;            ///< --phi-pe DEG (given)
+  std::optional<std::string> phi_pe_choice;    ///< --phi-pe paper | optimal
+  std::optional<std::string> psmp_amplitude;   ///< --psmp-amplitude margin | bound35 | DEG (cap)
+  std::optional<std::string> margin;           ///< --margin 0.5 | 0.5N | 10% (kept by a derived amplitude)
+  std::optional<std::string> bsc_filter;       ///< --bsc-filter spin_scaled | code | RAD_S
   std::optional<std::string> asmp_horizon;     ///< --asmp-horizon: seconds or "certified"
   std::optional<double> heading_tol_deg;       ///< --heading-tol
   std::optional<std::string> waypoints;        ///< --waypoints file | authors | rrtstar
@@ -45,7 +49,13 @@ struct ScenarioOverrides {
   std::optional<std::string> governor_set;     ///< --governor-set exact | code
 };
 
-/// Applies `o` to `spec`; BadInput naming the flag and its condition for a bad value or a flag
+/// Fills o.phi_pe_deg (a number of degrees) or o.phi_pe_choice ("paper", "optimal") from the text
+/// of --phi-pe; BadInput "--phi-pe: expected ..." otherwise.
+void set_phi_pe_flag(const std::string& text, ScenarioOverrides& o);
+
+/// Applies `o` to `spec`. --airframe naming another file than the scenario's airframe re-derives
+/// the scenario's vehicle values (phi_PE, ASMP horizon, PSMP amplitude: they were chosen for its
+/// airframe) unless flags give them (docs/vehicle-defaults.md); BadInput naming the flag and its condition for a bad value or a flag
 /// the scenario's kind has no use for (e.g. --grid-step for II).
 void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& spec);
 

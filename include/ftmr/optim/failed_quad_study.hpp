@@ -15,6 +15,7 @@
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/optim/phi_pe_optimiser.hpp"
 #include "ftmr/optim/psmp_amplitude.hpp"
+#include "ftmr/optim/vehicle_defaults.hpp"
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
@@ -25,8 +26,12 @@ struct FailedQuadStudyOptions {
   int failed_rotor = 3;              ///< 0-based (3 = the paper's R4 in quadrotor_paper)
   double phi0 = 0.3490658503988659;  ///< [rad] roll at the failure (ASMP start, at rest); |phi0| < pi/2
   double phi_pe_user = 0.6981317007977318;  ///< [rad] phi_PE to compare with (default 40 deg, the paper's)
+  /// true: compare at the optimum itself (phi_pe_user is not used): a vehicle-derived default.
+  bool phi_pe_user_optimal = false;
   PhiPeOptimiserOptions optimiser;
   PsmpAmplitudeOptions psmp;         ///< margin [N], distance [m], travel time [s]
+  /// If set, psmp.margin is replaced by margin->newtons(F_max of this vehicle) (e.g. 10 % of F_max).
+  std::optional<ThrustMargin> margin;
   bool IsValid(std::string* why) const;
 };
 
@@ -49,6 +54,8 @@ struct [[nodiscard]] FailedQuadStudyReport {
   AsmpHorizon horizon_inverse_dynamics_opt, horizon_inverse_dynamics_user;
   PsmpAmplitudeReport psmp_opt, psmp_user;
   double agreement_tolerance = 0;  ///< rad, the optimiser option the solvers were checked against
+  double phi_pe_user = 0;          ///< rad, the phi_PE compared with (the optimum if phi_pe_user_optimal)
+  double margin_N = 0;             ///< N, the PSMP margin used
   explicit operator bool() const { return status == FailedQuadStudyStatus::kOk; }
 };
 

@@ -15,6 +15,7 @@
 //    switch_on_closest_approach the closest approach since the leg was designed, <= switching_radius).
 // step() is noexcept, allocation free, without virtual dispatch.
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -56,6 +57,9 @@ struct PlannerOptions {
   bool replan_every_orbit = true;      ///< re-design t_p, a at every PSMP period end
   double min_replan_interval = 0.25;   ///< s, >= 0: between two event-triggered ASMP re-plans
   double amplitude_fraction = 0.8;     ///< (0, 1]: a <= fraction * bound (35)
+  /// rad, > 0 (+inf = none): a <= max_amplitude as well, e.g. the largest amplitude that keeps a
+  /// saturation margin along the PSMP (optim/vehicle_defaults.hpp, psmp_amplitude a_margin).
+  double max_amplitude = std::numeric_limits<double>::infinity();
   /// s, planned duration t_f - t_p of a PSMP leg for eq. (34); <= 0 = fastest allowed by (35).
   /// The final leg always uses at least m / k_t (drag time constant): mean speed <= (k_t/m) d,
   /// so the coast after the stop (speed * m / k_t) does not overshoot the goal.

@@ -7,6 +7,8 @@
 //   theta_d = 0, z_d = const.
 // Mean over one period T_PSMP = 2 pi/|omega_p| (Definition 2 with the 1/T factor, docs/papers.md Q9):
 //   phi_PSMP = phi_PE - a;  r_PSMP = r_PE(phi_PSMP) (eq. (21)), psi_dot_PSMP by eq. (20).
+#include <limits>
+
 #include "ftmr/planner/periodic_equilibrium.hpp"
 #include "ftmr/planner/reference.hpp"
 
@@ -49,12 +51,14 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 ///   heading = atan2(y_d - y, x_d - x); psi(t) = psi + psi_dot_PE (t - t0) until t_p;
 ///   t_p = earliest time >= t_earliest with psi(t_p) = heading + pi/2 (mod 2 pi)   (34, docs/papers.md Q8);
 ///   a   = 2 k_t cos^2(phi_PE) d / (m g duration)  (34 with t_f - t_p = duration), then
-///   a   = min(a, amplitude_fraction * a_max)       (35, docs/papers.md Q10), a_max at phi_PSMP = phi_PE - a
-///         (eight fixed-point passes, since psi_dot_PSMP depends on a).
+///   a   = min(a, amplitude_fraction * a_max, max_amplitude)  (35, docs/papers.md Q10), a_max at
+///         phi_PSMP = phi_PE - a (eight fixed-point passes, since psi_dot_PSMP depends on a);
+///         max_amplitude (rad, > 0, +inf = none) is an extra cap (PlannerOptions::max_amplitude).
 /// duration <= 0 means "as fast as allowed": a = amplitude_fraction * a_max.
 /// kInfeasible if the bound is <= 0 or the PSMP mean state is infeasible.
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x,
                      double y, double psi, double x_d, double y_d, double t_earliest, double duration,
-                     double amplitude_fraction) noexcept;
+                     double amplitude_fraction,
+                     double max_amplitude = std::numeric_limits<double>::infinity()) noexcept;
 
 }  // namespace ftmr

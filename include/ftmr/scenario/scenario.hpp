@@ -12,6 +12,7 @@
 #include "ftmr/pathplan/rrt_star.hpp"
 #include "ftmr/scenario/scenarios.hpp"
 #include "ftmr/scenario/spec.hpp"
+#include "ftmr/scenario/vehicle_values.hpp"
 
 namespace ftmr {
 
@@ -27,7 +28,10 @@ struct RoutePlan {
 };
 
 struct [[nodiscard]] ScenarioReport {
-  ScenarioSpec spec;                 ///< as run (with the planned route, if any)
+  ScenarioSpec spec;                 ///< as run (with the planned route and the resolved vehicle values)
+  /// Which phi_PE, ASMP horizon and PSMP amplitude were flown and why, and the expected progress
+  /// (scenario/vehicle_values.hpp).
+  VehicleValuesReport vehicle;
   ScenarioStatus status = ScenarioStatus::kOk;
   std::string message;
   std::optional<HoverMonteCarloReport> monte_carlo;           ///< kHoverMonteCarlo
@@ -38,7 +42,8 @@ struct [[nodiscard]] ScenarioReport {
   std::optional<GovernorComparisonReport> governor_comparison;  ///< kWaypoint + compare_governor
 };
 
-/// Runs `spec` on `airframe`. Throws std::invalid_argument for an invalid spec (naming the key),
+/// Runs `spec` on `airframe`: resolves spec.vehicle first (resolve_vehicle_values; its lines go to
+/// hooks.progress before anything is flown). Throws std::invalid_argument for an invalid spec (naming the key),
 /// an airframe the scenario cannot fly, or an RRT* problem without a solution.
 ScenarioReport run_scenario(const ScenarioSpec& spec, const Airframe& airframe, const ScenarioHooks& hooks = {});
 

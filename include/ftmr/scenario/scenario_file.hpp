@@ -12,12 +12,18 @@
 //   failed_rotor = 4                  1-based (the paper's R4)
 //   controllers = ["PD", "SMC", "BSC"]   non-empty, no duplicates
 //   gains = "paper"                   paper | code
+//   bsc_filter_bandwidth_rad_s = 100  BSC command filter (> 0 rad/s, or "spin_scaled"; absent =
+//                                     spin_scaled: kBscFilterSpinRatio x |psi_dot_PE|, scenario/spec.hpp)
 //   [simulation]   step_s, duration_s (required, > 0, duration >= step), excess_threshold_N
 //                  (>= 0, default 1e-9), metrics_window_s = [start, end] (default: whole run)
 //   [start]        waypoint: position_m = [x, y, z] (required, z > 0), velocity_m_s,
 //                  attitude_deg = [roll, pitch, yaw], body_rates_deg_s (default 0);
 //                  hover kinds: altitude_m (> 0; attitude from the draws / the grid)
-//   [planner]      phi_pe_deg, asmp_horizon_s (> 0, or "minimal_certified" for eq. (29)),
+//   [planner]      phi_pe_deg (number, "paper" = 40 deg, or "optimal"; absent = optimal for the
+//                  airframe flown), asmp_horizon_s (> 0, or "minimal_certified" for eq. (29); absent
+//                  = minimal certified), psmp_amplitude ("margin" = derived, the default; "bound35" =
+//                  the paper's amplitude_fraction x (35) only) or psmp_max_amplitude_deg (a given cap),
+//                  psmp_margin ("10%" of F_max, the default, or newtons "0.5" / "0.5N"),
 //                  attitude_replanning, heading_tolerance_deg, lookahead_distance_m,
 //                  switch_on_closest_approach, hold_time_s, eps_attitude_rad, eps_pe_rad,
 //                  eps_position_m, replan_every_orbit, min_replan_interval_s,

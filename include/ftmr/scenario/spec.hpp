@@ -18,6 +18,7 @@
 
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
+#include "ftmr/optim/vehicle_defaults.hpp"
 #include "ftmr/pathplan/rrt_star.hpp"
 #include "ftmr/scenario/run.hpp"
 
@@ -31,6 +32,11 @@ inline constexpr double kScenarioDeg = 0.017453292519943295;  ///< rad per degre
 enum class GainPreset { kPaper, kCode };
 const char* to_string(GainPreset p) noexcept;
 NdiFtcOptions controller_options(VirtualControl law, GainPreset preset);
+
+/// A derived BSC command filter is this many times faster than the PE spin |psi_dot_PE|: the
+/// filter omega/(s + omega) then shifts the PSMP roll sinusoid (frequency ~ psi_dot_PE) by
+/// atan(1/10) = 5.7 deg at most before the loop, ~1 deg after it (docs/vehicle-defaults.md).
+inline constexpr double kBscFilterSpinRatio = 10.0;
 
 enum class ScenarioKind {
   kHoverMonteCarlo,  ///< I: hover after the failure from random initial rolls
@@ -94,6 +100,34 @@ struct GovernorComparisonSpec {
   RunStops stop{true, 5.0};                ///< end at the first collision / 5 s after arrival
 };
 
+/// Where a vehicle-dependent planner value of the spec comes from (scenario/vehicle_values.hpp,
+/// docs/vehicle-defaults.md).
+enum class ValueSource {
+  kGiven,    ///< as set in spec.planner (a number in the file or on the command line)
+  kPaper,    ///< the paper's choice: phi_PE = 40 deg; amplitude = amplitude_fraction x bound (35) only
+  kDerived,  ///< computed for this airframe and failed rotor (optim/vehicle_defaults.hpp)
+};
+const char* to_string(ValueSource s) noexcept;  ///< "given", "paper", "derived"
+
+/// The vehicle-dependent planner values of a spec: phi_PE, the ASMP horizon and the PSMP
+/// amplitude (with the saturation margin it keeps). A spec built in code flies spec.planner as
+/// set (kGiven); the scenario-file loader marks every key the file omits as kDerived.
+struct VehicleValueChoices {
+  ValueSource phi_pe = ValueSource::kGiven;     ///< kDerived: the optimum of Remark 4
+  /// true: spec.planner.asmp_horizon as set; false: minimal certified (eq. (29)) at every plan.
+  bool horizon_given = true;
+  /// kGiven: spec.planner.max_amplitude as set; kPaper: no cap beyond amplitude_fraction x (35)
+  /// (max_amplitude = +inf); kDerived: max_amplitude = the largest amplitude keeping `margin`.
+  ValueSource amplitude = ValueSource::kGiven;
+  ThrustMargin margin;                           ///< kept by a kDerived amplitude (default 10 % of F_max)
+  /// BSC command-filter bandwidth: kGiven = spec.bsc_filter_bandwidth (unset: BscGains' 100 rad/s,
+  /// the authors' code); kDerived = kBscFilterSpinRatio x |psi_dot_PE| of the flown PE.
+  ValueSource bsc_filter = ValueSource::kGiven;
+  /// The airframe the kGiven / kPaper values were chosen for, when the spec's airframe was
+  /// replaced (--airframe) and they were therefore re-derived: named in the reasons. "" = none.
+  std::string replaced_airframe;
+};
+
 struct ScenarioSpec {
   std::string name;        ///< e.g. "II"; letters, digits, '_', '-', '.' (used in file names)
   std::string source;      ///< where the set-up comes from (citation)
@@ -103,6 +137,8 @@ struct ScenarioSpec {
   std::string airframe;    ///< airframe TOML path (relative paths resolved against `file`)
   std::vector<VirtualControl> controllers{VirtualControl::kPD, VirtualControl::kSMC, VirtualControl::kBSC};
   GainPreset gains = GainPreset::kPaper;
+  /// rad/s, > 0: BscGains::filter_bandwidth of every BSC run; unset = the BscGains default.
+  std::optional<double> bsc_filter_bandwidth;
   /// Start state (frame B, core/state.hpp). I and I-2 use its altitude only: their attitude
   /// comes from the draws / the grid (scenario/run.hpp fault_state), x = y = 0, at rest.
   State x0 = (State() << 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0).finished();
@@ -118,6 +154,8 @@ struct ScenarioSpec {
   WaypointSpec waypoint;                                   ///< kWaypoint
   std::optional<GovernorComparisonSpec> governor_comparison;  ///< kWaypoint, Table 4
   bool compare_governor = false;  ///< run governor_comparison instead of the waypoint flights
+  /// Where phi_PE, the ASMP horizon and the PSMP amplitude come from (resolved by run_scenario).
+  VehicleValueChoices vehicle;
 
   /// true if valid, else false and "<key>: expected ..., got ..." in *why (also for the nested
   /// loop / planner / RRT* / governor options, with their member path: "planner.phi_pe: ...").
@@ -128,5 +166,8 @@ struct ScenarioSpec {
 /// The planner options of one run of `spec` with phi_PE `phi_pe` (rad): spec.planner with
 /// eps_attitude disabled when attitude_replanning is false.
 PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe);
+
+/// controller_options(law, spec.gains) with spec.bsc_filter_bandwidth applied when set.
+NdiFtcOptions controller_options(const ScenarioSpec& spec, VirtualControl law);
 
 }  // namespace ftmr
