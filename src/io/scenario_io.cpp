@@ -407,7 +407,6 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
        << go.period * 1e3 << " ms period; timings are machine-dependent)\n  " << r.message << "\n";
 }
 
-/// JSON object + text of a report.
 /// settings.vehicle_values: which phi_PE, horizon and amplitude were flown and why.
 json vehicle_json(const ScenarioReport& rep) {
   const VehicleValuesReport& v = rep.vehicle;
@@ -450,6 +449,7 @@ json progress_json(const ProgressEstimate& p) {
           {"note", p.note}};
 }
 
+/// JSON object + text of a report.
 std::pair<json, std::string> render(const ScenarioReport& r) {
   json j = head_json(r);
   std::ostringstream text;

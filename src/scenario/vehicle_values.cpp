@@ -61,7 +61,8 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   // ---- the vehicle study (Remark 4 optimum, certified horizon, amplitude keeping the margin)
   rep.margin_N = v.margin.newtons(q.Fmax);
   rep.margin_text = to_string(v.margin);
-  const bool derive = v.phi_pe == ValueSource::kDerived || v.amplitude == ValueSource::kDerived;
+  // The amplitude matters only where a PSMP is flown (waypoint kinds).
+  const bool derive = v.phi_pe == ValueSource::kDerived || (waypoint && v.amplitude == ValueSource::kDerived);
   if (!grid && !derive) {
     // Nothing to derive: only the optimum, for the comparison in the reason.
     PhiPeOptimiserOptions oo;
@@ -126,14 +127,14 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
 
   // ---- PSMP amplitude
   rep.amplitude_source = v.amplitude;
-  if (!grid) {
+  if (waypoint) {
     if (v.amplitude == ValueSource::kDerived) {
       if (d.status == VehicleDefaultsStatus::kOk) {
         spec.planner.max_amplitude = d.amplitude_cap;
         rep.amplitude_reason = "derived: a <= " + fix(spec.planner.amplitude_fraction, 2) + " x bound (35) = " +
                                deg(spec.planner.amplitude_fraction * d.psmp.a_bound, 3) + " and <= " +
                                deg(d.amplitude_cap, 3) + ", the largest amplitude keeping " + fix(rep.margin_N, 4) +
-                               " N (" + rep.margin_text + ") along the PSMP: a = " + deg(d.amplitude, 3) + replaced;
+                               " N (" + rep.margin_text + ") along the PSMP (the cap)" + replaced;
       } else {
         spec.planner.max_amplitude = std::numeric_limits<double>::infinity();
         rep.amplitude_reason = "derived, but " + d.message + ": falling back to " +
@@ -231,7 +232,7 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   rep.lines.push_back("ASMP horizon: " +
                       (rep.horizon_certified ? std::string("minimal certified") : fix(*rep.horizon_s, 3) + " s") + " [" +
                       (v.horizon_given ? "given" : "derived") + "]: " + rep.horizon_reason);
-  if (!grid)
+  if (waypoint)
     rep.lines.push_back("PSMP amplitude [" + std::string(to_string(rep.amplitude_source)) + "]: " + rep.amplitude_reason);
   if (std::find(spec.controllers.begin(), spec.controllers.end(), VirtualControl::kBSC) != spec.controllers.end())
     rep.lines.push_back("BSC command filter " + fix(rep.bsc_filter_rad_s, 1) + " rad/s [" +

@@ -2,6 +2,7 @@
 // scenario file are given or derived, what resolve_vehicle_values sets, and the progress estimate
 // (docs/vehicle-defaults.md).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
