@@ -117,7 +117,9 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers with the planner where t
     const Out sim = run_json(FTMR_SIMULATE_SCENARIO_EXE, args);
     CHECK(sim.j.at("settings").at("vehicle_values").at("phi_pe_source") == "derived");
     // Per run: controller,run,phi0_deg,side,...,crash_time_s (io/scenario_io.cpp monte_carlo_csv).
-    const std::string csv = ftmr::test::slurp(out / "scenario_I_runs.csv");
+    const std::string scenario = c.vehicle == "heavy_3kg" ? "I_20m_heavy" : "I";  // its name = the file names
+    const std::string csv = ftmr::test::slurp(out / ("scenario_" + scenario + "_runs.csv"));
+    REQUIRE_FALSE(csv.empty());
     int recovered = 0;
     size_t at = csv.find('\n') + 1;
     while (at < csv.size()) {
