@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -13,6 +14,13 @@
 namespace ftmr {
 
 namespace {
+
+/// 4 significant digits for messages.
+std::string g4(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
 
 bool bad(std::string* why, const char* key, const char* cond, double got) {
   if (why) *why = std::string(key) + ": expected " + cond + ", got " + format_number(got);
@@ -102,8 +110,8 @@ VehicleDefaults vehicle_defaults(const QuadFaultModel& q, const VehicleDefaultsO
     const PeRange& rg = d.optimum.range;
     if (!(d.phi_pe >= rg.phi_min && d.phi_pe <= rg.phi_max)) {
       d.status = VehicleDefaultsStatus::kPhiPeOutsideRange;
-      d.message = "phi_PE " + format_number(d.phi_pe * 57.29577951308232) + " deg is outside the allowable range [" +
-                  format_number(rg.phi_min * 57.29577951308232) + ", " + format_number(rg.phi_max * 57.29577951308232) +
+      d.message = "phi_PE " + g4(d.phi_pe * 57.29577951308232) + " deg is outside the allowable range [" +
+                  g4(rg.phi_min * 57.29577951308232) + ", " + g4(rg.phi_max * 57.29577951308232) +
                   "] deg of this vehicle";
       return d;
     }
@@ -126,8 +134,9 @@ VehicleDefaults vehicle_defaults(const QuadFaultModel& q, const VehicleDefaultsO
   d.psmp = psmp_amplitude(q, d.phi_pe, po);
   if (!d.psmp || !(d.psmp.a_margin > 0)) {
     d.status = VehicleDefaultsStatus::kNoAmplitude;
-    d.message = "no PSMP amplitude keeps " + format_number(d.margin_N) + " N of saturation margin at phi_PE " +
-                format_number(d.phi_pe * 57.29577951308232) + " deg (" + d.psmp.message + ")";
+    d.message = "no PSMP amplitude keeps " + g4(d.margin_N) + " N of saturation margin at phi_PE " +
+                g4(d.phi_pe * 57.29577951308232) + " deg: " + to_string(d.psmp.status) + " (PE margin " +
+                g4(d.psmp.margin_pe) + " N)";
     return d;
   }
   d.amplitude_cap = d.psmp.a_margin;
