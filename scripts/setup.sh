@@ -10,6 +10,7 @@ PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   catch2 libbenchmark-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtbb-dev
   gnuplot-nox libtinyxml2-dev
+  parallel
 )
 
 missing=()

@@ -16,5 +16,6 @@ ftmr_add_module(NAME io
     scenario_io.cpp
     hover_after_failure_io.cpp
     import_io.cpp
+    envelope_io.cpp
   DEPS ftmr::analysis ftmr::optim ftmr::equilibrium ftmr::scenario ftmr::import CLI11::CLI11
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -15,5 +15,6 @@ ftmr_add_module(NAME scenario
     published.cpp
     upstream.cpp
     work.cpp
+    envelope.cpp
   DEPS ftmr::control ftmr::baselines ftmr::pathplan
   PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)

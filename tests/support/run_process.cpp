@@ -119,17 +119,19 @@ RunResult run_process(const std::string& exe, const std::vector<std::string>& ar
   return r;
 }
 
-bool on_path(const std::string& name) {
+std::string find_on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
-  if (!path) return false;
+  if (!path) return "";
   std::istringstream dirs(path);
   for (std::string dir; std::getline(dirs, dir, ':');) {
     const std::string file = (dir.empty() ? std::string(".") : dir) + "/" + name;
     struct stat st {};
-    if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(file.c_str(), X_OK) == 0) return true;
+    if (::stat(file.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(file.c_str(), X_OK) == 0) return file;
   }
-  return false;
+  return "";
 }
+
+bool on_path(const std::string& name) { return !find_on_path(name).empty(); }
 
 std::vector<std::string> words(const std::string& s) {
   std::vector<std::string> v;

@@ -35,6 +35,9 @@ RunResult run_process(const std::string& exe, const std::vector<std::string>& ar
 /// True if an executable file `name` is in one of the directories of $PATH.
 bool on_path(const std::string& name);
 
+/// The path of the first executable file `name` in the directories of $PATH ("" if none).
+std::string find_on_path(const std::string& name);
+
 /// The words of `s` split at spaces (no quoting): for flag lists whose values have no spaces.
 std::vector<std::string> words(const std::string& s);
 
