@@ -269,9 +269,11 @@ std::string envelope_json(const EnvelopeReport& r, const EnvelopeSource& src) {
     k["certified"] = s.certified;
     k["simulated_recovered"] = s.simulated_recovered;
     k["certified_and_recovered"] = s.certified_and_recovered;
-    k["simulated_only"] = s.simulated_only;
-    k["failed"] = s.failed;
     k["certified_but_failed"] = s.certified_but_failed;
+    k["class_counts"] = {{"certified", s.certified_class},
+                         {"simulated_only", s.simulated_only},
+                         {"failed", s.failed},
+                         {"certified_but_failed", s.certified_but_failed}};
     if (s.certified_share) {
       k["certified_share"] = num(*s.certified_share);
     } else {
@@ -315,6 +317,8 @@ std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src) {
   t << "\n\n";
   std::snprintf(buf, sizeof buf, "%-5s %7s %9s %10s %12s %9s %7s %12s %14s %9s\n", "law", "cells", "certified",
                 "recovered", "cert.&recov.", "sim.only", "failed", "cert.failed", "certified_share", "mean_att");
+  // certified / recovered: some phi_PE candidate certified / recovered; sim.only, failed,
+  // cert.failed: the classes of docs/envelope.md.
   t << buf;
   for (const EnvelopeSummary& s : r.summaries) {
     char share[32] = "-";

@@ -383,6 +383,7 @@ EnvelopeReport assemble_envelope(EnvelopeReport rep, std::vector<EnvelopeCase> c
       s.certified += v.certified;
       s.simulated_recovered += v.simulated_recovered;
       s.certified_and_recovered += v.certified && v.simulated_recovered;
+      s.certified_class += v.klass == EnvelopeClass::kCertified;
       s.simulated_only += v.klass == EnvelopeClass::kSimulatedOnly;
       s.failed += v.klass == EnvelopeClass::kFailed;
       if (v.certified_but_failed) {

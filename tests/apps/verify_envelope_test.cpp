@@ -72,10 +72,24 @@ TEST_CASE("verify-envelope --json: one record per (cell, controller) with the co
     CHECK(s.at("cells") == 12);
     CHECK(s.contains("certified_share"));
     CHECK(s.contains("certified_but_failed"));
-    // The four classes partition the cells (envelope.hpp).
-    CHECK(s.at("certified_and_recovered").get<long>() + s.at("simulated_only").get<long>() +
-              s.at("failed").get<long>() + s.at("certified_but_failed").get<long>() ==
+    // The four classes partition the cells (envelope.hpp), and the counts are those of the records.
+    const json& k = s.at("class_counts");
+    CHECK(k.at("certified").get<long>() + k.at("simulated_only").get<long>() + k.at("failed").get<long>() +
+              k.at("certified_but_failed").get<long>() ==
           12);
+    for (const char* cls : {"certified", "simulated_only", "failed", "certified_but_failed"}) {
+      long n = 0;
+      for (const json& c : j.at("cells")) n += c.at("controller") == law && c.at("class") == cls;
+      CHECK(k.at(cls).get<long>() == n);
+    }
+    long certified = 0, recovered = 0;
+    for (const json& c : j.at("cells"))
+      if (c.at("controller") == law) {
+        certified += c.at("certified").get<bool>();
+        recovered += c.at("simulated_recovered").get<bool>();
+      }
+    CHECK(s.at("certified").get<long>() == certified);
+    CHECK(s.at("simulated_recovered").get<long>() == recovered);
   }
   // Progress on stderr, no wall-clock figure in the result.
   CHECK(r.err.find("cases in") != std::string::npos);

@@ -182,7 +182,8 @@ TEST_CASE("envelope: recovered means no crash and at the PE at the end; summary 
       REQUIRE(s.certified_share);
       CHECK(*s.certified_share == static_cast<double>(both) / static_cast<double>(rec));
     }
-    CHECK((s.certified_and_recovered + s.simulated_only + s.failed + s.certified_but_failed) == s.cells);
+    CHECK(s.certified_class == both);  // one candidate: certified and recovered = class certified
+    CHECK((s.certified_class + s.simulated_only + s.failed + s.certified_but_failed) == s.cells);
   }
 }
 

@@ -152,10 +152,13 @@ struct EnvelopeSummary {
   long cells = 0;
   long certified = 0;               ///< some candidate certified
   long simulated_recovered = 0;     ///< the simulated-safe envelope
-  long certified_and_recovered = 0; ///< certified cells inside the simulated-safe envelope
-  long simulated_only = 0;
-  long failed = 0;
-  long certified_but_failed = 0;    ///< must be 0 for a sound certificate: never hidden
+  long certified_and_recovered = 0; ///< certified cells inside the simulated-safe envelope (with
+                                    ///< several phi_PE: certified by one, recovered with one)
+  /// The four classes (EnvelopeClass) partition the cells:
+  long certified_class = 0;         ///< kCertified
+  long simulated_only = 0;          ///< kSimulatedOnly
+  long failed = 0;                  ///< kFailed
+  long certified_but_failed = 0;    ///< kCertifiedButFailed: 0 for a sound certificate, never hidden
   /// certified_and_recovered / simulated_recovered (empty when nothing recovered).
   std::optional<double> certified_share;
   double mean_max_attitude_error_rad = 0;  ///< over the best runs (0 if no cell)
