@@ -203,6 +203,12 @@ json cell_record(const EnvelopeReport& r, const EnvelopeCase& cs, size_t c) {
       k["saturation_excess_N"] = num(e.sat_excess_max_N);
       k["crash_time_s"] = e.crash_time_s ? num(*e.crash_time_s) : json(nullptr);
       k["final_pe_error_deg"] = num(e.final_pe_error_rad / kDeg);
+      json why = json::object();
+      if (!ce.certified) why["horizon_s"] = "not certified: " + ce.reason;
+      if (!e.crash_time_s) why["crash_time_s"] = "no crash";
+      for (const char* f : {"max_attitude_error_deg", "saturation_time_s", "saturation_excess_N", "final_pe_error_deg"})
+        if (k[f].is_null()) why[f] = "not finite (the simulation diverged)";
+      if (!why.empty()) k["null_reasons"] = why;
       cands.push_back(k);
     }
     j["candidates"] = cands;

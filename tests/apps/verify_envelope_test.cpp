@@ -148,7 +148,9 @@ TEST_CASE("ftmr-merge: missing and duplicate cases are errors that list them", "
   CHECK(dup.code == 2);
   CHECK(dup.err.find("duplicate 6") != std::string::npos);
   // A different sweep (other --duration) is not merged with this one.
-  REQUIRE(envelope(concat({small(), {"--shard", "1/2", "--duration", "3", "--out", s1.string()}})).code == 0);
+  Args shorter = small();
+  *(std::find(shorter.begin(), shorter.end(), "--duration") + 1) = "3";
+  REQUIRE(envelope(concat({shorter, {"--shard", "1/2", "--out", s1.string()}})).code == 0);
   const Run other = merge({s0.string(), s1.string()});
   CHECK(other.code == 2);
   CHECK(other.err.find("different header") != std::string::npos);
