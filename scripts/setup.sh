@@ -13,6 +13,7 @@ PACKAGES=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   catch2 libbenchmark-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libtbb-dev
   gnuplot-nox libtinyxml2-dev
+  parallel
 )
 read -r -a extra <<< "${FTMR_EXTRA_PACKAGES:-}"
 PACKAGES+=("${extra[@]}")

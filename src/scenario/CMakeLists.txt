@@ -18,5 +18,6 @@ ftmr_add_module(NAME scenario
     upstream.cpp
     work.cpp
     vehicle_values.cpp
+    envelope.cpp
   DEPS ftmr::control ftmr::baselines ftmr::pathplan ftmr::optim
   PRIVATE_DEPS nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus Threads::Threads)
