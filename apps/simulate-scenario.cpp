@@ -38,8 +38,8 @@ int run(Cli c) {
   using ftmr::io::BadInput;
   if (c.scenario && c.scenario_file) throw BadInput("--scenario-file: expected either --scenario or --scenario-file");
   const std::string name = c.scenario.value_or("I");
-  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "III")
-    throw BadInput("--scenario: expected I, I-2, II or III (or --scenario-file FILE), got '" + name + "'");
+  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "II-rest" && name != "III")
+    throw BadInput("--scenario: expected I, I-2, II, II-rest or III (or --scenario-file FILE), got '" + name + "'");
   if (c.threads < 1 || c.threads > ftmr::io::kMaxThreads)
     throw BadInput("--threads: expected 1.." + std::to_string(ftmr::io::kMaxThreads) + ", got " + std::to_string(c.threads));
   if (c.record_every < 1) throw BadInput("--record-every: expected >= 1, got " + std::to_string(c.record_every));
@@ -91,7 +91,9 @@ int main(int argc, char** argv) {
   CLI::App app{"Simulate the fault scenarios of Nam et al. Section 5 (I, I-2, II, III) or a scenario file of your own"};
   Cli c;
   auto& s = c.set;
-  app.add_option("--scenario", c.scenario, "I | I-2 | II | III: the shipped data/scenarios/<name>.toml (default I)");
+  app.add_option("--scenario", c.scenario,
+                 "I | I-2 | II | II-rest | III: the shipped data/scenarios/<name>.toml (default I; II flies the "
+                 "healthy pre-failure flight first, II-rest starts at rest)");
   app.add_option("--scenario-file", c.scenario_file, "a scenario TOML file of your own (instead of --scenario)");
   app.add_option("--airframe", s.airframe, "airframe TOML (a '+' or X quadrotor; default: the scenario file's)");
   app.add_option("--controller", s.controller, "PD | SMC | BSC | all (default: the file's; shipped: all)");
@@ -105,12 +107,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", c.out, "directory for CSV / time series / summary JSON (none if empty)");
   app.add_flag("--json", c.json, "JSON summary on stdout (default: a text table)");
+  app.add_option("--setup", s.setup,
+                 "paper (printed laws and gains, eq. (29) horizons, re-planning) | authors (the released code: SMC "
+                 "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold); applied before the "
+                 "other flags (scenario/spec.hpp SetupPreset); default: the file's set-up");
   app.add_option("--gains", s.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh); shipped: paper");
   app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
   app.add_option("--dt", s.dt, "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms)");
-  app.add_option("--duration", s.duration, "run length (s, > 0; shipped I: 10, I-2: 15, II: 120, III: 200)");
-  app.add_option("--window-end", s.window_end, "I: RMSE window end (s from the fault; shipped 6)");
+  app.add_option("--duration", s.duration,
+                 "run length (s, > 0, after the fault; shipped I: 10, I-2: 15, II: 80, II-rest: 120, III: 200)");
+  app.add_option("--window-start", s.window_start, "metrics window start (s from the fault, >= 0; shipped 0)");
+  app.add_option("--window-end", s.window_end,
+                 "metrics window end (s from the fault, > start; shipped I: 6, II: 80, others: the whole run)");
   app.add_option("--excess-threshold", s.excess_threshold, "N; a step is saturated if its excess is > this (shipped 1e-9)");
   app.add_option("--inflation", s.inflation, "II, III: obstacle inflation of the collision check (m; shipped III 0.2)");
   app.add_option("--phi-pe", s.phi_pe_deg, "I, II, III: phi_PE (deg; shipped 40)");

@@ -4,4 +4,5 @@ ftmr_add_module(NAME control
   SOURCES
     ndi_ftc.cpp
     closed_loop.cpp
+    healthy_flight.cpp
   DEPS ftmr::planner)

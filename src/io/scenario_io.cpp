@@ -88,6 +88,51 @@ json means_json(const GridMeans& m) {
 
 json opt_json(const std::optional<double>& v) { return v ? num(*v) : json(nullptr); }
 
+/// The metrics window actually covered: [start, min(end, duration)] (s from the failure).
+json window_json(const ClosedLoopOptions& loop) {
+  return json::array({loop.metrics_start, num(std::fmin(loop.metrics_end, loop.duration))});
+}
+
+/// A Table 3 value with the metric and window it is paired with and ftmr's figure of that metric.
+json table3_json(double paper_deg, Table3Metric m, double ftmr_deg, const ClosedLoopOptions& loop) {
+  return {{"rmse_deg", paper_deg}, {"metric", to_string(m)}, {"ftmr_deg", num(ftmr_deg)}, {"window_s", window_json(loop)}};
+}
+
+/// The two attitude metrics of the reports, named.
+json metric_names_json() {
+  return {{"rmse_tracking", "RMSE of [phi - phi_d, theta - theta_d] against the reference flown (keys rmse_deg, "
+                            "rmse_attitude_deg)"},
+          {"rmse_to_target", "RMSE of [phi - phi_T, theta - theta_T] against the final target: phi_PE with the "
+                             "planner, level for stand-alone hover, the position law's command for stand-alone "
+                             "flight (key rmse_target_deg)"}};
+}
+
+/// The healthy pre-failure flight (control/healthy_flight.hpp) and the state at the failure.
+void pre_failure_out(const ScenarioSpec& s, const std::optional<HealthyFlightReport>& h, json& j,
+                     std::ostringstream& text) {
+  if (!s.waypoint.pre_failure || !h) return;
+  const HealthyFlightOptions& o = *s.waypoint.pre_failure;
+  j["settings"]["pre_failure"] = {{"failure_time_s", o.duration}, {"goal_m", {o.goal.x, o.goal.y}},
+                                  {"tilt_limit_deg", o.tilt_limit / kDeg}, {"position_gain_rad_per_m", o.position_gain},
+                                  {"velocity_gain_rad_s_per_m", o.velocity_gain}, {"dt_s", o.dt}};
+  const State& x = h->final_state;
+  j["pre_failure"] = {{"status", to_string(h->status)},
+                      {"message", h->message},
+                      {"t_failure_s", num(h->t_end_s)},
+                      {"max_tilt_command_deg", num(h->max_tilt_command_rad / kDeg)},
+                      {"sat_time_s", num(h->sat_time_s)},
+                      {"state_at_failure",
+                       {{"position_m", {num(x(kX)), num(x(kY)), num(x(kZ))}},
+                        {"velocity_m_s", {num(x(kVx)), num(x(kVy)), num(x(kVz))}},
+                        {"attitude_deg", {num(x(kPhi) / kDeg), num(x(kTheta) / kDeg), num(x(kPsi) / kDeg)}},
+                        {"body_rates_deg_s", {num(x(kP) / kDeg), num(x(kQ) / kDeg), num(x(kR) / kDeg)}}}}};
+  pf(text,
+     "  pre-failure flight: %.3g s healthy toward (%g, %g), commands within +-%g deg; at the failure: "
+     "(x, y, z) = (%.2f, %.2f, %.2f) m, v = (%.2f, %.2f, %.2f) m/s, roll %.2f deg, pitch %.2f deg\n",
+     o.duration, o.goal.x, o.goal.y, o.tilt_limit / kDeg, x(kX), x(kY), x(kZ), x(kVx), x(kVy), x(kVz), x(kPhi) / kDeg,
+     x(kTheta) / kDeg);
+}
+
 /// ASMP horizon as "asmp_horizon_s" (null when chosen per plan) + "asmp_horizon".
 void horizon_json(json& s, const PlannerOptions& p) {
   s["asmp_horizon_s"] = opt_json(p.asmp_horizon);
@@ -127,6 +172,7 @@ json head_json(const ScenarioReport& r) {
   j["source"] = r.spec.source;
   j["airframe"] = r.spec.airframe;
   j["gains"] = to_string(r.spec.gains);
+  j["setup"] = r.spec.setup ? to_string(*r.spec.setup) : "file";
   j["status"] = status_word(r.status);
   j["message"] = r.message;
   return j;
@@ -140,7 +186,7 @@ void monte_carlo_out(const ScenarioReport& rep, json& j, std::ostringstream& tex
   const HoverMonteCarloReport& r = *rep.monte_carlo;
   j["settings"] = {{"runs", o.runs}, {"seed", o.seed}, {"phi0_mean_deg", o.phi0_mean / kDeg},
                    {"phi0_sd_deg", o.phi0_sd / kDeg}, {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration},
-                   {"rmse_window_s", {s.loop.metrics_start, num(s.loop.metrics_end)}},
+                   {"rmse_window_s", {s.loop.metrics_start, num(s.loop.metrics_end)}}, {"metrics", metric_names_json()},
                    {"phi_pe_deg", s.planner.phi_pe / kDeg}, {"replanning", s.attitude_replanning}};
   horizon_json(j["settings"], s.planner);
   text << "Scenario " << s.name << " (" << o.runs << " runs, seed " << o.seed << ", RMSE window [" << s.loop.metrics_start
@@ -151,18 +197,26 @@ void monte_carlo_out(const ScenarioReport& rep, json& j, std::ostringstream& tex
                         {"rmse_target_deg", stats_json(hc.standalone.rmse_target_deg)},
                         {"sat_excess_max_N", stats_json(hc.standalone.sat_excess_N)},
                         {"sat_time_s", stats_json(hc.standalone.sat_time_s)},
-                        {"crashed", hc.standalone.crashed},
-                        {"paper_table3_rmse_deg", opt_json(hc.paper_standalone_rmse_deg)}};
+                        {"crashed", hc.standalone.crashed}};
     cj["planner"] = {{"rmse_deg", stats_json(hc.planner.rmse_deg)},
                      {"rmse_target_deg", stats_json(hc.planner.rmse_target_deg)},
                      {"sat_excess_max_N", stats_json(hc.planner.sat_excess_N)},
                      {"sat_time_s", stats_json(hc.planner.sat_time_s)},
                      {"crashed", hc.planner.crashed},
-                     {"uncertified_first_asmp", hc.planner.uncertified_asmp},
-                     {"paper_table3_rmse_deg", opt_json(hc.paper_planner_rmse_deg)}};
+                     {"uncertified_first_asmp", hc.planner.uncertified_asmp}};
+    auto paired = [&](const HoverMonteCarloSide& side, bool planner) {
+      const Table3Metric m = table3_metric(1, planner);
+      return m == Table3Metric::kToTarget ? side.rmse_target_deg.mean : side.rmse_deg.mean;
+    };
+    if (hc.paper_standalone_rmse_deg)
+      cj["standalone"]["paper_table3"] =
+          table3_json(*hc.paper_standalone_rmse_deg, table3_metric(1, false), paired(hc.standalone, false), s.loop);
+    if (hc.paper_planner_rmse_deg)
+      cj["planner"]["paper_table3"] =
+          table3_json(*hc.paper_planner_rmse_deg, table3_metric(1, true), paired(hc.planner, true), s.loop);
     j["controllers"][to_string(hc.law)] = cj;
     pf(text,
-       "  %-4s stand-alone %6.3f +- %6.3f [%6.3f]   planner vs phi_PE %6.3f +- %6.3f [%6.3f]   "
+       "  %-4s stand-alone %6.3f +- %6.3f [%6.3f]   planner to phi_PE %6.3f +- %6.3f [%6.3f]   "
        "planner tracking %6.3f +- %6.3f\n",
        to_string(hc.law), hc.standalone.rmse_deg.mean, hc.standalone.rmse_deg.sd,
        hc.paper_standalone_rmse_deg.value_or(0.0), hc.planner.rmse_target_deg.mean, hc.planner.rmse_target_deg.sd,
@@ -287,7 +341,9 @@ void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) 
                    {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration}, {"phi_pe_deg", s.planner.phi_pe / kDeg},
                    {"heading_tolerance_deg", s.planner.heading_tolerance / kDeg},
                    {"obstacles", s.waypoint.field.obstacles.size()},
-                   {"obstacle_inflation_m", s.waypoint.field.inflation}};
+                   {"obstacle_inflation_m", s.waypoint.field.inflation}, {"metrics_window_s", window_json(s.loop)},
+                   {"metrics", metric_names_json()},
+                   {"time_origin", s.waypoint.pre_failure ? "the failure (end of the pre-failure flight)" : "the start"}};
   horizon_json(j["settings"], s.planner);
   j["route"] = route_json(rep);
   const RoutePlan& rp = *rep.route;
@@ -304,6 +360,9 @@ void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) 
            << " ms (seed " << rp.rrt_problem.seed << ", planning inflation " << rp.rrt_problem.inflation << " m)";
     text << "\n";
   }
+  pre_failure_out(s, r.pre_failure, j, text);
+  pf(text, "  metrics over [%g, %g] s after %s\n", s.loop.metrics_start, std::fmin(s.loop.metrics_end, s.loop.duration),
+     s.waypoint.pre_failure ? "the failure" : "the start");
   auto side_json = [&](const WaypointSide& w) {
     json sj = figures_json(w.figures);
     json reasons;
@@ -326,10 +385,16 @@ void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) 
   for (const WaypointController& wc : r.controllers) {
     json cj;
     cj["planner"] = side_json(wc.planner);
-    if (wc.paper_planner_rmse_deg) cj["planner"]["paper_table3_rmse_deg"] = *wc.paper_planner_rmse_deg;
+    auto paired = [&](const WaypointSide& w, bool planner) {
+      const Table3Metric m = table3_metric(2, planner);
+      return table3_json(planner ? *wc.paper_planner_rmse_deg : *wc.paper_standalone_rmse_deg, m,
+                         (m == Table3Metric::kTracking ? w.figures.rmse_attitude_rad : w.figures.rmse_target_rad) / kDeg,
+                         s.loop);
+    };
+    if (wc.paper_planner_rmse_deg) cj["planner"]["paper_table3"] = paired(wc.planner, true);
     if (wc.standalone) {
       cj["standalone"] = side_json(*wc.standalone);
-      if (wc.paper_standalone_rmse_deg) cj["standalone"]["paper_table3_rmse_deg"] = *wc.paper_standalone_rmse_deg;
+      if (wc.paper_standalone_rmse_deg) cj["standalone"]["paper_table3"] = paired(*wc.standalone, false);
     }
     j["controllers"][to_string(wc.law)] = cj;
     auto line = [&](const char* name, const WaypointSide& w, const std::optional<double>& paper) {
@@ -356,7 +421,8 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
   const GovernorComparisonReport& r = *rep.governor_comparison;
   const ReferenceGovernorOptions& go = g.governor.options;
   j["route"] = route_json(rep);
-  j["settings"] = {{"runs", g.runs}, {"noise_seed", g.noise.seed}, {"position_noise_sd_m", g.noise.sd},
+  j["settings"] = {{"runs", g.runs}, {"metrics_window_s", window_json(s.loop)}, {"noise_seed", g.noise.seed},
+                   {"position_noise_sd_m", g.noise.sd},
                    {"position_noise_period_s", g.noise.period}, {"controller", to_string(g.law)},
                    {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration}, {"governor_period_s", go.period},
                    {"governor_horizon_s", go.horizon}, {"governor_input_set", to_string(go.input_set)},
@@ -401,6 +467,7 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
        << to_string(go.input_set) << "; [paper]\n"
        << "  side               collision rate          attitude RMSE          mean time/step         "
           "worst time/step\n";
+  pre_failure_out(s, r.pre_failure, j, text);
   side("planner", r.planner);
   side("governor", r.governor);
   text << "  (planner: Planner::step() per " << s.loop.dt * 1e3 << " ms sample; governor: both NLopt solves per "
@@ -447,6 +514,7 @@ BadInput scenario_input_error(const std::invalid_argument& e, const ScenarioOver
       {"PlannerOptions.phi_pe", "--phi-pe", "planner.phi_pe_deg", o.phi_pe_deg, "deg"},
       {"PlannerOptions.heading_tolerance", "--heading-tol", "planner.heading_tolerance_deg", o.heading_tol_deg, "deg"},
       {"ClosedLoopOptions.metrics_end", "--window-end", "loop.metrics_window_s", o.window_end, "s"},
+      {"ClosedLoopOptions.metrics_start", "--window-start", "loop.metrics_window_s", o.window_start, "s"},
       {"ClosedLoopOptions.dt", "--dt", "loop.step_s", o.dt, "s"},
       {"ClosedLoopOptions.duration", "--duration", "loop.duration_s", o.duration, "s"},
   };
@@ -476,6 +544,11 @@ WorkKeyNames work_key_names(const ScenarioOverrides& o) {
 
 void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   const bool wp = s.kind == ScenarioKind::kWaypoint;
+  if (o.setup) {  // first: every other flag overrides one value of the preset
+    if (*o.setup == "paper") apply_setup(SetupPreset::kPaper, s);
+    else if (*o.setup == "authors") apply_setup(SetupPreset::kAuthors, s);
+    else bad_flag("--setup", "paper or authors", "'" + *o.setup + "'");
+  }
   if (o.airframe) s.airframe = *o.airframe;
   if (o.controller) {
     s.controllers = laws_of(*o.controller);
@@ -509,18 +582,27 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   if (o.dt) {
     if (!(std::isfinite(*o.dt) && *o.dt > 0)) bad_flag("--dt", "> 0 s (omit it for the scenario's step)", format_number(*o.dt));
     s.loop.dt = *o.dt;
+    if (s.waypoint.pre_failure) s.waypoint.pre_failure->dt = *o.dt;  // one step for the whole flight
   }
   if (o.duration) {
     if (!(std::isfinite(*o.duration) && *o.duration > 0))
       bad_flag("--duration", "> 0 s (omit it for the scenario's duration)", format_number(*o.duration));
     s.loop.duration = *o.duration;
   }
-  if (o.window_end && s.kind == ScenarioKind::kHoverMonteCarlo) {
+  if (o.window_start) {
+    if (!(std::isfinite(*o.window_start) && *o.window_start >= 0))
+      bad_flag("--window-start", ">= 0 s (from the failure)", format_number(*o.window_start));
+    s.loop.metrics_start = *o.window_start;
+  }
+  if (o.window_end) {
     if (!(*o.window_end > s.loop.metrics_start))
       bad_flag("--window-end", "> the window start " + format_number(s.loop.metrics_start) + " s",
                format_number(*o.window_end));
     s.loop.metrics_end = *o.window_end;
   }
+  if (o.window_start && !(s.loop.metrics_end > s.loop.metrics_start))
+    bad_flag("--window-start", "< the window end " + format_number(s.loop.metrics_end) + " s",
+             format_number(*o.window_start));
   if (o.excess_threshold) {
     if (!(std::isfinite(*o.excess_threshold) && *o.excess_threshold >= 0))
       bad_flag("--excess-threshold", ">= 0 N", format_number(*o.excess_threshold));

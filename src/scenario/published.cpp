@@ -15,6 +15,16 @@ std::optional<Table3Row> paper_table3(VirtualControl law) noexcept {
   return std::nullopt;
 }
 
+const char* to_string(Table3Metric m) noexcept {
+  return m == Table3Metric::kTracking ? "rmse_tracking" : "rmse_to_target";
+}
+
+Table3Metric table3_metric(int column, bool /*with_planner*/) noexcept {
+  // Section 5.1: scenario I is the RMSE "to converge to the designed PE state"; Table 3's
+  // caption: "attitude tracking error" (scenario II, the waypoint flight).
+  return column == 1 ? Table3Metric::kToTarget : Table3Metric::kTracking;
+}
+
 std::array<Table4Row, 2> paper_table4() noexcept {
   // Nam et al. Table 4.
   return {{{"proposed motion planner", 0.0, 0.0136, 2.6141e-6, 1.2e-3},

@@ -353,6 +353,27 @@ void read_flight(const Reader& r, const toml::table& t, ScenarioSpec& s) {
     w.stop_after_arrival = r.number(*n, p + "stop_after_arrival_s", non_negative, ">= 0 s");
 }
 
+void read_pre_failure(const Reader& r, const toml::table& t, ScenarioSpec& s) {
+  const std::string p = "pre_failure.";
+  r.check_keys(t, p,
+               {"duration_s", "goal_m", "tilt_limit_deg", "position_gain_rad_per_m", "velocity_gain_rad_s_per_m"});
+  HealthyFlightOptions o;
+  o.dt = s.loop.dt;  // the scenario's step
+  const toml::node* dn = r.require(t, p, "duration_s");
+  o.duration = r.number(*dn, p + "duration_s", positive, "> 0 s (the failure time)");
+  if (!(o.duration >= o.dt))
+    r.fail(dn, p + "duration_s", "must be >= simulation.step_s (" + short_num(o.dt) + " s), got " + fmt(o.duration));
+  const std::vector<double> g = r.numbers(*r.require(t, p, "goal_m"), p + "goal_m", 2);
+  o.goal = {g[0], g[1]};
+  if (const toml::node* n = t.get("tilt_limit_deg"))
+    o.tilt_limit = r.number(*n, p + "tilt_limit_deg", [](double v) { return v > 0 && v < 90; }, "in (0, 90) deg") * kDeg;
+  if (const toml::node* n = t.get("position_gain_rad_per_m"))
+    o.position_gain = r.number(*n, p + "position_gain_rad_per_m", positive, "> 0 rad/m");
+  if (const toml::node* n = t.get("velocity_gain_rad_s_per_m"))
+    o.velocity_gain = r.number(*n, p + "velocity_gain_rad_s_per_m", non_negative, ">= 0 rad s/m");
+  s.waypoint.pre_failure = o;
+}
+
 void read_rrt_star(const Reader& r, const toml::table& t, ScenarioSpec& s) {
   const std::string p = "rrt_star.";
   r.check_keys(t, p,
@@ -423,7 +444,7 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
   r.check_keys(root, "",
                {"name", "source", "notes", "kind", "published", "airframe", "failed_rotor", "controllers", "gains",
                 "simulation", "start", "planner", "monte_carlo", "grid", "route", "field", "flight", "rrt_star",
-                "governor_comparison"});
+                "governor_comparison", "pre_failure"});
   {
     const toml::node* n = r.require(root, "", "name");
     s.name = r.string(*n, "name");
@@ -485,7 +506,7 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
   };
   only("monte_carlo", s.kind == ScenarioKind::kHoverMonteCarlo);
   only("grid", s.kind == ScenarioKind::kGrid);
-  for (const char* k : {"route", "field", "flight", "rrt_star", "governor_comparison"}) only(k, wp);
+  for (const char* k : {"route", "field", "flight", "rrt_star", "governor_comparison", "pre_failure"}) only(k, wp);
   switch (s.kind) {
     case ScenarioKind::kHoverMonteCarlo:
       read_monte_carlo(r, r.table(*r.require(root, "", "monte_carlo"), "monte_carlo"), s);
@@ -497,6 +518,7 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
       if (const toml::table* t = sub(r, root, "flight")) read_flight(r, *t, s);
       if (const toml::table* t = sub(r, root, "rrt_star")) read_rrt_star(r, *t, s);
       if (const toml::table* t = sub(r, root, "governor_comparison")) read_governor_comparison(r, *t, s);
+      if (const toml::table* t = sub(r, root, "pre_failure")) read_pre_failure(r, *t, s);
       if (s.waypoint.plan_route && !s.waypoint.rrt_star)
         r.fail(root.get("route"), "route.plan_with_rrt_star", "needs an [rrt_star] table");
       break;

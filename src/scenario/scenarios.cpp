@@ -400,6 +400,19 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
 
 // ------------------------------------------------------------------------- scenario II / III
 
+FaultStart fault_start(const Airframe& airframe, const ScenarioSpec& spec) {
+  FaultStart f;
+  f.x0 = spec.x0;
+  if (spec.kind != ScenarioKind::kWaypoint || !spec.waypoint.pre_failure) return f;
+  HealthyFlightReport h = fly_healthy(airframe, spec.x0, *spec.waypoint.pre_failure);
+  if (!h)
+    throw std::runtime_error("ScenarioSpec.waypoint.pre_failure: the healthy flight before the failure did not "
+                             "complete (" + h.message + ")");
+  f.x0 = h.final_state;
+  f.pre_failure = std::move(h);
+  return f;
+}
+
 WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpec& spec, const ScenarioHooks& hooks) {
   ValidateOrThrow(spec, "ScenarioSpec");
   if (spec.planner.num_waypoints < 1)
@@ -407,6 +420,8 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpe
   const WaypointSpec& o = spec.waypoint;
   say(hooks, "scenario " + spec.name + ": " + std::to_string(spec.controllers.size()) + " controllers ...");
   WaypointReport rep;
+  const FaultStart start = fault_start(airframe, spec);
+  rep.pre_failure = start.pre_failure;
   int failures = 0;
   for (VirtualControl law : spec.controllers) {
     WaypointController wc;
@@ -426,7 +441,7 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpe
     ro.reference = ReferenceSource::kPlanner;
     ro.stop.after_arrival = o.stop_after_arrival;  // ClosedLoopHooks::stop: one simulation
     Recorder* rec = hooks.recorders ? hooks.recorders(law, true) : nullptr;
-    const ScenarioRunReport r = simulate_run(airframe, spec.x0, ro, rec);
+    const ScenarioRunReport r = simulate_run(airframe, start.x0, ro, rec);
     wc.planner = waypoint_side(r);
     if (!r.inside_at_end || r.loop.crash_time_s || r.collided) ++failures;
     if (o.run_standalone) {
@@ -434,7 +449,7 @@ WaypointReport run_waypoint_scenario(const Airframe& airframe, const ScenarioSpe
       rs.reference = ReferenceSource::kStandalonePosition;
       rs.stop.after_arrival = std::numeric_limits<double>::infinity();  // full duration
       Recorder* rec2 = hooks.recorders ? hooks.recorders(law, false) : nullptr;
-      wc.standalone = waypoint_side(simulate_run(airframe, spec.x0, rs, rec2));
+      wc.standalone = waypoint_side(simulate_run(airframe, start.x0, rs, rec2));
     }
     rep.controllers.push_back(std::move(wc));
   }
@@ -563,6 +578,8 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
   say(hooks, "scenario " + spec.name + ": planner vs reference governor, " + std::to_string(o.runs) + " runs each ...");
 
   GovernorComparisonReport rep;
+  const FaultStart start = fault_start(airframe, spec);
+  rep.pre_failure = start.pre_failure;
   std::vector<double> rmse[2];
   double sum[2] = {0, 0};
   ComparisonSide* sides[2] = {&rep.planner, &rep.governor};
@@ -571,7 +588,7 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
       ScenarioRunOptions r = ro;
       r.reference = side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor;
       r.noise.seed = o.noise.seed + static_cast<std::uint64_t>(k);
-      const ScenarioRunReport rr = simulate_run(airframe, spec.x0, r);
+      const ScenarioRunReport rr = simulate_run(airframe, start.x0, r);
       ComparisonSide& cs = *sides[side];
       const WaypointSide ws = waypoint_side(rr);
       cs.per_run.push_back(ws);

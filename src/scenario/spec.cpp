@@ -43,6 +43,26 @@ const char* to_string(PaperFigures p) noexcept {
   return "?";
 }
 
+const char* to_string(SetupPreset p) noexcept { return p == SetupPreset::kPaper ? "paper" : "authors"; }
+
+void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
+  spec.setup = preset;
+  switch (preset) {
+    case SetupPreset::kPaper:
+      spec.gains = GainPreset::kPaper;
+      spec.planner.asmp_horizon = std::nullopt;  // eq. (29) at every plan
+      spec.attitude_replanning = true;
+      break;
+    case SetupPreset::kAuthors:  // docs/authors-code.md A1, A7, A8
+      spec.gains = GainPreset::kCode;
+      spec.planner.asmp_horizon = 1.0;
+      spec.attitude_replanning = false;
+      spec.planner.phi_pe = 40 * kScenarioDeg;
+      spec.planner.hold_time = 15.0;
+      break;
+  }
+}
+
 PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
   PlannerOptions p = spec.planner;
   p.phi_pe = phi_pe;
@@ -100,6 +120,7 @@ bool ScenarioSpec::IsValid(std::string* why) const {
       if (!(w.stop_after_arrival >= 0)) return bad(why, "waypoint.stop_after_arrival", ">= 0 (s)", w.stop_after_arrival);
       if (w.plan_route && !w.rrt_star) return bad(why, "waypoint.rrt_star", "an RRT* problem to plan the route with", 0);
       if (w.rrt_star && !IsMemberValid(*w.rrt_star, "waypoint.rrt_star", why)) return false;
+      if (w.pre_failure && !IsMemberValid(*w.pre_failure, "waypoint.pre_failure", why)) return false;
       break;
     }
   }

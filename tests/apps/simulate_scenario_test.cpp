@@ -70,7 +70,16 @@ TEST_CASE("simulate-scenario II: the planner reaches the safe zone (PD), stand-a
   const json& pd = j.at("controllers").at("PD");
   CHECK(pd.at("planner").at("inside_at_end") == true);
   CHECK(pd.at("planner").at("arrival_time_s").get<double>() < 45.0);
-  CHECK(pd.at("planner").at("paper_table3_rmse_deg") == 0.8243);  // Table 3, scenario II
+  // Table 3, scenario II, paired with the tracking RMSE over the stated window (published.hpp).
+  CHECK(pd.at("planner").at("paper_table3").at("rmse_deg") == 0.8243);
+  CHECK(pd.at("planner").at("paper_table3").at("metric") == "rmse_tracking");
+  CHECK(pd.at("planner").at("paper_table3").at("ftmr_deg") == pd.at("planner").at("rmse_attitude_deg"));
+  CHECK(pd.at("planner").at("paper_table3").at("window_s") == json::array({0.0, 45.0}));
+  CHECK(j.at("settings").at("metrics_window_s") == json::array({0.0, 45.0}));
+  // The failed run starts at the end of the healthy pre-failure flight (A10).
+  CHECK(j.at("settings").at("pre_failure").at("failure_time_s") == 5.0);
+  CHECK(j.at("pre_failure").at("status") == "completed");
+  CHECK(j.at("pre_failure").at("state_at_failure").at("attitude_deg").at(1).get<double>() > 9.0);
   CHECK(pd.at("standalone").at("inside_at_end") == false);
   CHECK(pd.at("standalone").at("null_reasons").at("arrival_time_s") == "never within the safe zone");
   CHECK_FALSE(j.at("controllers").contains("SMC"));
@@ -118,8 +127,13 @@ TEST_CASE("simulate-scenario I and I-2: short runs pair the published figures", 
   CHECK(i.at("settings").at("rmse_window_s") == json::array({0.0, 2.0}));
   const json& bsc = i.at("controllers").at("BSC");
   CHECK(bsc.at("standalone").at("rmse_deg").at("n") == 3);
-  CHECK(bsc.at("standalone").at("paper_table3_rmse_deg") == 6.3579);
-  CHECK(bsc.at("planner").at("paper_table3_rmse_deg") == 5.7648);
+  // Table 3 scenario I pairs the error to the target state (phi_PE / level) over the window.
+  CHECK(bsc.at("standalone").at("paper_table3").at("rmse_deg") == 6.3579);
+  CHECK(bsc.at("planner").at("paper_table3").at("rmse_deg") == 5.7648);
+  CHECK(bsc.at("planner").at("paper_table3").at("metric") == "rmse_to_target");
+  CHECK(bsc.at("planner").at("paper_table3").at("ftmr_deg") == bsc.at("planner").at("rmse_target_deg").at("mean"));
+  CHECK(bsc.at("planner").at("paper_table3").at("window_s") == json::array({0.0, 2.0}));
+  CHECK(bsc.at("planner").at("rmse_target_deg").at("mean") != bsc.at("planner").at("rmse_deg").at("mean"));
   const json g = run_json(words("--scenario I-2 --grid-step 40 --controller PD --duration 2 --upstream /nonexistent.json"));
   CHECK(g.at("settings").at("cells_per_axis") == 3);
   CHECK(g.at("controllers").at("PD").at("authors_81x81").at("planner_att_err_deg") == 20.8);
@@ -135,7 +149,7 @@ TEST_CASE("simulate-scenario --scenario-file: a user's obstacle field", "[apps][
   CHECK(ps.at("collided") == true);
   CHECK(ps.at("collision_obstacle") == 0);
   CHECK(ps.at("collision_time_s").is_number());
-  CHECK_FALSE(ps.contains("paper_table3_rmse_deg"));  // published = "none"
+  CHECK_FALSE(ps.contains("paper_table3"));  // published = "none"
   // ... and RRT* (the file's [rrt_star] table) flies around it.
   const json r = run_json({"--scenario-file", user_field(), "--waypoints", "rrtstar"});
   CHECK(r.at("status") == "ok");
@@ -154,7 +168,10 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
     const char* message;
   };
   const Case cases[] = {
-      {"--scenario IV", "error: --scenario: expected I, I-2, II or III"},
+      {"--scenario IV", "error: --scenario: expected I, I-2, II, II-rest or III"},
+      {"--window-start -1", "error: --window-start: expected >= 0 s"},
+      {"--scenario II --window-start 90", "error: --window-start: expected < the window end 80 s"},
+      {"--scenario II --window-end 0", "error: --window-end: expected > the window start 0 s"},
       {"--controller XYZ", "error: --controller: expected PD, SMC, BSC or all, got 'XYZ'"},
       {"--runs 0", "error: --runs: expected >= 1, got 0"},
       {"--scenario I-2 --grid-step 0", "error: --grid-step: expected > 0 (deg)"},
@@ -168,12 +185,12 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       {"--scenario II --heading-tol -1", "error: --heading-tol: expected 0 <= tolerance < 180"},
       {"--scenario II --threads 0", "error: --threads: expected 1..256, got 0"},
       // Resource bounds (README "Limits on work", include/ftmr/scenario/work.hpp), refused before
-      // anything runs; the figures are hand counts: 120 s / 1e-9 s = 1.2e11 steps per run.
+      // anything runs; the figures are hand counts (II-rest: 120 s): 120 s / 1e-9 s = 1.2e11 steps per run.
       {"--scenario II --threads 100000", "error: --threads: expected 1..256, got 100000"},
-      {"--scenario II --dt 1e-9", "error: loop.duration 120 s at --dt 1e-09 s gives 1.2e+11 steps per run; the limit is 1e+08"},
-      {"--scenario II --dt 1e-7", "error: loop.duration 120 s at --dt 1e-07 s gives 1.2e+09 steps per run"},
+      {"--scenario II-rest --dt 1e-9", "error: loop.duration 120 s at --dt 1e-09 s gives 1.2e+11 steps per run; the limit is 1e+08"},
+      {"--scenario II-rest --dt 1e-7", "error: loop.duration 120 s at --dt 1e-07 s gives 1.2e+09 steps per run"},
       // 120 s / 5e-6 s = 2.4e7 steps to record (--out) > 2e7.
-      {"--scenario II --dt 5e-6", "to record in memory (--out); the limit for a recorded run is 2e+07 steps"},
+      {"--scenario II-rest --dt 5e-6", "to record in memory (--out); the limit for a recorded run is 2e+07 steps"},
       {"--scenario II --duration 1e9", "error: --duration 1e+09 s at loop.dt 0.001 s gives 1e+12 steps per run"},
       // 80 deg / 1e-9 deg + 1 = 8e10 per side, 6.4e21 cells.
       {"--scenario I-2 --grid-step 1e-9", "error: --grid-step 1e-09 deg over grid.lo / grid.hi [-40, 40] deg gives 8e+10 x 8e+10 = 6.4e+21 cells; the limit is 1e+06 cells"},

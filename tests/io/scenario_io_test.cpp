@@ -93,6 +93,37 @@ TEST_CASE("apply_overrides: flags replace the file's values, degrees become radi
   CHECK(grid_count(grid.grid) == 5);
 }
 
+TEST_CASE("apply_overrides --setup: the named presets, applied before the other flags", "[io][scenario]") {
+  // scenario/spec.hpp SetupPreset; values: docs/authors-code.md A1 (fixed 1 s ASMP, no eps_2
+  // re-planning, phi_PE 40 deg, 15 s PE hold), A7 (the code's SMC surface + tanh).
+  ScenarioSpec a = shipped("II");
+  REQUIRE_FALSE(a.planner.asmp_horizon);  // the file: eq. (29)
+  io::ScenarioOverrides o;
+  o.setup = "authors";
+  io::apply_overrides(o, a);
+  CHECK(a.setup == std::optional<SetupPreset>(SetupPreset::kAuthors));
+  CHECK(a.gains == GainPreset::kCode);
+  CHECK(a.planner.asmp_horizon == std::optional<double>(1.0));
+  CHECK_FALSE(a.attitude_replanning);
+  CHECK(a.planner.phi_pe == Approx(40 * kScenarioDeg));
+  CHECK(a.planner.hold_time == 15.0);
+  CHECK(a.loop.metrics_end == 80.0);  // the window stays the file's
+  CHECK(json::parse(io::scenario_json([&] {
+          ScenarioReport r;
+          r.spec = a;
+          return r;
+        }())).at("setup") == "authors");
+  ScenarioSpec p = shipped("I");
+  o.setup = "paper";
+  o.gains = "code";  // a flag after the preset wins
+  io::apply_overrides(o, p);
+  CHECK(p.setup == std::optional<SetupPreset>(SetupPreset::kPaper));
+  CHECK(p.gains == GainPreset::kCode);
+  CHECK_FALSE(p.planner.asmp_horizon);
+  CHECK(p.attitude_replanning);
+  CHECK_FALSE(shipped("I").setup);
+}
+
 TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scenario]") {
   struct Case {
     const char* scenario;
@@ -112,7 +143,11 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"III", [](io::ScenarioOverrides& o) { o.rrt_inflation = -1.0; }, "--rrt-inflation: RrtStarOptions.inflation: expected finite and >= 0"},
       {"III", [](io::ScenarioOverrides& o) { o.noise_sd = -0.1; }, "--noise-sd: expected >= 0 (m)"},
       {"I", [](io::ScenarioOverrides& o) { o.window_end = 0.0; }, "--window-end: expected > the window start"},
+      {"II", [](io::ScenarioOverrides& o) { o.window_start = -1.0; }, "--window-start: expected >= 0 s"},
+      {"II", [](io::ScenarioOverrides& o) { o.window_start = NAN; }, "--window-start: expected >= 0 s"},
+      {"I", [](io::ScenarioOverrides& o) { o.window_start = 7.0; }, "--window-start: expected < the window end 6 s"},
       {"I", [](io::ScenarioOverrides& o) { o.gains = "fast"; }, "--gains: expected paper or code, got 'fast'"},
+      {"I", [](io::ScenarioOverrides& o) { o.setup = "ftmr"; }, "--setup: expected paper or authors, got 'ftmr'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},
       {"I", [](io::ScenarioOverrides& o) { o.phi_pe_deg = NAN; }, "--phi-pe: expected a finite |phi_PE| < 90 deg"},
   };
@@ -148,7 +183,9 @@ TEST_CASE("scenario_json: undefined figures are null with a reason, never NaN", 
   CHECK(p.at("null_reasons").at("arrival_time_s") == "never within the safe zone");
   CHECK(p.at("rmse_attitude_deg").is_null());
   CHECK(p.at("final_distance_m") == 7.5);
-  CHECK(p.at("paper_table3_rmse_deg") == 0.8243);
+  CHECK(p.at("paper_table3").at("rmse_deg") == 0.8243);
+  CHECK(p.at("paper_table3").at("metric") == "rmse_tracking");
+  CHECK(p.at("paper_table3").at("ftmr_deg").is_null());  // the undefined tracking RMSE
   CHECK(j.at("status") == "partial");
   CHECK(j.at("scenario_file") == r.spec.file);
   CHECK_FALSE(p.contains("collided"));  // no obstacles: no collision fields

@@ -78,6 +78,25 @@ TEST_CASE("Shipped scenario files hold the set-ups of the paper and the authors'
   CHECK(two.waypoint.field.obstacles.empty());
   CHECK(two.waypoint.position_gain == 0.1);
   CHECK_FALSE(two.governor_comparison);
+  // A10: healthy flight toward (10, 0), commands within +-10 deg, R4 fails at 5 s; about 80 s
+  // after the failure (A11), metrics over the whole failed run.
+  REQUIRE(two.waypoint.pre_failure);
+  CHECK(two.waypoint.pre_failure->duration == 5.0);
+  CHECK(two.waypoint.pre_failure->goal.x == 10.0);
+  CHECK(two.waypoint.pre_failure->goal.y == 0.0);
+  CHECK(two.waypoint.pre_failure->tilt_limit == 10 * kDeg);
+  CHECK(two.waypoint.pre_failure->dt == two.loop.dt);
+  CHECK(two.loop.duration == 80.0);
+  CHECK(two.loop.metrics_start == 0.0);
+  CHECK(two.loop.metrics_end == 80.0);
+  CHECK(two.paper == PaperFigures::kTable3ScenarioII);
+  // The start-at-rest variant stays available by name; it is not Table 3's set-up.
+  const ScenarioSpec rest = load_scenario_file(data("scenarios/II-rest.toml"));
+  CHECK(rest.name == "II-rest");
+  CHECK_FALSE(rest.waypoint.pre_failure);
+  CHECK(rest.loop.duration == 120.0);
+  CHECK(rest.paper == PaperFigures::kNone);
+  CHECK(rest.planner.waypoints[0].x == 25.0);
 
   const ScenarioSpec three = load_scenario_file(data("scenarios/III.toml"));
   CHECK(three.planner.num_waypoints == 6);
@@ -141,6 +160,11 @@ TEST_CASE("Bad scenario files: every message names file, line, key and condition
       {"rrt_star_without_table", 16, "route.plan_with_rrt_star: needs an [rrt_star] table"},
       {"start_below_ground", 14, "start.position_m[2]: must be > 0 m (altitude, z up), got -1"},
       {"metrics_window_reversed", 12, "simulation.metrics_window_s: must be [start, end] with 0 <= start < end s"},
+      {"pre_failure_tilt_90", 24, "pre_failure.tilt_limit_deg: must be in (0, 90) deg, got 90"},
+      {"pre_failure_no_goal", 0, "pre_failure.goal_m: required key is missing"},
+      {"pre_failure_below_step", 22, "pre_failure.duration_s: must be >= simulation.step_s (0.005 s), got 0.001"},
+      {"pre_failure_unknown_key", 24, "pre_failure.failure_time_s: unknown key (allowed: duration_s, goal_m"},
+      {"pre_failure_negative_gain", 24, "pre_failure.velocity_gain_rad_s_per_m: must be >= 0 rad s/m, got -0.1"},
   };
   REQUIRE(std::size(cases) >= 12);
   for (const Case& c : cases) {

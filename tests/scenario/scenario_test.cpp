@@ -2,6 +2,7 @@
 // Every expected value names its source. Airframe: data/airframes/quadrotor_paper.toml (Table 1).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/scenario/scenario.hpp"
 #include "ftmr/scenario/scenario_file.hpp"
+#include "ftmr/sim/recorder.hpp"
 
 using namespace ftmr;
 
@@ -257,11 +259,85 @@ TEST_CASE("Proposition 2: a certified ASMP is tracked without leaving [0, F_max]
 
 // ------------------------------------------------------------------------- scenario II / III
 
+TEST_CASE("Scenario II starts at the end of the healthy pre-failure flight; II-rest at rest", "[scenario][II]") {
+  // A10: the failed runs of scenario II start where the healthy flight toward (10, 0) is at the
+  // failure (5 s); t = 0 of the failed run is the failure. The first sample of every failed run
+  // (recorded by the Recorder hook) is that state; II-rest starts at [start] (level, at rest).
+  const Airframe& a = paper_airframe();
+  ScenarioSpec o = shipped("II");
+  o.loop.duration = 0.01;
+  REQUIRE(o.waypoint.pre_failure);
+  const HealthyFlightReport h = fly_healthy(a, o.x0, *o.waypoint.pre_failure);
+  REQUIRE(h);
+  std::vector<std::unique_ptr<Recorder>> recs;
+  ScenarioHooks hooks;
+  hooks.recorders = [&](VirtualControl, bool) {
+    recs.push_back(std::make_unique<Recorder>(4, 16, "N"));
+    return recs.back().get();
+  };
+  o.controllers = {VirtualControl::kPD};
+  const WaypointReport r = run_waypoint_scenario(a, o, hooks);
+  REQUIRE(r.pre_failure);
+  CHECK(r.pre_failure->final_state == h.final_state);
+  REQUIRE(recs.size() == 2);  // planner and stand-alone
+  for (const auto& rec : recs) {
+    REQUIRE(rec->size() > 0);
+    // Recorder samples are taken after each step: compare the first step's start via the
+    // distance travelled in one step (v dt, hand bound with v < 4.5 m/s, A10 figure ~2.3).
+    const Sample& s0 = rec->samples().front();
+    CHECK(s0.t == Approx(o.loop.dt));
+    CHECK(std::abs(s0.x(kX) - h.final_state(kX)) < 4.5 * o.loop.dt + 1e-9);
+    CHECK(std::abs(s0.x(kTheta) - h.final_state(kTheta)) < 0.01);
+  }
+  // The pitch at the failure is about 10 deg (A10).
+  CHECK(h.final_state(kTheta) == Approx(10 * kDeg).margin(0.5 * kDeg));
+  const ScenarioSpec rest = shipped("II-rest");
+  CHECK_FALSE(rest.waypoint.pre_failure);
+  const FaultStart f = fault_start(a, rest);
+  CHECK(f.x0 == rest.x0);
+  CHECK_FALSE(f.pre_failure);
+}
+
+TEST_CASE("Scenario I metrics: tracking RMSE and RMSE to phi_PE differ by the planned transition", "[scenario][I]") {
+  // A planner run from phi0 = 20 deg (at rest) to phi_PE = 40 deg with the shipped fixed 1 s ASMP
+  // horizon, window [0, 1] s = the ASMP. The reference is the rest-to-rest quintic (eq. (25)-(27)
+  // with zero initial rate and acceleration) phi_ref = phi_PE + (phi0 - phi_PE)(1 - s(tau)),
+  // s = 10 tau^3 - 15 tau^4 + 6 tau^5. Hand integral: int_0^1 (1 - s)^2 = int_0^1 s^2 =
+  // 100/7 - 300/8 + 345/9 - 180/10 + 36/11 = 0.391775, so RMS(phi_PE - phi_ref) = 20 deg *
+  // sqrt(0.391775) = 12.518 deg. The two error vectors differ by (phi_PE - phi_ref, 0), so
+  // (Minkowski) |RMSE_to_target - 12.518 deg| <= RMSE_tracking (+ 0.05 deg for the 1001-sample
+  // mean against the integral). The planner tracks well (zero initial error): tracking RMSE << 12.5.
+  const Airframe& a = paper_airframe();
+  const ScenarioSpec spec = shipped("I");
+  REQUIRE(spec.planner.asmp_horizon == std::optional<double>(1.0));
+  ScenarioRunOptions ro;
+  ro.controller = controller_options(VirtualControl::kPD, spec.gains);
+  ro.loop = spec.loop;
+  ro.loop.duration = 1.0;
+  ro.loop.metrics_start = 0.0;
+  ro.loop.metrics_end = 1.0;
+  ro.reference = ReferenceSource::kPlanner;
+  ro.planner = planner_options(spec, 40 * kDeg);
+  const State x0 = fault_state(paper_model(), 20 * kDeg, 0.0, 3.0);
+  const ScenarioRunReport r = simulate_run(a, x0, ro);
+  const double tracking = r.loop.rmse_attitude_rad / kDeg, target = r.rmse_target_rad / kDeg;
+  WARN("window [0, 1] s: tracking RMSE " << tracking << " deg, RMSE to phi_PE " << target << " deg");
+  const double expected = 20.0 * std::sqrt(100.0 / 7 - 300.0 / 8 + 345.0 / 9 - 180.0 / 10 + 36.0 / 11);
+  CHECK(expected == Approx(12.518).margin(1e-3));
+  CHECK(tracking < 2.0);
+  CHECK(std::abs(target - expected) <= tracking + 0.05);
+  CHECK(target > 5 * tracking);
+  // Stand-alone hover: the target is the reference (level), so the two coincide exactly.
+  ro.reference = ReferenceSource::kStandaloneHover;
+  const ScenarioRunReport s = simulate_run(a, x0, ro);
+  CHECK(s.rmse_target_rad == Approx(s.loop.rmse_attitude_rad).epsilon(1e-12));
+}
+
 TEST_CASE("Scenario II: the planner brings the vehicle into the safe zone (PD, SMC, BSC)", "[scenario][II]") {
   // Propositions 3-4 + Algorithm 1 (re-planning at every PSMP period): the PSMP legs end
   // inside the safe zone (paper Figs. 20-21: every FTC with the planner reaches (25, -10)).
-  // Start level at rest at (0, 0, 3) (ftmr's scenario II start; the authors start from a pre-failure
-  // flight, docs/authors-code.md A10), goal (25, -10), safe zone radius 2 m (A11).
+  // Start at the end of the healthy pre-failure flight (docs/authors-code.md A10, shipped II),
+  // goal (25, -10), safe zone radius 2 m (A11).
   ScenarioSpec o = shipped("II");
   o.loop.duration = 90.0;
   o.waypoint.stop_after_arrival = 10.0;  // stays inside for 10 s after arrival

@@ -28,11 +28,12 @@ TEST_CASE("estimate_work of the shipped scenarios (hand counts from the files)",
   CHECK(g.grid_cells == 6561);
   CHECK(g.runs == 6561.0 * 3 * 5);
   CHECK(g.steps_per_run == 1500);
-  // II: 3 laws x 2, 120 s / 1 ms.
-  const ScenarioWork w = estimate_work(shipped("II"));
+  // II-rest: 3 laws x 2, 120 s / 1 ms; II: 80 s after the failure / 1 ms.
+  const ScenarioWork w = estimate_work(shipped("II-rest"));
   CHECK(w.runs == 6);
   CHECK(w.steps_per_run == 120000);
-  for (const char* n : {"I", "I-2", "II", "III"}) {
+  CHECK(estimate_work(shipped("II")).steps_per_run == 80000);
+  for (const char* n : {"I", "I-2", "II", "II-rest", "III"}) {
     INFO(n);
     CHECK(work_limit_violation(shipped(n), true).empty());
   }
@@ -50,7 +51,7 @@ TEST_CASE("work limits name the setting, the value, the limit and the implied wo
   const std::string f = work_limit_violation(g, false, {}, flags);
   CHECK(f.find("--grid-step 5.72958e-08 deg") != std::string::npos);  // 1e-9 rad in degrees
 
-  ScenarioSpec ii = shipped("II");
+  ScenarioSpec ii = shipped("II-rest");
   ii.loop.dt = 1e-7;  // 120 s / 1e-7 s = 1.2e9 steps per run > 1e8
   CHECK(work_limit_violation(ii, false).find("gives 1.2e+09 steps per run; the limit is 1e+08") != std::string::npos);
   ii.loop.dt = 1e-5;  // 1.2e7 steps: inside the run limit, but > 2e7? no: 1.2e7 < 2e7, passes
@@ -78,7 +79,7 @@ TEST_CASE("work limits name the setting, the value, the limit and the implied wo
 }
 
 TEST_CASE("a scenario whose every run the simulator rejects reports no_result, never ok", "[scenario][status]") {
-  ScenarioSpec s = shipped("II");
+  ScenarioSpec s = shipped("II-rest");  // no pre-failure flight: the failed runs start at x0
   s.controllers = {VirtualControl::kPD};
   s.loop.duration = 0.05;
   // A roll rate of 1e200 rad/s: omega x I omega overflows to inf in the first step, so the
@@ -91,4 +92,11 @@ TEST_CASE("a scenario whose every run the simulator rejects reports no_result, n
   CHECK(r.status == ScenarioStatus::kNoResult);
   CHECK(r.message.find("no result: 2 of 2 runs were rejected by the simulator") == 0);
   CHECK(std::string(to_string(r.status)) == "no_result");
+  // With the pre-failure flight (II) the same start cannot even fly healthy: a run-time error
+  // naming the key, not a report.
+  ScenarioSpec p = shipped("II");
+  p.controllers = {VirtualControl::kPD};
+  p.loop.duration = 0.05;
+  p.x0(kP) = 1e200;
+  CHECK_THROWS_WITH(run_scenario(p, a), Catch::Contains("ScenarioSpec.waypoint.pre_failure: the healthy flight"));
 }

@@ -20,6 +20,7 @@ namespace ftmr::io {
 struct ScenarioOverrides {
   std::optional<std::string> airframe;         ///< --airframe
   std::optional<std::string> controller;       ///< --controller PD | SMC | BSC | all
+  std::optional<std::string> setup;            ///< --setup paper | authors (applied first)
   std::optional<std::string> gains;            ///< --gains paper | code
   std::optional<int> runs;                     ///< --runs (I: Monte Carlo; III --compare-governor)
   std::optional<std::uint64_t> seed;           ///< --seed (I)
@@ -29,7 +30,8 @@ struct ScenarioOverrides {
   bool replan = false;                         ///< --replan (I, I-2)
   std::optional<double> dt;                    ///< --dt (s)
   std::optional<double> duration;              ///< --duration (s)
-  std::optional<double> window_end;            ///< --window-end (s)
+  std::optional<double> window_start;          ///< --window-start (s from the failure)
+  std::optional<double> window_end;            ///< --window-end (s from the failure)
   std::optional<double> excess_threshold;      ///< --excess-threshold (N)
   std::optional<double> inflation;             ///< --inflation (m)
   std::optional<double> phi_pe_deg;            ///< --phi-pe

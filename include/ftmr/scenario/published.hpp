@@ -19,6 +19,23 @@ std::array<Table3Row, 3> paper_table3() noexcept;
 /// The row of `law` (every law of the paper has one).
 std::optional<Table3Row> paper_table3(VirtualControl law) noexcept;
 
+/// The figure of a scenario report a Table 3 value is paired with (docs/results.md, "Table 3").
+enum class Table3Metric {
+  /// RMSE of [phi - phi_d, theta - theta_d] against the reference flown (report key
+  /// "rmse_attitude_deg" / "rmse_deg"): Table 3's "attitude tracking error".
+  kTracking,
+  /// RMSE of [phi - phi_T, theta - theta_T] against the final target (phi_PE with the planner, level
+  /// for stand-alone hover; report key "rmse_target_deg"): scenario I's "RMSE of attitude to
+  /// converge to the designed PE state" (Section 5.1).
+  kToTarget,
+};
+/// The report key of the metric: "rmse_tracking" / "rmse_to_target".
+const char* to_string(Table3Metric m) noexcept;
+/// The metric a Table 3 entry is paired with: scenario I (column 1) both sides kToTarget
+/// (stand-alone hover: target = reference = level, the two coincide); scenario II (column 2)
+/// both sides kTracking.
+Table3Metric table3_metric(int column, bool with_planner) noexcept;
+
 /// Paper Table 4: collision rate %, attitude RMSE deg, mean and worst execution time s.
 struct Table4Row {
   const char* name;

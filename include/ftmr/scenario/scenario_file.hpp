@@ -35,6 +35,11 @@
 //   [rrt_star]     waypoint only: box_m = [x_min, x_max, y_min, y_max], planning_inflation_m,
 //                  goal_tolerance_m, range_m, iterations, seed (>= 1), simplify, goal_bias,
 //                  time_limit_s, collision_resolution_m
+//   [pre_failure]  waypoint only: the healthy flight before the failure (docs/authors-code.md
+//                  A10, control/healthy_flight.hpp), flown from [start] at simulation.step_s:
+//                  duration_s (required, > 0: the failure time; the failed runs start at its end
+//                  with t = 0), goal_m = [x, y] (required), tilt_limit_deg (in (0, 90); 10),
+//                  position_gain_rad_per_m (> 0; 0.1), velocity_gain_rad_s_per_m (>= 0; 0)
 //   [governor_comparison]  waypoint only: runs, controller, noise_sd_m, noise_period_s,
 //                  noise_seed, filter_wn_rad_s, stop_on_collision, stop_after_arrival_s, and
 //                  [governor_comparison.governor] period_s, horizon_s, roll_min_deg,

@@ -6,8 +6,8 @@
 //        1 ms, 10 s; RMSE of [phi - phi_ref, theta] over a window (Table 3, "scenario I");
 //   I-2  initial-condition grid phi0, theta0 in [-40, 40] deg, 10 ms, 15 s, planner with the
 //        best of phi_PE in {0, 20, 40, 60} deg per cell (Figs. 14-19, data/reference/README.md);
-//   II   waypoint: level at (0, 0, 3), goal (25, -10), safe zone 2 m (Table 3 "scenario II",
-//        Figs. 20-21);
+//   II   waypoint: goal (25, -10), safe zone 2 m (Table 3 "scenario II", Figs. 20-21), from the
+//        end of a healthy pre-failure flight (A10; II-rest: level at rest at (0, 0, 3));
 //   III  obstacle field with the authors' RRT* waypoints and collision checks (Fig. 22, Table 4).
 // The set-ups are data (scenario/spec.hpp, data/scenarios/*.toml); the entry point is
 // run_scenario (scenario/scenario.hpp), which calls the function of the spec's kind below.
@@ -204,7 +204,19 @@ struct [[nodiscard]] WaypointReport {
   ScenarioStatus status = ScenarioStatus::kOk;
   std::string message;
   std::vector<WaypointController> controllers;
+  /// The healthy flight before the failure (spec.waypoint.pre_failure), shared by every run.
+  std::optional<HealthyFlightReport> pre_failure;
 };
+
+/// The state the failed runs of a waypoint scenario start from (t = 0 at the failure): spec.x0,
+/// or, with spec.waypoint.pre_failure, the end state of the healthy flight flown from spec.x0
+/// (control/healthy_flight.hpp; docs/authors-code.md A10).
+struct FaultStart {
+  State x0 = State::Zero();
+  std::optional<HealthyFlightReport> pre_failure;
+};
+/// Throws std::runtime_error if the healthy flight does not complete (crash, rejected step).
+FaultStart fault_start(const Airframe& airframe, const ScenarioSpec& spec);
 
 /// Scenario II / III (spec.kind kWaypoint): the route of spec.planner, stand-alone and with
 /// the planner, per law; hooks.recorders receive the time series.
@@ -247,6 +259,7 @@ struct [[nodiscard]] GovernorComparisonReport {
   ScenarioStatus status = ScenarioStatus::kOk;
   std::string message;
   ComparisonSide planner, governor;
+  std::optional<HealthyFlightReport> pre_failure;  ///< as WaypointReport::pre_failure
 };
 
 /// Scenario III, Table 4 (spec.governor_comparison): planner vs reference governor (paper ref.

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ftmr/control/closed_loop.hpp"
+#include "ftmr/control/healthy_flight.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
 #include "ftmr/pathplan/rrt_star.hpp"
 #include "ftmr/scenario/run.hpp"
@@ -82,6 +83,10 @@ struct WaypointSpec {
   /// the start state and the last waypoint when planning); unset = no RRT* route possible.
   std::optional<RrtStarOptions> rrt_star;
   bool plan_route = false;            ///< fly the RRT* route instead of spec.planner's list
+  /// Healthy flight before the failure (scenario II as the authors set it up, docs/authors-code.md
+  /// A10): flown from x0 with every rotor working for pre_failure->duration s; the failed runs
+  /// start from its end state, with t = 0 at the failure. Unset = the runs start at x0.
+  std::optional<HealthyFlightOptions> pre_failure;
 };
 
 /// Scenario III, Table 4: planner vs reference governor (paper ref. [26]) on the same route,
@@ -93,6 +98,10 @@ struct GovernorComparisonSpec {
   GovernorBaseline governor;               ///< options + roll-command filter
   RunStops stop{true, 5.0};                ///< end at the first collision / 5 s after arrival
 };
+
+/// A named set-up (apply_setup below).
+enum class SetupPreset { kPaper, kAuthors };
+const char* to_string(SetupPreset p) noexcept;  ///< "paper", "authors"
 
 struct ScenarioSpec {
   std::string name;        ///< e.g. "II"; letters, digits, '_', '-', '.' (used in file names)
@@ -118,12 +127,27 @@ struct ScenarioSpec {
   WaypointSpec waypoint;                                   ///< kWaypoint
   std::optional<GovernorComparisonSpec> governor_comparison;  ///< kWaypoint, Table 4
   bool compare_governor = false;  ///< run governor_comparison instead of the waypoint flights
+  std::optional<SetupPreset> setup;  ///< the preset applied by apply_setup (unset: the file's set-up)
 
   /// true if valid, else false and "<key>: expected ..., got ..." in *why (also for the nested
   /// loop / planner / RRT* / governor options, with their member path: "planner.phi_pe: ...").
   /// ValidateOrThrow(spec, "ScenarioSpec") throws it (core/validation.hpp).
   bool IsValid(std::string* why) const;
 };
+
+/// Named set-ups that reproduce a published number (docs/results.md, "Table 3"), applied to a
+/// loaded spec (simulate-scenario --setup):
+///   kPaper    the paper's printed method: gains "paper" (Table 2 / A.6: SMC s = e_dot + lambda e
+///             with sign), the ASMP horizon of eq. (29) at every plan (minimal certified),
+///             Algorithm 1's eps_2 re-planning on;
+///   kAuthors  the released code's choices (docs/authors-code.md A1, A7, A8): gains "code" (SMC
+///             s = e + lambda e_dot with tanh), a fixed 1 s ASMP horizon, no eps_2 re-planning,
+///             phi_PE = 40 deg, the roll held at phi_PE for 15 s before the first PSMP leg.
+///             (BSC c1 = 22 with the 100/(s + 100) filter is the default of both.) Not
+///             reproduced: the code's constant PSMP amplitude a = 0.02 rad and its frequency
+///             1.0004 psi_dot_PSMP (ftmr's PSMP designs them by (34)-(35)).
+/// The metrics window, the start and the route stay the file's; spec.setup records the preset.
+void apply_setup(SetupPreset preset, ScenarioSpec& spec);
 
 /// The planner options of one run of `spec` with phi_PE `phi_pe` (rad): spec.planner with
 /// eps_attitude disabled when attitude_replanning is false.
