@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
                  "run length (s, > 0, after the fault; shipped I: 10, I-2: 15, II: 80, II-rest: 120, III: 200)");
   app.add_option("--window-start", s.window_start, "metrics window start (s from the fault, >= 0; shipped 0)");
   app.add_option("--window-end", s.window_end,
-                 "metrics window end (s from the fault, > start; shipped I: 6, II: 80, others: the whole run)");
+                 "metrics window end (s from the fault, > start; shipped I: 5, II: 80, others: the whole run)");
   app.add_option("--excess-threshold", s.excess_threshold, "N; a step is saturated if its excess is > this (shipped 1e-9)");
   app.add_option("--inflation", s.inflation, "II, III: obstacle inflation of the collision check (m; shipped III 0.2)");
   app.add_option("--phi-pe", s.phi_pe_deg, "I, II, III: phi_PE (deg; shipped 40)");

@@ -145,7 +145,7 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"I", [](io::ScenarioOverrides& o) { o.window_end = 0.0; }, "--window-end: expected > the window start"},
       {"II", [](io::ScenarioOverrides& o) { o.window_start = -1.0; }, "--window-start: expected >= 0 s"},
       {"II", [](io::ScenarioOverrides& o) { o.window_start = NAN; }, "--window-start: expected >= 0 s"},
-      {"I", [](io::ScenarioOverrides& o) { o.window_start = 7.0; }, "--window-start: expected < the window end 6 s"},
+      {"I", [](io::ScenarioOverrides& o) { o.window_start = 7.0; }, "--window-start: expected < the window end 5 s"},
       {"I", [](io::ScenarioOverrides& o) { o.gains = "fast"; }, "--gains: expected paper or code, got 'fast'"},
       {"I", [](io::ScenarioOverrides& o) { o.setup = "ftmr"; }, "--setup: expected paper or authors, got 'ftmr'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},

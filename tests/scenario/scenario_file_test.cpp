@@ -46,7 +46,7 @@ TEST_CASE("Shipped scenario files hold the set-ups of the paper and the authors'
   CHECK(one.loop.dt == 1e-3);
   CHECK(one.loop.duration == 10.0);
   CHECK(one.loop.metrics_start == 0.0);
-  CHECK(one.loop.metrics_end == 6.0);
+  CHECK(one.loop.metrics_end == 5.0);  // the window that reproduces Table 3 (A12)
   CHECK(one.monte_carlo.runs == 100);
   CHECK(one.monte_carlo.phi0_mean == 20 * kDeg);
   CHECK(one.monte_carlo.phi0_sd == 10 * kDeg);
