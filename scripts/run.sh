@@ -41,6 +41,12 @@ if [ -x "$B/apps/simulate-scenario" ]; then
     && mv "$OUT/scenario_II.json.tmp" "$OUT/scenario_II.json"
   "$B/apps/simulate-scenario" --scenario II --controller all 2>/dev/null
 fi
+if [ -x "$B/apps/verify-envelope" ]; then
+  echo "== verify-envelope: quadrotor paper, rotor 4 lost, phi0/theta0 in [-40, 40] deg step 5, PD/SMC/BSC -> $OUT/envelope.json, $OUT/envelope/" >&2
+  "$B/apps/verify-envelope" --airframe data/airframes/quadrotor_paper.toml --failed-rotor 4 --phi0-range -40 40 \
+    --theta0-range -40 40 --step 5 --controller all --out "$OUT/envelope" --json > "$OUT/envelope.json.tmp" \
+    && mv "$OUT/envelope.json.tmp" "$OUT/envelope.json"
+fi
 if [ -x "$B/apps/ftmr-html-report" ]; then
   echo "== ftmr-html-report: one self-contained page of everything above -> $OUT/report.html" >&2
   "$B/apps/ftmr-html-report" --in "$OUT" --out "$OUT/report.html"

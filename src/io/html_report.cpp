@@ -387,7 +387,6 @@ HtmlReportInputs read_results_folder(const std::string& dir) {
   in.phi_pe = read(d / "phipe.json");
   for (const fs::path& p : sorted_matching(d, "scenario_", ".json")) in.scenarios.push_back(*read(p));
   for (const fs::path& p : sorted_matching(d, "envelope", ".json")) in.envelopes.push_back(*read(p));
-  for (const fs::path& p : sorted_matching(d / "envelope", "", ".json")) in.envelopes.push_back(*read(p));
   for (const char* sub : {"tilt", "phipe", "envelope"})
     for (const fs::path& p : sorted_matching(d / sub, "", ".svg")) in.plots.push_back(*read(p));
   return in;
