@@ -15,11 +15,6 @@ function(ftmr_add_test)
     target_sources(${T_NAME} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/run_process.cpp)
   endif()
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Catch2::Catch2WithMain ftmr_warnings)
-  if(FTMR_SANITIZE)
-    # The sanitizer tree compiles test code without optimisation (the libraries keep theirs): test
-    # files are Catch2 glue whose compile time dominated that tree's build (README "Two commands").
-    target_compile_options(${T_NAME} PRIVATE -O0)
-  endif()
   target_compile_definitions(${T_NAME} PRIVATE
     FTMR_DATA_DIR="${FTMR_DATA_DIR}"
     FTMR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
