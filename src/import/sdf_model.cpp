@@ -158,8 +158,12 @@ Inertial sdf_inertial(const XMLElement* e, const std::string& file, const std::s
   };
   for (const char* n : {"ixx", "iyy", "izz"})
     if (!I->FirstChildElement(n)) fail(file, I->GetLineNum(), key + "/inertia/" + n, "required element is missing");
+  // Every element is read (and may throw ImportError) before the comma initializer starts: an
+  // exception thrown inside `<<` leaves it unfinished, which Eigen asserts on while unwinding
+  // (found by fuzz_sdf, tests/fuzz/regressions/sdf/crash-1b42e3cf...).
+  const double ixx = get("ixx"), iyy = get("iyy"), izz = get("izz");
   const double ixy = get("ixy"), ixz = get("ixz"), iyz = get("iyz");
-  in.inertia << get("ixx"), ixy, ixz, ixy, get("iyy"), iyz, ixz, iyz, get("izz");
+  in.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
   in.pose = sdf_pose(e->FirstChildElement("pose"), file, key + "/pose");
   return in;
 }
@@ -333,8 +337,10 @@ void collect_urdf(const XMLElement* robot, const std::string& file, Collected& c
         }
         return parse_number(trim(a), file, I->GetLineNum(), key + "/inertia " + n);
       };
+      // All read before the comma initializer (see sdf_inertial: a throw inside `<<` asserts).
+      const double ixx = get("ixx", true), iyy = get("iyy", true), izz = get("izz", true);
       const double ixy = get("ixy", false), ixz = get("ixz", false), iyz = get("iyz", false);
-      inert.inertia << get("ixx", true), ixy, ixz, ixy, get("iyy", true), iyz, ixz, iyz, get("izz", true);
+      inert.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
       inert.pose = urdf_origin(in->FirstChildElement("origin"), file, key + "/origin");
       l.inertial = inert;
     }

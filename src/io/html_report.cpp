@@ -169,7 +169,8 @@ void tilt_section(std::ostringstream& h, const json& t) {
 void phi_pe_section(std::ostringstream& h, const json& p) {
   const json& range = at(p, {"phi_pe_range_deg"});
   h << "<h2 id=\"phipe\">Optimal periodic equilibrium (Nam et al., one rotor lost)</h2>\n<table class=\"kv\">"
-    << "<tr><th>vehicle</th><td>" << text(at(p, {"airframe", "name"})) << "</td></tr>"
+    << "<tr><th>vehicle</th><td>"
+    << text(at(p, {"airframe"}).is_string() ? at(p, {"airframe"}) : at(p, {"airframe", "name"})) << "</td></tr>"
     << "<tr><th>failed rotor</th><td>" << text(at(p, {"failed_rotor"})) << "</td></tr>"
     << "<tr><th>optimal &phi;<sub>PE</sub> (deg)</th><td class=\"big\" id=\"phi-pe-opt\">" << num(at(p, {"phi_pe_opt_deg"}))
     << "</td></tr>"
@@ -198,7 +199,10 @@ void scenario_section(std::ostringstream& h, const json& s, const std::string& p
       const json& r = at(c, {side});
       if (!r.is_object()) continue;
       const json& rmse = at(r, {"rmse_attitude_deg"}).is_null() ? at(r, {"rmse_deg", "mean"}) : at(r, {"rmse_attitude_deg"});
-      const json& paper = at(r, {"paper_table3_rmse_deg"});
+      // The published Table 3 value paired with its own metric (paper_table3.rmse_deg; older
+      // files: paper_table3_rmse_deg).
+      const json& paper = at(r, {"paper_table3", "rmse_deg"}).is_number() ? at(r, {"paper_table3", "rmse_deg"})
+                                                                           : at(r, {"paper_table3_rmse_deg"});
       h << "<tr><td>" << esc(law) << "</td><td>" << (std::string(side) == "planner" ? "FTC + planner" : "FTC alone")
         << "</td><td>" << num(rmse) << "</td><td>" << (paper.is_number() ? num(paper) : "&mdash;") << "</td><td>"
         << num(at(r, {"att_err_max_deg"})) << "</td><td>" << num(at(r, {"arrival_time_s"})) << "</td><td>"

@@ -143,7 +143,7 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers with the planner where t
   }
 }
 
-TEST_CASE("Shipped paper set-ups keep the paper's values; flags choose either", "[apps][vehicle_defaults]") {
+TEST_CASE("Shipped paper set-ups keep the paper's values, flags choose either", "[apps][vehicle_defaults]") {
   // data/scenarios/II.toml gives phi_pe_deg = 40, psmp_amplitude = "bound35", BSC filter 100 rad/s.
   const Out paper = run_json(FTMR_SIMULATE_SCENARIO_EXE, {"--scenario", "II", "--duration", "1", "--controller", "BSC"});
   const json& v = paper.j.at("settings").at("vehicle_values");
@@ -187,7 +187,7 @@ TEST_CASE("Honest progress: a PSMP too slow for the run is announced before flyi
   CHECK(sim.j.at("controllers").at("PD").at("planner").at("arrival_time_s").is_null());
 }
 
-TEST_CASE("--margin and --phi-pe: newtons, percent, names; bad text is refused", "[apps][vehicle_defaults]") {
+TEST_CASE("optimise-phiPE --margin and --phi-pe accept newtons, percent and names and refuse bad text", "[apps][vehicle_defaults]") {
   const std::string paper = std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml";
   const Out n = run_json(FTMR_OPTIMISE_PHIPE_EXE, {"--airframe", paper, "--margin", "0.5N", "--phi-pe", "paper"});
   CHECK(n.j.at("psmp").at("margin_N").get<double>() == 0.5);

@@ -25,7 +25,7 @@ static_assert(!std::is_polymorphic<NdiFtc>::value, "NdiFtc must not use virtual 
 static_assert(noexcept(ndi_terms(std::declval<const QuadFaultModel&>(), std::declval<const PaperFrameState&>())),
               "ndi_terms must be noexcept");
 
-TEST_CASE("NdiFtc::compute does not allocate (PD, SMC, BSC; ok, singular and invalid paths)", "[control][alloc]") {
+TEST_CASE("NdiFtc::compute does not allocate (PD, SMC, BSC, ok, singular and invalid paths)", "[control][alloc]") {
   const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
   for (int failed : {3, 0}) {  // yaw_offset 0 (copy path) and a rotated paper frame
     const QuadFaultModel q = quad_fault_model(a, failed).model;

@@ -108,7 +108,7 @@ TEST_CASE("healthy flight toward (10, 0): the state at the failure (t = 5 s) mat
   CHECK(r.sat_time_s == 0.0);
 }
 
-TEST_CASE("healthy flight: a vehicle at the goal stays in hover; yawed goal directions are followed",
+TEST_CASE("healthy flight: a vehicle at the goal stays in hover, yawed goal directions are followed",
           "[control][healthy_flight]") {
   const Airframe a = paper_quad();
   HealthyFlightOptions o;

@@ -41,7 +41,7 @@ TEST_CASE("options are validated naming the field", "[equilibrium]") {
   CHECK(HoverAfterFailureOptions{}.IsValid(nullptr));
 }
 
-TEST_CASE("Nam et al.'s quadrotor: the spinning optimum is optimise-phiPE's; the wider family does not beat it",
+TEST_CASE("Nam et al.'s quadrotor: the spinning optimum is optimise-phiPE's, the wider family does not beat it",
           "[equilibrium][quad]") {
   // Reference: optimise_phi_pe (Ipopt + NLopt over theta_PE = 0, Remark 4): Table 1 with R4 lost,
   // phi_PE* = 56.7247 deg, margin 2.2309 N (tests/optim). The general family has one more degree

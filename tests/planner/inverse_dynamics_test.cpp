@@ -107,7 +107,7 @@ TEST_CASE("reference_inverse_dynamics equals the NDI FTC input at zero tracking 
     }
 }
 
-TEST_CASE("reference_inverse_dynamics: PE reference gives the PE thrusts; bad input is a status", "[planner][invdyn]") {
+TEST_CASE("reference_inverse_dynamics: PE reference gives the PE thrusts, bad input is a status", "[planner][invdyn]") {
   // Source: eqs. (18)-(21) (periodic_equilibrium): phi = phi_PE constant, r = r_PE -> F = F_PE,
   // r' = 0.
   const QuadFaultModel q = test::table1_model();

@@ -148,7 +148,7 @@ TEST_CASE("envelope: initial rates enter the certificate through eq. (2)", "[sce
   }
 }
 
-TEST_CASE("envelope: recovered means no crash and at the PE at the end; summary counts add up",
+TEST_CASE("envelope: recovered means no crash and at the PE at the end, summary counts add up",
           "[scenario][envelope]") {
   EnvelopeOptions o = small();
   o.controllers = {VirtualControl::kPD, VirtualControl::kBSC};
@@ -285,7 +285,7 @@ TEST_CASE("envelope: the best phi_PE of a cell is the recovered candidate with t
   CHECK(envelope_verdict(cs, 0).best == 0);  // none recovered: least error, first wins ties
 }
 
-TEST_CASE("envelope options: invalid fields are named; the work limits use the scenario limits",
+TEST_CASE("envelope options: invalid fields are named, the work limits use the scenario limits",
           "[scenario][envelope]") {
   std::string why;
   EnvelopeOptions o;

@@ -259,7 +259,7 @@ TEST_CASE("Proposition 2: a certified ASMP is tracked without leaving [0, F_max]
 
 // ------------------------------------------------------------------------- scenario II / III
 
-TEST_CASE("Scenario II starts at the end of the healthy pre-failure flight; II-rest at rest", "[scenario][II]") {
+TEST_CASE("Scenario II starts at the end of the healthy pre-failure flight, II-rest at rest", "[scenario][II]") {
   // A10: the failed runs of scenario II start where the healthy flight toward (10, 0) is at the
   // failure (5 s); t = 0 of the failed run is the failure. The first sample of every failed run
   // (recorded by the Recorder hook) is that state; II-rest starts at [start] (level, at rest).
