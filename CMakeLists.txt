@@ -24,6 +24,7 @@ endif()
 
 option(FTMR_WERROR "Treat warnings as errors" OFF)
 option(FTMR_BUILD_TESTS "Build Catch2 tests" ON)
+option(FTMR_TEST_PCH "Precompile Catch2 and Eigen once per test executable" ON)
 option(FTMR_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
 option(FTMR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (any report aborts)" OFF)
 # FTMR_FUZZ (clang + FTMR_SANITIZE): the modules holding the parsers the fuzzers exercise

@@ -14,6 +14,7 @@ ftmr_add_module(NAME io
     airframe_report_io.cpp
     failed_quad_study_io.cpp
     scenario_io.cpp
+    scenario_cli.cpp
     hover_after_failure_io.cpp
     import_io.cpp
     html_report.cpp

@@ -608,6 +608,30 @@ void set_phi_pe_flag(const std::string& text, ScenarioOverrides& o) {
 
 void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   const bool wp = s.kind == ScenarioKind::kWaypoint;
+  // A flag the scenario has no use for is refused, never silently ignored.
+  const bool mc = s.kind == ScenarioKind::kHoverMonteCarlo, grid = s.kind == ScenarioKind::kGrid;
+  const bool gov = s.governor_comparison.has_value(), rrt = s.waypoint.rrt_star.has_value();
+  const struct {
+    bool given;
+    const char* flag;
+    bool used;
+    const char* where;
+  } kind_flags[] = {
+      {o.runs.has_value(), "--runs", mc || gov, "a Monte Carlo (I) or governor-comparison (III) scenario"},
+      {o.seed.has_value(), "--seed", mc, "a Monte Carlo scenario (I)"},
+      {o.grid_step_deg.has_value(), "--grid-step", grid, "an initial-condition grid (I-2)"},
+      {o.grid_range_deg.has_value(), "--grid-range", grid, "an initial-condition grid (I-2)"},
+      {o.inflation.has_value(), "--inflation", wp, "a waypoint scenario (II, III)"},
+      {o.heading_tol_deg.has_value(), "--heading-tol", wp, "a waypoint scenario (II, III)"},
+      {o.rrt_seed.has_value(), "--rrt-seed", rrt, "a scenario with an [rrt_star] table (III)"},
+      {o.rrt_inflation.has_value(), "--rrt-inflation", rrt, "a scenario with an [rrt_star] table (III)"},
+      {o.rrt_iterations.has_value(), "--rrt-iterations", rrt, "a scenario with an [rrt_star] table (III)"},
+      {o.noise_seed.has_value(), "--noise-seed", gov, "a scenario with a [governor_comparison] table (III)"},
+      {o.noise_sd.has_value(), "--noise-sd", gov, "a scenario with a [governor_comparison] table (III)"},
+      {o.governor_set.has_value(), "--governor-set", gov, "a scenario with a [governor_comparison] table (III)"},
+  };
+  for (const auto& k : kind_flags)
+    if (k.given && !k.used) bad_flag(k.flag, k.where, "scenario " + s.name + " (it has no use for the flag)");
   if (o.setup) {  // first: every other flag overrides one value of the preset
     if (*o.setup == "paper") apply_setup(SetupPreset::kPaper, s);
     else if (*o.setup == "authors") apply_setup(SetupPreset::kAuthors, s);

@@ -7,9 +7,10 @@
 # The seed corpora live in corpus/<target>/, crash inputs found are kept in regressions/<target>/
 # and replayed in every ordinary test run by tests/core/fuzz_regression_test.cpp (airframe),
 # tests/io/cli_test.cpp (rotor_list), tests/import/fuzz_regression_test.cpp (px4, sdf) and
-# tests/scenario/fuzz_regression_test.cpp (scenario).
+# tests/scenario/fuzz_regression_test.cpp (scenario) and tests/io/scenario_cli_test.cpp
+# (scenario_cli: the command line of simulate-scenario, one argument per line).
 foreach(pair "airframe;ftmr::core" "rotor_list;ftmr::io" "px4;ftmr::import" "sdf;ftmr::import"
-             "scenario;ftmr::scenario")
+             "scenario;ftmr::scenario" "scenario_cli;ftmr::io")
   list(GET pair 0 t)
   list(GET pair 1 lib)
   add_executable(fuzz_${t} fuzz_${t}.cpp)
@@ -17,3 +18,4 @@ foreach(pair "airframe;ftmr::core" "rotor_list;ftmr::io" "px4;ftmr::import" "sdf
   target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
 endforeach()
+target_compile_definitions(fuzz_scenario_cli PRIVATE FTMR_DATA_DIR="${FTMR_DATA_DIR}")

@@ -5,5 +5,6 @@ ftmr_add_test(NAME test_io
     gnuplot_test.cpp
     cli_test.cpp
     scenario_io_test.cpp
+    scenario_cli_test.cpp
     html_report_test.cpp
   LIBS ftmr::io tinyxml2::tinyxml2)

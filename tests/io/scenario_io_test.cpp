@@ -150,6 +150,13 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"I", [](io::ScenarioOverrides& o) { o.setup = "ftmr"; }, "--setup: expected paper or authors, got 'ftmr'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},
       {"I", [](io::ScenarioOverrides& o) { o.phi_pe_deg = NAN; }, "--phi-pe: expected a finite |phi_PE| < 90 deg"},
+      // A flag the scenario has no use for is refused (it was silently ignored).
+      {"II", [](io::ScenarioOverrides& o) { o.seed = 3; }, "--seed: expected a Monte Carlo scenario (I), got scenario II"},
+      {"II", [](io::ScenarioOverrides& o) { o.runs = 3; }, "--runs: expected a Monte Carlo (I) or governor-comparison"},
+      {"II", [](io::ScenarioOverrides& o) { o.grid_step_deg = 1.0; }, "--grid-step: expected an initial-condition grid (I-2)"},
+      {"I", [](io::ScenarioOverrides& o) { o.inflation = 0.2; }, "--inflation: expected a waypoint scenario (II, III)"},
+      {"II", [](io::ScenarioOverrides& o) { o.rrt_seed = 2; }, "--rrt-seed: expected a scenario with an [rrt_star] table"},
+      {"II", [](io::ScenarioOverrides& o) { o.noise_sd = 0.1; }, "--noise-sd: expected a scenario with a [governor_comparison]"},
   };
   for (const Case& c : cases) {
     io::ScenarioOverrides o;
