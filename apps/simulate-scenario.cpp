@@ -83,9 +83,12 @@ int run(Cli c) {
       throw ftmr::io::scenario_input_error(e, c.set);
     }
   }();
-  if (!c.out.empty())
-    for (const auto& p : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every))
+  if (!c.out.empty()) {
+    std::vector<std::string> warnings;
+    for (const auto& p : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every, &warnings))
       std::cerr << "wrote " << p.string() << "\n";
+    for (const std::string& w : warnings) std::cerr << w << "\n";
+  }
   ftmr::io::write_stdout(c.json ? ftmr::io::scenario_json(report) : ftmr::io::scenario_text(report));
   return ftmr::io::kExitOk;
 }
@@ -166,6 +169,15 @@ int main(int argc, char** argv) {
   app.add_option("--noise-seed", s.noise_seed, "--compare-governor: seed of the position noise (run k: seed + k; shipped 1)")
       ->check(ftmr::io::seed_text(64));
   app.add_option("--noise-sd", s.noise_sd, "--compare-governor: position noise sd (m; shipped 0.01 as the paper)");
+  app.add_option("--governor", s.governor,
+                 "--compare-governor: one_step (the authors' one-step governor) | predictive (N-step, "
+                 "baselines/predictive_governor.hpp; the shipped III default)");
+  app.add_option("--governor-horizon-steps", s.governor_horizon_steps,
+                 "--compare-governor, predictive: prediction horizon N in governor periods (1-400)");
+  app.add_option("--governor-horizon-sweep", s.governor_horizon_sweep,
+                 "III: fly the governor alone at each horizon (s, comma-separated; predictive: multiples of its "
+                 "period), --runs runs each; JSON + SVG with --out")
+      ->delimiter(',');
   app.add_option("--governor-set", s.governor_set,
                  "--compare-governor: exact (0 <= F_i <= Fmax; shipped) | code (u_f in [mg, 2mg], u_p in [0, l mg])");
   if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;

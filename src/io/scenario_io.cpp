@@ -2,6 +2,7 @@
 // moved here from apps/simulate-scenario.cpp with the same JSON keys, text and CSV columns.
 #include "ftmr/io/scenario_io.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "ftmr/core/format.hpp"
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/escape.hpp"
+#include "ftmr/io/gnuplot.hpp"
 #include "ftmr/io/output.hpp"
 
 namespace ftmr::io {
@@ -415,19 +417,53 @@ void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) 
 
 // ------------------------------------------------------------------------- III: Table 4
 
+std::string governor_label(const GovernorBaseline& b) {
+  std::ostringstream o;
+  if (b.variant == GovernorVariant::kPredictive) {
+    const PredictiveGovernorOptions& p = b.predictive;
+    o << "predictive (N = " << p.horizon_steps << " x " << p.period * 1e3 << " ms = " << p.horizon_steps * p.period
+      << " s, " << p.blocks << " blocks)";
+  } else {
+    o << "one_step (horizon " << b.options.horizon * 1e3 << " ms, set " << to_string(b.options.input_set) << ")";
+  }
+  return o.str();
+}
+
+json comparison_settings_json(const ScenarioSpec& s) {
+  const GovernorComparisonSpec& g = *s.governor_comparison;
+  const ReferenceGovernorOptions& go = g.governor.options;
+  const PredictiveGovernorOptions& p = g.governor.predictive;
+  json j = {{"runs", g.runs}, {"metrics_window_s", window_json(s.loop)}, {"noise_seed", g.noise.seed},
+            {"position_noise_sd_m", g.noise.sd},
+            {"position_noise_period_s", g.noise.period}, {"controller", to_string(g.law)},
+            {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration},
+            {"governor_variant", to_string(g.governor.variant)}, {"governor_filter_wn", g.governor.filter_wn},
+            {"stop_on_collision", g.stop.on_collision}, {"stop_after_arrival_s", num(g.stop.after_arrival)}};
+  if (g.governor.variant == GovernorVariant::kPredictive) {
+    j["governor_period_s"] = p.period;
+    j["governor_horizon_steps"] = p.horizon_steps;
+    j["governor_horizon_s"] = p.horizon_steps * p.period;
+    j["governor_predictive"] = {{"blocks", p.blocks}, {"model_step_s", p.model_step},
+                                {"roll_min_deg", p.roll_min / kDeg}, {"roll_max_deg", p.roll_max / kDeg},
+                                {"weight_path", p.weight_path}, {"weight_pitch", p.weight_pitch},
+                                {"weight_altitude", p.weight_altitude}, {"weight_saturation", p.weight_saturation},
+                                {"max_evaluations", p.max_evaluations}, {"xtol_deg", p.xtol / kDeg},
+                                {"method", "cobyla"}};
+  } else {
+    j["governor_period_s"] = go.period;
+    j["governor_horizon_s"] = go.horizon;
+    j["governor_input_set"] = to_string(go.input_set);
+    j["governor_method"] = to_string(go.method);
+  }
+  return j;
+}
+
 void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
   const ScenarioSpec& s = rep.spec;
   const GovernorComparisonSpec& g = *s.governor_comparison;
   const GovernorComparisonReport& r = *rep.governor_comparison;
-  const ReferenceGovernorOptions& go = g.governor.options;
   j["route"] = route_json(rep);
-  j["settings"] = {{"runs", g.runs}, {"metrics_window_s", window_json(s.loop)}, {"noise_seed", g.noise.seed},
-                   {"position_noise_sd_m", g.noise.sd},
-                   {"position_noise_period_s", g.noise.period}, {"controller", to_string(g.law)},
-                   {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration}, {"governor_period_s", go.period},
-                   {"governor_horizon_s", go.horizon}, {"governor_input_set", to_string(go.input_set)},
-                   {"governor_method", to_string(go.method)}, {"governor_filter_wn", g.governor.filter_wn},
-                   {"stop_on_collision", g.stop.on_collision}, {"stop_after_arrival_s", num(g.stop.after_arrival)}};
+  j["settings"] = comparison_settings_json(s);
   auto side = [&](const char* name, const ComparisonSide& cs) {
     json sj;
     sj["runs"] = cs.runs;
@@ -463,15 +499,78 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
        p.rmse_deg, cs.compute_mean_s, p.mean_s, cs.compute_worst_s, p.worst_s, cs.arrivals, cs.runs);
   };
   text << "Scenario " << s.name << ", Table 4: " << to_string(g.law) << ", " << g.runs << " runs, position noise "
-       << g.noise.sd << " m / " << g.noise.period * 1e3 << " ms (seed " << g.noise.seed << "), governor set "
-       << to_string(go.input_set) << "; [paper]\n"
+       << g.noise.sd << " m / " << g.noise.period * 1e3 << " ms (seed " << g.noise.seed << "), governor "
+       << governor_label(g.governor) << "; [paper]\n"
        << "  side               collision rate          attitude RMSE          mean time/step         "
           "worst time/step\n";
   pre_failure_out(s, r.pre_failure, j, text);
   side("planner", r.planner);
   side("governor", r.governor);
-  text << "  (planner: Planner::step() per " << s.loop.dt * 1e3 << " ms sample; governor: both NLopt solves per "
-       << go.period * 1e3 << " ms period; timings are machine-dependent)\n  " << r.message << "\n";
+  // Like for like: the same steady_clock around each source's step() (scenario/run.hpp), no I/O.
+  const double ratio = r.planner.compute_mean_s > 0 ? r.governor.compute_mean_s / r.planner.compute_mean_s : NAN;
+  const double per_s_planner = r.planner.compute_mean_s / s.loop.dt;
+  const double per_s_governor = r.governor.compute_mean_s / g.governor.period();
+  j["comparison"]["timing"] = {
+      {"method", "steady_clock around Planner::step() (every sample) / the governor's step() (every governor period), "
+                 "computation only"},
+      {"planner_period_s", s.loop.dt},
+      {"governor_period_s", g.governor.period()},
+      {"planner_mean_per_period_s", num(r.planner.compute_mean_s)},
+      {"governor_mean_per_period_s", num(r.governor.compute_mean_s)},
+      {"governor_to_planner_per_period", r.planner.compute_mean_s > 0 ? num(ratio) : json(nullptr)},
+      {"planner_compute_per_flight_second_s", num(per_s_planner)},
+      {"governor_compute_per_flight_second_s", num(per_s_governor)},
+      {"governor_to_planner_per_flight_second", per_s_planner > 0 ? num(per_s_governor / per_s_planner) : json(nullptr)}};
+  text << "  (planner: Planner::step() per " << s.loop.dt * 1e3 << " ms sample; governor: its step() per "
+       << g.governor.period() * 1e3 << " ms period; timings are machine-dependent)\n";
+  if (r.planner.compute_mean_s > 0)
+    pf(text, "  computation per period: governor / planner = %.4g; per second of flight: %.4g\n", ratio,
+       per_s_planner > 0 ? per_s_governor / per_s_planner : 0.0);
+  text << "  " << r.message << "\n";
+}
+
+// ------------------------------------------------------------------------- III: horizon sweep
+
+void sweep_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const ScenarioSpec& s = rep.spec;
+  const GovernorComparisonSpec& g = *s.governor_comparison;
+  const GovernorSweepReport& r = *rep.governor_sweep;
+  j["route"] = route_json(rep);
+  j["settings"] = comparison_settings_json(s);
+  text << "Scenario " << s.name << ", governor horizon sweep: " << to_string(g.law) << ", " << g.runs
+       << " runs per horizon, position noise " << g.noise.sd << " m (seed " << g.noise.seed << "), governor "
+       << governor_label(g.governor) << "\n"
+       << "  horizon [s]  steps  collisions      arrivals        RMSE [deg]  mean time/period  failed solves\n";
+  pre_failure_out(s, r.pre_failure, j, text);
+  json pts = json::array();
+  for (const GovernorSweepPoint& p : r.points) {
+    const ComparisonSide& c = p.governor;
+    const double arr = c.runs > 0 ? 100.0 * c.arrivals / static_cast<double>(c.runs) : 0.0;
+    pts.push_back({{"horizon_s", p.horizon_s}, {"horizon_steps", p.horizon_steps}, {"runs", c.runs},
+                   {"collisions", c.collisions}, {"collision_rate_percent", num(c.collision_rate_percent)},
+                   {"arrivals", c.arrivals}, {"arrival_rate_percent", num(arr)}, {"crashes", c.crashes},
+                   {"rmse_attitude_deg_mean", num(c.rmse_attitude_deg.mean)},
+                   {"compute_mean_s", num(c.compute_mean_s)}, {"compute_worst_s", num(c.compute_worst_s)},
+                   {"compute_calls", c.compute_calls}, {"governor_failed_solves", c.governor_failed_solves}});
+    pf(text, "  %10.3f  %5d  %3d/%-3d %5.1f %%  %3d/%-3d %5.1f %%  %9.4f  %14.3g s  %ld\n", p.horizon_s, p.horizon_steps,
+       c.collisions, c.runs, c.collision_rate_percent, c.arrivals, c.runs, arr, c.rmse_attitude_deg.mean,
+       c.compute_mean_s, c.governor_failed_solves);
+  }
+  j["horizon_sweep"] = pts;
+  text << "  " << r.message << "\n";
+}
+
+/// CSV (horizon_s, collision %, arrival %) and SVG of the sweep.
+std::string sweep_csv(const GovernorSweepReport& r) {
+  std::ostringstream c;
+  c.precision(10);
+  c << "horizon_s,collision_rate_percent,arrival_rate_percent\n";
+  for (const GovernorSweepPoint& p : r.points) {
+    const ComparisonSide& s = p.governor;
+    c << p.horizon_s << ',' << s.collision_rate_percent << ','
+      << (s.runs > 0 ? 100.0 * s.arrivals / static_cast<double>(s.runs) : 0.0) << '\n';
+  }
+  return c.str();
 }
 
 /// settings.vehicle_values: which phi_PE, horizon and amplitude were flown and why.
@@ -525,6 +624,7 @@ std::pair<json, std::string> render(const ScenarioReport& r) {
   if (r.grid) grid_out(r, j, text);
   if (r.waypoint) waypoint_out(r, j, text);
   if (r.governor_comparison) comparison_out(r, j, text);
+  if (r.governor_sweep) sweep_out(r, j, text);
   j["settings"]["vehicle_values"] = vehicle_json(r);
   if (r.vehicle.progress) j["progress"] = progress_json(*r.vehicle.progress);
   return {j, text.str()};
@@ -810,6 +910,42 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
                "scenario " + s.name);
     s.compare_governor = true;
   }
+  if (o.governor) {
+    if (!s.governor_comparison)
+      bad_flag("--governor", "a scenario with a [governor_comparison] table (--scenario III)", "scenario " + s.name);
+    if (*o.governor == "one_step") s.governor_comparison->governor.variant = GovernorVariant::kOneStep;
+    else if (*o.governor == "predictive") s.governor_comparison->governor.variant = GovernorVariant::kPredictive;
+    else bad_flag("--governor", "one_step or predictive", "'" + *o.governor + "'");
+  }
+  if (o.governor_horizon_steps) {
+    if (!s.governor_comparison)
+      bad_flag("--governor-horizon-steps", "a scenario with a [governor_comparison] table (--scenario III)",
+               "scenario " + s.name);
+    PredictiveGovernorOptions& p = s.governor_comparison->governor.predictive;
+    if (!(*o.governor_horizon_steps >= 1 && *o.governor_horizon_steps <= 400))
+      bad_flag("--governor-horizon-steps", "in [1, 400]", std::to_string(*o.governor_horizon_steps));
+    p.horizon_steps = *o.governor_horizon_steps;
+    p.blocks = std::min(p.blocks, p.horizon_steps);
+  }
+  if (!o.governor_horizon_sweep.empty()) {
+    if (!s.governor_comparison)
+      bad_flag("--governor-horizon-sweep", "a scenario with a [governor_comparison] table (--scenario III)",
+               "scenario " + s.name);
+    if (o.governor_horizon_sweep.size() > 64)
+      bad_flag("--governor-horizon-sweep", "at most 64 horizons", std::to_string(o.governor_horizon_sweep.size()));
+    for (double h : o.governor_horizon_sweep) {
+      if (!(std::isfinite(h) && h > 0)) bad_flag("--governor-horizon-sweep", "horizons > 0 (s)", format_number(h));
+      const GovernorBaseline& b = s.governor_comparison->governor;
+      const double n = h / b.predictive.period;
+      if (b.variant == GovernorVariant::kPredictive &&
+          !(std::abs(n - std::round(n)) <= 1e-6 * std::max(1.0, n) && std::round(n) >= 1 && std::round(n) <= 400))
+        bad_flag("--governor-horizon-sweep",
+                 "whole multiples (1 to 400) of the predictive governor's period " + format_number(b.predictive.period) + " s",
+                 format_number(h));
+    }
+    s.governor_comparison->horizon_sweep_s = o.governor_horizon_sweep;
+    s.compare_governor = true;
+  }
   if (o.governor_set) {
     GovernorInputSet set = GovernorInputSet::kExactRotorLimits;
     if (*o.governor_set == "exact") set = GovernorInputSet::kExactRotorLimits;
@@ -859,7 +995,8 @@ std::string thinned_time_series_csv(const Recorder& rec, int every) {
 }
 
 std::vector<fs::path> write_scenario_files(const fs::path& dir, const ScenarioReport& r,
-                                           const ScenarioRecorders* recorders, int record_every) {
+                                           const ScenarioRecorders* recorders, int record_every,
+                                           std::vector<std::string>* warnings) {
   std::vector<fs::path> written;
   auto put = [&](const std::string& name, const std::string& text) {
     const fs::path p = dir / name;
@@ -873,6 +1010,23 @@ std::vector<fs::path> write_scenario_files(const fs::path& dir, const ScenarioRe
   if (r.waypoint && recorders)
     for (const auto& kv : recorders->recorders())
       put(base + "_" + kv.first + ".csv", thinned_time_series_csv(*kv.second, record_every));
+  if (r.governor_sweep) {
+    put(base + "_governor_horizon_sweep.json", scenario_json(r));
+    const fs::path svg = dir / (base + "_governor_horizon_sweep.svg");
+    std::ostringstream g;
+    g << gnuplot_datablock("sweep", sweep_csv(*r.governor_sweep))
+      << "set datafile separator ','\nset key outside bottom center horizontal\n"
+      << "set title " << gnuplot_quote("Reference governor (" + governor_label(r.spec.governor_comparison->governor) +
+                                       "): scenario " + r.spec.name) << "\n"
+      << "set xlabel 'prediction horizon [s]'\nset ylabel 'share of runs [%]'\nset yrange [-5:105]\nset grid\n"
+      << "set logscale x\n"
+      << "plot $sweep skip 1 u 1:2 w lp lw 2 pt 7 lc rgb '#c00000' t 'collision rate', "
+      << "$sweep skip 1 u 1:3 w lp lw 2 pt 5 lc rgb '#1f77b4' t 'arrival rate'\n";
+    const PlotReport p = write_svg_plot(svg, g.str(), 800, 500);
+    if (p) written.push_back(svg);
+    else if (warnings) warnings->push_back("warning: " + svg.string() + " not written (" + to_string(p.status) + ": " + p.message + ")");
+    return written;
+  }
   put(base + (r.governor_comparison ? "_governor_comparison.json" : "_summary.json"), scenario_json(r));
   return written;
 }

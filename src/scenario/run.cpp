@@ -36,6 +36,10 @@ bool point_in_obstacle(const Obstacle& o, double x, double y, double inflation) 
          y <= o.y_min + o.height + inflation;
 }
 
+const char* to_string(GovernorVariant v) noexcept {
+  return v == GovernorVariant::kPredictive ? "predictive" : "one_step";
+}
+
 const char* to_string(ReferenceSource s) noexcept {
   switch (s) {
     case ReferenceSource::kStandaloneHover: return "standalone_hover";
@@ -51,7 +55,11 @@ bool ScenarioRunOptions::IsValid(std::string* why) const {
   if (!IsMemberValid(loop, "loop", why)) return false;
   if (!IsMemberValid(planner, "planner", why)) return false;  // the route of every source
   if (reference == ReferenceSource::kGovernor) {
-    if (!IsMemberValid(governor.options, "governor.options", why)) return false;
+    if (governor.variant == GovernorVariant::kOneStep && !IsMemberValid(governor.options, "governor.options", why))
+      return false;
+    if (governor.variant == GovernorVariant::kPredictive &&
+        !IsMemberValid(governor.predictive, "governor.predictive", why))
+      return false;
     if (!has_route()) return bad(why, "planner.num_waypoints", ">= 1 (the governor's route)", planner.num_waypoints);
   }
   if (reference == ReferenceSource::kStandalonePosition && !has_route())
@@ -115,11 +123,14 @@ class ReferenceSourceRun {
       : model_(model), o_(o), rep_(rep), z_ref_(z_ref), t_eps_(1e-9 * o.loop.dt), noise_rng_(o.noise.seed),
         phi_f_(x0(kPhi)) {
     if (o.reference == ReferenceSource::kPlanner) planner_.emplace(model, o.planner);  // throws
-    if (o.reference == ReferenceSource::kGovernor)
-      governor_.emplace(model, o.governor.options,
-                        std::vector<Waypoint>(o.planner.waypoints.begin(),
-                                              o.planner.waypoints.begin() + o.planner.num_waypoints),
-                        o.planner.switching_radius);
+    if (o.reference == ReferenceSource::kGovernor) {
+      std::vector<Waypoint> route(o.planner.waypoints.begin(), o.planner.waypoints.begin() + o.planner.num_waypoints);
+      if (o.governor.variant == GovernorVariant::kPredictive)
+        predictive_.emplace(model, o.controller, o.governor.filter_wn, o.governor.predictive, std::move(route),
+                            o.planner.switching_radius);
+      else
+        governor_.emplace(model, o.governor.options, std::move(route), o.planner.switching_radius);
+    }
   }
 
   AttitudeReference operator()(double t, const State& xp) {
@@ -165,13 +176,23 @@ class ReferenceSourceRun {
       }
       case ReferenceSource::kGovernor: {
         if (t >= next_governor_t_ - t_eps_) {
-          const auto c0 = Clock::now();
-          const GovernorOutput g = governor_->step(xm, z_ref_);
-          timed(std::chrono::duration<double>(Clock::now() - c0).count());
-          if (g.status != GovernorStatus::kOk) ++rep_.governor_failed_solves;
-          phi_cmd_ = g.phi_cmd;
-          next_governor_t_ += o_.governor.options.period;
-          while (next_governor_t_ <= t + t_eps_) next_governor_t_ += o_.governor.options.period;
+          const double period = o_.governor.period();
+          if (predictive_) {
+            const RollFilterState fs{phi_f_, phi_f_dot_};
+            const auto c0 = Clock::now();
+            const PredictiveGovernorOutput g = predictive_->step(xm, fs, z_ref_);
+            timed(std::chrono::duration<double>(Clock::now() - c0).count());
+            if (g.status != PredictiveGovernorStatus::kOk) ++rep_.governor_failed_solves;
+            phi_cmd_ = g.phi_cmd;
+          } else {
+            const auto c0 = Clock::now();
+            const GovernorOutput g = governor_->step(xm, z_ref_);
+            timed(std::chrono::duration<double>(Clock::now() - c0).count());
+            if (g.status != GovernorStatus::kOk) ++rep_.governor_failed_solves;
+            phi_cmd_ = g.phi_cmd;
+          }
+          next_governor_t_ += period;
+          while (next_governor_t_ <= t + t_eps_) next_governor_t_ += period;
         }
         // Second-order filter (semi-implicit Euler over the time since the last sample).
         const double wn = o_.governor.filter_wn;
@@ -216,6 +237,7 @@ class ReferenceSourceRun {
   const double z_ref_, t_eps_;
   std::optional<Planner> planner_;
   std::optional<ReferenceGovernor> governor_;
+  std::optional<PredictiveGovernor> predictive_;
   bool first_plan_seen_ = false;
   std::mt19937_64 noise_rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};

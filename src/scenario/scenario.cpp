@@ -71,7 +71,10 @@ ScenarioReport run_scenario(const ScenarioSpec& spec, const Airframe& airframe, 
     case ScenarioKind::kWaypoint:
       rep.route = plan_route(rep.spec, hooks);
       resolve();
-      if (spec.compare_governor) {
+      if (spec.compare_governor && spec.governor_comparison && !spec.governor_comparison->horizon_sweep_s.empty()) {
+        rep.governor_sweep = run_governor_horizon_sweep(airframe, rep.spec, hooks);
+        take(rep.governor_sweep->status, rep.governor_sweep->message);
+      } else if (spec.compare_governor) {
         rep.governor_comparison = run_governor_comparison(airframe, rep.spec, hooks);
         take(rep.governor_comparison->status, rep.governor_comparison->message);
       } else {

@@ -430,7 +430,7 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
   const std::string p = "governor_comparison.";
   r.check_keys(t, p,
                {"runs", "controller", "noise_sd_m", "noise_period_s", "noise_seed", "filter_wn_rad_s",
-                "stop_on_collision", "stop_after_arrival_s", "governor"});
+                "stop_on_collision", "stop_after_arrival_s", "governor", "predictive", "horizon_sweep_s"});
   GovernorComparisonSpec g;
   g.runs = static_cast<int>(r.integer(*r.require(t, p, "runs"), p + "runs", 1, 1000000));
   if (const toml::node* n = t.get("controller")) g.law = law_of(r, *n, p + "controller");
@@ -446,7 +446,10 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
   if (const toml::node* gn = t.get("governor")) {
     const std::string q = p + "governor.";
     const toml::table& gt = r.table(*gn, p + "governor");
-    r.check_keys(gt, q, {"period_s", "horizon_s", "roll_min_deg", "roll_max_deg", "input_set", "method"});
+    r.check_keys(gt, q, {"variant", "period_s", "horizon_s", "roll_min_deg", "roll_max_deg", "input_set", "method"});
+    if (const toml::node* n = gt.get("variant"))
+      g.governor.variant = r.choice(*n, q + "variant", {"one_step", "predictive"}) == 0 ? GovernorVariant::kOneStep
+                                                                                        : GovernorVariant::kPredictive;
     ReferenceGovernorOptions& o = g.governor.options;
     if (const toml::node* n = gt.get("period_s")) o.period = r.number(*n, q + "period_s", positive, "> 0 s");
     if (const toml::node* n = gt.get("horizon_s")) o.horizon = r.number(*n, q + "horizon_s", positive, "> 0 s");
@@ -461,6 +464,41 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
                                                                           : GovernorInputSet::kCodeBox;
     if (const toml::node* n = gt.get("method"))
       o.method = r.choice(*n, q + "method", {"slsqp", "cobyla"}) == 0 ? GovernorMethod::kSlsqp : GovernorMethod::kCobyla;
+  }
+  if (const toml::node* pn = t.get("predictive")) {
+    const std::string q = p + "predictive.";
+    const toml::table& pt = r.table(*pn, p + "predictive");
+    r.check_keys(pt, q,
+                 {"period_s", "horizon_steps", "blocks", "model_step_s", "roll_min_deg", "roll_max_deg", "weight_path",
+                  "weight_pitch", "weight_altitude", "weight_saturation", "max_evaluations", "xtol_deg"});
+    PredictiveGovernorOptions& o = g.governor.predictive;
+    if (const toml::node* n = pt.get("period_s")) o.period = r.number(*n, q + "period_s", positive, "> 0 s");
+    if (const toml::node* n = pt.get("horizon_steps")) o.horizon_steps = static_cast<int>(r.integer(*n, q + "horizon_steps", 1, 400));
+    if (const toml::node* n = pt.get("blocks")) o.blocks = static_cast<int>(r.integer(*n, q + "blocks", 1, 16));
+    if (const toml::node* n = pt.get("model_step_s")) o.model_step = r.number(*n, q + "model_step_s", positive, "> 0 s");
+    if (const toml::node* n = pt.get("roll_min_deg"))
+      o.roll_min = r.number(*n, q + "roll_min_deg", [](double v) { return v > -90 && v < 90; }, "in (-90, 90) deg") * kDeg;
+    if (const toml::node* n = pt.get("roll_max_deg")) {
+      o.roll_max = r.number(*n, q + "roll_max_deg", [](double v) { return v > -90 && v < 90; }, "in (-90, 90) deg") * kDeg;
+      if (!(o.roll_max > o.roll_min)) r.fail(n, q + "roll_max_deg", "must be > roll_min_deg");
+    }
+    if (const toml::node* n = pt.get("weight_path")) o.weight_path = r.number(*n, q + "weight_path", non_negative, ">= 0");
+    if (const toml::node* n = pt.get("weight_pitch")) o.weight_pitch = r.number(*n, q + "weight_pitch", non_negative, ">= 0");
+    if (const toml::node* n = pt.get("weight_altitude"))
+      o.weight_altitude = r.number(*n, q + "weight_altitude", non_negative, ">= 0");
+    if (const toml::node* n = pt.get("weight_saturation"))
+      o.weight_saturation = r.number(*n, q + "weight_saturation", non_negative, ">= 0");
+    if (const toml::node* n = pt.get("max_evaluations"))
+      o.max_evaluations = static_cast<int>(r.integer(*n, q + "max_evaluations", 1, 100000));
+    if (const toml::node* n = pt.get("xtol_deg")) o.xtol = r.number(*n, q + "xtol_deg", positive, "> 0 deg") * kDeg;
+    std::string why;
+    if (!o.IsValid(&why)) r.fail(pn, q.substr(0, q.size() - 1), why);
+  }
+  if (const toml::node* n = t.get("horizon_sweep_s")) {
+    const toml::array& a = r.array(*n, p + "horizon_sweep_s");
+    if (a.empty() || a.size() > 64) r.fail(n, p + "horizon_sweep_s", "expected 1 to 64 horizons (s)");
+    for (size_t i = 0; i < a.size(); ++i)
+      g.horizon_sweep_s.push_back(r.number(*a.get(i), p + "horizon_sweep_s[" + std::to_string(i) + "]", positive, "> 0 s"));
   }
   s.governor_comparison = g;
 }

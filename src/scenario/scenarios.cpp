@@ -558,8 +558,10 @@ double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoint
 
 // ------------------------------------------------------------------------- scenario III: Table 4
 
-GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,
-                                                 const ScenarioHooks& hooks) {
+namespace {
+
+/// The options both sides of a comparison share (route, field, noise, stops, law).
+ScenarioRunOptions comparison_run_options(const ScenarioSpec& spec) {
   ValidateOrThrow(spec, "ScenarioSpec");
   if (!spec.governor_comparison)
     throw std::invalid_argument(
@@ -575,7 +577,44 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
   ro.stop = o.stop;
   ro.governor = o.governor;
   ro.noise = o.noise;
-  say(hooks, "scenario " + spec.name + ": planner vs reference governor, " + std::to_string(o.runs) + " runs each ...");
+  return ro;
+}
+
+/// Run k (noise seed noise.seed + k) of one side, added into cs.
+void fly_comparison_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& ro, ReferenceSource source,
+                        int k, ComparisonSide& cs, std::vector<double>& rmse_deg, double& compute_sum) {
+  ScenarioRunOptions r = ro;
+  r.reference = source;
+  r.noise.seed = ro.noise.seed + static_cast<std::uint64_t>(k);
+  const ScenarioRunReport rr = simulate_run(airframe, x0, r);
+  cs.per_run.push_back(waypoint_side(rr));
+  ++cs.runs;
+  cs.collisions += rr.collided ? 1 : 0;
+  cs.arrivals += rr.arrival_time_s ? 1 : 0;
+  cs.crashes += rr.loop.crash_time_s ? 1 : 0;
+  rmse_deg.push_back(rr.loop.rmse_attitude_rad / kScenarioDeg);
+  cs.compute_calls += rr.compute_calls;
+  compute_sum += rr.compute_time_mean_s * static_cast<double>(rr.compute_calls);
+  cs.compute_worst_s = std::fmax(cs.compute_worst_s, rr.compute_time_max_s);
+  cs.governor_failed_solves += rr.governor_failed_solves;
+  cs.per_run_compute_mean_s.push_back(rr.compute_time_mean_s);
+  cs.per_run_compute_max_s.push_back(rr.compute_time_max_s);
+}
+
+void finish_side(ComparisonSide& cs, const std::vector<double>& rmse_deg, double compute_sum) {
+  cs.rmse_attitude_deg = sample_stats(rmse_deg);
+  cs.collision_rate_percent = cs.runs > 0 ? 100.0 * cs.collisions / static_cast<double>(cs.runs) : 0.0;
+  cs.compute_mean_s = cs.compute_calls > 0 ? compute_sum / static_cast<double>(cs.compute_calls) : 0.0;
+}
+
+}  // namespace
+
+GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,
+                                                 const ScenarioHooks& hooks) {
+  const ScenarioRunOptions ro = comparison_run_options(spec);
+  const GovernorComparisonSpec& o = *spec.governor_comparison;
+  say(hooks, "scenario " + spec.name + ": planner vs reference governor (" + to_string(o.governor.variant) + "), " +
+                 std::to_string(o.runs) + " runs each ...");
 
   GovernorComparisonReport rep;
   const FaultStart start = fault_start(airframe, spec);
@@ -584,33 +623,14 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
   double sum[2] = {0, 0};
   ComparisonSide* sides[2] = {&rep.planner, &rep.governor};
   for (int k = 0; k < o.runs; ++k) {
-    for (int side = 0; side < 2; ++side) {
-      ScenarioRunOptions r = ro;
-      r.reference = side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor;
-      r.noise.seed = o.noise.seed + static_cast<std::uint64_t>(k);
-      const ScenarioRunReport rr = simulate_run(airframe, start.x0, r);
-      ComparisonSide& cs = *sides[side];
-      const WaypointSide ws = waypoint_side(rr);
-      cs.per_run.push_back(ws);
-      ++cs.runs;
-      cs.collisions += rr.collided ? 1 : 0;
-      cs.arrivals += rr.arrival_time_s ? 1 : 0;
-      cs.crashes += rr.loop.crash_time_s ? 1 : 0;
-      rmse[side].push_back(rr.loop.rmse_attitude_rad / kScenarioDeg);
-      cs.compute_calls += rr.compute_calls;
-      sum[side] += rr.compute_time_mean_s * static_cast<double>(rr.compute_calls);
-      cs.compute_worst_s = std::fmax(cs.compute_worst_s, rr.compute_time_max_s);
-      cs.governor_failed_solves += rr.governor_failed_solves;
-      cs.per_run_compute_mean_s.push_back(rr.compute_time_mean_s);
-      cs.per_run_compute_max_s.push_back(rr.compute_time_max_s);
-    }
+    for (int side = 0; side < 2; ++side)
+      fly_comparison_run(airframe, start.x0, ro, side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor, k,
+                         *sides[side], rmse[side], sum[side]);
     say(hooks, "  run " + std::to_string(k + 1) + "/" + std::to_string(o.runs));
   }
   for (int side = 0; side < 2; ++side) {
     ComparisonSide& cs = *sides[side];
-    cs.rmse_attitude_deg = sample_stats(rmse[side]);
-    cs.collision_rate_percent = 100.0 * cs.collisions / static_cast<double>(cs.runs);
-    cs.compute_mean_s = cs.compute_calls > 0 ? sum[side] / static_cast<double>(cs.compute_calls) : 0.0;
+    finish_side(cs, rmse[side], sum[side]);
     if (spec.paper == PaperFigures::kTable4) cs.paper = paper_table4()[static_cast<size_t>(side)];
   }
   std::ostringstream msg;
@@ -621,6 +641,43 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
   }
   msg << "governor: " << rep.governor.collisions << " collisions, " << rep.governor.arrivals << "/"
       << rep.governor.runs << " arrivals, " << rep.governor.governor_failed_solves << " failed solves";
+  rep.message = msg.str();
+  return rep;
+}
+
+GovernorSweepReport run_governor_horizon_sweep(const Airframe& airframe, const ScenarioSpec& spec,
+                                               const ScenarioHooks& hooks) {
+  const ScenarioRunOptions base = comparison_run_options(spec);
+  const GovernorComparisonSpec& o = *spec.governor_comparison;
+  if (o.horizon_sweep_s.empty())
+    throw std::invalid_argument("ScenarioSpec.governor_comparison.horizon_sweep_s: expected >= 1 horizon, got none");
+  GovernorSweepReport rep;
+  rep.variant = o.governor.variant;
+  const FaultStart start = fault_start(airframe, spec);
+  rep.pre_failure = start.pre_failure;
+  std::ostringstream msg;
+  for (double h : o.horizon_sweep_s) {
+    ScenarioRunOptions ro = base;
+    GovernorSweepPoint pt;
+    pt.horizon_s = h;
+    if (ro.governor.variant == GovernorVariant::kPredictive) {
+      pt.horizon_steps = static_cast<int>(std::lround(h / ro.governor.predictive.period));
+      ro.governor.predictive.horizon_steps = pt.horizon_steps;
+      ro.governor.predictive.blocks = std::min(ro.governor.predictive.blocks, pt.horizon_steps);
+    } else {
+      pt.horizon_steps = 1;
+      ro.governor.options.horizon = h;
+    }
+    say(hooks, "scenario " + spec.name + ": governor (" + to_string(o.governor.variant) + ") horizon " +
+                   std::to_string(h) + " s, " + std::to_string(o.runs) + " runs ...");
+    std::vector<double> rmse;
+    double sum = 0;
+    for (int k = 0; k < o.runs; ++k) fly_comparison_run(airframe, start.x0, ro, ReferenceSource::kGovernor, k, pt.governor, rmse, sum);
+    finish_side(pt.governor, rmse, sum);
+    msg << (rep.points.empty() ? "" : "; ") << h << " s: " << pt.governor.collisions << " collisions, "
+        << pt.governor.arrivals << "/" << pt.governor.runs << " arrivals";
+    rep.points.push_back(pt);
+  }
   rep.message = msg.str();
   return rep;
 }

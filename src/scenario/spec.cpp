@@ -157,6 +157,18 @@ bool ScenarioSpec::IsValid(std::string* why) const {
     if (!(std::isfinite(g.noise.period) && g.noise.period > 0))
       return bad(why, "governor_comparison.noise.period", "finite and > 0 (s)", g.noise.period);
     if (!IsMemberValid(g.governor.options, "governor_comparison.governor.options", why)) return false;
+    if (!IsMemberValid(g.governor.predictive, "governor_comparison.governor.predictive", why)) return false;
+    if (g.horizon_sweep_s.size() > 64)
+      return bad(why, "governor_comparison.horizon_sweep_s", "at most 64 horizons, count", static_cast<double>(g.horizon_sweep_s.size()));
+    for (double h : g.horizon_sweep_s) {
+      if (!(std::isfinite(h) && h > 0)) return bad(why, "governor_comparison.horizon_sweep_s", "finite values > 0 (s)", h);
+      if (g.governor.variant == GovernorVariant::kPredictive) {
+        const double n = h / g.governor.predictive.period;
+        if (!(std::abs(n - std::round(n)) <= 1e-6 * std::max(1.0, n) && std::round(n) >= 1 && std::round(n) <= 400))
+          return bad(why, "governor_comparison.horizon_sweep_s",
+                     "whole multiples (1 to 400) of governor.predictive.period (s)", h);
+      }
+    }
     if (!(std::isfinite(g.governor.filter_wn) && g.governor.filter_wn > 0))
       return bad(why, "governor_comparison.governor.filter_wn", "finite and > 0 (rad/s)", g.governor.filter_wn);
     if (!(g.stop.after_arrival >= 0)) return bad(why, "governor_comparison.stop.after_arrival", ">= 0 (s)", g.stop.after_arrival);

@@ -55,12 +55,27 @@ ScenarioWork estimate_work(const ScenarioSpec& spec) noexcept {
       break;
     }
     case ScenarioKind::kWaypoint:
-      w.runs = (spec.compare_governor && spec.governor_comparison)
-                   ? 2.0 * spec.governor_comparison->runs
-                   : nc * (spec.waypoint.run_standalone ? 2 : 1);
+      if (spec.compare_governor && spec.governor_comparison) {
+        // Comparison: planner + governor per run; sweep: the governor at each horizon.
+        const GovernorComparisonSpec& g = *spec.governor_comparison;
+        const double nh = static_cast<double>(g.horizon_sweep_s.size());
+        w.runs = nh > 0 ? nh * g.runs : 2.0 * g.runs;
+        // The predictive governor also integrates its model: per period at most max_evaluations + 1
+        // predictions of horizon / model_step samples each (the largest swept horizon bounds all).
+        if (g.governor.variant == GovernorVariant::kPredictive) {
+          const PredictiveGovernorOptions& p = g.governor.predictive;
+          double horizon = p.horizon_steps * p.period;
+          for (double h : g.horizon_sweep_s) horizon = std::fmax(horizon, h);
+          const double periods = (p.period > 0 && std::isfinite(T)) ? std::ceil(T / p.period) : kInf;
+          const double per_run = periods * (p.max_evaluations + 1.0) * (p.model_step > 0 ? horizon / p.model_step : kInf);
+          w.prediction_steps = per_run * g.runs * std::fmax(nh, 1.0);
+        }
+      } else {
+        w.runs = nc * (spec.waypoint.run_standalone ? 2 : 1);
+      }
       break;
   }
-  w.total_steps = w.runs * w.steps_per_run;
+  w.total_steps = w.runs * w.steps_per_run + w.prediction_steps;
   return w;
 }
 
@@ -104,8 +119,10 @@ std::string work_limit_violation(const ScenarioSpec& spec, bool recording, const
     return m.str();
   }
   if (!(w.total_steps <= limits.max_total_steps)) {
-    m << steps_of << ", x " << num(w.runs) << " runs = " << num(w.total_steps) << " steps; the limit is "
-      << num(limits.max_total_steps) << " steps in one invocation";
+    m << steps_of << ", x " << num(w.runs) << " runs";
+    if (w.prediction_steps > 0) m << " + " << num(w.prediction_steps) << " governor model samples";
+    m << " = " << num(w.total_steps) << " steps; the limit is " << num(limits.max_total_steps)
+      << " steps in one invocation";
     return m.str();
   }
   return "";

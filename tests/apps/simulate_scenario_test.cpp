@@ -109,7 +109,7 @@ TEST_CASE("simulate-scenario III: authors' waypoints and an RRT* route, PD, no c
 }
 
 TEST_CASE("simulate-scenario III --compare-governor: Table 4 as JSON with finite figures", "[apps][simulate-scenario]") {
-  const json j = run_json(words("--scenario III --compare-governor --runs 2 --noise-seed 3 --duration 20"));
+  const json j = run_json(words("--scenario III --compare-governor --governor one_step --runs 2 --noise-seed 3 --duration 20"));
   CHECK_FALSE(has_null(j.at("comparison")));
   CHECK(j.at("settings").at("runs") == 2);
   CHECK(j.at("settings").at("noise_seed") == 3);
@@ -119,6 +119,55 @@ TEST_CASE("simulate-scenario III --compare-governor: Table 4 as JSON with finite
   CHECK(j.at("comparison").at("planner").at("runs") == 2);
   CHECK(j.at("comparison").at("governor").at("paper_table4").at("collision_rate_percent") == 75.0);
   CHECK(j.at("comparison").at("planner").at("paper_table4").at("mean_s") == 2.6141e-6);
+}
+
+TEST_CASE("simulate-scenario III --compare-governor: the predictive governor, timing like for like, same seed same JSON", "[apps][simulate-scenario]") {
+  // The shipped III default (data/scenarios/III.toml: variant predictive, period 0.1 s).
+  const Args args = words("--scenario III --compare-governor --runs 1 --noise-seed 2 --duration 4");
+  const json j = run_json(args);
+  CHECK(j.at("settings").at("governor_variant") == "predictive");
+  CHECK(j.at("settings").at("governor_period_s") == 0.1);
+  // 4 s at 5 ms: the planner is called at every sample (801), the governor every 0.1 s (41).
+  CHECK(j.at("comparison").at("planner").at("compute_calls") == 801);
+  CHECK(j.at("comparison").at("governor").at("compute_calls") == 41);
+  const json& t = j.at("comparison").at("timing");
+  CHECK(t.at("governor_to_planner_per_period").get<double>() ==
+        Approx(t.at("governor_mean_per_period_s").get<double>() / t.at("planner_mean_per_period_s").get<double>()));
+  // Determinism: the same flags give the same JSON apart from the measured times.
+  auto strip = [](json x) {
+    x["comparison"].erase("timing");
+    for (const char* side : {"planner", "governor"}) {
+      json& c = x["comparison"][side];
+      for (const char* k : {"compute_mean_s", "compute_worst_s"}) c.erase(k);
+      for (json& r : c["per_run"]) {
+        r.erase("compute_mean_s");
+        r.erase("compute_max_s");
+      }
+    }
+    return x;
+  };
+  CHECK(strip(j) == strip(run_json(args)));
+}
+
+TEST_CASE("simulate-scenario III --governor-horizon-sweep: JSON per horizon, SVG, bad horizons refused", "[apps][simulate-scenario]") {
+  const fs::path out = scratch("sweep");
+  const json j = run_json(concat({words("--scenario III --governor-horizon-sweep 0.2,0.5 --runs 1 --duration 3"),
+                                  {"--out", out.string()}}));
+  const json& pts = j.at("horizon_sweep");
+  REQUIRE(pts.size() == 2);
+  CHECK(pts[0].at("horizon_steps") == 2);  // 0.2 s / 0.1 s period
+  CHECK(pts[1].at("horizon_steps") == 5);
+  for (const json& p : pts) {
+    CHECK(p.at("runs") == 1);
+    CHECK(p.at("compute_calls") == 31);  // 3 s at 0.1 s: samples 0, 0.1, ..., 3.0
+  }
+  CHECK(fs::exists(out / "scenario_III_governor_horizon_sweep.json"));
+  if (fs::exists(out / "scenario_III_governor_horizon_sweep.svg"))
+    CHECK(slurp(out / "scenario_III_governor_horizon_sweep.svg").find("<svg") != std::string::npos);
+  // 0.25 s is not a whole number of 0.1 s periods: exit 2, flag named.
+  const Run r = run(words("--scenario III --governor-horizon-sweep 0.25 --runs 1 --duration 1"));
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--governor-horizon-sweep: expected whole multiples") != std::string::npos);
 }
 
 TEST_CASE("simulate-scenario I and I-2: short runs pair the published figures", "[apps][simulate-scenario]") {
@@ -179,6 +228,8 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       {"--scenario III --waypoints foo", "error: --waypoints: expected file (or authors), or rrtstar, got 'foo'"},
       {"--scenario II --waypoints rrtstar", "error: --waypoints: expected file for scenario II"},
       {"--scenario III --compare-governor --governor-set foo", "error: --governor-set: expected exact or code"},
+      {"--scenario III --compare-governor --governor foo", "error: --governor: expected one_step or predictive"},
+      {"--scenario III --compare-governor --governor-horizon-steps 0", "error: --governor-horizon-steps: expected in [1, 400]"},
       {"--scenario II --compare-governor", "error: --compare-governor: expected a scenario with a [governor_comparison]"},
       {"--scenario II --dt 0", "error: --dt: expected > 0 s"},
       {"--scenario II --asmp-horizon -1", "error: --asmp-horizon: expected a horizon > 0 s"},

@@ -46,6 +46,7 @@ endforeach()
 ftmr_boundary_test(planner PASS ftmr/sim/simulator.hpp)
 ftmr_boundary_test(control PASS ftmr/planner/planner.hpp)
 ftmr_boundary_test(scenario PASS ftmr/baselines/reference_governor.hpp)
+ftmr_boundary_test(baselines PASS ftmr/control/ndi_ftc.hpp)
 ftmr_boundary_test(scenario PASS ftmr/pathplan/rrt_star.hpp)
 # ... upward and sideways ones do not.
 ftmr_boundary_test(planner FAIL ftmr/scenario/run.hpp)

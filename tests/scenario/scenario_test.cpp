@@ -594,6 +594,7 @@ TEST_CASE("governor comparison: short scenario III, deterministic for a fixed no
   ScenarioSpec o = shipped("III");
   REQUIRE(o.governor_comparison);
   o.governor_comparison->runs = 2;
+  o.governor_comparison->governor.variant = GovernorVariant::kOneStep;  // the authors' governor
   o.loop.duration = 20.0;  // short: timing / completion only, not Table 4's figures
   const GovernorComparisonReport a = run_governor_comparison(paper_airframe(), o);
   for (const ComparisonSide* s : {&a.planner, &a.governor}) {

@@ -49,6 +49,9 @@ struct ScenarioOverrides {
   std::optional<std::uint64_t> noise_seed;     ///< --noise-seed
   std::optional<double> noise_sd;              ///< --noise-sd (m)
   std::optional<std::string> governor_set;     ///< --governor-set exact | code
+  std::optional<std::string> governor;         ///< --governor one_step | predictive
+  std::optional<int> governor_horizon_steps;   ///< --governor-horizon-steps (predictive: N)
+  std::vector<double> governor_horizon_sweep;  ///< --governor-horizon-sweep (s; empty = none)
 };
 
 /// Fills o.phi_pe_deg (a number of degrees) or o.phi_pe_choice ("paper", "optimal") from the text
@@ -95,8 +98,11 @@ class ScenarioRecorders {
 std::string thinned_time_series_csv(const Recorder& rec, int every);
 
 /// Writes the files of `r` into `dir` (each atomically): per-run / per-cell CSV, the time
-/// series of `recorders` (every `record_every`-th step) and the summary JSON. Returns the paths.
+/// series of `recorders` (every `record_every`-th step) and the summary JSON; for a governor
+/// horizon sweep also its SVG (collision and arrival rates vs horizon; gnuplot without a shell,
+/// io/gnuplot.hpp). Returns the paths; a plot not written is a line in *warnings (if given).
 std::vector<std::filesystem::path> write_scenario_files(const std::filesystem::path& dir, const ScenarioReport& r,
-                                                        const ScenarioRecorders* recorders, int record_every);
+                                                        const ScenarioRecorders* recorders, int record_every,
+                                                        std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ftmr::io

@@ -11,6 +11,8 @@
 //    toward the waypoints -> PE hold inside the safe zone.
 //  * the reference-governor baseline (baselines/reference_governor.hpp, paper ref. [26]) on the
 //    same route (planner.waypoints, planner.switching_radius): every governor period it
+//    (governor.variant: the authors' one-step governor, or the N-step predictive governor,
+//    which is also given the filter state below and the controller options)
 //    returns a roll command phi_c; phi_d, phi_dot_d, phi_ddot_d are the output of a critically damped second-order filter
 //      phi_f'' = wn^2 (phi_c - phi_f) - 2 wn phi_f',  wn = governor.filter_wn,
 //    integrated by semi-implicit Euler at the loop step dt, phi_f(0) = phi(0), phi_f'(0) = 0;
@@ -20,7 +22,8 @@
 // FTC and the bookkeeping use the clean state), a new draw every noise.period s
 // (piecewise constant), from std::mt19937_64(noise.seed).
 // Computation time (planner / governor only): std::chrono::steady_clock around Planner::step()
-// (every sample) or ReferenceGovernor::step() (every governor period), nothing else.
+// (every sample) or ReferenceGovernor::step() / PredictiveGovernor::step() (every governor
+// period), nothing else (no I/O inside the timed region).
 //
 // The planner and the position law see the state in the paper frame P (planner/
 // quad_fault_model.hpp: Euler angles of R_WP, rates in P); for the paper airframe with rotor R4
@@ -38,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "ftmr/baselines/predictive_governor.hpp"
 #include "ftmr/baselines/reference_governor.hpp"
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/control/ndi_ftc.hpp"
@@ -76,10 +80,21 @@ struct PositionNoise {
   std::uint64_t seed = 1;            ///< std::mt19937_64 seed
 };
 
-/// The reference-governor baseline (kGovernor): its options and the roll-command filter.
+/// Which reference governor flies kGovernor.
+enum class GovernorVariant {
+  kOneStep,     ///< the authors' one-step governor (baselines/reference_governor.hpp), "one_step"
+  kPredictive,  ///< the N-step predictive governor (baselines/predictive_governor.hpp), "predictive"
+};
+const char* to_string(GovernorVariant v) noexcept;
+
+/// The reference-governor baseline (kGovernor): its variant, options and the roll-command filter.
 struct GovernorBaseline {
-  ReferenceGovernorOptions options;  ///< period, horizon, input set, solver
+  GovernorVariant variant = GovernorVariant::kOneStep;
+  ReferenceGovernorOptions options;         ///< kOneStep: period, horizon, input set, solver
+  PredictiveGovernorOptions predictive;     ///< kPredictive: period, horizon, blocks, weights
   double filter_wn = 20.0;           ///< rad/s, > 0: wn of the roll-command filter
+  /// s: the period of the variant flown.
+  double period() const noexcept { return variant == GovernorVariant::kPredictive ? predictive.period : options.period; }
 };
 
 /// Early ends of a run. Both use ClosedLoopHooks::stop: the run is simulated once.

@@ -40,6 +40,8 @@ struct [[nodiscard]] ScenarioReport {
   std::optional<RoutePlan> route;                             ///< kWaypoint
   std::optional<WaypointReport> waypoint;                     ///< kWaypoint
   std::optional<GovernorComparisonReport> governor_comparison;  ///< kWaypoint + compare_governor
+  /// kWaypoint + compare_governor with governor_comparison->horizon_sweep_s (instead of the comparison)
+  std::optional<GovernorSweepReport> governor_sweep;
 };
 
 /// Runs `spec` on `airframe`: resolves spec.vehicle first (resolve_vehicle_values; its lines go to

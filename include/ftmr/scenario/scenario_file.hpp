@@ -48,8 +48,15 @@
 //                  position_gain_rad_per_m (> 0; 0.1), velocity_gain_rad_s_per_m (>= 0; 0)
 //   [governor_comparison]  waypoint only: runs, controller, noise_sd_m, noise_period_s,
 //                  noise_seed, filter_wn_rad_s, stop_on_collision, stop_after_arrival_s, and
-//                  [governor_comparison.governor] period_s, horizon_s, roll_min_deg,
-//                  roll_max_deg, input_set (exact | code), method (slsqp | cobyla)
+//                  horizon_sweep_s (1 to 64 horizons > 0 s: the sweep of --governor-horizon-sweep),
+//                  [governor_comparison.governor] variant (one_step | predictive; one_step),
+//                  period_s, horizon_s, roll_min_deg, roll_max_deg, input_set (exact | code),
+//                  method (slsqp | cobyla) (the one-step governor), and
+//                  [governor_comparison.predictive] period_s, horizon_steps (1-400), blocks
+//                  (1-16, <= horizon_steps), model_step_s (divides period_s), roll_min_deg,
+//                  roll_max_deg (in (-90, 90)), weight_path, weight_pitch, weight_altitude,
+//                  weight_saturation (>= 0), max_evaluations (>= 1), xtol_deg (> 0)
+//                  (baselines/predictive_governor.hpp)
 //
 // Unknown keys and tables are rejected, as are wrong types, NaN / inf, and every violated
 // condition above. Every error names the file, the line, the key and the condition:

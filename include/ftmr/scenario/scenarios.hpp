@@ -262,6 +262,26 @@ struct [[nodiscard]] GovernorComparisonReport {
   std::optional<HealthyFlightReport> pre_failure;  ///< as WaypointReport::pre_failure
 };
 
+/// One horizon of the governor's horizon sweep: the governor side flown at that horizon.
+struct GovernorSweepPoint {
+  double horizon_s = 0;       ///< s
+  int horizon_steps = 0;      ///< kPredictive: N; kOneStep: 1 (one step of length horizon_s)
+  ComparisonSide governor;    ///< runs, collisions, arrivals, RMSE, computation
+};
+
+struct [[nodiscard]] GovernorSweepReport {
+  ScenarioStatus status = ScenarioStatus::kOk;
+  std::string message;
+  GovernorVariant variant = GovernorVariant::kOneStep;
+  std::vector<GovernorSweepPoint> points;  ///< in the order of horizon_sweep_s
+  std::optional<HealthyFlightReport> pre_failure;
+};
+
+/// The horizon sweep of spec.governor_comparison (horizon_sweep_s non-empty): the governor alone,
+/// `runs` noisy runs (seeds noise.seed + k, as the comparison) at each horizon.
+GovernorSweepReport run_governor_horizon_sweep(const Airframe& airframe, const ScenarioSpec& spec,
+                                               const ScenarioHooks& hooks = {});
+
 /// Scenario III, Table 4 (spec.governor_comparison): planner vs reference governor (paper ref.
 /// [26]) on the route of spec.planner, N noisy runs each. hooks.progress gets a line per run.
 GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,

@@ -103,6 +103,10 @@ struct GovernorComparisonSpec {
   PositionNoise noise{0.01, 0.01, 1};      ///< paper: 0.01 m every 10 ms
   GovernorBaseline governor;               ///< options + roll-command filter
   RunStops stop{true, 5.0};                ///< end at the first collision / 5 s after arrival
+  /// Horizon sweep (s; empty = none): with compare_governor, fly only the governor, `runs` runs
+  /// at each horizon (kPredictive: horizon_steps = round(h / period), a whole multiple; kOneStep:
+  /// options.horizon = h). At most 64 values, each > 0.
+  std::vector<double> horizon_sweep_s;
 };
 
 /// Where a vehicle-dependent planner value of the spec comes from (scenario/vehicle_values.hpp,

@@ -7,7 +7,9 @@
 // A closed-loop run integrates ceil(duration / dt) steps (control/closed_loop.hpp). Runs per kind:
 //   hover Monte Carlo : runs x controllers x 2 (FTC stand-alone and with the planner)
 //   grid              : n^2 cells x controllers x (phi_PE candidates + 1), n = floor((hi-lo)/step)+1
-//   waypoint          : controllers x 2, or with the governor comparison 2 x comparison runs
+//   waypoint          : controllers x 2, or with the governor comparison 2 x comparison runs,
+//                       or with its horizon sweep (horizons x comparison runs) governor runs;
+//                       the predictive governor adds its model samples (ScenarioWork::prediction_steps)
 // A recorded time series (--out of a waypoint scenario) holds every step of a run in memory.
 
 #include <string>
@@ -19,7 +21,10 @@ namespace ftmr {
 struct ScenarioWork {
   double steps_per_run = 0;  ///< ceil(duration / dt)
   double runs = 0;           ///< closed-loop runs
-  double total_steps = 0;    ///< runs x steps_per_run
+  /// Model samples the predictive governor integrates (a bound: every solve at its evaluation
+  /// budget); 0 for the other sources.
+  double prediction_steps = 0;
+  double total_steps = 0;    ///< runs x steps_per_run + prediction_steps
   double grid_side = 0;      ///< grid: n (0 for other kinds)
   double grid_cells = 0;     ///< grid: n^2
 };
