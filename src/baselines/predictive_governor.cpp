@@ -56,8 +56,8 @@ bool PredictiveGovernorOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(roll_min) && roll_min > -0.5 * M_PI && roll_min < roll_max))
     return bad(why, "roll_min", "finite, > -pi/2 and < roll_max (rad)", roll_min);
   if (!(std::isfinite(weight_path) && weight_path >= 0)) return bad(why, "weight_path", "finite and >= 0", weight_path);
-  if (!(std::isfinite(weight_pitch) && weight_pitch >= 0))
-    return bad(why, "weight_pitch", "finite and >= 0 (m/rad^2)", weight_pitch);
+  if (!(std::isfinite(weight_attitude) && weight_attitude >= 0))
+    return bad(why, "weight_attitude", "finite and >= 0 (m/rad^2)", weight_attitude);
   if (!(std::isfinite(weight_altitude) && weight_altitude >= 0))
     return bad(why, "weight_altitude", "finite and >= 0 (1/m)", weight_altitude);
   if (!(std::isfinite(weight_saturation) && weight_saturation >= 0))
@@ -129,21 +129,25 @@ struct PredictiveGovernor::Impl {
           break;
         }
         path += std::hypot(x(kX) - wp.x, x(kY) - wp.y) - d0;
-        pitch += x(kTheta) * x(kTheta);
+        const double e_phi = x(kPhi) - ref.phi;
+        pitch += e_phi * e_phi + x(kTheta) * x(kTheta);
         alt += (x(kZ) - zd) * (x(kZ) - zd);
         sat += excess * excess;
       }
     }
     const double M = static_cast<double>(std::max(samples, 1L));
     if (out.crashed) {
+      // Graded: a later crash costs less (1e3 at the horizon's end, 2e3 at its start), so the
+      // optimiser still sees a descent direction when every nearby sequence crashes.
+      const double total = static_cast<double>(N) * S;
       out.final_state = x.allFinite() ? x : x0;
       out.terminal_distance_m = d0;
-      out.objective = kCrashPenalty;
+      out.objective = kCrashPenalty * (2.0 - static_cast<double>(samples) / total);
       return out;
     }
     out.final_state = x;
     out.terminal_distance_m = std::hypot(x(kX) - wp.x, x(kY) - wp.y);
-    out.objective = (out.terminal_distance_m - d0) + opt.weight_path * path / M + opt.weight_pitch * pitch / M +
+    out.objective = (out.terminal_distance_m - d0) + opt.weight_path * path / M + opt.weight_attitude * pitch / M +
                     opt.weight_altitude * alt / M + opt.weight_saturation * sat / M;
     return out;
   }
@@ -226,10 +230,23 @@ PredictiveGovernorOutput PredictiveGovernor::step(const State& xp, const RollFil
   s.f = f;
   s.z_d = z_d;
   s.w = s.waypoints[static_cast<size_t>(s.index)];
-  s.evals = 0;
   double x[kMaxBlocks];
   const size_t K = s.seq.size();
   for (size_t i = 0; i < K; ++i) x[i] = s.seq[i];
+  // Start screen: the warm start against the constant sequences roll_min, the middle and
+  // roll_max (3 predictions); COBYLA starts from the best (a local method on a non-convex J).
+  double best = s.predict(xp, f, z_d, s.w, x).objective;
+  for (int c = 0; c < 3; ++c) {
+    double y[kMaxBlocks];
+    const double v = s.opt.roll_min + 0.5 * c * (s.opt.roll_max - s.opt.roll_min);
+    for (size_t i = 0; i < K; ++i) y[i] = v;
+    const double Jc = s.predict(xp, f, z_d, s.w, y).objective;
+    if (Jc < best) {
+      best = Jc;
+      for (size_t i = 0; i < K; ++i) x[i] = y[i];
+    }
+  }
+  s.evals = 4;
   double J = 0;
   const solvers::NloptCode r = s.solver->optimize(x, &J);
   o.evaluations = s.evals;

@@ -445,7 +445,7 @@ json comparison_settings_json(const ScenarioSpec& s) {
     j["governor_horizon_s"] = p.horizon_steps * p.period;
     j["governor_predictive"] = {{"blocks", p.blocks}, {"model_step_s", p.model_step},
                                 {"roll_min_deg", p.roll_min / kDeg}, {"roll_max_deg", p.roll_max / kDeg},
-                                {"weight_path", p.weight_path}, {"weight_pitch", p.weight_pitch},
+                                {"weight_path", p.weight_path}, {"weight_attitude", p.weight_attitude},
                                 {"weight_altitude", p.weight_altitude}, {"weight_saturation", p.weight_saturation},
                                 {"max_evaluations", p.max_evaluations}, {"xtol_deg", p.xtol / kDeg},
                                 {"method", "cobyla"}};

@@ -182,7 +182,10 @@ class ReferenceSourceRun {
             const auto c0 = Clock::now();
             const PredictiveGovernorOutput g = predictive_->step(xm, fs, z_ref_);
             timed(std::chrono::duration<double>(Clock::now() - c0).count());
-            if (g.status != PredictiveGovernorStatus::kOk) ++rep_.governor_failed_solves;
+            // An exhausted evaluation budget is the predictive governor's normal end (its
+            // max_evaluations bounds the time per period); only a failed solve counts.
+            if (g.status == PredictiveGovernorStatus::kFailed || g.status == PredictiveGovernorStatus::kInvalidState)
+              ++rep_.governor_failed_solves;
             phi_cmd_ = g.phi_cmd;
           } else {
             const auto c0 = Clock::now();

@@ -470,7 +470,7 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
     const toml::table& pt = r.table(*pn, p + "predictive");
     r.check_keys(pt, q,
                  {"period_s", "horizon_steps", "blocks", "model_step_s", "roll_min_deg", "roll_max_deg", "weight_path",
-                  "weight_pitch", "weight_altitude", "weight_saturation", "max_evaluations", "xtol_deg"});
+                  "weight_attitude", "weight_altitude", "weight_saturation", "max_evaluations", "xtol_deg"});
     PredictiveGovernorOptions& o = g.governor.predictive;
     if (const toml::node* n = pt.get("period_s")) o.period = r.number(*n, q + "period_s", positive, "> 0 s");
     if (const toml::node* n = pt.get("horizon_steps")) o.horizon_steps = static_cast<int>(r.integer(*n, q + "horizon_steps", 1, 400));
@@ -483,7 +483,7 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
       if (!(o.roll_max > o.roll_min)) r.fail(n, q + "roll_max_deg", "must be > roll_min_deg");
     }
     if (const toml::node* n = pt.get("weight_path")) o.weight_path = r.number(*n, q + "weight_path", non_negative, ">= 0");
-    if (const toml::node* n = pt.get("weight_pitch")) o.weight_pitch = r.number(*n, q + "weight_pitch", non_negative, ">= 0");
+    if (const toml::node* n = pt.get("weight_attitude")) o.weight_attitude = r.number(*n, q + "weight_attitude", non_negative, ">= 0");
     if (const toml::node* n = pt.get("weight_altitude"))
       o.weight_altitude = r.number(*n, q + "weight_altitude", non_negative, ">= 0");
     if (const toml::node* n = pt.get("weight_saturation"))

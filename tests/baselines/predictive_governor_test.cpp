@@ -158,8 +158,8 @@ TEST_CASE("predictive governor: invalid options name the key and the condition",
   o.roll_min = o.roll_max;
   CHECK_THAT(why_of(o), Catch::StartsWith("roll_min: expected finite, > -pi/2 and < roll_max"));
   o = {};
-  o.weight_pitch = -1;
-  CHECK_THAT(why_of(o), Catch::StartsWith("weight_pitch: expected finite and >= 0"));
+  o.weight_attitude = -1;
+  CHECK_THAT(why_of(o), Catch::StartsWith("weight_attitude: expected finite and >= 0"));
   o = {};
   o.period = std::nan("");
   CHECK_THROWS_WITH(PredictiveGovernor(paper_model(), NdiFtcOptions{}, 20.0, o, {{1.0, 1.0}}, 1.5),

@@ -11,18 +11,23 @@
 // (bound constraints only). It minimises
 //   J(c) = |p_xy(N T_s) - w| - |p_xy(0) - w|                              (m: progress, < 0 is good)
 //        + w_path  (1/M) sum_k (|p_xy(t_k) - w| - |p_xy(0) - w|)           (m: progress along the way)
-//        + w_pitch (1/M) sum_k theta_k^2 + w_alt (1/M) sum_k (z_k - z_d)^2 (attitude / altitude)
+//        + w_att (1/M) sum_k [(phi_k - phi_f,k)^2 + theta_k^2]                (attitude: NDI tracking error)
+//        + w_alt (1/M) sum_k (z_k - z_d)^2                                   (altitude)
 //        + w_sat   (1/M) sum_k e_k^2,   e_k = max_i max(F_i,cmd - F̄, -F_i,cmd)  (N: saturation excess)
 // over the M = N T_s / model_step prediction samples t_k, w the current waypoint. A predicted
-// crash (|phi| or |theta| >= 80 deg, or a non-finite state) adds 1e3 (and stops that prediction).
-// Only the first period of the optimum is applied (receding horizon); the next solve starts from
-// the optimum shifted by one period (warm start, last value repeated).
+// crash (|phi| or |theta| >= 80 deg, or a non-finite state) replaces J by 1e3 (2 - m / M), m the
+// samples flown before it (a later crash is better). Only the first period of the optimum is
+// applied (receding horizon). Start of each solve: the best of the previous optimum shifted by
+// one period (last value repeated) and the constant sequences roll_min, mid-interval, roll_max.
 //
 // Why these choices. The faulty quadrotor spins about its thrust axis (r ~ 5 rad/s), so a constant
 // roll only orbits; progress needs a roll modulated in phase with the yaw, which a horizon
 // shorter than about half a revolution cannot see (the one-step governor's failure mode,
 // issue 9). A piecewise-constant sequence with few blocks keeps the problem small (K <= 16).
-// The distance (not its square) gives the same pull at 40 m and at 2 m. The rotor limits enter
+// The distance (not its square) gives the same pull at 40 m and at 2 m. Without the attitude
+// term the optimum tilts the spinning vehicle to 60-70 deg of roll (more horizontal thrust), next
+// to the crash; and a model step coarser than the simulator's (10 ms vs 5 ms) mispredicts the
+// saturated roll-up from rest enough to crash (both seen from the scenarios' start at rest, docs/results.md). The rotor limits enter
 // through the model (exact clipping); w_sat adds the "against saturation" preference of [26].
 // The governor does not see the obstacles: like the authors' governor and the planner, it flies
 // the waypoint route (collisions are deviations from it).
@@ -55,11 +60,11 @@ struct PredictiveGovernorOptions {
   double period = 0.1;              ///< s, > 0: re-plan period = one period of the sequence (T_s)
   int horizon_steps = 10;           ///< N in [1, 400]: horizon N T_s
   int blocks = 5;                   ///< K in [1, min(N, 16)]: free roll values
-  double model_step = 0.01;         ///< s, > 0, T_s / model_step an integer in [1, 1000]
+  double model_step = 0.005;        ///< s, > 0, T_s / model_step an integer in [1, 1000] (III's step)
   double roll_min = 0.0;            ///< rad, in (-pi/2, roll_max) (authors' governor: 0)
   double roll_max = 0.6981317007977318;  ///< rad, < pi/2 (authors' governor: 40 deg)
   double weight_path = 0.5;         ///< >= 0, dimensionless
-  double weight_pitch = 1.0;        ///< m/rad^2, >= 0
+  double weight_attitude = 5.0;     ///< m/rad^2, >= 0: on the roll tracking error and the pitch
   double weight_altitude = 1.0;     ///< 1/m, >= 0
   double weight_saturation = 0.0;   ///< m/N^2, >= 0
   int max_evaluations = 60;         ///< >= 1 per solve

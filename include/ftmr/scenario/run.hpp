@@ -156,7 +156,9 @@ struct [[nodiscard]] ScenarioRunReport {
   long compute_calls = 0;                ///< Planner::step() / ReferenceGovernor::step() calls
   double compute_time_mean_s = 0;        ///< s, mean per call (0 if no call)
   double compute_time_max_s = 0;         ///< s, worst call
-  long governor_failed_solves = 0;       ///< governor periods whose status != kOk
+  /// governor periods whose status != kOk (predictive: kFailed or kInvalidState; an exhausted
+  /// evaluation budget is its normal end)
+  long governor_failed_solves = 0;
   // Collisions (obstacles non-empty):
   bool collided = false;
   std::optional<double> collision_time_s;  ///< s, first sample inside an inflated obstacle
