@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/core/constants.hpp"
 #include "ftmr/scenario/scenario.hpp"
 #include "ftmr/scenario/scenario_file.hpp"
 
@@ -118,6 +119,21 @@ TEST_CASE("Shipped scenario files hold the set-ups of the paper and the authors'
   CHECK(three.governor_comparison->noise.sd == 0.01);
   CHECK(three.governor_comparison->governor.options.roll_max == ReferenceGovernorOptions{}.roll_max);
   CHECK(three.governor_comparison->stop.after_arrival == 5.0);
+  // The predictive governor is III's default (data/scenarios/III.toml [governor_comparison.predictive]).
+  CHECK(three.governor_comparison->governor.variant == GovernorVariant::kPredictive);
+  CHECK(three.governor_comparison->governor.predictive.period == 0.1);
+  CHECK(three.governor_comparison->governor.predictive.model_step == three.loop.dt);
+  CHECK(three.governor_comparison->governor.predictive.roll_max == Approx(40.0 * kRadPerDeg));
+  // The tuning fields fly the same vehicle, noise and governor on other obstacles (RRT* routes).
+  for (const char* tune : {"scenarios/III-tune-a.toml", "scenarios/III-tune-b.toml"}) {
+    const ScenarioSpec t = load_scenario_file(data(tune));
+    REQUIRE(t.governor_comparison);
+    CHECK(t.waypoint.plan_route);
+    CHECK(t.governor_comparison->runs == three.governor_comparison->runs);
+    CHECK(t.governor_comparison->governor.predictive.horizon_steps == three.governor_comparison->governor.predictive.horizon_steps);
+    CHECK(t.waypoint.field.obstacles.size() >= 8);
+    CHECK(t.waypoint.field.obstacles[0].x_min != three.waypoint.field.obstacles[0].x_min);
+  }
   // The RRT* problem takes start, goal and obstacles from the scenario.
   const RrtStarOptions rp = rrt_star_problem(three);
   CHECK(rp.obstacles.size() == 10);
@@ -165,6 +181,8 @@ TEST_CASE("Bad scenario files: every message names file, line, key and condition
       {"pre_failure_below_step", 22, "pre_failure.duration_s: must be >= simulation.step_s (0.005 s), got 0.001"},
       {"pre_failure_unknown_key", 24, "pre_failure.failure_time_s: unknown key (allowed: duration_s, goal_m"},
       {"pre_failure_negative_gain", 24, "pre_failure.velocity_gain_rad_s_per_m: must be >= 0 rad s/m, got -0.1"},
+      {"predictive_blocks_above_horizon", 24,
+       "governor_comparison.predictive: blocks: expected in [1, min(horizon_steps, 16)], got 6"},
   };
   REQUIRE(std::size(cases) >= 12);
   for (const Case& c : cases) {

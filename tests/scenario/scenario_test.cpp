@@ -626,3 +626,27 @@ TEST_CASE("governor comparison: short scenario III, deterministic for a fixed no
   const GovernorComparisonReport c = run_governor_comparison(paper_airframe(), o);
   CHECK(c.governor.per_run[0].final_distance_m != a.governor.per_run[0].final_distance_m);
 }
+
+TEST_CASE("governor comparison: the predictive governor makes progress where the one-step governor does not", "[scenario][governor]") {
+  // Scenario III's route and start (level at rest, R4 lost at t = 0), no noise, 6 s. Reference:
+  // issue 9 / docs/results.md: the one-step governor moves about 5 m in 200 s. The predictive one
+  // (III.toml settings) must leave the start by more than the first waypoint's switching radius.
+  ScenarioSpec o = shipped("III");
+  REQUIRE(o.governor_comparison);
+  o.governor_comparison->runs = 1;
+  o.governor_comparison->noise.sd = 0.0;
+  o.loop.duration = 6.0;
+  double travelled[2] = {0, 0};
+  for (int v = 0; v < 2; ++v) {
+    o.governor_comparison->governor.variant = v == 0 ? GovernorVariant::kOneStep : GovernorVariant::kPredictive;
+    const GovernorComparisonReport r = run_governor_comparison(paper_airframe(), o);
+    REQUIRE(r.governor.per_run.size() == 1);
+    CHECK(r.governor.crashes == 0);
+    CHECK(r.governor.governor_failed_solves == 0);
+    // Distance from the start (0, 0) = goal distance at the start minus at the end, bounded below
+    // by the triangle inequality: |goal - start| - final distance <= distance travelled.
+    travelled[v] = std::hypot(40.0, 44.0) - r.governor.per_run[0].final_distance_m;
+  }
+  CHECK(travelled[1] > 1.5);
+  CHECK(travelled[1] > travelled[0] + 1.0);
+}
