@@ -42,8 +42,10 @@ int run(Cli c) {
   using ftmr::io::BadInput;
   if (c.scenario && c.scenario_file) throw BadInput("--scenario-file: expected either --scenario or --scenario-file");
   const std::string name = c.scenario.value_or("I");
-  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "II-rest" && name != "III")
-    throw BadInput("--scenario: expected I, I-2, II, II-rest or III (or --scenario-file FILE), got '" + name + "'");
+  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "II-rest" && name != "III" &&
+      name != "III-tune-a" && name != "III-tune-b")
+    throw BadInput("--scenario: expected I, I-2, II, II-rest, III, III-tune-a or III-tune-b (or --scenario-file FILE), got '" +
+                   name + "'");
   if (c.threads < 1 || c.threads > ftmr::io::kMaxThreads)
     throw BadInput("--threads: expected 1.." + std::to_string(ftmr::io::kMaxThreads) + ", got " + std::to_string(c.threads));
   if (c.record_every < 1) throw BadInput("--record-every: expected >= 1, got " + std::to_string(c.record_every));
@@ -100,8 +102,9 @@ int main(int argc, char** argv) {
   Cli c;
   auto& s = c.set;
   app.add_option("--scenario", c.scenario,
-                 "I | I-2 | II | II-rest | III: the shipped data/scenarios/<name>.toml (default I; II flies the "
-                 "healthy pre-failure flight first, II-rest starts at rest)");
+                 "I | I-2 | II | II-rest | III | III-tune-a | III-tune-b: the shipped data/scenarios/<name>.toml "
+                 "(default I; II flies the healthy pre-failure flight first, II-rest starts at rest; III-tune-*: "
+                 "the governor's tuning fields)");
   app.add_option("--scenario-file", c.scenario_file, "a scenario TOML file of your own (instead of --scenario)");
   app.add_option("--airframe", s.airframe, "airframe TOML (a '+' or X quadrotor; default: the scenario file's)");
   app.add_option("--controller", s.controller, "PD | SMC | BSC | all (default: the file's; shipped: all)");

@@ -217,7 +217,7 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
     const char* message;
   };
   const Case cases[] = {
-      {"--scenario IV", "error: --scenario: expected I, I-2, II, II-rest or III"},
+      {"--scenario IV", "error: --scenario: expected I, I-2, II, II-rest, III, III-tune-a or III-tune-b"},
       {"--window-start -1", "error: --window-start: expected >= 0 s"},
       {"--scenario II --window-start 90", "error: --window-start: expected < the window end 80 s"},
       {"--scenario II --window-end 0", "error: --window-end: expected > the window start 0 s"},

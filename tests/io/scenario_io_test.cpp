@@ -46,6 +46,9 @@ TEST_CASE("apply_overrides: flags replace the file's values, degrees become radi
   o.runs = 3;
   o.noise_sd = 0.02;
   o.governor_set = "code";
+  o.governor = "one_step";
+  o.governor_horizon_steps = 4;  // below the file's blocks (5): blocks follow
+  o.governor_horizon_sweep = {0.2, 0.4};
   o.waypoints = "rrtstar";
   o.rrt_seed = 7;
   io::apply_overrides(o, s);
@@ -60,6 +63,11 @@ TEST_CASE("apply_overrides: flags replace the file's values, degrees become radi
   CHECK(s.governor_comparison->runs == 3);
   CHECK(s.governor_comparison->noise.sd == 0.02);
   CHECK(s.governor_comparison->governor.options.input_set == GovernorInputSet::kCodeBox);
+  CHECK(s.governor_comparison->governor.variant == GovernorVariant::kOneStep);
+  CHECK(s.governor_comparison->governor.predictive.horizon_steps == 4);
+  CHECK(s.governor_comparison->governor.predictive.blocks == 4);
+  CHECK(s.governor_comparison->horizon_sweep_s == std::vector<double>{0.2, 0.4});
+  CHECK(s.compare_governor);  // the sweep is a governor mode
   CHECK(s.waypoint.plan_route);
   CHECK(s.waypoint.rrt_star->seed == 7);
   // "all" keeps the file's comparison law (Fig. 22: PD); "0" and "certified" select eq. (29).

@@ -2,7 +2,8 @@
 // Predictive reference governor: a fair baseline in the spirit of the paper's ref. [26]
 // (Chamseddine et al.: optimisation-based re-planning of the reference against actuator
 // saturation), beside the authors' one-step governor (reference_governor.hpp, kept as coded).
-// docs/results.md ("Reference governor") records how its settings were chosen.
+// ftmr's own formulation (below), not a reimplementation of [26]. docs/results.md ("Reference
+// governor") records how its settings were chosen and what it gives on scenario III.
 //
 // What is optimised. Every `period` T_s (the sampling period) the governor chooses the roll
 // command sequence phi_c(t) for the next N = horizon_steps periods (horizon N T_s), piecewise
