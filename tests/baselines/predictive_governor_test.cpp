@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ftmr/baselines/predictive_governor.hpp"
+#include "ftmr/baselines/reference_governor.hpp"
 #include "ftmr/control/closed_loop.hpp"
 #include "ftmr/core/airframe_io.hpp"
 #include "ftmr/core/constants.hpp"
@@ -87,10 +88,12 @@ TEST_CASE("predictive governor: its model is the simulated closed loop over the 
 }
 
 TEST_CASE("predictive governor: the optimum is no worse than constant or one-step-like sequences", "[baselines][predictive]") {
-  // Hand-set case: spinning state, waypoint 8 m away. Candidates: every constant sequence on a
-  // 5-point grid of [roll_min, roll_max] (the one-step governor holds one roll per period and
-  // chooses within this interval, reference_governor.hpp), and the bang-bang pair (0, 40 deg)
-  // alternating per block (the one-step governor's observed flipping, issue 9).
+  // Hand-set case: spinning state, waypoint 8 m away. Candidates: the one-step governor's own
+  // command from this state (reference_governor.hpp, ReferenceGovernor::step) held over the
+  // horizon; every constant sequence on a 5-point grid of [roll_min, roll_max]; and the bang-bang
+  // pair (0, 40 deg) alternating per block (the one-step governor's observed flipping, issue 9).
+  // The constants at roll_min, the middle and roll_max are also the optimiser's start screen
+  // (predictive_governor.hpp), so those three checks only confirm the screen; the others do not.
   PredictiveGovernorOptions o;
   o.period = 0.1;
   o.horizon_steps = 8;
@@ -105,6 +108,10 @@ TEST_CASE("predictive governor: the optimum is no worse than constant or one-ste
   CHECK(out.phi_cmd <= o.roll_max);
   std::vector<std::vector<double>> cands;
   for (int i = 0; i <= 4; ++i) cands.push_back(std::vector<double>(4, o.roll_min + i * (o.roll_max - o.roll_min) / 4));
+  ReferenceGovernor one_step(paper_model(), ReferenceGovernorOptions{}, {{8.0, 0.0}}, 1.5);
+  const GovernorOutput os = one_step.step(x0, 3.0);
+  REQUIRE(os.status == GovernorStatus::kOk);
+  cands.push_back(std::vector<double>(4, os.phi_cmd));
   cands.push_back({o.roll_min, o.roll_max, o.roll_min, o.roll_max});
   cands.push_back({o.roll_max, o.roll_min, o.roll_max, o.roll_min});
   for (const auto& c : cands) {

@@ -39,6 +39,29 @@ TEST_CASE("estimate_work of the shipped scenarios (hand counts from the files)",
   }
 }
 
+TEST_CASE("estimate_work of the governor comparison and its horizon sweep counts the predictive model", "[scenario][work]") {
+  ScenarioSpec s = shipped("III");
+  s.compare_governor = true;
+  // Comparison: 25 runs x 2 sides x 200 s / 5 ms = 4e4 steps, plus the predictive governor's model
+  // samples: 200 s / 0.1 s = 2000 periods x (60 + 1) predictions x 1 s / 5 ms = 200 samples, x 25 runs.
+  const ScenarioWork c = estimate_work(s);
+  CHECK(c.runs == 50);
+  CHECK(c.steps_per_run == 40000);
+  CHECK(c.prediction_steps == Approx(2000.0 * 61 * 200 * 25));
+  CHECK(c.total_steps == Approx(50 * 40000.0 + 2000.0 * 61 * 200 * 25));
+  // Sweep of 3 horizons: 3 x 25 governor runs, each bounded by the largest horizon (2 s: 400 samples).
+  s.governor_comparison->horizon_sweep_s = {0.5, 1.0, 2.0};
+  const ScenarioWork w = estimate_work(s);
+  CHECK(w.runs == 75);
+  CHECK(w.prediction_steps == Approx(2000.0 * 61 * 400 * 25 * 3));
+  // A sweep that would integrate too much is refused, naming the governor's share.
+  s.governor_comparison->horizon_sweep_s = {40.0};
+  s.governor_comparison->runs = 1000;
+  const std::string m = work_limit_violation(s, false);
+  CHECK_THAT(m, Catch::Contains("governor model samples"));
+  CHECK_THAT(m, Catch::Contains("the limit is 1e+10 steps in one invocation"));
+}
+
 TEST_CASE("work limits name the setting, the value, the limit and the implied work", "[scenario][work]") {
   ScenarioSpec g = shipped("I-2");
   g.grid.step = 1e-9;  // rad: 1.396 / 1e-9 + 1 = 1.4e9 per side, 1.9e18 cells
