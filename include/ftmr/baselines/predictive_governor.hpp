@@ -7,8 +7,8 @@
 //
 // What is optimised. Every `period` T_s (the sampling period) the governor chooses the roll
 // command sequence phi_c(t) for the next N = horizon_steps periods (horizon N T_s), piecewise
-// constant in K = blocks blocks of equal length (move blocking: block j covers periods
-// floor(j N / K) .. floor((j + 1) N / K) - 1), so the decision vector is c in [roll_min, roll_max]^K
+// constant in K = blocks blocks of (nearly) equal length (move blocking: period k = 0..N-1 flies
+// block floor(k K / N)), so the decision vector is c in [roll_min, roll_max]^K
 // (bound constraints only). It minimises
 //   J(c) = |p_xy(N T_s) - w| - |p_xy(0) - w|                              (m: progress, < 0 is good)
 //        + w_path  (1/M) sum_k (|p_xy(t_k) - w| - |p_xy(0) - w|)           (m: progress along the way)
