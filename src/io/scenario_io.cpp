@@ -539,8 +539,8 @@ void sweep_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
   j["settings"] = comparison_settings_json(s);
   text << "Scenario " << s.name << ", governor horizon sweep: " << to_string(g.law) << ", " << g.runs
        << " runs per horizon, position noise " << g.noise.sd << " m (seed " << g.noise.seed << "), governor "
-       << governor_label(g.governor) << "\n"
-       << "  horizon [s]  steps  collisions      arrivals        RMSE [deg]  mean time/period  failed solves\n";
+       << governor_label(g.governor) << " with the horizon swept\n"
+       << "  horizon [s]  steps  collisions      arrivals        crashes  RMSE [deg]  mean time/period  failed solves\n";
   pre_failure_out(s, r.pre_failure, j, text);
   json pts = json::array();
   for (const GovernorSweepPoint& p : r.points) {
@@ -552,9 +552,9 @@ void sweep_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
                    {"rmse_attitude_deg_mean", num(c.rmse_attitude_deg.mean)},
                    {"compute_mean_s", num(c.compute_mean_s)}, {"compute_worst_s", num(c.compute_worst_s)},
                    {"compute_calls", c.compute_calls}, {"governor_failed_solves", c.governor_failed_solves}});
-    pf(text, "  %10.3f  %5d  %3d/%-3d %5.1f %%  %3d/%-3d %5.1f %%  %9.4f  %14.3g s  %ld\n", p.horizon_s, p.horizon_steps,
-       c.collisions, c.runs, c.collision_rate_percent, c.arrivals, c.runs, arr, c.rmse_attitude_deg.mean,
-       c.compute_mean_s, c.governor_failed_solves);
+    pf(text, "  %10.3f  %5d  %3d/%-3d %5.1f %%  %3d/%-3d %5.1f %%  %3d/%-3d  %9.4f  %14.3g s  %ld\n", p.horizon_s,
+       p.horizon_steps, c.collisions, c.runs, c.collision_rate_percent, c.arrivals, c.runs, arr, c.crashes, c.runs,
+       c.rmse_attitude_deg.mean, c.compute_mean_s, c.governor_failed_solves);
   }
   j["horizon_sweep"] = pts;
   text << "  " << r.message << "\n";
