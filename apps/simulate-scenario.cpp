@@ -16,6 +16,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/output.hpp"
@@ -52,9 +53,12 @@ int run(ftmr::io::ScenarioCli c) {
       throw ftmr::io::scenario_input_error(e, c.set);
     }
   }();
-  if (!c.out.empty())
-    for (const auto& p : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every))
+  if (!c.out.empty()) {
+    std::vector<std::string> warnings;
+    for (const auto& p : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every, &warnings))
       std::cerr << "wrote " << p.string() << "\n";
+    for (const std::string& w : warnings) std::cerr << w << "\n";
+  }
   ftmr::io::write_stdout(c.json ? ftmr::io::scenario_json(report) : ftmr::io::scenario_text(report));
   return ftmr::io::kExitOk;
 }

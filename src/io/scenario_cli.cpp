@@ -13,8 +13,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   auto& s = c.set;
   if (c.upstream.empty()) c.upstream = data_dir + "/reference/upstream_grid.json";
   app.add_option("--scenario", c.scenario,
-                 "I | I-2 | II | II-rest | III: the shipped data/scenarios/<name>.toml (default I; II flies the "
-                 "healthy pre-failure flight first, II-rest starts at rest)");
+                 "I | I-2 | II | II-rest | III | III-tune-a | III-tune-b: the shipped data/scenarios/<name>.toml "
+                 "(default I; II flies the healthy pre-failure flight first, II-rest starts at rest; III-tune-*: "
+                 "the governor's tuning fields)");
   app.add_option("--scenario-file", c.scenario_file, "a scenario TOML file of your own (instead of --scenario)");
   app.add_option("--airframe", s.airframe, "airframe TOML (a '+' or X quadrotor; default: the scenario file's)");
   app.add_option("--controller", s.controller, "PD | SMC | BSC | all (default: the file's; shipped: all)");
@@ -82,6 +83,15 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_option("--noise-seed", s.noise_seed, "--compare-governor: seed of the position noise (run k: seed + k; shipped 1)")
       ->check(seed_text(64));
   app.add_option("--noise-sd", s.noise_sd, "--compare-governor: position noise sd (m; shipped 0.01 as the paper)");
+  app.add_option("--governor", s.governor,
+                 "--compare-governor: one_step (the authors' one-step governor) | predictive (N-step, "
+                 "baselines/predictive_governor.hpp; the shipped III default)");
+  app.add_option("--governor-horizon-steps", s.governor_horizon_steps,
+                 "--compare-governor, predictive: prediction horizon N in governor periods (1-400)");
+  app.add_option("--governor-horizon-sweep", s.governor_horizon_sweep,
+                 "III: fly the governor alone at each horizon (s, comma-separated; predictive: multiples of its "
+                 "period), --runs runs each; JSON + SVG with --out")
+      ->delimiter(',');
   app.add_option("--governor-set", s.governor_set,
                  "--compare-governor: exact (0 <= F_i <= Fmax; shipped) | code (u_f in [mg, 2mg], u_p in [0, l mg])");
 }
@@ -89,8 +99,10 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
 ResolvedScenario resolve_scenario_cli(ScenarioCli c, const std::string& data_dir) {
   if (c.scenario && c.scenario_file) throw BadInput("--scenario-file: expected either --scenario or --scenario-file");
   const std::string name = c.scenario.value_or("I");
-  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "II-rest" && name != "III")
-    throw BadInput("--scenario: expected I, I-2, II, II-rest or III (or --scenario-file FILE), got '" + name + "'");
+  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "II-rest" && name != "III" &&
+      name != "III-tune-a" && name != "III-tune-b")
+    throw BadInput("--scenario: expected I, I-2, II, II-rest, III, III-tune-a or III-tune-b (or --scenario-file FILE), got '" +
+                   name + "'");
   if (c.threads < 1 || c.threads > kMaxThreads)
     throw BadInput("--threads: expected 1.." + std::to_string(kMaxThreads) + ", got " + std::to_string(c.threads));
   if (c.record_every < 1) throw BadInput("--record-every: expected >= 1, got " + std::to_string(c.record_every));

@@ -48,7 +48,7 @@ TEST_CASE("scenario CLI: flags override the shipped file in SI units", "[io][cli
 }
 
 TEST_CASE("scenario CLI: bad values name the flag and the condition", "[io][cli][scenario]") {
-  CHECK_THAT(bad_input_message({"--scenario", "IV"}), Catch::Contains("--scenario: expected I, I-2, II, II-rest or III"));
+  CHECK_THAT(bad_input_message({"--scenario", "IV"}), Catch::Contains("--scenario: expected I, I-2, II, II-rest, III"));
   CHECK_THAT(bad_input_message({"--threads", "0"}), Catch::Contains("--threads: expected 1..256, got 0"));
   CHECK_THAT(bad_input_message({"--record-every", "0"}), Catch::Contains("--record-every: expected >= 1"));
   CHECK_THAT(bad_input_message({"--scenario", "II", "--grid-step", "1"}), Catch::Contains("--grid-step"));
