@@ -32,7 +32,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_option("--setup", s.setup,
                  "paper (printed laws and gains, eq. (29) horizons, re-planning) | authors (the released code: SMC "
                  "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold); applied before the "
-                 "other flags (scenario/spec.hpp SetupPreset); default: the file's set-up");
+                 "other flags (scenario/spec.hpp SetupPreset) | ftmr (the paper's laws with every vehicle value computed for "
+                 "the airframe: optimal phi_PE, certified horizons, PSMP amplitude keeping the margin, spin-scaled "
+                 "BSC filter); default: the file's set-up");
   app.add_option("--gains", s.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh); shipped: paper");
   app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");

@@ -735,7 +735,8 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   if (o.setup) {  // first: every other flag overrides one value of the preset
     if (*o.setup == "paper") apply_setup(SetupPreset::kPaper, s);
     else if (*o.setup == "authors") apply_setup(SetupPreset::kAuthors, s);
-    else bad_flag("--setup", "paper or authors", "'" + *o.setup + "'");
+    else if (*o.setup == "ftmr") apply_setup(SetupPreset::kFtmr, s);
+    else bad_flag("--setup", "paper, authors or ftmr", "'" + *o.setup + "'");
   }
   if (o.airframe) {
     std::error_code ec;

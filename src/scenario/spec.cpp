@@ -52,7 +52,14 @@ const char* to_string(ValueSource s) noexcept {
   return "?";
 }
 
-const char* to_string(SetupPreset p) noexcept { return p == SetupPreset::kPaper ? "paper" : "authors"; }
+const char* to_string(SetupPreset p) noexcept {
+  switch (p) {
+    case SetupPreset::kPaper: return "paper";
+    case SetupPreset::kAuthors: return "authors";
+    case SetupPreset::kFtmr: return "ftmr";
+  }
+  return "?";
+}
 
 void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
   spec.setup = preset;
@@ -73,6 +80,15 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.vehicle.amplitude = ValueSource::kPaper;  // amplitude_fraction x bound (35), as the code
       spec.vehicle.bsc_filter = ValueSource::kGiven;  // BscGains' 100 rad/s, the authors' code (A8)
       spec.planner.hold_time = 15.0;
+      break;
+    case SetupPreset::kFtmr:  // docs/vehicle-defaults.md: every vehicle value computed
+      spec.gains = GainPreset::kPaper;
+      spec.planner.asmp_horizon = std::nullopt;  // minimal certified horizon of eq. (29)
+      spec.vehicle.horizon_given = false;
+      spec.attitude_replanning = true;
+      spec.vehicle.phi_pe = ValueSource::kDerived;     // Remark 4 optimum of this airframe
+      spec.vehicle.amplitude = ValueSource::kDerived;  // bound (35) with the margin kept
+      spec.vehicle.bsc_filter = ValueSource::kDerived;  // 10 x the PE spin rate
       break;
   }
 }

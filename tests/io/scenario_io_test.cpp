@@ -130,6 +130,21 @@ TEST_CASE("apply_overrides --setup: the named presets, applied before the other 
   CHECK_FALSE(p.planner.asmp_horizon);
   CHECK(p.attitude_replanning);
   CHECK_FALSE(shipped("I").setup);
+  // ftmr: the paper's laws, every vehicle value derived (scenario/spec.hpp kFtmr), although
+  // data/scenarios/II.toml gives phi_PE 40 deg, bound35 and the 100 rad/s BSC filter.
+  ScenarioSpec f = shipped("II");
+  REQUIRE(f.vehicle.phi_pe == ValueSource::kGiven);
+  io::ScenarioOverrides of;
+  of.setup = "ftmr";
+  io::apply_overrides(of, f);
+  CHECK(f.setup == std::optional<SetupPreset>(SetupPreset::kFtmr));
+  CHECK(f.gains == GainPreset::kPaper);
+  CHECK(f.vehicle.phi_pe == ValueSource::kDerived);
+  CHECK(f.vehicle.amplitude == ValueSource::kDerived);
+  CHECK(f.vehicle.bsc_filter == ValueSource::kDerived);
+  CHECK_FALSE(f.vehicle.horizon_given);
+  CHECK_FALSE(f.planner.asmp_horizon);
+  CHECK(f.attitude_replanning);
 }
 
 TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scenario]") {
@@ -155,7 +170,7 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"II", [](io::ScenarioOverrides& o) { o.window_start = NAN; }, "--window-start: expected >= 0 s"},
       {"I", [](io::ScenarioOverrides& o) { o.window_start = 7.0; }, "--window-start: expected < the window end 5 s"},
       {"I", [](io::ScenarioOverrides& o) { o.gains = "fast"; }, "--gains: expected paper or code, got 'fast'"},
-      {"I", [](io::ScenarioOverrides& o) { o.setup = "ftmr"; }, "--setup: expected paper or authors, got 'ftmr'"},
+      {"I", [](io::ScenarioOverrides& o) { o.setup = "fastest"; }, "--setup: expected paper, authors or ftmr, got 'fastest'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},
       {"I", [](io::ScenarioOverrides& o) { o.phi_pe_deg = NAN; }, "--phi-pe: expected a finite |phi_PE| < 90 deg"},
       // A flag the scenario has no use for is refused (it was silently ignored).

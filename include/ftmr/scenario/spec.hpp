@@ -137,8 +137,8 @@ struct VehicleValueChoices {
   std::string replaced_airframe;
 };
 /// A named set-up (apply_setup below).
-enum class SetupPreset { kPaper, kAuthors };
-const char* to_string(SetupPreset p) noexcept;  ///< "paper", "authors"
+enum class SetupPreset { kPaper, kAuthors, kFtmr };
+const char* to_string(SetupPreset p) noexcept;  ///< "paper", "authors", "ftmr"
 
 struct ScenarioSpec {
   std::string name;        ///< e.g. "II"; letters, digits, '_', '-', '.' (used in file names)
@@ -187,6 +187,10 @@ struct ScenarioSpec {
 ///             (BSC c1 = 22 with the 100/(s + 100) filter is the default of both.) Not
 ///             reproduced: the code's constant PSMP amplitude a = 0.02 rad and its frequency
 ///             1.0004 psi_dot_PSMP (ftmr's PSMP designs them by (34)-(35)).
+///   kFtmr     the paper's printed laws and gains (as kPaper) with every vehicle value computed
+///             for the airframe flown (docs/vehicle-defaults.md): phi_PE the Remark 4 optimum,
+///             the minimal certified ASMP horizon of eq. (29), the PSMP amplitude of bound (35)
+///             that keeps the margin, the BSC filter at 10 x the PE spin rate; re-planning on.
 /// The metrics window, the start and the route stay the file's; spec.setup records the preset.
 void apply_setup(SetupPreset preset, ScenarioSpec& spec);
 
