@@ -10,6 +10,7 @@ ftmr_add_module(NAME equilibrium
     hover_nlp_nlopt.cpp
     hover_after_failure.cpp
     airframe_summary.cpp
+    recovery.cpp
   DEPS ftmr::analysis ftmr::optim
   PRIVATE_DEPS ftmr::solvers PkgConfig::IPOPT)
 target_compile_definitions(ftmr_equilibrium PRIVATE HAVE_CSTDDEF)

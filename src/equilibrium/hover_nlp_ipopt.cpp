@@ -118,6 +118,98 @@ class DenseTnlp final : public Ipopt::TNLP {
   Eigen::MatrixXd J_, H_;
 };
 
+/// Sparse TNLP over a SparseNlp (equilibrium/recovery.hpp's transcription).
+class SparseTnlp final : public Ipopt::TNLP {
+ public:
+  SparseTnlp(const SparseNlp& nlp, const Eigen::VectorXd& x0) : nlp_(nlp), x0_(x0), x_final_(x0) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = nlp_.num_variables();
+    m = nlp_.num_constraints();
+    nnz_jac_g = static_cast<Index>(nlp_.jacobian_rows().size());
+    nnz_h_lag = static_cast<Index>(nlp_.hessian_rows().size());
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = nlp_.x_lo()[i];
+      x_u[i] = nlp_.x_hi()[i];
+    }
+    for (Index j = 0; j < m; ++j) {
+      g_l[j] = nlp_.g_lo()[j];
+      g_u[j] = nlp_.g_hi()[j];
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
+                          Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = nlp_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    nlp_.gradient(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
+    for (Index i = 0; i < n; ++i) grad[i] = v_[i];
+    return v_.allFinite();
+  }
+
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    nlp_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
+    for (Index j = 0; j < m; ++j) g[j] = v_[j];
+    return v_.allFinite();
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (!values) {
+      for (Index k = 0; k < nele; ++k) {
+        iRow[k] = nlp_.jacobian_rows()[static_cast<size_t>(k)];
+        jCol[k] = nlp_.jacobian_cols()[static_cast<size_t>(k)];
+      }
+      return true;
+    }
+    nlp_.jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
+    for (Index k = 0; k < nele; ++k) values[k] = v_[k];
+    return v_.allFinite();
+  }
+
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda, bool, Index nele,
+              Index* iRow, Index* jCol, Number* values) override {
+    if (!values) {
+      for (Index k = 0; k < nele; ++k) {
+        iRow[k] = nlp_.hessian_rows()[static_cast<size_t>(k)];
+        jCol[k] = nlp_.hessian_cols()[static_cast<size_t>(k)];
+      }
+      return true;
+    }
+    nlp_.hessian(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, Eigen::Map<const Eigen::VectorXd>(lambda, m),
+                 v_);
+    for (Index k = 0; k < nele; ++k) values[k] = v_[k];
+    return v_.allFinite();
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+  }
+
+  const Eigen::VectorXd& x_final() const { return x_final_; }
+
+ private:
+  const SparseNlp& nlp_;
+  Eigen::VectorXd x0_, x_final_, v_;
+};
+
 const char* status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
@@ -178,6 +270,53 @@ NlpRun solve_with_ipopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const Nl
   app->Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
   app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
   Ipopt::SmartPtr<DenseTnlp> tnlp = new DenseTnlp(nlp, x0);
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
+  r.message = std::string("Ipopt: ") + status_name(st);
+  r.x = tnlp->x_final();
+  r.converged = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level) && r.x.allFinite();
+  if (!r.x.allFinite()) r.x = x0;
+  return r;
+}
+
+}  // namespace ftmr::equilibrium
+
+namespace ftmr::equilibrium {
+namespace {
+
+/// The thread's application for the sparse problems (nullptr if Initialize failed).
+Ipopt::SmartPtr<Ipopt::IpoptApplication> sparse_application() {
+  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  thread_local bool tried = false;
+  if (!tried) {
+    tried = true;
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
+    const char* pl = std::getenv("FTMR_IPOPT_PRINT_LEVEL");  // debugging aid (0 = silent)
+    a->Options()->SetIntegerValue("print_level", pl ? std::atoi(pl) : 0);
+    a->Options()->SetStringValue("sb", "yes");
+    a->Options()->SetStringValue("hessian_approximation", "exact");
+    a->Options()->SetStringValue("mu_strategy", "adaptive");
+    if (a->Initialize() == Ipopt::Solve_Succeeded) app = a;
+  }
+  return app;
+}
+
+}  // namespace
+
+NlpRun solve_sparse_with_ipopt(const SparseNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
+  NlpRun r;
+  r.x = x0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = sparse_application();
+  if (!Ipopt::IsValid(app)) {
+    r.message = "Ipopt: Initialize failed";
+    return r;
+  }
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  Ipopt::SmartPtr<SparseTnlp> tnlp = new SparseTnlp(nlp, x0);
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
   r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();

@@ -7,3 +7,8 @@ ftmr_add_test(NAME test_equilibrium
     hover_after_failure_test.cpp
     recheck_test.cpp
   LIBS ftmr::equilibrium ftmr::sim ftmr::optim)
+
+# Recoverability after the failure (equilibrium/recovery.hpp), cross-checked by simulation.
+ftmr_add_test(NAME test_equilibrium_recovery
+  SOURCES recovery_test.cpp
+  LIBS ftmr::equilibrium ftmr::sim)

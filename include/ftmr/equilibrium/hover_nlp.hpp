@@ -12,6 +12,7 @@
 // sigma = s / T (T = max_i F_hi,i); rows (E1) / (m g arm), (E2) / (m g), (E4) and the sphere
 // row / (m g)^2, margin rows in units of T.
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -95,6 +96,40 @@ struct NlpRun {
   int iterations = 0;      ///< Ipopt iterations; NLopt evaluations
   double time_ms = 0;
 };
+
+/// minimise f(x)  s.t.  g_lo <= g(x) <= g_hi,  x_lo <= x <= x_hi, with a fixed sparse pattern
+/// (triplets; the Hessian pattern is the lower triangle, row >= col). For the larger problems of
+/// this module (equilibrium/recovery.hpp: a few thousand variables) where a dense pattern would not do.
+class SparseNlp {
+ public:
+  virtual ~SparseNlp() = default;
+  int num_variables() const { return static_cast<int>(x_lo_.size()); }
+  int num_constraints() const { return static_cast<int>(g_lo_.size()); }
+  const Eigen::VectorXd& x_lo() const { return x_lo_; }
+  const Eigen::VectorXd& x_hi() const { return x_hi_; }
+  const Eigen::VectorXd& g_lo() const { return g_lo_; }
+  const Eigen::VectorXd& g_hi() const { return g_hi_; }
+  const std::vector<int>& jacobian_rows() const { return jr_; }
+  const std::vector<int>& jacobian_cols() const { return jc_; }
+  const std::vector<int>& hessian_rows() const { return hr_; }
+  const std::vector<int>& hessian_cols() const { return hc_; }
+  virtual double objective(const Eigen::VectorXd& x) const = 0;
+  virtual void gradient(const Eigen::VectorXd& x, Eigen::VectorXd& grad) const = 0;
+  virtual void constraints(const Eigen::VectorXd& x, Eigen::VectorXd& g) const = 0;
+  /// dg/dx at the pattern's entries (values.size() == jacobian_rows().size()).
+  virtual void jacobian(const Eigen::VectorXd& x, Eigen::VectorXd& values) const = 0;
+  /// Hessian of obj_factor f + sum_k lambda_k g_k at the pattern's entries.
+  virtual void hessian(const Eigen::VectorXd& x, double obj_factor, const Eigen::VectorXd& lambda,
+                       Eigen::VectorXd& values) const = 0;
+
+ protected:
+  Eigen::VectorXd x_lo_, x_hi_, g_lo_, g_hi_;
+  std::vector<int> jr_, jc_, hr_, hc_;
+};
+
+/// Ipopt (MUMPS, exact Hessian, adaptive barrier) on a SparseNlp; its own application per thread,
+/// so the options of the hover solves are untouched. Never throws for solver outcomes.
+NlpRun solve_sparse_with_ipopt(const SparseNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings);
 
 /// Ipopt 3.11 (MUMPS, exact Hessian). Never throws for solver outcomes.
 NlpRun solve_with_ipopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings);
