@@ -139,6 +139,10 @@ int main(int argc, char** argv) {
                  "BSC command-filter bandwidth: spin_scaled (10 x the PE spin rate of this vehicle) | code (100 "
                  "rad/s, authors' code A8) | RAD_S. Default: the file's (shipped: 100) for its airframe, "
                  "spin_scaled otherwise");
+  app.add_option("--thrust-allocation", s.thrust_allocation,
+                 "NDI command outside the rotor limits: unclipped (the paper's: the plant clips each rotor) | "
+                 "limit_aware (thrusts within [0, F_max], attitude before altitude) | derived. Default: the file's "
+                 "(shipped: unclipped) for its airframe, limit_aware otherwise");
   app.add_option("--margin", s.margin,
                  "II, III: saturation margin kept by --psmp-amplitude margin: newtons (0.5, 0.5N) or a "
                  "percentage of the rotor limit F_max (10%); default: the file's, else 10%");

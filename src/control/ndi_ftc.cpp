@@ -3,6 +3,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -56,7 +57,13 @@ bool NdiFtcOptions::IsValid(std::string* why) const {
   if (!IsMemberValid(pd, "pd", why) || !IsMemberValid(smc, "smc", why) || !IsMemberValid(bsc, "bsc", why)) return false;
   if (!(singular_tolerance > 0 && singular_tolerance < 1))
     return fail(why, "singular_tolerance", "in (0, 1)", singular_tolerance);
+  if (!(altitude_weight > 0 && altitude_weight <= 1))
+    return fail(why, "altitude_weight", "in (0, 1]", altitude_weight);
   return true;
+}
+
+const char* to_string(ThrustAllocation a) noexcept {
+  return a == ThrustAllocation::kLimitAware ? "limit_aware" : "unclipped";
 }
 
 const char* to_string(VirtualControl law) noexcept {
@@ -288,6 +295,49 @@ NdiOutput NdiFtc::compute(const State& x, const AttitudeReference& ref, double d
     return finish(NdiStatus::kSingular, hover);
   const Vec3 u = t.jh.inverse() * (nu - t.jf);
   if (!u.allFinite()) return finish(NdiStatus::kSingular, hover);
+  if (options_.allocation == ThrustAllocation::kLimitAware) {
+    const Vec3 F0 = rotor_thrusts(q, u);
+    if ((F0.array() < 0).any() || (F0.array() > q.Fmax).any()) {
+      // min |W (M F - c)|^2 over 0 <= F <= F_max, M = J h A (A: eq. (5), u = A F), c = nu - J f,
+      // W = diag(1, 1, altitude_weight). M is invertible (det A = 2 l^2, J h checked above), so
+      // every reduced normal matrix is positive definite: each active set (F_i free, at 0 or at
+      // F_max) has one candidate; the best feasible one is the global minimum (convex problem).
+      Mat3 A;
+      A << 1, 1, 1, 0, q.l, 0, -q.l, 0, q.l;
+      const Vec3 w(1.0, 1.0, options_.altitude_weight);
+      const Mat3 M = w.asDiagonal() * (t.jh * A);
+      const Vec3 c = w.asDiagonal() * (nu - t.jf);
+      const Mat3 N = M.transpose() * M;
+      double best = std::numeric_limits<double>::infinity();
+      Vec3 F_best = F0.cwiseMax(0.0).cwiseMin(q.Fmax);
+      for (int set = 0; set < 27; ++set) {
+        const int code[3] = {set % 3, (set / 3) % 3, set / 9};  // 0 free, 1 at 0, 2 at F_max
+        Vec3 F = Vec3::Zero();
+        for (int i = 0; i < 3; ++i) F[i] = code[i] == 2 ? q.Fmax : 0.0;
+        // Normal equations of the free variables; fixed ones get identity rows.
+        Mat3 K = Mat3::Identity();
+        Vec3 rhs = F;
+        const Vec3 g = M.transpose() * (c - M * F);
+        for (int i = 0; i < 3; ++i) {
+          if (code[i] != 0) continue;
+          for (int k = 0; k < 3; ++k) K(i, k) = code[k] == 0 ? N(i, k) : 0.0;
+          rhs[i] = g[i];
+        }
+        const Vec3 sol = K.partialPivLu().solve(rhs);
+        bool ok = sol.allFinite();
+        for (int i = 0; i < 3 && ok; ++i) ok = code[i] != 0 || (sol[i] >= 0 && sol[i] <= q.Fmax);
+        if (!ok) continue;
+        for (int i = 0; i < 3; ++i)
+          if (code[i] == 0) F[i] = sol[i];
+        const double cost = (M * F - c).squaredNorm();
+        if (cost < best) {
+          best = cost;
+          F_best = F;
+        }
+      }
+      return finish(NdiStatus::kOk, reduced_inputs(q, F_best));
+    }
+  }
   return finish(NdiStatus::kOk, u);
 }
 

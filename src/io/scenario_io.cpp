@@ -500,6 +500,9 @@ json vehicle_json(const ScenarioReport& rep) {
   j["bsc_filter_rad_s"] = num(v.bsc_filter_rad_s);
   j["bsc_filter_source"] = to_string(v.bsc_filter_source);
   j["bsc_filter_reason"] = v.bsc_filter_reason;
+  j["thrust_allocation"] = to_string(v.allocation);
+  j["thrust_allocation_source"] = to_string(v.allocation_source);
+  j["thrust_allocation_reason"] = v.allocation_reason;
   j["replaced_airframe"] = rep.spec.vehicle.replaced_airframe.empty() ? json(nullptr)
                                                                       : json(rep.spec.vehicle.replaced_airframe);
   return j;
@@ -623,6 +626,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.vehicle.horizon_given = false;
       s.vehicle.amplitude = ValueSource::kDerived;
       s.vehicle.bsc_filter = ValueSource::kDerived;
+      s.vehicle.allocation = ValueSource::kDerived;
     }
     s.airframe = *o.airframe;
   }
@@ -739,6 +743,17 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
         bad_flag("--bsc-filter", "spin_scaled, code (100 rad/s) or a bandwidth > 0 rad/s", "'" + b + "'");
       s.vehicle.bsc_filter = ValueSource::kGiven;
       s.bsc_filter_bandwidth = v;
+    }
+  }
+  if (o.thrust_allocation) {
+    const std::string& a = *o.thrust_allocation;
+    if (a == "derived") {
+      s.vehicle.allocation = ValueSource::kDerived;
+    } else if (a == "unclipped" || a == "limit_aware") {
+      s.vehicle.allocation = ValueSource::kGiven;
+      s.thrust_allocation = a == "unclipped" ? ThrustAllocation::kUnclipped : ThrustAllocation::kLimitAware;
+    } else {
+      bad_flag("--thrust-allocation", "unclipped, limit_aware or derived", "'" + a + "'");
     }
   }
   if (o.margin) {

@@ -470,7 +470,7 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
   s.file = r.file();
   r.check_keys(root, "",
                {"name", "source", "notes", "kind", "published", "airframe", "failed_rotor", "controllers", "gains",
-                "bsc_filter_bandwidth_rad_s", "simulation", "start", "planner", "monte_carlo", "grid", "route", "field", "flight", "rrt_star",
+                "bsc_filter_bandwidth_rad_s", "thrust_allocation", "simulation", "start", "planner", "monte_carlo", "grid", "route", "field", "flight", "rrt_star",
                 "governor_comparison", "pre_failure"});
   {
     const toml::node* n = r.require(root, "", "name");
@@ -528,6 +528,15 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
       s.bsc_filter_bandwidth = r.number(*n, "bsc_filter_bandwidth_rad_s", [](double v) { return v > 0; },
                                         "> 0 rad/s (or \"spin_scaled\")");
       s.vehicle.bsc_filter = ValueSource::kGiven;
+    }
+  }
+
+  s.vehicle.allocation = ValueSource::kDerived;  // absent: limit-aware (vehicle_values.cpp)
+  if (const toml::node* n = root.get("thrust_allocation")) {
+    const int c = r.choice(*n, "thrust_allocation", {"unclipped", "limit_aware", "derived"});
+    if (c < 2) {
+      s.thrust_allocation = c == 0 ? ThrustAllocation::kUnclipped : ThrustAllocation::kLimitAware;
+      s.vehicle.allocation = ValueSource::kGiven;
     }
   }
 

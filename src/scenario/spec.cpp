@@ -87,6 +87,7 @@ PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
 NdiFtcOptions controller_options(const ScenarioSpec& spec, VirtualControl law) {
   NdiFtcOptions o = controller_options(law, spec.gains);
   if (spec.bsc_filter_bandwidth) o.bsc.filter_bandwidth = *spec.bsc_filter_bandwidth;
+  o.allocation = spec.thrust_allocation;
   return o;
 }
 

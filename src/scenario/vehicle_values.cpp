@@ -175,6 +175,23 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   }
   rep.bsc_filter_rad_s = spec.bsc_filter_bandwidth.value_or(BscGains{}.filter_bandwidth);
 
+  // ---- NDI thrust allocation
+  rep.allocation_source = v.allocation;
+  if (v.allocation == ValueSource::kDerived) {
+    spec.thrust_allocation = ThrustAllocation::kLimitAware;
+    const double ratio = 2 * q.Fmax / (q.m * q.g);
+    rep.allocation_reason =
+        "derived: thrusts kept within [0, F_max] with attitude before altitude (the plant's per-rotor clipping "
+        "of the unclipped NDI command drops the pitch torque when the collective demand exceeds 2 F_max; here "
+        "2 F_max / (m g) = " + fix(ratio, 3) +
+        (ratio > 1 ? ", so from a start roll above acos(m g / 2 F_max) = " + fix(std::acos(1 / ratio) * 180 / 3.14159265358979323846, 1) + " deg"
+                   : " < 1, so from every start") +
+        "; docs/vehicle-defaults.md)" + replaced;
+  } else {
+    rep.allocation_reason = "given";
+  }
+  rep.allocation = spec.thrust_allocation;
+
   // ---- honest progress (waypoint kinds, before flying)
   if (waypoint && spec.planner.num_waypoints > 0) {
     ProgressEstimate pg;
@@ -237,6 +254,8 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   if (std::find(spec.controllers.begin(), spec.controllers.end(), VirtualControl::kBSC) != spec.controllers.end())
     rep.lines.push_back("BSC command filter " + fix(rep.bsc_filter_rad_s, 1) + " rad/s [" +
                         to_string(rep.bsc_filter_source) + "]: " + rep.bsc_filter_reason);
+  rep.lines.push_back(std::string("thrust allocation ") + to_string(rep.allocation) + " [" +
+                      to_string(rep.allocation_source) + "]: " + rep.allocation_reason);
   if (rep.progress) rep.lines.push_back("progress: " + rep.progress->note);
   return rep;
 }

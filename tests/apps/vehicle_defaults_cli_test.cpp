@@ -2,11 +2,12 @@
 // quadrotors of our own spanning 30 g to 3 kg (tests/scenario/data/vehicles/*.toml, sources in
 // their notes; heavy_3kg has 2 F_max < m g): with default flags, scenario II on one's own airframe
 // flies this vehicle's optimal phi_PE and margin-keeping amplitude and arrives with PD, SMC and
-// BSC; scenario I recovers; the shipped paper set-ups keep the paper's values; a PSMP that cannot
+// BSC; scenario I recovers every draw that can be recovered (equilibrium/recovery.hpp); the shipped paper set-ups keep the paper's values; a PSMP that cannot
 // reach the goal is announced before flying.
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -83,26 +84,32 @@ TEST_CASE("Own vehicles, 30 g to 3 kg: scenario II with default flags arrives wi
   }
 }
 
-TEST_CASE("Own vehicles: scenario I (10 draws) recovers with the planner where the draw allows it",
+TEST_CASE("Own vehicles: scenario I (10 draws) recovers every draw that can be recovered",
           "[apps][vehicle_defaults][slow]") {
-  // Measured limits (docs/vehicle-defaults.md, scenario I): the one draw phi0 = 39.4 deg of seed 1
-  // (near the top of the micro vehicle's PE range, 41.8 deg) is lost by every controller; the
-  // paper's SMC (sign switch) loses the 30 g vehicle when a rotor saturates at the tilted start,
-  // the authors' SMC (--gains code) does not; heavy_3kg (2 F_max < m g) sinks at 3 m before its
-  // spin builds up (I_z / k_r = 4.5 s) and is checked at 20 m (PD; draws up to 28 deg; its
-  // phi0 = 30 deg draw is lost too).
+  // Seed 1 draws phi0 = 16.1, 19.6, 26.9, 17.5, 12.0, 19.5, 39.4, 30.0, 21.2, 11.4 deg. Which of them
+  // can be recovered at all is decided by equilibrium/recovery.hpp (analyse_recovery: the largest
+  // altitude any thrust history within 0 <= F_i <= F_max keeps on the way to a steady spinning hover;
+  // docs/vehicle-defaults.md "Scenario I", tests/equilibrium/recovery_test.cpp): on micro_30g every
+  // draw loses <= 1 cm, on heavy_3kg the draws lose 1.23 (11.4 deg) to 2.51 m (30.0 deg) and the
+  // 39.4 deg draw 3.56 m, more than its 3 m start altitude: that draw is unrecoverable at 3 m and
+  // recoverable at 20 m. With the derived limit-aware thrust allocation (control/ndi_ftc.hpp) the
+  // planner recovers every recoverable draw with every controller (the paper's SMC included) on
+  // micro_30g, mid_800g and heavy_3kg at 20 m. At 3 m heavy_3kg with PD also loses the 26.9 and
+  // 30.0 deg draws, which the analysis recovers with 0.78 and 0.49 m to spare (measured, left as a
+  // finding: the ASMP's constant-altitude reference is not the altitude-optimal manoeuvre).
   struct Case {
     std::string vehicle;
     Args extra;
     std::vector<std::string> laws;
-    double phi0_limit_deg;  ///< the claim covers draws up to this initial roll
+    std::vector<double> may_lose_deg;   ///< draws the claim does not cover (see above)
+    std::vector<double> must_lose_deg;  ///< unrecoverable by analyse_recovery: every law must lose them
   };
   const std::string i20 = std::string(FTMR_TEST_DIR) + "/../scenario/data/vehicles/I_20m_heavy.toml";
   const std::vector<Case> cases = {
-      {"micro_30g", {"--scenario", "I"}, {"PD", "BSC"}, 35.0},
-      {"micro_30g", {"--scenario", "I", "--gains", "code", "--controller", "SMC"}, {"SMC"}, 35.0},
-      {"mid_800g", {"--scenario", "I"}, {"PD", "SMC", "BSC"}, 35.0},
-      {"heavy_3kg", {"--scenario-file", i20, "--controller", "PD"}, {"PD"}, 28.0},
+      {"micro_30g", {"--scenario", "I"}, {"PD", "SMC", "BSC"}, {}, {}},
+      {"mid_800g", {"--scenario", "I"}, {"PD", "SMC", "BSC"}, {}, {}},
+      {"heavy_3kg", {"--scenario-file", i20}, {"PD", "SMC", "BSC"}, {}, {}},
+      {"heavy_3kg", {"--scenario", "I", "--controller", "PD"}, {"PD"}, {26.87, 30.01}, {39.38}},
   };
   for (const Case& c : cases) {
     INFO(c.vehicle << " " << c.extra.back());
@@ -110,17 +117,21 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers with the planner where t
     Args args = c.extra;
     for (const char* a : {"--runs", "10", "--out"}) args.push_back(a);
     args.push_back(out.string());
-    if (c.vehicle != "heavy_3kg") {
+    if (c.extra[0] == "--scenario") {
       args.push_back("--airframe");
       args.push_back(vehicle(c.vehicle));
     }
     const Out sim = run_json(FTMR_SIMULATE_SCENARIO_EXE, args);
     CHECK(sim.j.at("settings").at("vehicle_values").at("phi_pe_source") == "derived");
+    CHECK(sim.j.at("settings").at("vehicle_values").at("thrust_allocation") == "limit_aware");
     // Per run: controller,run,phi0_deg,side,...,crash_time_s (io/scenario_io.cpp monte_carlo_csv).
-    const std::string scenario = c.vehicle == "heavy_3kg" ? "I_20m_heavy" : "I";  // its name = the file names
+    const std::string scenario = c.extra[0] == "--scenario" ? "I" : "I_20m_heavy";  // its name = the file names
     const std::string csv = ftmr::test::slurp(out / ("scenario_" + scenario + "_runs.csv"));
     REQUIRE_FALSE(csv.empty());
-    int recovered = 0;
+    auto listed = [](const std::vector<double>& v, double phi0) {
+      return std::any_of(v.begin(), v.end(), [&](double d) { return std::abs(d - phi0) < 0.01; });
+    };
+    int runs = 0;
     size_t at = csv.find('\n') + 1;
     while (at < csv.size()) {
       const size_t eol = csv.find('\n', at);
@@ -132,14 +143,13 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers with the planner where t
       f.push_back(line.substr(b));
       if (f.size() < 10 || f[3] != "planner") continue;
       if (std::find(c.laws.begin(), c.laws.end(), f[0]) == c.laws.end()) continue;
+      ++runs;
       const double phi0 = std::stod(f[2]);
-      if (phi0 > c.phi0_limit_deg) continue;  // beyond the claim (see above)
       INFO(f[0] << " phi0 " << phi0);
-      CHECK(f.back().empty());  // no crash
-      ++recovered;
+      if (listed(c.must_lose_deg, phi0)) CHECK_FALSE(f.back().empty());  // a crash: nothing can recover it
+      else if (!listed(c.may_lose_deg, phi0)) CHECK(f.back().empty());   // recoverable: no crash
     }
-    // Seed 1 draws 16.1, 19.6, 26.9, 17.5, 12.0, 19.5, 39.4, 30.0, 21.2, 11.4 deg: 9 are <= 35, 8 <= 28.
-    CHECK(recovered == (c.phi0_limit_deg == 35.0 ? 9 : 8) * static_cast<int>(c.laws.size()));
+    CHECK(runs == 10 * static_cast<int>(c.laws.size()));
   }
 }
 

@@ -28,7 +28,8 @@
 // Frames: the State is in the airframe body frame B (core/state.hpp); P = B rotated about z_B by
 // QuadFaultModel::yaw_offset. The controller converts the state to P (Euler angles of
 // R_WP = R_WB Rz(yaw_offset), rates R_PB w_B). AttitudeReference is in P.
-// Saturation is NOT applied: the reported thrusts are the commanded ones (the plant clips).
+// Saturation: with ThrustAllocation::kUnclipped (default, the paper's) the reported thrusts are the
+// commanded ones (the plant clips); kLimitAware keeps them within the limits (see there).
 #include <array>
 #include <string>
 
@@ -105,6 +106,22 @@ struct BscGains {
 
 enum class VirtualControl { kPD, kSMC, kBSC };
 
+/// What the controller does with a command outside the rotor limits 0 <= F_i <= F_max.
+enum class ThrustAllocation {
+  /// The paper's and the authors' code: the NDI thrusts are passed on unclipped and the plant
+  /// clips each rotor on its own. When the collective demand exceeds what the rotors give (e.g.
+  /// m g / cos(phi) > 2 F_max at a large start roll) both neighbour rotors clip at F_max and the
+  /// pitch torque l (F3 - F1) they were to make is lost.
+  kUnclipped,
+  /// Limit-aware: when the NDI thrusts leave [0, F_max], the thrusts within the limits whose
+  /// output accelerations y_ddot = J f + J h u(F) are closest to the virtual control nu in the
+  /// weighted norm diag(1, 1, altitude_weight) (attitude first, altitude last): a 3-variable
+  /// box-constrained least-squares problem solved exactly by enumerating its 27 active sets.
+  /// Identical to kUnclipped whenever the NDI thrusts are within the limits.
+  kLimitAware,
+};
+const char* to_string(ThrustAllocation a) noexcept;  ///< "unclipped", "limit_aware"
+
 /// Name "PD", "SMC", "BSC".
 const char* to_string(VirtualControl law) noexcept;
 
@@ -117,6 +134,10 @@ struct NdiFtcOptions {
   /// norms (Hadamard bound; J h is singular when cos(phi) cos(theta) = 0 or
   /// cos(phi) / I_x = 2 b tan(theta) / (l I_z)). In (0, 1).
   double singular_tolerance = 1e-9;
+  ThrustAllocation allocation = ThrustAllocation::kUnclipped;  ///< default: the paper's
+  /// Weight of the altitude row relative to roll and pitch in kLimitAware (rad/s^2 per m/s^2).
+  /// In (0, 1].
+  double altitude_weight = 1e-3;
   bool IsValid(std::string* why) const;
 };
 

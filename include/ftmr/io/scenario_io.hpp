@@ -39,6 +39,7 @@ struct ScenarioOverrides {
   std::optional<std::string> psmp_amplitude;   ///< --psmp-amplitude margin | bound35 | DEG (cap)
   std::optional<std::string> margin;           ///< --margin 0.5 | 0.5N | 10% (kept by a derived amplitude)
   std::optional<std::string> bsc_filter;       ///< --bsc-filter spin_scaled | code | RAD_S
+  std::optional<std::string> thrust_allocation;  ///< --thrust-allocation unclipped | limit_aware | derived
   std::optional<std::string> asmp_horizon;     ///< --asmp-horizon: seconds or "certified"
   std::optional<double> heading_tol_deg;       ///< --heading-tol
   std::optional<std::string> waypoints;        ///< --waypoints file | authors | rrtstar

@@ -14,6 +14,8 @@
 //   gains = "paper"                   paper | code
 //   bsc_filter_bandwidth_rad_s = 100  BSC command filter (> 0 rad/s, or "spin_scaled"; absent =
 //                                     spin_scaled: kBscFilterSpinRatio x |psi_dot_PE|, scenario/spec.hpp)
+//   thrust_allocation = "unclipped"   NDI command outside the rotor limits: unclipped (the paper's) |
+//                                     limit_aware | derived (absent = derived = limit_aware, control/ndi_ftc.hpp)
 //   [simulation]   step_s, duration_s (required, > 0, duration >= step), excess_threshold_N
 //                  (>= 0, default 1e-9), metrics_window_s = [start, end] (default: whole run)
 //   [start]        waypoint: position_m = [x, y, z] (required, z > 0), velocity_m_s,

@@ -128,6 +128,10 @@ struct VehicleValueChoices {
   /// BSC command-filter bandwidth: kGiven = spec.bsc_filter_bandwidth (unset: BscGains' 100 rad/s,
   /// the authors' code); kDerived = kBscFilterSpinRatio x |psi_dot_PE| of the flown PE.
   ValueSource bsc_filter = ValueSource::kGiven;
+  /// NDI thrust allocation: kGiven = spec.thrust_allocation; kDerived = kLimitAware (the plant's
+  /// per-rotor clipping loses recoverable draws on vehicles with little thrust to spare,
+  /// docs/vehicle-defaults.md "Scenario I").
+  ValueSource allocation = ValueSource::kGiven;
   /// The airframe the kGiven / kPaper values were chosen for, when the spec's airframe was
   /// replaced (--airframe) and they were therefore re-derived: named in the reasons. "" = none.
   std::string replaced_airframe;
@@ -147,6 +151,8 @@ struct ScenarioSpec {
   GainPreset gains = GainPreset::kPaper;
   /// rad/s, > 0: BscGains::filter_bandwidth of every BSC run; unset = the BscGains default.
   std::optional<double> bsc_filter_bandwidth;
+  /// NdiFtcOptions::allocation of every run (file key thrust_allocation; the paper's: kUnclipped).
+  ThrustAllocation thrust_allocation = ThrustAllocation::kUnclipped;
   /// Start state (frame B, core/state.hpp). I and I-2 use its altitude only: their attitude
   /// comes from the draws / the grid (scenario/run.hpp fault_state), x = y = 0, at rest.
   State x0 = (State() << 0, 0, 3, 0, 0, 0, 0, 0, 0, 0, 0, 0).finished();

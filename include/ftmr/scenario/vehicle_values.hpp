@@ -50,6 +50,9 @@ struct [[nodiscard]] VehicleValuesReport {
   ValueSource bsc_filter_source = ValueSource::kGiven;
   double bsc_filter_rad_s = 0;     ///< rad/s, BSC command-filter bandwidth flown
   std::string bsc_filter_reason;
+  ValueSource allocation_source = ValueSource::kGiven;
+  ThrustAllocation allocation = ThrustAllocation::kUnclipped;  ///< flown
+  std::string allocation_reason;
   std::optional<ProgressEstimate> progress;  ///< waypoint kinds
   /// Human-readable lines (phi_PE, horizon, amplitude, progress), for stderr.
   std::vector<std::string> lines;
