@@ -503,6 +503,8 @@ json vehicle_json(const ScenarioReport& rep) {
   j["thrust_allocation"] = to_string(v.allocation);
   j["thrust_allocation_source"] = to_string(v.allocation_source);
   j["thrust_allocation_reason"] = v.allocation_reason;
+  j["gains_source"] = to_string(v.gains_source);
+  j["gains_reason"] = v.gains_reason;
   j["replaced_airframe"] = rep.spec.vehicle.replaced_airframe.empty() ? json(nullptr)
                                                                       : json(rep.spec.vehicle.replaced_airframe);
   return j;
@@ -627,6 +629,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.vehicle.amplitude = ValueSource::kDerived;
       s.vehicle.bsc_filter = ValueSource::kDerived;
       s.vehicle.allocation = ValueSource::kDerived;
+      s.vehicle.gains = ValueSource::kDerived;
     }
     s.airframe = *o.airframe;
   }
@@ -639,6 +642,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     if (*o.gains == "paper") s.gains = GainPreset::kPaper;
     else if (*o.gains == "code") s.gains = GainPreset::kCode;
     else bad_flag("--gains", "paper or code", "'" + *o.gains + "'");
+    s.vehicle.gains = ValueSource::kGiven;
   }
   if (o.runs) {
     if (*o.runs < 1) bad_flag("--runs", ">= 1", std::to_string(*o.runs));

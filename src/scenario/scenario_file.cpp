@@ -518,8 +518,11 @@ ScenarioSpec read_scenario(const Reader& r, const toml::table& root) {
       s.controllers.push_back(law);
     }
   }
-  if (const toml::node* n = root.get("gains"))
+  s.vehicle.gains = ValueSource::kDerived;  // absent: the authors' SMC (vehicle_values.cpp)
+  if (const toml::node* n = root.get("gains")) {
     s.gains = r.choice(*n, "gains", {"paper", "code"}) == 0 ? GainPreset::kPaper : GainPreset::kCode;
+    s.vehicle.gains = ValueSource::kGiven;
+  }
   s.vehicle.bsc_filter = ValueSource::kDerived;  // absent: scaled to the flown PE spin
   if (const toml::node* n = root.get("bsc_filter_bandwidth_rad_s")) {
     if (n->is_string()) {

@@ -181,8 +181,9 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
     spec.thrust_allocation = ThrustAllocation::kLimitAware;
     const double ratio = 2 * q.Fmax / (q.m * q.g);
     rep.allocation_reason =
-        "derived: thrusts kept within [0, F_max] with attitude before altitude (the plant's per-rotor clipping "
-        "of the unclipped NDI command drops the pitch torque when the collective demand exceeds 2 F_max; here "
+        "derived: thrusts kept within [0, F_max], the closest to the NDI's roll, pitch and altitude accelerations "
+        "(the plant's per-rotor clipping of the unclipped NDI command drops the pitch torque when the collective "
+        "demand exceeds 2 F_max; here "
         "2 F_max / (m g) = " + fix(ratio, 3) +
         (ratio > 1 ? ", so from a start roll above acos(m g / 2 F_max) = " + fix(std::acos(1 / ratio) * 180 / 3.14159265358979323846, 1) + " deg"
                    : " < 1, so from every start") +
@@ -191,6 +192,17 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
     rep.allocation_reason = "given";
   }
   rep.allocation = spec.thrust_allocation;
+
+  // ---- SMC gains preset
+  rep.gains_source = v.gains;
+  if (v.gains == ValueSource::kDerived) {
+    spec.gains = GainPreset::kCode;
+    rep.gains_reason = "derived: the authors' SMC (surface e + lambda e_dot, tanh), measured on the test vehicles with the "
+                       "limit-aware allocation: the paper's sign switch crashed the 3 kg one in scenario II and in 10 of "
+                       "10 scenario-I draws at 3 m, the tanh law in none and 3 (docs/vehicle-defaults.md)" + replaced;
+  } else {
+    rep.gains_reason = "given";
+  }
 
   // ---- honest progress (waypoint kinds, before flying)
   if (waypoint && spec.planner.num_waypoints > 0) {
@@ -256,6 +268,8 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
                         to_string(rep.bsc_filter_source) + "]: " + rep.bsc_filter_reason);
   rep.lines.push_back(std::string("thrust allocation ") + to_string(rep.allocation) + " [" +
                       to_string(rep.allocation_source) + "]: " + rep.allocation_reason);
+  rep.lines.push_back(std::string("SMC gains ") + to_string(spec.gains) + " [" + to_string(rep.gains_source) +
+                      "]: " + rep.gains_reason);
   if (rep.progress) rep.lines.push_back("progress: " + rep.progress->note);
   return rep;
 }

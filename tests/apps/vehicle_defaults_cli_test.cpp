@@ -92,11 +92,13 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers every draw that can be r
   // docs/vehicle-defaults.md "Scenario I", tests/equilibrium/recovery_test.cpp): on micro_30g every
   // draw loses <= 1 cm, on heavy_3kg the draws lose 1.23 (11.4 deg) to 2.51 m (30.0 deg) and the
   // 39.4 deg draw 3.56 m, more than its 3 m start altitude: that draw is unrecoverable at 3 m and
-  // recoverable at 20 m. With the derived limit-aware thrust allocation (control/ndi_ftc.hpp) the
-  // planner recovers every recoverable draw with every controller (the paper's SMC included) on
-  // micro_30g, mid_800g and heavy_3kg at 20 m. At 3 m heavy_3kg with PD also loses the 26.9 and
-  // 30.0 deg draws, which the analysis recovers with 0.78 and 0.49 m to spare (measured, left as a
-  // finding: the ASMP's constant-altitude reference is not the altitude-optimal manoeuvre).
+  // recoverable at 20 m. With the derived limit-aware thrust allocation (control/ndi_ftc.hpp) and the
+  // derived authors' SMC (tanh) the planner recovers every draw with every controller on micro_30g,
+  // mid_800g and heavy_3kg at 20 m (measured 2026-12-17; before, with the plant clipping each rotor
+  // and the paper's SMC: micro_30g lost 1 (PD), 8 (SMC), 1 (BSC) draws, mid_800g 1, 0, 1,
+  // heavy_3kg at 20 m 2, 0, 3). At 3 m heavy_3kg also loses the 26.9 and 30.0 deg draws with every
+  // controller, which the analysis recovers with 0.78 and 0.49 m to spare: left as a finding (the
+  // ASMP's constant-altitude reference is not the altitude-optimal manoeuvre).
   struct Case {
     std::string vehicle;
     Args extra;
@@ -109,11 +111,12 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers every draw that can be r
       {"micro_30g", {"--scenario", "I"}, {"PD", "SMC", "BSC"}, {}, {}},
       {"mid_800g", {"--scenario", "I"}, {"PD", "SMC", "BSC"}, {}, {}},
       {"heavy_3kg", {"--scenario-file", i20}, {"PD", "SMC", "BSC"}, {}, {}},
-      {"heavy_3kg", {"--scenario", "I", "--controller", "PD"}, {"PD"}, {26.87, 30.01}, {39.38}},
+      {"heavy_3kg", {"--scenario", "I"}, {"PD", "SMC", "BSC"}, {26.87, 30.01}, {39.38}},
   };
   for (const Case& c : cases) {
-    INFO(c.vehicle << " " << c.extra.back());
-    const std::filesystem::path out = ftmr::test::scratch_dir("vehicle_defaults", c.vehicle + c.extra.back());
+    const std::string tag = c.vehicle + (c.extra[0] == "--scenario" ? "_I" : "_I_20m");
+    INFO(tag);
+    const std::filesystem::path out = ftmr::test::scratch_dir("vehicle_defaults", tag);
     Args args = c.extra;
     for (const char* a : {"--runs", "10", "--out"}) args.push_back(a);
     args.push_back(out.string());
@@ -124,6 +127,7 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers every draw that can be r
     const Out sim = run_json(FTMR_SIMULATE_SCENARIO_EXE, args);
     CHECK(sim.j.at("settings").at("vehicle_values").at("phi_pe_source") == "derived");
     CHECK(sim.j.at("settings").at("vehicle_values").at("thrust_allocation") == "limit_aware");
+    CHECK(sim.j.at("settings").at("vehicle_values").at("gains_source") == "derived");
     // Per run: controller,run,phi0_deg,side,...,crash_time_s (io/scenario_io.cpp monte_carlo_csv).
     const std::string scenario = c.extra[0] == "--scenario" ? "I" : "I_20m_heavy";  // its name = the file names
     const std::string csv = ftmr::test::slurp(out / ("scenario_" + scenario + "_runs.csv"));

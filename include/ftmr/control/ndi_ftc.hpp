@@ -115,8 +115,10 @@ enum class ThrustAllocation {
   kUnclipped,
   /// Limit-aware: when the NDI thrusts leave [0, F_max], the thrusts within the limits whose
   /// output accelerations y_ddot = J f + J h u(F) are closest to the virtual control nu in the
-  /// weighted norm diag(1, 1, altitude_weight) (attitude first, altitude last): a 3-variable
-  /// box-constrained least-squares problem solved exactly by enumerating its 27 active sets.
+  /// weighted norm diag(1, 1, altitude_weight) (roll, pitch in rad/s^2, altitude in m/s^2): a
+  /// 3-variable box-constrained least-squares problem solved exactly by enumerating its 27
+  /// active sets. The plant's clipping, by contrast, keeps no output at all when both
+  /// neighbour rotors clip.
   /// Identical to kUnclipped whenever the NDI thrusts are within the limits.
   kLimitAware,
 };
@@ -136,8 +138,9 @@ struct NdiFtcOptions {
   double singular_tolerance = 1e-9;
   ThrustAllocation allocation = ThrustAllocation::kUnclipped;  ///< default: the paper's
   /// Weight of the altitude row relative to roll and pitch in kLimitAware (rad/s^2 per m/s^2).
-  /// In (0, 1].
-  double altitude_weight = 1e-3;
+  /// In (0, 1]. Default 1 (measured, docs/vehicle-defaults.md: 1e-3, "attitude first", sinks the
+  /// vehicles with 2 F_max near m g to the ground after a failure in flight).
+  double altitude_weight = 1.0;
   bool IsValid(std::string* why) const;
 };
 

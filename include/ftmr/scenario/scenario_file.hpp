@@ -11,7 +11,7 @@
 //   airframe = "../airframes/x.toml"  relative to this file's folder
 //   failed_rotor = 4                  1-based (the paper's R4)
 //   controllers = ["PD", "SMC", "BSC"]   non-empty, no duplicates
-//   gains = "paper"                   paper | code
+//   gains = "paper"                   paper | code (absent = derived = code, scenario/spec.hpp)
 //   bsc_filter_bandwidth_rad_s = 100  BSC command filter (> 0 rad/s, or "spin_scaled"; absent =
 //                                     spin_scaled: kBscFilterSpinRatio x |psi_dot_PE|, scenario/spec.hpp)
 //   thrust_allocation = "unclipped"   NDI command outside the rotor limits: unclipped (the paper's) |

@@ -132,6 +132,10 @@ struct VehicleValueChoices {
   /// per-rotor clipping loses recoverable draws on vehicles with little thrust to spare,
   /// docs/vehicle-defaults.md "Scenario I").
   ValueSource allocation = ValueSource::kGiven;
+  /// SMC gains preset: kGiven = spec.gains; kDerived = GainPreset::kCode (the authors' tanh SMC:
+  /// with the limit-aware allocation the paper's sign switch loses vehicles the tanh law keeps,
+  /// docs/vehicle-defaults.md "Scenario I").
+  ValueSource gains = ValueSource::kGiven;
   /// The airframe the kGiven / kPaper values were chosen for, when the spec's airframe was
   /// replaced (--airframe) and they were therefore re-derived: named in the reasons. "" = none.
   std::string replaced_airframe;

@@ -53,6 +53,8 @@ struct [[nodiscard]] VehicleValuesReport {
   ValueSource allocation_source = ValueSource::kGiven;
   ThrustAllocation allocation = ThrustAllocation::kUnclipped;  ///< flown
   std::string allocation_reason;
+  ValueSource gains_source = ValueSource::kGiven;  ///< the preset flown is spec.gains
+  std::string gains_reason;
   std::optional<ProgressEstimate> progress;  ///< waypoint kinds
   /// Human-readable lines (phi_PE, horizon, amplitude, progress), for stderr.
   std::vector<std::string> lines;
