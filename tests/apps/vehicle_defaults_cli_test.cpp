@@ -95,7 +95,7 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers every draw that can be r
   // recoverable at 20 m. With the derived limit-aware thrust allocation (control/ndi_ftc.hpp) and the
   // derived authors' SMC (tanh) the planner recovers every draw with every controller on micro_30g,
   // mid_800g and heavy_3kg at 20 m (measured 2026-12-17; before, with the plant clipping each rotor
-  // and the paper's SMC: micro_30g lost 1 (PD), 8 (SMC), 1 (BSC) draws, mid_800g 1, 0, 1,
+  // and the paper's SMC: micro_30g lost 1 (PD), 7 (SMC), 1 (BSC) draws, mid_800g 1, 0, 1,
   // heavy_3kg at 20 m 2, 0, 3). At 3 m heavy_3kg also loses the 26.9 and 30.0 deg draws with every
   // controller, which the analysis recovers with 0.78 and 0.49 m to spare: left as a finding (the
   // ASMP's constant-altitude reference is not the altitude-optimal manoeuvre).
