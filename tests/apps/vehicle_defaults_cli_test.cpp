@@ -158,7 +158,8 @@ TEST_CASE("Own vehicles: scenario I (10 draws) recovers every draw that can be r
 }
 
 TEST_CASE("Shipped paper set-ups keep the paper's values, flags choose either", "[apps][vehicle_defaults]") {
-  // data/scenarios/II.toml gives phi_pe_deg = 40, psmp_amplitude = "bound35", BSC filter 100 rad/s.
+  // data/scenarios/II.toml gives phi_pe_deg = 40, psmp_amplitude = "bound35", BSC filter 100 rad/s,
+  // thrust_allocation = "unclipped", gains = "paper".
   const Out paper = run_json(FTMR_SIMULATE_SCENARIO_EXE, {"--scenario", "II", "--duration", "1", "--controller", "BSC"});
   const json& v = paper.j.at("settings").at("vehicle_values");
   CHECK(v.at("phi_pe_source") == "given");
@@ -166,6 +167,9 @@ TEST_CASE("Shipped paper set-ups keep the paper's values, flags choose either", 
   CHECK(v.at("psmp_amplitude_source") == "paper");
   CHECK(v.at("psmp_amplitude_cap_deg").is_null());
   CHECK(v.at("bsc_filter_rad_s").get<double>() == 100.0);
+  CHECK(v.at("thrust_allocation") == "unclipped");  // the file's thrust_allocation = "unclipped"
+  CHECK(v.at("thrust_allocation_source") == "given");
+  CHECK(v.at("gains_source") == "given");           // the file's gains = "paper"
   CHECK(v.at("replaced_airframe").is_null());
   // The paper's values on one's own airframe, on request.
   const Out mine = run_json(FTMR_SIMULATE_SCENARIO_EXE,
@@ -176,6 +180,7 @@ TEST_CASE("Shipped paper set-ups keep the paper's values, flags choose either", 
   CHECK(w.at("phi_pe_deg").get<double>() == Approx(40.0).margin(1e-12));
   CHECK(w.at("psmp_amplitude_source") == "paper");
   CHECK(w.at("bsc_filter_rad_s").get<double>() == 100.0);
+  CHECK(w.at("thrust_allocation") == "limit_aware");  // not requested: derived for the airframe
   // --phi-pe optimal on the paper's own airframe: its Remark 4 optimum 56.7247 deg
   // (tests/apps/cli_contract_test.cpp: independent dense grid).
   const Out opt = run_json(FTMR_SIMULATE_SCENARIO_EXE,

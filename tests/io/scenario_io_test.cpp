@@ -147,6 +147,8 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"II", [](io::ScenarioOverrides& o) { o.window_start = NAN; }, "--window-start: expected >= 0 s"},
       {"I", [](io::ScenarioOverrides& o) { o.window_start = 7.0; }, "--window-start: expected < the window end 5 s"},
       {"I", [](io::ScenarioOverrides& o) { o.gains = "fast"; }, "--gains: expected paper or code, got 'fast'"},
+      {"I", [](io::ScenarioOverrides& o) { o.thrust_allocation = "clip"; },
+       "--thrust-allocation: expected unclipped, limit_aware or derived, got 'clip'"},
       {"I", [](io::ScenarioOverrides& o) { o.setup = "ftmr"; }, "--setup: expected paper or authors, got 'ftmr'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},
       {"I", [](io::ScenarioOverrides& o) { o.phi_pe_deg = NAN; }, "--phi-pe: expected a finite |phi_PE| < 90 deg"},
