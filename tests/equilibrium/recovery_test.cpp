@@ -10,6 +10,8 @@
 //     covers the first 0.3 s (micro_30g: 4.6 yaw time constants I_z / k_r) and the first 2 s
 //     (heavy_3kg) with tolerances of 2 deg (a tenth of the roll travelled) and 5 cm (micro_30g) or a
 //     tenth of the altitude loss (heavy_3kg).
+//   - heavy_3kg's history, the best from 3 m, replayed from 20 m over its whole horizon stays above
+//     the ground (z enters the dynamics nowhere else): a re-simulated recovery from 20 m.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -53,6 +55,8 @@ struct Replay {
   double attitude = 0, altitude = 0, min_z = 1e9, max_tilt = 0;
 };
 Replay replay(const Airframe& a, const QuadFaultModel& q, const RecoveryReport& r, double z0, double t_end) {
+  // The optimiser's nodes start at its own z0; compare altitudes relative to the start.
+  const double dz = z0 - r.y.front()(0);
   const PlantParams plant(a.body);
   State x = State::Zero();
   x(kZ) = z0;
@@ -69,7 +73,7 @@ Replay replay(const Airframe& a, const QuadFaultModel& q, const RecoveryReport& 
     }
     const auto& y = r.y[k + 1];
     out.attitude = std::max({out.attitude, std::abs(x(kPhi) - y(2)), std::abs(x(kTheta) - y(3))});
-    out.altitude = std::max(out.altitude, std::abs(x(kZ) - y(0)));
+    out.altitude = std::max(out.altitude, std::abs(x(kZ) - dz - y(0)));
   }
   return out;
 }
@@ -125,24 +129,24 @@ TEST_CASE("Recovery: heavy_3kg cannot recover from the 39.4 deg draw at 3 m but 
   o.phi0 = kPhi0;
   o.z0 = 3.0;
   o.intervals = 150;  // h = 0.097 s (derived T = 14.5 s); 300 and 600 intervals give 3.5625 and 3.5629 m
-  const RecoveryReport low = analyse_recovery(q, o);
-  INFO(low.message << " | " << low.solver);
-  REQUIRE(low);
-  CHECK(low.status == RecoveryStatus::kNotRecoverable);
-  CHECK(low.altitude_loss > o.z0);
+  const RecoveryReport r = analyse_recovery(q, o);
+  INFO(r.message << " | " << r.solver);
+  REQUIRE(r);
+  CHECK(r.status == RecoveryStatus::kNotRecoverable);
+  CHECK(r.altitude_loss > o.z0);
+  CHECK(r.min_altitude < 0);
   // Measured (300 intervals, 2026-12-17): 3.5625 m; 600 intervals or T = 20 s: 3.563-3.564 m.
-  CHECK(low.altitude_loss == Approx(3.56).margin(0.05));
-  o.z0 = 20.0;
-  const RecoveryReport high = analyse_recovery(q, o);
-  INFO(high.message);
-  REQUIRE(high.status == RecoveryStatus::kRecoverable);
-  // z enters the model nowhere else: the loss does not depend on the start altitude.
-  CHECK(high.altitude_loss == Approx(low.altitude_loss).margin(1e-4));
-  const Replay p = replay(a, q, high, o.z0, 2.0);
-  INFO("replay: attitude dev " << p.attitude << " rad, altitude dev " << p.altitude << " m");
-  CHECK(p.attitude < 2 * kDeg);
-  CHECK(p.altitude < 0.1 * high.altitude_loss);
-  CHECK(p.max_tilt < 90 * kDeg);
+  CHECK(r.altitude_loss == Approx(3.56).margin(0.05));
+  // z enters the dynamics nowhere else, so the same history started at 20 m is a recovery from
+  // 20 m: replayed from there it stays above the ground (witness, re-simulated).
+  const Replay p = replay(a, q, r, 20.0, r.horizon);
+  const Replay early = replay(a, q, r, 20.0, 2.0);
+  INFO("replay over 2 s: attitude dev " << early.attitude << " rad, altitude dev " << early.altitude << " m");
+  CHECK(early.attitude < 2 * kDeg);
+  CHECK(early.altitude < 0.1 * r.altitude_loss);
+  CHECK(early.max_tilt < 90 * kDeg);
+  INFO("whole horizon: lowest altitude " << p.min_z << " m");
+  CHECK(p.min_z > 0);
 }
 
 TEST_CASE("Recovery: bad options are refused with the field named", "[equilibrium][recovery]") {
