@@ -66,12 +66,16 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
   switch (preset) {
     case SetupPreset::kPaper:
       spec.gains = GainPreset::kPaper;
+      spec.thrust_allocation = ThrustAllocation::kUnclipped;  // the plant clips each rotor
+      spec.vehicle.allocation = ValueSource::kGiven;
       spec.planner.asmp_horizon = std::nullopt;  // eq. (29) at every plan
       spec.vehicle.horizon_given = true;          // this choice, not a derived one
       spec.attitude_replanning = true;
       break;
     case SetupPreset::kAuthors:  // docs/authors-code.md A1, A7, A8
       spec.gains = GainPreset::kCode;
+      spec.thrust_allocation = ThrustAllocation::kUnclipped;
+      spec.vehicle.allocation = ValueSource::kGiven;
       spec.planner.asmp_horizon = 1.0;
       spec.vehicle.horizon_given = true;
       spec.attitude_replanning = false;
@@ -89,6 +93,7 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.vehicle.phi_pe = ValueSource::kDerived;     // Remark 4 optimum of this airframe
       spec.vehicle.amplitude = ValueSource::kDerived;  // bound (35) with the margin kept
       spec.vehicle.bsc_filter = ValueSource::kDerived;  // 10 x the PE spin rate
+      spec.vehicle.allocation = ValueSource::kDerived;  // limit-aware thrust allocation
       break;
   }
 }
@@ -103,6 +108,7 @@ PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
 NdiFtcOptions controller_options(const ScenarioSpec& spec, VirtualControl law) {
   NdiFtcOptions o = controller_options(law, spec.gains);
   if (spec.bsc_filter_bandwidth) o.bsc.filter_bandwidth = *spec.bsc_filter_bandwidth;
+  o.allocation = spec.thrust_allocation;
   return o;
 }
 

@@ -142,6 +142,7 @@ TEST_CASE("apply_overrides --setup: the named presets, applied before the other 
   CHECK(f.vehicle.phi_pe == ValueSource::kDerived);
   CHECK(f.vehicle.amplitude == ValueSource::kDerived);
   CHECK(f.vehicle.bsc_filter == ValueSource::kDerived);
+  CHECK(f.vehicle.allocation == ValueSource::kDerived);
   CHECK_FALSE(f.vehicle.horizon_given);
   CHECK_FALSE(f.planner.asmp_horizon);
   CHECK(f.attitude_replanning);
@@ -171,6 +172,8 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"I", [](io::ScenarioOverrides& o) { o.window_start = 7.0; }, "--window-start: expected < the window end 5 s"},
       {"I", [](io::ScenarioOverrides& o) { o.gains = "fast"; }, "--gains: expected paper or code, got 'fast'"},
       {"I", [](io::ScenarioOverrides& o) { o.setup = "fastest"; }, "--setup: expected paper, authors or ftmr, got 'fastest'"},
+      {"I", [](io::ScenarioOverrides& o) { o.thrust_allocation = "clip"; },
+       "--thrust-allocation: expected unclipped, limit_aware or derived, got 'clip'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},
       {"I", [](io::ScenarioOverrides& o) { o.phi_pe_deg = NAN; }, "--phi-pe: expected a finite |phi_PE| < 90 deg"},
       // A flag the scenario has no use for is refused (it was silently ignored).
