@@ -18,6 +18,8 @@ function(ftmr_add_test)
   if(FTMR_TEST_PCH)
     # Catch2's single header and Eigen are parsed once per executable instead of once per TU
     # (clang -O1 + ASan: 6.6 s -> 3.7 s for tests/planner/planner_test.cpp; CI time, issue 11).
+    # Eigen3::Eigen is linked for the PCH's sake (test_solvers' library has no Eigen of its own).
+    target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen)
     target_precompile_headers(${T_NAME} PRIVATE <catch2/catch.hpp> <Eigen/Dense> <string> <vector>)
   endif()
   target_compile_definitions(${T_NAME} PRIVATE
