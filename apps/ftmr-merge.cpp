@@ -1,9 +1,11 @@
 // ftmr-merge: combines the --out directories of the shards of one sharded sweep (verify-envelope
-// --shard K/N) into exactly the output of the unsharded run: the same text or --json on stdout
-// (byte-identical) and, with --out DIR, the same files. Missing or duplicate cases, shards of
-// different sweeps or a malformed shard file are bad input (exit 2, message lists them).
-// Library calls: io/envelope_io.hpp (read_envelope_shard, merge_envelope_shards) and
-// ftmr::assemble_envelope (scenario/envelope.hpp). docs/sharding.md.
+// --shard K/N, simulate-scenario --scenario I / I-2 --shard K/N) into exactly the output of the
+// unsharded run: the same text or --json on stdout (byte-identical) and, with --out DIR, the same
+// files. Missing or duplicate cases, shards of different sweeps, a changed input file or a
+// malformed shard file are bad input (exit 2, message lists them).
+// Library calls: io/shard_io.hpp (read_shard_file, check_one_sweep), then by format
+// io/envelope_io.hpp (merge_envelope_shards) or io/scenario_shard_io.hpp (merge_scenario_shards:
+// re-runs the recorded invocation with every case replayed from the shards). docs/sharding.md.
 #include <iostream>
 #include <string>
 #include <vector>
@@ -11,6 +13,8 @@
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/envelope_io.hpp"
 #include "ftmr/io/output.hpp"
+#include "ftmr/io/scenario_shard_io.hpp"
+#include "ftmr/io/shard_io.hpp"
 
 namespace {
 
@@ -23,16 +27,38 @@ struct Cli {
 };
 
 int run(const Cli& c) {
-  std::vector<ftmr::io::EnvelopeShard> shards;
+  std::vector<ftmr::io::ShardFile> files;
   for (const std::string& d : c.dirs) {
-    const auto files = ftmr::io::envelope_shard_files(d);
-    if (files.empty()) throw ftmr::io::BadInput(d + ": expected envelope_shard_K_of_N.jsonl files, got none");
-    for (const auto& f : files) shards.push_back(ftmr::io::read_envelope_shard(f));
+    const auto paths = ftmr::io::shard_files(d);
+    if (paths.empty()) throw ftmr::io::BadInput(d + ": expected <kind>_shard_K_of_N.jsonl files, got none");
+    for (const auto& f : paths) files.push_back(ftmr::io::read_shard_file(f));
   }
+  for (const ftmr::io::ShardFile& f : files)
+    if (f.format != files.front().format)
+      throw ftmr::io::BadInput(f.file.string() + ": expected a \"" + files.front().format + "\" file as " +
+                               files.front().file.string() + " (one sweep per merge), got \"" + f.format + "\"");
+  if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
+  std::cerr << kProg << ": " << files.size() << " shard files (" << files.front().format << ")\n";
+  if (files.front().format == "ftmr-scenario-shard") {
+    ftmr::ScenarioHooks hooks;
+    hooks.progress = [](const std::string& line) { std::cerr << line << "\n"; };
+    const ftmr::io::MergedScenario m = ftmr::io::merge_scenario_shards(
+        files, FTMR_DATA_DIR, std::string(FTMR_DATA_DIR) + "/reference/upstream_grid.json", !c.out.empty(), hooks);
+    if (!c.out.empty()) {
+      const std::filesystem::path f = std::filesystem::path(c.out) / ftmr::io::shard_file_name("scenario", 0, 1);
+      ftmr::io::write_file_atomic(f, ftmr::io::scenario_shard_jsonl(m.report, m.prepared, m.args, 0, 1));
+      std::cerr << "wrote " << f.string() << "\n";
+      for (const auto& p : ftmr::io::write_scenario_files(c.out, m.report, nullptr, 1))
+        std::cerr << "wrote " << p.string() << "\n";
+    }
+    ftmr::io::write_stdout(c.json ? ftmr::io::scenario_json(m.report) : ftmr::io::scenario_text(m.report));
+    return ftmr::io::kExitOk;
+  }
+  std::vector<ftmr::io::EnvelopeShard> shards;
+  for (const ftmr::io::ShardFile& f : files) shards.push_back(ftmr::io::envelope_shard_from(f));
   const ftmr::io::MergedEnvelope m = ftmr::io::merge_envelope_shards(shards);
-  std::cerr << kProg << ": " << m.files << " shard files, " << m.report.cases.size() << " cases\n";
+  std::cerr << kProg << ": " << m.report.cases.size() << " cases\n";
   if (!c.out.empty()) {
-    ftmr::io::ensure_directory(c.out, "--out");
     std::vector<std::string> notes;
     for (const auto& p : ftmr::io::write_envelope_files(c.out, m.report, m.source, &notes))
       std::cerr << "wrote " << p.string() << "\n";
@@ -46,11 +72,12 @@ int run(const Cli& c) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Merge the shard outputs of a sharded sweep (verify-envelope --shard K/N --out DIR) into the unsharded result"};
+  CLI::App app{"Merge the shard outputs of a sharded sweep (verify-envelope / simulate-scenario --shard K/N --out DIR) "
+               "into the unsharded result"};
   Cli c;
-  app.add_option("DIR", c.dirs, "--out directories of the shards (each holds envelope_shard_K_of_N.jsonl files)")
+  app.add_option("DIR", c.dirs, "--out directories of the shards (each holds <kind>_shard_K_of_N.jsonl files)")
       ->required();
-  app.add_flag("--json", c.json, "one JSON object on stdout, as verify-envelope --json (default: its text summary)");
+  app.add_flag("--json", c.json, "one JSON object on stdout, as the sweep's --json (default: its text summary)");
   app.add_option("--out", c.out, "write the unsharded run's files (JSON, CSV, SVG, shard file 0 of 1) here");
   if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;
   return ftmr::io::run_cli(kProg, [&] { return run(c); });

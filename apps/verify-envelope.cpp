@@ -6,7 +6,7 @@
 //
 // stdout: a text summary, or ONE JSON object with --json (never NaN: null + reason; no
 // wall-clock figure, so two runs are byte-identical); stderr: progress with an ETA, and the
-// elapsed time; --out DIR: the shard file envelope_shard_K_of_N.jsonl (combined by ftmr-merge),
+// elapsed time (and --timings FILE: the same as JSON); --out DIR: the shard file envelope_shard_K_of_N.jsonl (combined by ftmr-merge),
 // and for an unsharded run also envelope.json, envelope.csv and envelope_<law>.svg heat maps.
 // --shard K/N runs the cases with index % N == K (0 <= K < N).
 // Exit codes: 0 ok, 2 bad input (flag, airframe), 1 run-time failure.
@@ -18,6 +18,7 @@
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/envelope_io.hpp"
 #include "ftmr/io/output.hpp"
+#include "ftmr/io/timings.hpp"
 #include "ftmr/scenario/envelope.hpp"
 
 namespace {
@@ -29,6 +30,7 @@ struct Cli {
   std::string out;
   bool json = false;
   int threads = 1;
+  std::string timings;
 };
 
 /// "m:ss" of a duration in seconds.
@@ -89,6 +91,11 @@ int run(const Cli& c) {
       std::cerr << "wrote " << p.string() << "\n";
     for (const std::string& n : notes) std::cerr << kProg << ": " << n << "\n";
   }
+  if (!c.timings.empty()) {
+    ftmr::io::write_timings(c.timings, {kProg, wall, c.threads, opt.shard_index, opt.shard_count,
+                                        static_cast<long>(report.cases.size())});
+    std::cerr << "wrote " << c.timings << "\n";
+  }
   if (report.status == ftmr::EnvelopeStatus::kCertifiedButFailed) std::cerr << kProg << ": WARNING: " << report.message << "\n";
   ftmr::io::write_stdout(c.json ? ftmr::io::envelope_json(report, src) : ftmr::io::envelope_text(report, src));
   return ftmr::io::kExitOk;
@@ -111,6 +118,7 @@ int main(int argc, char** argv) {
   app.add_option("--shard", a.shard, "K/N: run the cases with index % N == K (0 <= K < N)")->capture_default_str();
   app.add_option("--out", c.out, "directory for the shard file (and, unsharded, JSON, CSV, SVG heat maps)");
   app.add_flag("--json", c.json, "one JSON object on stdout (default: a text summary)");
+  app.add_option("--timings", c.timings, "write the wall-clock figures (JSON: wall_s, cells/s) to this file (never in --json)");
   app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
   app.add_option("--gains", a.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh)")->capture_default_str();
   app.add_option("--dt", a.dt, "simulation step (s, > 0; default 0.01 as scenario I-2)");
@@ -119,6 +127,16 @@ int main(int argc, char** argv) {
                  "recovered if |phi - phi_PE| + |theta| <= this at the end (deg, > 0; default 5.73 = 0.1 rad)");
   app.add_option("--rates", a.rates_deg_s, "P Q R: initial body rates of every cell (deg/s, paper frame)")->expected(3);
   app.add_option("--vz0", a.vz0, "initial vertical speed of every cell (m/s, up)");
+  app.add_option("--uncertainty-mass", a.uncertainty_mass,
+                 "fraction f: the true mass of each draw is m (1 + d), d ~ U[-f, f] (0..0.5; needs --draws)");
+  app.add_option("--uncertainty-inertia", a.uncertainty_inertia, "fraction: the same for the inertia matrix");
+  app.add_option("--uncertainty-thrust", a.uncertainty_thrust,
+                 "fraction: the same for every rotor's thrust limit F_max (command_max)");
+  app.add_option("--draws", a.draws,
+                 "true vehicles per cell (1..1000); planner, certificate and FTC keep the nominal model; a cell is "
+                 "certified / recovered only if it is for every draw, its figures are the worst draw's");
+  app.add_option("--seed", a.seed, "seed of the draws (each drawn from seed, cell index and draw index; default 1)")
+      ->check(ftmr::io::seed_text(64));
   app.add_flag("--replan", a.replan, "Algorithm 1 eps_2 re-planning during the flight (default: fly the first ASMP)");
   if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;
   return ftmr::io::run_cli(kProg, [&] { return run(c); });

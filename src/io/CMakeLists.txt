@@ -18,5 +18,8 @@ ftmr_add_module(NAME io
     import_io.cpp
     html_report.cpp
     envelope_io.cpp
+    shard_io.cpp
+    scenario_shard_io.cpp
+    timings.cpp
   DEPS ftmr::analysis ftmr::optim ftmr::equilibrium ftmr::scenario ftmr::import CLI11::CLI11
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -18,6 +19,7 @@
 #include "ftmr/io/escape.hpp"
 #include "ftmr/io/gnuplot.hpp"
 #include "ftmr/io/output.hpp"
+#include "ftmr/io/shard_io.hpp"
 
 namespace ftmr::io {
 
@@ -28,7 +30,7 @@ namespace {
 
 constexpr double kDeg = kRadPerDeg;
 constexpr const char* kFormat = "ftmr-envelope-shard";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: parameter uncertainty
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -63,16 +65,6 @@ std::optional<ClosedLoopStatus> loop_status_named(const std::string& s) {
 
 const char* method_name(HorizonMethod m) { return m == HorizonMethod::kPruned ? "pruned" : "dense_grid"; }
 
-/// "K/N" with 0 <= K < N.
-void parse_shard(const std::string& s, int* k, int* n) {
-  static const std::regex re("([0-9]{1,9})/([0-9]{1,9})");
-  std::smatch m;
-  if (!std::regex_match(s, m, re)) bad_flag("--shard", "K/N with integers 0 <= K < N", "'" + s + "'");
-  *k = std::stoi(m[1].str());
-  *n = std::stoi(m[2].str());
-  if (*n < 1 || *k >= *n) bad_flag("--shard", "K/N with integers 0 <= K < N", "'" + s + "'");
-}
-
 void range_of(const std::vector<double>& v, const char* flag, double* lo, double* hi) {
   if (v.size() != 2) bad_flag(flag, "two values LO HI (deg)", std::to_string(v.size()) + " values");
   for (double x : v)
@@ -104,7 +96,7 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, int num_rotors
       bad_flag("--phi-pe", "distinct values (deg)", format_number(p) + " twice");
     o.phi_pe.push_back(p * kDeg);
   }
-  parse_shard(a.shard, &o.shard_index, &o.shard_count);
+  parse_shard_arg(a.shard, "--shard", &o.shard_index, &o.shard_count);
   if (a.dt) {
     if (!(std::isfinite(*a.dt) && *a.dt > 0)) bad_flag("--dt", "> 0 (s)", format_number(*a.dt));
     o.dt = *a.dt;
@@ -132,6 +124,28 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, int num_rotors
     o.vz0 = *a.vz0;
   }
   o.attitude_replanning = a.replan;
+  const std::pair<const char*, const std::optional<double>*> fr[] = {{"--uncertainty-mass", &a.uncertainty_mass},
+                                                                    {"--uncertainty-inertia", &a.uncertainty_inertia},
+                                                                    {"--uncertainty-thrust", &a.uncertainty_thrust}};
+  double* dst[] = {&o.uncertainty.mass, &o.uncertainty.inertia, &o.uncertainty.thrust};
+  bool any = false;
+  for (int i = 0; i < 3; ++i)
+    if (*fr[i].second) {
+      const double f = **fr[i].second;
+      if (!(std::isfinite(f) && f >= 0 && f <= 0.5)) bad_flag(fr[i].first, "a fraction in [0, 0.5]", format_number(f));
+      *dst[i] = f;
+      any = true;
+    }
+  if (a.draws) {
+    if (*a.draws < 1 || *a.draws > 1000) bad_flag("--draws", "1..1000", std::to_string(*a.draws));
+    o.uncertainty.draws = *a.draws;
+  } else if (any) {
+    bad_flag("--draws", "a number of draws per cell (1..1000) with --uncertainty-*", "none");
+  }
+  if (a.seed) {
+    if (!a.draws) bad_flag("--seed", "--draws (the seed is of the uncertainty draws)", "--seed alone");
+    o.uncertainty.seed = *a.seed;
+  }
   std::string why;
   if (!o.IsValid(&why)) throw BadInput("EnvelopeOptions." + why);
   return o;
@@ -185,6 +199,12 @@ json cell_record(const EnvelopeReport& r, const EnvelopeCase& cs, size_t c) {
     reasons["crash_time_s"] = "no crash";
   }
   j["final_pe_error_deg"] = num(run.final_pe_error_rad / kDeg);
+  if (r.options.uncertainty.draws > 0) {
+    j["draws"] = r.options.uncertainty.draws;
+    j["draws_certified"] = cert.draws_certified;
+    j["draws_recovered"] = run.draws_recovered;
+    j["worst_draw"] = run.worst_draw;
+  }
   for (const char* k : {"max_attitude_error_deg", "saturation_time_s", "saturation_excess_N", "final_pe_error_deg"})
     if (j[k].is_null()) reasons[k] = "not finite (the simulation diverged)";
   if (r.phi_pe.size() > 1) {
@@ -251,6 +271,17 @@ json settings_json(const EnvelopeReport& r) {
                          {"tol_s", num(o.horizon_search.tol)},
                          {"method", method_name(o.horizon_search.method)}};
   s["certificate"] = "eq. (29) (Proposition 2, generalised as planner/asmp.hpp) on the first ASMP; no PSMP leg, so no (35)";
+  const EnvelopeUncertainty& u = o.uncertainty;
+  s["uncertainty"] = {{"draws", u.draws},
+                      {"mass_fraction", num(u.mass)},
+                      {"inertia_fraction", num(u.inertia)},
+                      {"thrust_limit_fraction", num(u.thrust)},
+                      {"seed", u.seed},
+                      {"model", u.draws > 0 ? "true vehicle of draw d: m (1 + d_m), I (1 + d_I), F_max (1 + d_F), "
+                                              "d ~ U[-fraction, fraction] seeded by (seed, cell, draw); planner, "
+                                              "certificate and FTC keep the nominal model; certified / recovered "
+                                              "only if so for every draw; figures of the worst draw"
+                                            : "none (the nominal vehicle)"}};
   s["recovered"] = "no crash and |phi - phi_PE| + |theta| <= pe_tolerance at the end of the run";
   return s;
 }
@@ -320,7 +351,15 @@ std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src) {
     t << "; shard " << r.options.shard_index << "/" << r.options.shard_count << ": " << r.cases.size() << " cases";
   t << "\nphi_PE candidates (deg):";
   for (double p : r.phi_pe) t << " " << grid_deg(p);
-  t << "\n\n";
+  t << "\n";
+  if (const EnvelopeUncertainty& u = r.options.uncertainty; u.draws > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "parameter uncertainty: %d true vehicles per cell (seed %llu): mass +-%g %%, inertia +-%g %%, "
+                  "F_max +-%g %%; nominal model on board; a cell counts only if it holds for every draw\n",
+                  u.draws, static_cast<unsigned long long>(u.seed), 100 * u.mass, 100 * u.inertia, 100 * u.thrust);
+    t << buf;
+  }
+  t << "\n";
   std::snprintf(buf, sizeof buf, "%-5s %7s %9s %10s %12s %9s %7s %12s %14s %9s\n", "law", "cells", "certified",
                 "recovered", "cert.&recov.", "sim.only", "failed", "cert.failed", "certified_share", "mean_att");
   // certified / recovered: some phi_PE candidate certified / recovered; sim.only, failed,
@@ -406,6 +445,11 @@ json options_json(const EnvelopeOptions& o) {
                          {"method", method_name(o.horizon_search.method)}};
   j["asmp_horizon_fallback_s"] = o.asmp_horizon_fallback;
   j["attitude_replanning"] = o.attitude_replanning;
+  j["uncertainty"] = {{"mass", o.uncertainty.mass},
+                      {"inertia", o.uncertainty.inertia},
+                      {"thrust", o.uncertainty.thrust},
+                      {"draws", o.uncertainty.draws},
+                      {"seed", o.uncertainty.seed}};
   return j;
 }
 
@@ -424,6 +468,7 @@ json case_json(const EnvelopeCase& cs) {
     k["horizon_s"] = lossless(c.horizon_s);
     k["certificates"] = c.certificates;
     k["reason"] = c.reason;
+    k["draws_certified"] = c.draws_certified;
     certs.push_back(k);
   }
   j["certificates"] = certs;
@@ -440,6 +485,8 @@ json case_json(const EnvelopeCase& cs) {
       k["sat_time_s"] = lossless(e.sat_time_s);
       k["sat_excess_max_N"] = lossless(e.sat_excess_max_N);
       k["final_pe_error_rad"] = lossless(e.final_pe_error_rad);
+      k["worst_draw"] = e.worst_draw;
+      k["draws_recovered"] = e.draws_recovered;
       a.push_back(k);
     }
     runs.push_back(a);
@@ -541,6 +588,14 @@ EnvelopeOptions options_from_json(const Reader& rd, const json& j) {
   else rd.fail("options.horizon_search.method", "pruned or dense_grid");
   o.asmp_horizon_fallback = rd.finite(j, "asmp_horizon_fallback_s");
   o.attitude_replanning = rd.boolean(j, "attitude_replanning");
+  const json& u = rd.at(j, "uncertainty");
+  o.uncertainty.mass = rd.finite(u, "mass");
+  o.uncertainty.inertia = rd.finite(u, "inertia");
+  o.uncertainty.thrust = rd.finite(u, "thrust");
+  o.uncertainty.draws = static_cast<int>(rd.integer(u, "draws"));
+  const json& sd = rd.at(u, "seed");
+  if (!sd.is_number_unsigned()) rd.fail("options.uncertainty.seed", "an unsigned integer");
+  o.uncertainty.seed = sd.get<std::uint64_t>();
   return o;
 }
 
@@ -555,6 +610,7 @@ EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t n
     e.horizon_s = rd.number(c, "horizon_s");
     e.certificates = static_cast<int>(rd.integer(c, "certificates"));
     e.reason = rd.string(c, "reason");
+    e.draws_certified = static_cast<int>(rd.integer(c, "draws_certified"));
     cs.certificates.push_back(e);
   }
   const json& runs = rd.array(j, "runs");
@@ -573,6 +629,8 @@ EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t n
       e.sat_time_s = rd.number(r, "sat_time_s");
       e.sat_excess_max_N = rd.number(r, "sat_excess_max_N");
       e.final_pe_error_rad = rd.number(r, "final_pe_error_rad", std::numeric_limits<double>::infinity());
+      e.worst_draw = static_cast<int>(rd.integer(r, "worst_draw"));
+      e.draws_recovered = static_cast<int>(rd.integer(r, "draws_recovered"));
       v.push_back(e);
     }
     cs.runs.push_back(std::move(v));
@@ -583,7 +641,7 @@ EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t n
 }  // namespace
 
 std::string envelope_shard_file(int shard_index, int shard_count) {
-  return "envelope_shard_" + std::to_string(shard_index) + "_of_" + std::to_string(shard_count) + ".jsonl";
+  return shard_file_name("envelope", shard_index, shard_count);
 }
 
 std::string envelope_shard_jsonl(const EnvelopeReport& r, const EnvelopeSource& src) {
@@ -601,35 +659,22 @@ std::string envelope_shard_jsonl(const EnvelopeReport& r, const EnvelopeSource& 
   return out;
 }
 
-EnvelopeShard read_envelope_shard(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw BadInput(file.string() + ": expected a readable shard file");
+EnvelopeShard envelope_shard_from(const ShardFile& f) {
+  if (f.format != kFormat)
+    throw BadInput(f.file.string() + ":1: format: expected \"" + kFormat + "\" (not an envelope shard file), got \"" +
+                   f.format + "\"");
   EnvelopeShard s;
-  s.file = file;
-  std::string line;
-  long lineno = 0;
+  s.raw = f;
   Reader rd;
-  auto parse = [&](const std::string& text) {
-    try {
-      return json::parse(text);
-    } catch (const json::parse_error& e) {
-      throw BadInput(rd.where + ": expected one JSON object per line (" + e.what() + ")");
-    }
-  };
-  rd.where = file.string() + ":1";
-  if (!std::getline(in, line)) throw BadInput(rd.where + ": expected the shard header, got an empty file");
-  ++lineno;
-  json h = parse(line);
-  if (!h.is_object() || !h.contains("format") || h["format"] != kFormat)
-    rd.fail("format", std::string("\"") + kFormat + "\" (not an envelope shard file)");
+  rd.where = f.file.string() + ":1";
+  const json h = json::parse(f.header);  // read_shard_file parsed it once
   if (rd.integer(h, "version") != kVersion) rd.fail("version", std::to_string(kVersion));
   const json& af = rd.at(h, "airframe");
   s.source.airframe_file = rd.string(af, "file");
   s.source.airframe_name = rd.string(af, "name");
   EnvelopeOptions o = options_from_json(rd, rd.at(h, "options"));
-  const json& sh = rd.at(h, "shard");
-  o.shard_index = static_cast<int>(rd.integer(sh, "index"));
-  o.shard_count = static_cast<int>(rd.integer(sh, "count"));
+  o.shard_index = f.shard_index;
+  o.shard_count = f.shard_count;
   const json& lay = rd.at(h, "layout");
   std::vector<double> usable = finite_list(rd, lay, "phi_pe_usable_rad");
   std::vector<double> rejected = finite_list(rd, lay, "phi_pe_rejected_rad");
@@ -640,27 +685,18 @@ EnvelopeShard read_envelope_shard(const fs::path& file) {
   }
   if (rd.integer(lay, "total_cases") != s.layout.total_cases)
     rd.fail("layout.total_cases", std::to_string(s.layout.total_cases) + " (the grid of the options)");
-  const long long n_cases = rd.integer(h, "cases");
-  json key = h;
-  key.erase("shard");
-  key.erase("cases");
-  s.header_key = key.dump();
   const size_t np = s.layout.phi_pe.size(), nc = s.layout.options.controllers.size();
-  while (std::getline(in, line)) {
-    ++lineno;
-    rd.where = file.string() + ":" + std::to_string(lineno);
-    if (line.empty()) continue;
-    s.cases.push_back(case_from_json(rd, parse(line), np, nc));
-    const long idx = s.cases.back().index;
-    if (idx < 0 || idx >= s.layout.total_cases || idx % o.shard_count != o.shard_index)
-      rd.fail("case", "an index of shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) +
-                          " below " + std::to_string(s.layout.total_cases) + ", got " + std::to_string(idx));
+  for (size_t i = 0; i < f.case_lines.size(); ++i) {
+    rd.where = f.file.string() + ":" + std::to_string(f.line_numbers[i]);
+    s.cases.push_back(case_from_json(rd, json::parse(f.case_lines[i]), np, nc));
+    if (s.cases.back().index >= s.layout.total_cases)
+      rd.fail("case", "an index below " + std::to_string(s.layout.total_cases) + ", got " +
+                          std::to_string(s.cases.back().index));
   }
-  if (static_cast<long long>(s.cases.size()) != n_cases)
-    throw BadInput(file.string() + ": expected " + std::to_string(n_cases) + " case lines (header \"cases\"), got " +
-                   std::to_string(s.cases.size()) + " (truncated file?)");
   return s;
 }
+
+EnvelopeShard read_envelope_shard(const fs::path& file) { return envelope_shard_from(read_shard_file(file)); }
 
 std::vector<fs::path> envelope_shard_files(const fs::path& dir) {
   std::error_code ec;
@@ -673,49 +709,16 @@ std::vector<fs::path> envelope_shard_files(const fs::path& dir) {
   return v;
 }
 
-namespace {
-
-std::string list_of(const std::vector<long>& v) {
-  std::ostringstream s;
-  const size_t show = std::min<size_t>(v.size(), 20);
-  for (size_t i = 0; i < show; ++i) s << (i ? ", " : "") << v[i];
-  if (v.size() > show) s << ", ... (" << v.size() << " in all)";
-  return s.str();
-}
-
-}  // namespace
-
 MergedEnvelope merge_envelope_shards(const std::vector<EnvelopeShard>& shards) {
   if (shards.empty()) throw BadInput("DIR: expected at least one envelope shard file (envelope_shard_K_of_N.jsonl), got none");
   const EnvelopeShard& first = shards.front();
+  std::vector<ShardFile> raw;
   std::vector<EnvelopeCase> all;
-  std::set<int> seen_shards;
   for (const EnvelopeShard& s : shards) {
-    if (s.header_key != first.header_key)
-      throw BadInput(s.file.string() + ": expected the sweep of " + first.file.string() +
-                     " (same airframe, options and layout), got a different header");
-    if (s.layout.options.shard_count != first.layout.options.shard_count)
-      throw BadInput(s.file.string() + ": expected shard count " + std::to_string(first.layout.options.shard_count) +
-                     " as " + first.file.string() + ", got " + std::to_string(s.layout.options.shard_count));
-    seen_shards.insert(s.layout.options.shard_index);
+    raw.push_back(s.raw);
     all.insert(all.end(), s.cases.begin(), s.cases.end());
   }
-  const EnvelopeCaseCheck ck = check_envelope_cases(all, first.layout.total_cases);
-  if (!ck.complete()) {
-    std::ostringstream m;
-    m << "cases of the sweep (" << first.layout.total_cases << " in all, " << first.layout.options.shard_count
-      << " shards, " << seen_shards.size() << " found): expected each exactly once";
-    if (!ck.missing.empty()) {
-      m << "; missing " << ck.missing.size() << ": " << list_of(ck.missing);
-      std::vector<long> absent;
-      for (int k = 0; k < first.layout.options.shard_count; ++k)
-        if (!seen_shards.count(k)) absent.push_back(k);
-      if (!absent.empty()) m << " (shards without a file: " << list_of(absent) << ")";
-    }
-    if (!ck.duplicate.empty()) m << "; duplicate " << ck.duplicate.size() << ": " << list_of(ck.duplicate);
-    if (!ck.out_of_range.empty()) m << "; out of range: " << list_of(ck.out_of_range);
-    throw BadInput(m.str());
-  }
+  check_one_sweep(raw, first.layout.total_cases);  // one sweep, every case exactly once
   EnvelopeReport layout = first.layout;
   layout.options.shard_index = 0;
   layout.options.shard_count = 1;

@@ -231,7 +231,8 @@ std::string monte_carlo_csv(const HoverMonteCarloReport& r) {
     for (size_t i = 0; i < r.phi0_rad.size(); ++i)
       for (int side = 0; side < 2; ++side) {
         const RunFigures& f = side == 0 ? hc.standalone.runs[i] : hc.planner.runs[i];
-        csv << to_string(hc.law) << "," << i << "," << csv_num(r.phi0_rad[i] / kDeg) << ","
+        csv << to_string(hc.law) << "," << (i < r.run_index.size() ? r.run_index[i] : static_cast<long>(i)) << ","
+            << csv_num(r.phi0_rad[i] / kDeg) << ","
             << (side == 0 ? "standalone" : "planner") << "," << csv_num(f.rmse_attitude_rad / kDeg) << ","
             << csv_num(f.rmse_target_rad / kDeg) << "," << csv_num(f.max_attitude_error_rad / kDeg) << ","
             << csv_num(f.sat_excess_max_N) << "," << csv_num(f.sat_time_s) << ","

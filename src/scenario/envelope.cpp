@@ -2,6 +2,7 @@
 #include "ftmr/scenario/envelope.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -94,6 +95,41 @@ void parallel_for(long n, int threads, const Fn& fn, const std::function<void(lo
 
 }  // namespace
 
+namespace {
+
+/// SplitMix64 (Steele, Lea, Flood 2014): the next output of state *x.
+std::uint64_t splitmix64(std::uint64_t* x) noexcept {
+  std::uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// [0, 1) from the top 53 bits.
+double unit(std::uint64_t v) noexcept { return static_cast<double>(v >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+EnvelopeDraw envelope_draw(const EnvelopeUncertainty& u, long index, int draw) noexcept {
+  std::uint64_t x = u.seed;
+  x = splitmix64(&x) ^ static_cast<std::uint64_t>(index);
+  x = splitmix64(&x) ^ static_cast<std::uint64_t>(draw);
+  (void)splitmix64(&x);
+  EnvelopeDraw d;
+  d.mass = u.mass * (2 * unit(splitmix64(&x)) - 1);
+  d.inertia = u.inertia * (2 * unit(splitmix64(&x)) - 1);
+  d.thrust = u.thrust * (2 * unit(splitmix64(&x)) - 1);
+  return d;
+}
+
+Airframe perturbed_airframe(const Airframe& airframe, const EnvelopeDraw& d) {
+  Airframe a = airframe;
+  a.body.mass *= 1 + d.mass;
+  a.body.inertia *= 1 + d.inertia;
+  for (Rotor& r : a.rotors) r.command_max *= 1 + d.thrust;  // F_max = k command_max (command_min 0)
+  return a;
+}
+
 bool EnvelopeOptions::IsValid(std::string* why) const {
   if (!finite_angle(phi0_lo)) return bad(why, "phi0_lo", "finite, |.| < pi/2 (rad)", phi0_lo);
   if (!finite_angle(phi0_hi) || !(phi0_hi >= phi0_lo))
@@ -128,6 +164,14 @@ bool EnvelopeOptions::IsValid(std::string* why) const {
     return bad(why, "pe_tolerance", "finite and > 0 (rad)", pe_tolerance);
   // horizon_search.* and asmp_horizon_fallback: the planner's own checks (same field names).
   if (!planner_of(*this, phi_pe.front()).IsValid(why)) return false;
+  for (const auto& [key, f] : {std::pair<const char*, double>{"uncertainty.mass", uncertainty.mass},
+                                {"uncertainty.inertia", uncertainty.inertia},
+                                {"uncertainty.thrust", uncertainty.thrust}})
+    if (!(std::isfinite(f) && f >= 0 && f <= 0.5)) return bad(why, key, "a fraction in [0, 0.5]", f);
+  if (uncertainty.draws < 0 || uncertainty.draws > 1000)
+    return bad(why, "uncertainty.draws", "0..1000", uncertainty.draws);
+  if (uncertainty.draws == 0 && (uncertainty.mass > 0 || uncertainty.inertia > 0 || uncertainty.thrust > 0))
+    return InvalidBecause(why, "uncertainty.draws: expected >= 1 when a fraction is > 0, got 0");
   if (shard_count < 1) return bad(why, "shard_count", ">= 1", shard_count);
   if (shard_index < 0 || shard_index >= shard_count)
     return bad(why, "shard_index", "0 <= K < shard_count " + std::to_string(shard_count), shard_index);
@@ -157,7 +201,8 @@ EnvelopeWork estimate_envelope_work(const EnvelopeOptions& o) noexcept {
   w.steps_per_run = (o.dt > 0 && std::isfinite(o.dt) && o.duration >= 0 && std::isfinite(o.duration))
                         ? std::ceil(o.duration / o.dt)
                         : kInf;
-  w.runs = w.shard_cases * static_cast<double>(o.controllers.size()) * static_cast<double>(o.phi_pe.size());
+  w.runs = w.shard_cases * static_cast<double>(o.controllers.size()) * static_cast<double>(o.phi_pe.size()) *
+           std::max(1.0, static_cast<double>(o.uncertainty.draws));
   w.total_steps = w.runs * w.steps_per_run;
   return w;
 }
@@ -296,6 +341,17 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
   in.phi_dot = xp(kP) + (xp(kQ) * std::sin(xp(kPhi)) + xp(kR) * std::cos(xp(kPhi))) * std::tan(xp(kTheta));
   in.phi_ddot = 0.0;
 
+  // The true vehicles of the draws (none: the nominal airframe) and their models.
+  const EnvelopeUncertainty& unc = o.uncertainty;
+  std::vector<Airframe> plants;
+  std::vector<QuadFaultModel> truths;
+  std::vector<EnvelopeDraw> draws;
+  for (int d = 0; d < unc.draws; ++d) {
+    draws.push_back(envelope_draw(unc, index, d));
+    plants.push_back(perturbed_airframe(airframe, draws.back()));
+    truths.push_back(fault_model_of(plants.back(), o.failed_rotor));
+  }
+
   EnvelopeCase cs;
   cs.index = index;
   for (double p : layout.phi_pe) {
@@ -305,8 +361,41 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
     c.horizon_s = h ? h.T : 0.0;
     c.certificates = h.certificates;
     if (!h) c.reason = h.message;
+    if (h && unc.draws > 0) {
+      // The nominal plan of horizon T against eq. (29) with each true vehicle's model.
+      const AsmpTrajectory plan = make_asmp(0.0, h.T, in, p);
+      for (int d = 0; d < unc.draws; ++d) {
+        const AsmpFeasibility f = asmp_feasibility(truths[static_cast<size_t>(d)], plan, xp(kR));
+        if (f) {
+          ++c.draws_certified;
+        } else if (c.reason.empty()) {
+          std::ostringstream m;
+          m << "draw " << d << " (mass " << num(100 * draws[static_cast<size_t>(d)].mass) << " %, inertia "
+            << num(100 * draws[static_cast<size_t>(d)].inertia) << " %, F_max "
+            << num(100 * draws[static_cast<size_t>(d)].thrust) << " %): the nominal plan fails eq. (29) for the true "
+            << "vehicle: " << f.message;
+          c.reason = m.str();
+        }
+      }
+      c.certified = c.draws_certified == unc.draws;
+    }
     cs.certificates.push_back(std::move(c));
   }
+  auto fly = [&](const Airframe& plant, const ScenarioRunOptions& ro, double p) {
+    const ScenarioRunReport r = simulate_run(plant, x0, ro);
+    EnvelopeRun e;
+    e.status = r.loop.status;
+    e.crash_time_s = r.loop.crash_time_s;
+    e.max_attitude_error_rad = r.loop.max_attitude_error_rad;
+    e.sat_time_s = r.loop.sat_time_s;
+    e.sat_excess_max_N = r.loop.sat_excess_max_N;
+    const State xf = state_in_paper_frame(model, r.loop.final_state);
+    e.final_pe_error_rad = std::abs(xf(kPhi) - p) + std::abs(xf(kTheta));
+    if (!std::isfinite(e.final_pe_error_rad)) e.final_pe_error_rad = kInf;
+    e.recovered = !r.loop.crash_time_s && r.loop.status != ClosedLoopStatus::kSimulatorRejected &&
+                  e.final_pe_error_rad <= o.pe_tolerance;
+    return e;
+  };
   for (VirtualControl law : o.controllers) {
     std::vector<EnvelopeRun> per;
     for (double p : layout.phi_pe) {
@@ -318,19 +407,26 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
       ro.loop.duration = o.duration;
       ro.loop.failed_rotor = o.failed_rotor;
       ro.loop.excess_threshold = o.excess_threshold;
-      const ScenarioRunReport r = simulate_run(airframe, x0, ro);
-      EnvelopeRun e;
-      e.status = r.loop.status;
-      e.crash_time_s = r.loop.crash_time_s;
-      e.max_attitude_error_rad = r.loop.max_attitude_error_rad;
-      e.sat_time_s = r.loop.sat_time_s;
-      e.sat_excess_max_N = r.loop.sat_excess_max_N;
-      const State xf = state_in_paper_frame(model, r.loop.final_state);
-      e.final_pe_error_rad = std::abs(xf(kPhi) - p) + std::abs(xf(kTheta));
-      if (!std::isfinite(e.final_pe_error_rad)) e.final_pe_error_rad = kInf;
-      e.recovered = !r.loop.crash_time_s && r.loop.status != ClosedLoopStatus::kSimulatorRejected &&
-                    e.final_pe_error_rad <= o.pe_tolerance;
-      per.push_back(e);
+      if (unc.draws == 0) {
+        per.push_back(fly(airframe, ro, p));
+        continue;
+      }
+      ro.loop.controller_model = model;  // the onboard software knows the nominal vehicle only
+      EnvelopeRun worst;
+      int recovered = 0;
+      for (int d = 0; d < unc.draws; ++d) {
+        const EnvelopeRun e = fly(plants[static_cast<size_t>(d)], ro, p);
+        recovered += e.recovered ? 1 : 0;
+        const bool worse = d == 0 || (!e.recovered && worst.recovered) ||
+                           (e.recovered == worst.recovered && e.max_attitude_error_rad > worst.max_attitude_error_rad);
+        if (worse) {
+          worst = e;
+          worst.worst_draw = d;
+        }
+      }
+      worst.draws_recovered = recovered;
+      worst.recovered = recovered == unc.draws;
+      per.push_back(worst);
     }
     cs.runs.push_back(std::move(per));
   }

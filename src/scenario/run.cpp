@@ -308,7 +308,9 @@ ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const 
   const QuadFaultModelResult qm = quad_fault_model(airframe, options.loop.failed_rotor);
   if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
     throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
-  const QuadFaultModel& model = qm.model;
+  // The onboard software's model: the planner and the FTC use loop.controller_model when set
+  // (model mismatch: the plant is always `airframe`), the airframe's own model otherwise.
+  const QuadFaultModel& model = options.loop.controller_model ? *options.loop.controller_model : qm.model;
 
   ScenarioRunReport rep;
   rep.reference = options.reference;

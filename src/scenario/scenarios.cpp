@@ -58,6 +58,53 @@ QuadFaultModel fault_model(const Airframe& airframe, const ScenarioSpec& spec) {
   return qm.model;
 }
 
+/// The case indices of the hooks' shard among 0 .. n - 1 (index % N == K), increasing.
+std::vector<long> shard_cases(long n, const ScenarioHooks& hooks) {
+  if (hooks.shard_count < 1 || hooks.shard_index < 0 || hooks.shard_index >= hooks.shard_count)
+    throw std::invalid_argument("ScenarioHooks.shard_index / shard_count: expected 0 <= K < N, got " +
+                                std::to_string(hooks.shard_index) + "/" + std::to_string(hooks.shard_count));
+  std::vector<long> v;
+  for (long i = hooks.shard_index; i < n; i += hooks.shard_count) v.push_back(i);
+  return v;
+}
+
+/// A replayed case must be case `index` with `runs` runs and `flags` flags.
+void check_case(const ScenarioCase& cs, long index, size_t runs, size_t flags) {
+  if (cs.index != index || cs.runs.size() != runs || cs.flags.size() != flags)
+    throw std::invalid_argument("ScenarioHooks.replay: case " + std::to_string(index) + ": expected index " +
+                                std::to_string(index) + " with " + std::to_string(runs) + " runs and " +
+                                std::to_string(flags) + " flags (the spec's controllers and candidates), got index " +
+                                std::to_string(cs.index) + " with " + std::to_string(cs.runs.size()) + " runs and " +
+                                std::to_string(cs.flags.size()) + " flags");
+}
+
+/// Elementwise best over the candidates (FTMP_Simulation_Results.m, data/reference/README.md).
+void best_of_candidates(GridCell& gc) {
+  const size_t np = gc.planner.size();
+  RunFigures b = gc.planner[0];
+  gc.best_att_index = 0;
+  bool all_crashed = gc.planner[0].crash_time_s.has_value();
+  for (size_t p = 1; p < np; ++p) {
+    const RunFigures& f = gc.planner[p];
+    if (f.max_attitude_error_rad < b.max_attitude_error_rad) {
+      b.max_attitude_error_rad = f.max_attitude_error_rad;
+      gc.best_att_index = static_cast<int>(p);
+    }
+    b.rmse_attitude_rad = std::fmin(b.rmse_attitude_rad, f.rmse_attitude_rad);
+    b.rmse_target_rad = std::fmin(b.rmse_target_rad, f.rmse_target_rad);
+    b.sat_time_s = std::fmin(b.sat_time_s, f.sat_time_s);
+    b.sat_excess_max_N = std::fmin(b.sat_excess_max_N, f.sat_excess_max_N);
+    if (std::abs(f.alt_err_signed_m) < std::abs(b.alt_err_signed_m)) b.alt_err_signed_m = f.alt_err_signed_m;
+    all_crashed = all_crashed && f.crash_time_s.has_value();
+  }
+  if (!all_crashed) {
+    b.crash_attitude = b.crash_ground = false;
+    b.crash_time_s.reset();
+    b.status = ClosedLoopStatus::kCompleted;
+  }
+  gc.planner_best = b;
+}
+
 void say(const ScenarioHooks& hooks, const std::string& line) {
   if (hooks.progress) hooks.progress(line);
 }
@@ -221,35 +268,59 @@ HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const Scen
                  std::to_string(spec.controllers.size()) + " controllers x 2 ...");
 
   HoverMonteCarloReport rep;
-  rep.phi0_rad = hover_initial_rolls(o);
-
+  const std::vector<double> draws = hover_initial_rolls(o);
   const size_t nc = spec.controllers.size();
   const long nr = o.runs;
-  std::vector<RunFigures> sa(nc * static_cast<size_t>(nr)), pl(sa.size());
-  std::vector<int> uncert(sa.size(), 0);
-  parallel_for(static_cast<long>(nc) * nr, hooks.threads, [&](long k) {
-    const size_t c = static_cast<size_t>(k / nr);
-    const size_t i = static_cast<size_t>(k % nr);
-    const State x0 = fault_state(model, rep.phi0_rad[i], o.theta0, spec.x0(kZ));
-    ScenarioRunOptions ro;
-    ro.controller = controller_options(spec, spec.controllers[c]);
-    ro.loop = spec.loop;
-    ro.reference = ReferenceSource::kStandaloneHover;
-    sa[static_cast<size_t>(k)] = figures_of(simulate_run(airframe, x0, ro));
-    ro.reference = ReferenceSource::kPlanner;
-    ro.planner = planner;
-    const ScenarioRunReport r = simulate_run(airframe, x0, ro);
-    pl[static_cast<size_t>(k)] = figures_of(r);
-    uncert[static_cast<size_t>(k)] = r.initial_asmp_certified ? 0 : 1;
+  rep.total_cases = nr;
+  const std::vector<long> mine = shard_cases(nr, hooks);
+  std::vector<ScenarioCase> cases(mine.size());
+  parallel_for(static_cast<long>(mine.size()), hooks.threads, [&](long j) {
+    const long i = mine[static_cast<size_t>(j)];
+    ScenarioCase& cs = cases[static_cast<size_t>(j)];
+    if (hooks.replay && hooks.replay(i, &cs)) {
+      check_case(cs, i, 2 * nc, nc);
+      return;
+    }
+    cs.index = i;
+    cs.runs.resize(2 * nc);
+    cs.flags.assign(nc, 0);
+    const State x0 = fault_state(model, draws[static_cast<size_t>(i)], o.theta0, spec.x0(kZ));
+    for (size_t c = 0; c < nc; ++c) {
+      ScenarioRunOptions ro;
+      ro.controller = controller_options(spec, spec.controllers[c]);
+      ro.loop = spec.loop;
+      ro.reference = ReferenceSource::kStandaloneHover;
+      cs.runs[2 * c] = figures_of(simulate_run(airframe, x0, ro));
+      ro.reference = ReferenceSource::kPlanner;
+      ro.planner = planner;
+      const ScenarioRunReport r = simulate_run(airframe, x0, ro);
+      cs.runs[2 * c + 1] = figures_of(r);
+      cs.flags[c] = r.initial_asmp_certified ? 0 : 1;
+    }
   });
+  for (long i : mine) {
+    rep.phi0_rad.push_back(draws[static_cast<size_t>(i)]);
+    rep.run_index.push_back(i);
+  }
+  const size_t m = mine.size();
+  std::vector<RunFigures> sa(nc * m), pl(sa.size());
+  std::vector<int> uncert(sa.size(), 0);
+  for (size_t c = 0; c < nc; ++c)
+    for (size_t j = 0; j < m; ++j) {
+      sa[c * m + j] = cases[j].runs[2 * c];
+      pl[c * m + j] = cases[j].runs[2 * c + 1];
+      uncert[c * m + j] = cases[j].flags[c];
+    }
+  rep.cases = std::move(cases);
   int crashed = 0;
   for (size_t c = 0; c < nc; ++c) {
     HoverMonteCarloController hc;
     hc.law = spec.controllers[c];
-    const auto b = static_cast<std::ptrdiff_t>(c * static_cast<size_t>(nr));
-    hc.standalone = summarise(std::vector<RunFigures>(sa.begin() + b, sa.begin() + b + nr), {});
-    hc.planner = summarise(std::vector<RunFigures>(pl.begin() + b, pl.begin() + b + nr),
-                           std::vector<int>(uncert.begin() + b, uncert.begin() + b + nr));
+    const auto b = static_cast<std::ptrdiff_t>(c * m);
+    const auto e = b + static_cast<std::ptrdiff_t>(m);
+    hc.standalone = summarise(std::vector<RunFigures>(sa.begin() + b, sa.begin() + e), {});
+    hc.planner = summarise(std::vector<RunFigures>(pl.begin() + b, pl.begin() + e),
+                           std::vector<int>(uncert.begin() + b, uncert.begin() + e));
     if (spec.paper == PaperFigures::kTable3ScenarioI)
       if (const auto t = paper_table3(hc.law)) {
         hc.paper_standalone_rmse_deg = t->scen1_standalone;
@@ -302,7 +373,10 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
   const size_t nc = spec.controllers.size();
   say(hooks, "scenario " + spec.name + ": " + std::to_string(rep.n) + " x " + std::to_string(rep.n) + " cells x " +
                  std::to_string(nc) + " controllers x (1 + " + std::to_string(o.phi_pe.size()) + ") runs");
-  std::vector<GridCell> all(nc * static_cast<size_t>(cells));
+  rep.total_cases = cells;
+  const std::vector<long> mine = shard_cases(cells, hooks);
+  const size_t per = 1 + np;  // runs per controller in a case
+  std::vector<ScenarioCase> cases(mine.size());
   long last_pct = -1;
   const std::function<void(long, long)> progress = [&](long done, long total) {
     const long pct = done * 100 / std::max(1L, total);
@@ -312,57 +386,56 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
     }
   };
   parallel_for(
-      static_cast<long>(nc) * cells, hooks.threads,
-      [&](long k) {
-        const size_t c = static_cast<size_t>(k / cells);
-        const long cell = k % cells;
-        GridCell& gc = all[static_cast<size_t>(k)];
-        gc.phi0 = rep.values[static_cast<size_t>(cell / rep.n)];
-        gc.theta0 = rep.values[static_cast<size_t>(cell % rep.n)];
-        const State x0 = fault_state(model, gc.phi0, gc.theta0, spec.x0(kZ));
-        ScenarioRunOptions ro;
-        ro.controller = controller_options(spec, spec.controllers[c]);
-        ro.loop = spec.loop;
-        ro.reference = ReferenceSource::kStandaloneHover;
-        gc.standalone = figures_of(simulate_run(airframe, x0, ro));
-        ro.reference = ReferenceSource::kPlanner;
-        for (size_t p = 0; p < np; ++p) {
-          ro.planner = planners[p];
-          gc.planner.push_back(figures_of(simulate_run(airframe, x0, ro)));
+      static_cast<long>(mine.size()), hooks.threads,
+      [&](long j) {
+        const long cell = mine[static_cast<size_t>(j)];
+        ScenarioCase& cs = cases[static_cast<size_t>(j)];
+        if (hooks.replay && hooks.replay(cell, &cs)) {
+          check_case(cs, cell, nc * per, 0);
+          return;
         }
-        // Elementwise best (FTMP_Simulation_Results.m, data/reference/README.md).
-        RunFigures b = gc.planner[0];
-        gc.best_att_index = 0;
-        bool all_crashed = gc.planner[0].crash_time_s.has_value();
-        for (size_t p = 1; p < np; ++p) {
-          const RunFigures& f = gc.planner[p];
-          if (f.max_attitude_error_rad < b.max_attitude_error_rad) {
-            b.max_attitude_error_rad = f.max_attitude_error_rad;
-            gc.best_att_index = static_cast<int>(p);
+        cs.index = cell;
+        cs.runs.resize(nc * per);
+        const State x0 = fault_state(model, rep.values[static_cast<size_t>(cell / rep.n)],
+                                     rep.values[static_cast<size_t>(cell % rep.n)], spec.x0(kZ));
+        for (size_t c = 0; c < nc; ++c) {
+          ScenarioRunOptions ro;
+          ro.controller = controller_options(spec, spec.controllers[c]);
+          ro.loop = spec.loop;
+          ro.reference = ReferenceSource::kStandaloneHover;
+          cs.runs[c * per] = figures_of(simulate_run(airframe, x0, ro));
+          ro.reference = ReferenceSource::kPlanner;
+          for (size_t p = 0; p < np; ++p) {
+            ro.planner = planners[p];
+            cs.runs[c * per + 1 + p] = figures_of(simulate_run(airframe, x0, ro));
           }
-          b.rmse_attitude_rad = std::fmin(b.rmse_attitude_rad, f.rmse_attitude_rad);
-          b.rmse_target_rad = std::fmin(b.rmse_target_rad, f.rmse_target_rad);
-          b.sat_time_s = std::fmin(b.sat_time_s, f.sat_time_s);
-          b.sat_excess_max_N = std::fmin(b.sat_excess_max_N, f.sat_excess_max_N);
-          if (std::abs(f.alt_err_signed_m) < std::abs(b.alt_err_signed_m)) b.alt_err_signed_m = f.alt_err_signed_m;
-          all_crashed = all_crashed && f.crash_time_s.has_value();
         }
-        if (!all_crashed) {
-          b.crash_attitude = b.crash_ground = false;
-          b.crash_time_s.reset();
-          b.status = ClosedLoopStatus::kCompleted;
-        }
-        gc.planner_best = b;
       },
       hooks.progress ? progress : std::function<void(long, long)>());
+  std::vector<GridCell> all;  // [controller][case]
+  all.reserve(nc * mine.size());
+  for (size_t c = 0; c < nc; ++c)
+    for (const ScenarioCase& cs : cases) {
+      GridCell gc;
+      gc.index = cs.index;
+      gc.phi0 = rep.values[static_cast<size_t>(cs.index / rep.n)];
+      gc.theta0 = rep.values[static_cast<size_t>(cs.index % rep.n)];
+      gc.standalone = cs.runs[c * per];
+      gc.planner.assign(cs.runs.begin() + static_cast<std::ptrdiff_t>(c * per + 1),
+                        cs.runs.begin() + static_cast<std::ptrdiff_t>(c * per + per));
+      best_of_candidates(gc);
+      all.push_back(std::move(gc));
+    }
+  const long ncells = static_cast<long>(mine.size());
+  rep.cases = std::move(cases);
 
   int crashed = 0;
   for (size_t c = 0; c < nc; ++c) {
     GridController g;
     g.law = spec.controllers[c];
     if (spec.paper == PaperFigures::kAuthorsGrid) g.authors = authors_grid_means(g.law);
-    const auto b = static_cast<std::ptrdiff_t>(c * static_cast<size_t>(cells));
-    g.cells.assign(all.begin() + b, all.begin() + b + cells);
+    const auto b = static_cast<std::ptrdiff_t>(c * static_cast<size_t>(ncells));
+    g.cells.assign(all.begin() + b, all.begin() + b + ncells);
     std::vector<const RunFigures*> sa, best;
     std::vector<std::vector<const RunFigures*>> per(np);
     for (const GridCell& gc : g.cells) {

@@ -12,12 +12,14 @@
 //   {"case":i,"certificates":[...per phi_PE...],"runs":[[...per phi_PE...] per controller]}.
 // ftmr-merge reads the shards back into EnvelopeCase values bit for bit and prints what the
 // unsharded run prints, from the same functions.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "ftmr/io/errors.hpp"
+#include "ftmr/io/shard_io.hpp"
 #include "ftmr/scenario/envelope.hpp"
 
 namespace ftmr::io {
@@ -39,6 +41,11 @@ struct EnvelopeArgs {
   std::vector<double> rates_deg_s;         ///< --rates P Q R (deg/s, frame P)
   std::optional<double> vz0;               ///< --vz0 (m/s)
   bool replan = false;                     ///< --replan
+  std::optional<double> uncertainty_mass;     ///< --uncertainty-mass (fraction)
+  std::optional<double> uncertainty_inertia;  ///< --uncertainty-inertia (fraction)
+  std::optional<double> uncertainty_thrust;   ///< --uncertainty-thrust (fraction of F_max)
+  std::optional<int> draws;                   ///< --draws (per cell)
+  std::optional<std::uint64_t> seed;          ///< --seed (of the draws)
 };
 
 /// The options of `a` for an airframe of `num_rotors` rotors; BadInput naming the flag and the
@@ -69,14 +76,15 @@ std::string envelope_shard_jsonl(const EnvelopeReport& r, const EnvelopeSource& 
 
 /// A shard file read back.
 struct EnvelopeShard {
-  std::filesystem::path file;
-  std::string header_key;      ///< the header without its shard / cases entries (equal for one sweep)
+  ShardFile raw;               ///< the file as read (io/shard_io.hpp)
   EnvelopeSource source;
   EnvelopeReport layout;       ///< envelope_grid of the header (options with this file's shard)
   std::vector<EnvelopeCase> cases;
 };
 /// Reads a shard file; BadInput "<file>:<line>: <key>: expected ..." for anything malformed.
 EnvelopeShard read_envelope_shard(const std::filesystem::path& file);
+/// The envelope shard of a shard file read by read_shard_file (format "ftmr-envelope-shard").
+EnvelopeShard envelope_shard_from(const ShardFile& file);
 
 /// The shard files (envelope_shard_*_of_*.jsonl) in `dir`, sorted by name; BadInput if `dir` is
 /// not a directory.

@@ -28,6 +28,7 @@
 // index % N == K; nothing depends on the shard or the thread (no random draws at all), so the
 // union of the shards' cases is the unsharded run's, and assemble_envelope() of it gives the
 // same report. All functions are offline tools (they allocate).
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -41,6 +42,33 @@
 #include "ftmr/scenario/work.hpp"
 
 namespace ftmr {
+
+/// Parameter uncertainty of an envelope (issue 10 part 1): per cell, `draws` TRUE vehicles, each
+/// the airframe with its mass m (1 + d_m), its whole inertia matrix I (1 + d_I) and every rotor's
+/// thrust limit F_max = k command_max scaled by (1 + d_F) (command_max scaled; the thrust
+/// coefficient and so the command -> thrust map unchanged), d_x ~ U[-fraction_x, +fraction_x].
+/// The onboard software (planner, its certificate, the NDI FTC) keeps the NOMINAL model of the
+/// airframe (ClosedLoopOptions::controller_model): a model mismatch, not a family of tuned
+/// vehicles. Draw d of cell i comes from the seed, i and d alone (envelope_draw), never from
+/// the shard or the thread. draws = 0: no uncertainty (the nominal vehicle is flown).
+struct EnvelopeUncertainty {
+  double mass = 0;        ///< fraction, finite, in [0, 0.5]
+  double inertia = 0;     ///< fraction, finite, in [0, 0.5]
+  double thrust = 0;      ///< fraction of F_max, finite, in [0, 0.5]
+  int draws = 0;          ///< >= 0, <= 1000 (0 requires all fractions 0)
+  std::uint64_t seed = 1; ///< of every draw
+};
+
+/// The relative deviations of draw `draw` of cell `index` (each in [-fraction, fraction]):
+/// u_j = the top 53 bits of SplitMix64 outputs of a state seeded by (seed, index, draw), scaled
+/// to [0, 1), d = fraction (2 u - 1); portable (no std:: distribution).
+struct EnvelopeDraw {
+  double mass = 0, inertia = 0, thrust = 0;
+};
+EnvelopeDraw envelope_draw(const EnvelopeUncertainty& u, long index, int draw) noexcept;
+
+/// `airframe` with the deviations of `d` applied (EnvelopeUncertainty comment).
+Airframe perturbed_airframe(const Airframe& airframe, const EnvelopeDraw& d);
 
 /// The sweep. Radians, SI. IsValid names the first invalid field.
 struct EnvelopeOptions {
@@ -67,6 +95,7 @@ struct EnvelopeOptions {
   /// Algorithm 1 eps_2 re-planning during the flight (PlannerOptions::eps_attitude); false (the
   /// default) flies the first, certified ASMP unchanged, so certificate and run compare directly.
   bool attitude_replanning = false;
+  EnvelopeUncertainty uncertainty;        ///< parameter uncertainty (draws = 0: none)
   int shard_index = 0;                    ///< K, 0 <= K < shard_count
   int shard_count = 1;                    ///< N >= 1
 
@@ -81,7 +110,7 @@ struct EnvelopeWork {
   double n_phi = 0, n_theta = 0, cases = 0;  ///< grid (all shards)
   double shard_cases = 0;                    ///< cases of options' shard
   double steps_per_run = 0;                  ///< ceil(duration / dt)
-  double runs = 0;                           ///< this shard: shard_cases x controllers x candidates
+  double runs = 0;                           ///< this shard: shard_cases x controllers x candidates x max(1, draws)
   double total_steps = 0;                    ///< runs x steps_per_run
 };
 EnvelopeWork estimate_envelope_work(const EnvelopeOptions& o) noexcept;
@@ -102,11 +131,14 @@ std::string envelope_work_violation(const EnvelopeOptions& o, const WorkLimits& 
                                     const EnvelopeKeyNames& keys = {});
 
 /// The certificate of one case for one phi_PE candidate.
+/// With uncertainty: certified iff the nominal search certifies a horizon T AND the plan of that
+/// T passes eq. (29) for the true vehicle of every draw (asmp_feasibility with its model).
 struct EnvelopeCertificate {
   bool certified = false;
   double horizon_s = 0;      ///< s, minimal certified horizon (valid if certified)
   int certificates = 0;      ///< certificate evaluations of the search
   std::string reason;        ///< why not certified ("" if certified)
+  int draws_certified = 0;   ///< draws whose true vehicle passes (0 without uncertainty)
 };
 
 /// One closed-loop run of one case (controller, candidate).
@@ -118,6 +150,11 @@ struct EnvelopeRun {
   double sat_time_s = 0;               ///< s, time with a saturated healthy rotor
   double sat_excess_max_N = 0;         ///< N, largest pre-clip excess
   double final_pe_error_rad = 0;       ///< |phi - phi_PE| + |theta| at the last sample (P)
+  /// With uncertainty: recovered iff every draw recovered; the figures above are those of the
+  /// WORST draw (a draw that did not recover before one that did, then the largest max attitude
+  /// error; first wins ties).
+  int worst_draw = -1;                 ///< its draw index (-1 without uncertainty)
+  int draws_recovered = 0;             ///< draws that recovered (0 without uncertainty)
 };
 
 /// One case: the cell and its results (candidates in EnvelopeReport::phi_pe order).

@@ -150,8 +150,10 @@ struct [[nodiscard]] ScenarioRunReport {
 };
 
 /// Simulates one run from x0 (frame B, core/state.hpp) at t = 0. `recorder` (4 rotors) receives
-/// every step if non-null. Throws std::invalid_argument for bad options or an airframe the
-/// simulator / quad_fault_model() / Planner reject.
+/// every step if non-null. With options.loop.controller_model set, the planner (and the
+/// FTC) use that model while the plant flies `airframe` (model mismatch, e.g. the parameter
+/// uncertainty of scenario/envelope.hpp). Throws std::invalid_argument for bad options or an
+/// airframe the simulator / quad_fault_model() / Planner reject.
 ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
                                Recorder* recorder = nullptr);
 

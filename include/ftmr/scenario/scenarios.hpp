@@ -30,13 +30,25 @@
 
 namespace ftmr {
 
-/// How a scenario is run (not what it is): threads, progress lines, time-series recorders.
+struct ScenarioCase;  // below
+
+/// How a scenario is run (not what it is): threads, progress lines, time-series recorders,
+/// which cases of a sweep (I, I-2) run and where their results come from.
 struct ScenarioHooks {
   int threads = 1;  ///< >= 1 worker threads (results do not depend on it)
   /// Progress lines (may be empty), called from the calling thread.
   std::function<void(const std::string&)> progress;
   /// II / III (may be empty): called per (law, with_planner) to get a Recorder* (or null).
   std::function<Recorder*(VirtualControl, bool with_planner)> recorders;
+  /// I, I-2: run only the cases with index % shard_count == shard_index (0 <= K < N); the
+  /// report then holds those cases only (its figures are over them). Nothing in a case depends
+  /// on the shard or the thread: scenario I's draw k is the k-th normal of the seed's stream,
+  /// computed in full by every shard (hover_initial_rolls), I-2 has no random draw.
+  int shard_index = 0, shard_count = 1;
+  /// I, I-2 (may be empty): supplies case `index` (results of an earlier run, e.g. ftmr-merge's
+  /// shards) instead of simulating it. Returns false if it has no such case (then it is
+  /// simulated). A case whose sizes do not fit the spec is std::invalid_argument.
+  std::function<bool(long index, ScenarioCase* out)> replay;
 };
 
 /// Mean, sample standard deviation (n - 1), min, max of a list; n = 0 gives zeros.
@@ -63,6 +75,19 @@ struct RunFigures {
 };
 RunFigures figures_of(const ScenarioRunReport& r);
 
+/// The raw results of one case of a sweep (issue 10 part 2, docs/sharding.md): scenario I run k
+/// or scenario I-2 cell k. Layout per controller c (spec.controllers order):
+///   I:   runs = [standalone_c, planner_c] for every c, flags = [first ASMP uncertified_c];
+///   I-2: runs = [standalone_c, planner_c,0, ..., planner_c,np-1] for every c (np usable
+///        phi_PE candidates), flags empty.
+/// A sharded run reports the cases it ran; a merge feeds them back through ScenarioHooks::replay.
+struct ScenarioCase {
+  long index = 0;
+  std::vector<RunFigures> runs;
+  std::vector<int> flags;
+};
+
+
 struct HoverMonteCarloSide {        ///< one controller, stand-alone or with planner
   std::vector<RunFigures> runs;     ///< in draw order
   SampleStats rmse_deg;             ///< tracking RMSE over all runs (crashed runs: their window)
@@ -87,8 +112,11 @@ const char* to_string(ScenarioStatus s) noexcept;  ///< "ok", "partial", "no_res
 struct [[nodiscard]] HoverMonteCarloReport {
   ScenarioStatus status = ScenarioStatus::kOk;
   std::string message;
-  std::vector<double> phi0_rad;     ///< the draws, shared by all controllers (common numbers)
+  std::vector<double> phi0_rad;     ///< the draws of the runs reported, shared by all controllers
+  std::vector<long> run_index;      ///< the run (draw) number of each entry of phi0_rad / runs
   std::vector<HoverMonteCarloController> controllers;
+  long total_cases = 0;             ///< runs of the whole sweep (all shards)
+  std::vector<ScenarioCase> cases;  ///< the runs of this report as cases (ScenarioCase layout)
 };
 
 /// The initial rolls of the runs (rad): phi0_k = phi0_mean + phi0_sd * n_k, n_k the k-th draw
@@ -106,6 +134,7 @@ HoverMonteCarloReport run_hover_monte_carlo(const Airframe& airframe, const Scen
 int grid_count(const GridSpec& grid) noexcept;
 
 struct GridCell {
+  long index = 0;                    ///< i_phi * n + i_theta
   double phi0 = 0, theta0 = 0;       ///< rad
   RunFigures standalone;
   std::vector<RunFigures> planner;   ///< per usable phi_PE candidate (GridReport::phi_pe)
@@ -133,7 +162,7 @@ GridMeans grid_means(const std::vector<const RunFigures*>& runs, double duration
 
 struct GridController {
   VirtualControl law = VirtualControl::kPD;
-  std::vector<GridCell> cells;       ///< row-major: i_phi * n + i_theta
+  std::vector<GridCell> cells;       ///< by increasing index (row-major: i_phi * n + i_theta)
   GridMeans standalone, planner_best;
   std::vector<GridMeans> planner;    ///< per usable phi_PE candidate
   /// The authors' 81 x 81 means of the same law (PaperFigures::kAuthorsGrid), if any.
@@ -148,6 +177,8 @@ struct [[nodiscard]] GridReport {
   std::vector<double> phi_pe;        ///< rad, usable candidates
   std::vector<double> phi_pe_rejected;  ///< rad, candidates the Planner rejected
   std::vector<GridController> controllers;
+  long total_cases = 0;             ///< cells of the whole grid (all shards)
+  std::vector<ScenarioCase> cases;  ///< the cells of this report as cases (ScenarioCase layout)
 };
 
 /// Scenario I-2 (spec.kind kGrid). hooks.progress gets a line every 5 % of the cells.

@@ -1,0 +1,56 @@
+#pragma once
+// The one shard-file layer of every sharded sweep (issue 10 part 2, docs/sharding.md):
+// verify-envelope and simulate-scenario (I, I-2) write, ftmr-merge reads and checks, the kinds
+// (io/envelope_io.hpp, io/scenario_shard_io.hpp) only add what their header and case lines hold.
+//
+// A shard file "<prefix>_shard_<K>_of_<N>.jsonl" is JSON Lines: line 1 a header object
+//   {"format":"ftmr-<kind>-shard", ..., "shard":{"index":K,"count":N}, "cases":<case lines>}
+// then one object per case with an integer "case" (its index in the whole sweep, i % N == K).
+// Shards of one sweep have equal headers apart from "shard" and "cases"; a merge needs every
+// case 0 .. total - 1 exactly once.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ftmr/io/errors.hpp"
+
+namespace ftmr::io {
+
+/// "<prefix>_shard_<K>_of_<N>.jsonl".
+std::string shard_file_name(const std::string& prefix, int shard_index, int shard_count);
+
+/// "K/N" (0 <= K < N, decimal) into *k, *n; BadInput "<flag>: expected K/N ..." otherwise.
+void parse_shard_arg(const std::string& text, const std::string& flag, int* k, int* n);
+
+/// A shard file as read, its lines still JSON text (the kind parses them).
+struct ShardFile {
+  std::filesystem::path file;
+  std::string format;                  ///< header "format"
+  std::string header;                  ///< the header line
+  std::string header_key;              ///< the header without "shard" and "cases" (compact JSON)
+  int shard_index = 0, shard_count = 1;
+  std::vector<long> indices;           ///< "case" of each case line, in file order
+  std::vector<std::string> case_lines; ///< the case lines (JSON objects)
+  std::vector<long> line_numbers;      ///< 1-based line of each case line
+};
+
+/// Reads a shard file: the header must be an object with a string "format" ending in "-shard",
+/// a "shard" {index, count} with 0 <= index < count and an integer "cases" equal to the number
+/// of case lines; every case line an object with an integer "case" >= 0, case % count == index.
+/// BadInput "<file>:<line>: <key>: expected ..." otherwise.
+ShardFile read_shard_file(const std::filesystem::path& file);
+
+/// The shard files (*_shard_<K>_of_<N>.jsonl) in `dir`, sorted by name; BadInput if `dir` is
+/// not a directory.
+std::vector<std::filesystem::path> shard_files(const std::filesystem::path& dir);
+
+/// BadInput unless `shards` (>= 1) are one sweep of `total` cases: one format, equal header
+/// keys, one shard count, and every case 0 .. total - 1 exactly once. The message lists the
+/// missing cases (and the shards without a file), the duplicates and those out of range.
+void check_one_sweep(const std::vector<ShardFile>& shards, long total);
+
+/// "fnv1a64:<16 hex digits>" of the bytes of `file` (FNV-1a, 64 bit), "unreadable" if it cannot
+/// be read: recorded in a shard header so that a merge notices an input that changed.
+std::string file_digest(const std::filesystem::path& file);
+
+}  // namespace ftmr::io

@@ -1,0 +1,36 @@
+#pragma once
+// Wall-clock figures of a CLI run (issue 10 part 2): never in stdout or --json (so two runs of one
+// sweep are byte-identical), only on stderr and in the separate --timings FILE, one JSON object:
+//   {"tool":..., "wall_s":..., "threads":..., "shard":{"index":K,"count":N}, "cases":n | null,
+//    "cases_per_s":... | null, "cases_per_s_per_thread":... | null, "null_reasons":{...}}
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+namespace ftmr::io {
+
+/// Seconds since construction (steady clock).
+class WallClock {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+struct Timings {
+  std::string tool;
+  double wall_s = 0;       ///< s, the run (after the input checks, before the output)
+  int threads = 1;
+  int shard_index = 0, shard_count = 1;
+  long cases = -1;         ///< cases run (-1: not a sweep)
+};
+
+/// The JSON object (pretty-printed, trailing newline; no NaN: null + reason).
+std::string timings_json(const Timings& t);
+/// Writes timings_json(t) to `file` atomically (io/output.hpp).
+void write_timings(const std::filesystem::path& file, const Timings& t);
+
+}  // namespace ftmr::io
