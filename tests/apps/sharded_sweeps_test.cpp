@@ -1,0 +1,218 @@
+// End-to-end tests of the sharded scenario sweeps and the --timings files (issue 10 part 2;
+// apps/simulate-scenario.cpp, apps/ftmr-merge.cpp, docs/sharding.md), and of the parameter
+// uncertainty of verify-envelope (docs/envelope.md). The claim under test: a shard's cases do not
+// depend on the shard, so the unsharded run is the reference every merge must reproduce byte for
+// byte; and a draw of the uncertainty is seeded from the cell index, so sharding changes nothing
+// there either.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "run_process.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+using ftmr::test::concat;
+using ftmr::test::joined;
+using ftmr::test::slurp;
+using ftmr::test::words;
+using Args = std::vector<std::string>;
+using Run = ftmr::test::RunResult;
+
+fs::path scratch(const std::string& name) { return ftmr::test::scratch_dir("sharded", name); }
+
+Run scenario(const Args& a) { return ftmr::test::run_process(FTMR_SIMULATE_SCENARIO_EXE, a); }
+Run envelope(const Args& a) { return ftmr::test::run_process(FTMR_VERIFY_ENVELOPE_EXE, a); }
+Run merge(const Args& a) { return ftmr::test::run_process(FTMR_MERGE_EXE, a); }
+
+std::string paper() { return std::string(FTMR_SOURCE_DIR) + "/data/airframes/quadrotor_paper.toml"; }
+
+/// I-2 at 20 deg steps (5 x 5 cells), 2 s runs, PD only: 25 x (1 + 4 candidates) runs.
+Args small_grid() { return words("--scenario I-2 --grid-step 20 --duration 2 --controller PD"); }
+/// Scenario I, 7 draws, 0.5 s runs, every controller.
+Args small_mc() { return words("--scenario I --runs 7 --duration 0.5 --seed 3"); }
+
+/// A small envelope: phi0 in {-30, -10, 10, 30} x theta0 in {-20, 0, 20} deg, 3 s runs.
+Args small_envelope() {
+  return concat({{"--airframe", paper()},
+                 words("--failed-rotor 4 --phi0-range -30 30 --theta0-range -20 20 --step 20 --duration 3")});
+}
+
+void write_text(const fs::path& p, const std::string& s) {
+  std::FILE* f = std::fopen(p.c_str(), "wb");
+  REQUIRE(f);
+  std::fwrite(s.data(), 1, s.size(), f);
+  std::fclose(f);
+}
+
+/// A --timings file: one JSON object naming the tool, a wall time >= 0 and the cases run.
+void check_timings(const fs::path& file, const std::string& tool, long cases) {
+  INFO(file.string());
+  REQUIRE(fs::exists(file));
+  const json t = json::parse(slurp(file));
+  CHECK(t.at("tool") == tool);
+  CHECK(t.at("wall_s").is_number());
+  CHECK(t.at("wall_s").get<double>() >= 0);
+  CHECK(t.at("cases") == cases);
+  CHECK(t.at("threads").is_number_integer());
+}
+
+}  // namespace
+
+TEST_CASE("simulate-scenario I-2: 2 shards merged by ftmr-merge are byte-identical to the unsharded run",
+          "[apps][simulate-scenario][ftmr-merge]") {
+  const fs::path whole = scratch("grid_whole"), shards = scratch("grid_shards"), merged = scratch("grid_merged");
+  const Run u = scenario(concat({small_grid(), {"--json", "--out", whole.string(), "--timings",
+                                                (whole / "timings.json").string()}}));
+  INFO(u.err);
+  REQUIRE(u.code == 0);
+  check_timings(whole / "timings.json", "simulate-scenario", 25);
+  for (const char* k : {"0/2", "1/2"}) {
+    const Run s = scenario(concat({small_grid(), {"--json", "--shard", k, "--out", shards.string()}}));
+    INFO(s.err);
+    REQUIRE(s.code == 0);
+  }
+  CHECK(fs::exists(shards / "scenario_shard_0_of_2.jsonl"));
+  CHECK_FALSE(fs::exists(shards / "scenario_I-2_summary.json"));  // a shard writes only its shard file
+  const Run m = merge({shards.string(), "--json", "--out", merged.string()});
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  CHECK(m.out == u.out);
+  for (const char* f : {"scenario_I-2_summary.json", "scenario_I-2_PD.csv", "scenario_shard_0_of_1.jsonl"}) {
+    INFO(f);
+    CHECK_FALSE(slurp(whole / f).empty());
+    CHECK(slurp(merged / f) == slurp(whole / f));
+  }
+  // The text table too.
+  const Run ut = scenario(small_grid());
+  const Run mt = merge({shards.string()});
+  REQUIRE(mt.code == 0);
+  CHECK(mt.out == ut.out);
+}
+
+TEST_CASE("simulate-scenario I: 3 Monte Carlo shards merge byte-identically, missing, duplicate and changed input refused",
+          "[apps][simulate-scenario][ftmr-merge]") {
+  const Run u = scenario(concat({small_mc(), {"--json"}}));
+  INFO(u.err);
+  REQUIRE(u.code == 0);
+  std::vector<fs::path> dirs;
+  for (int k = 0; k < 3; ++k) {
+    dirs.push_back(scratch("mc" + std::to_string(k)));
+    const Run s = scenario(concat({small_mc(), {"--shard", std::to_string(k) + "/3", "--threads", "1", "--out",
+                                                dirs.back().string(), "--timings",
+                                                (dirs.back() / "t.json").string()}}));
+    INFO(s.err);
+    REQUIRE(s.code == 0);
+    check_timings(dirs.back() / "t.json", "simulate-scenario", k == 0 ? 3 : 2);  // cases 0,3,6 | 1,4 | 2,5
+  }
+  const Run m = merge({dirs[2].string(), dirs[0].string(), dirs[1].string(), "--json"});
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  CHECK(m.out == u.out);
+  const Run missing = merge({dirs[0].string(), dirs[2].string()});
+  CHECK(missing.code == 2);
+  CHECK(missing.err.find("missing 2: 1, 4 (shards without a file: 1)") != std::string::npos);
+  CHECK(missing.out.empty());
+  const Run dup = merge({dirs[0].string(), dirs[1].string(), dirs[2].string(), dirs[2].string()});
+  CHECK(dup.code == 2);
+  CHECK(dup.err.find("duplicate 2: 2, 5") != std::string::npos);
+  // An envelope shard and a scenario shard are not one sweep.
+  const fs::path env = scratch("mc_env");
+  REQUIRE(envelope(concat({small_envelope(), {"--controller", "PD", "--out", env.string()}})).code == 0);
+  const Run mixed = merge({dirs[0].string(), env.string()});
+  CHECK(mixed.code == 2);
+  CHECK(mixed.err.find("one sweep per merge") != std::string::npos);
+  // A scenario file changed after the shards ran is refused (the merge would replay other cases).
+  const fs::path sc = scratch("mc_file"), a = scratch("mc_file_a");
+  std::string text = slurp(fs::path(FTMR_SOURCE_DIR) / "data/scenarios/I.toml");
+  const std::string rel = "\"../airframes/quadrotor_paper.toml\"";  // relative to the shipped file
+  REQUIRE(text.find(rel) != std::string::npos);
+  text.replace(text.find(rel), rel.size(), "\"" + paper() + "\"");
+  write_text(sc / "I.toml", text);
+  REQUIRE(scenario(concat({{"--scenario-file", (sc / "I.toml").string()}, words("--runs 2 --duration 0.2"),
+                           {"--out", a.string()}}))
+              .code == 0);
+  CHECK(merge({a.string()}).code == 0);
+  write_text(sc / "I.toml", text + "\n# edited\n");
+  const Run changed = merge({a.string()});
+  CHECK(changed.code == 2);
+  CHECK(changed.err.find("inputs: expected the files the shards read, unchanged") != std::string::npos);
+}
+
+TEST_CASE("simulate-scenario --shard: only the sweeps shard, a bad K/N names the flag", "[apps][simulate-scenario]") {
+  const fs::path out = scratch("bad_shard");
+  fs::remove_all(out);
+  const Run ii = scenario(concat({words("--scenario II --shard 0/2 --duration 0.1"), {"--out", out.string()}}));
+  CHECK(ii.code == 2);
+  CHECK(ii.err.find("--shard: expected scenario I or I-2") != std::string::npos);
+  const Run kn = scenario(concat({small_mc(), {"--shard", "3/3"}}));
+  CHECK(kn.code == 2);
+  CHECK(kn.err.find("--shard: expected K/N") != std::string::npos);
+  CHECK_FALSE(fs::exists(out / "scenario_shard_0_of_2.jsonl"));
+}
+
+TEST_CASE("verify-envelope --timings: the wall clock goes to its own file, --json stays byte-identical",
+          "[apps][verify-envelope]") {
+  const fs::path dir = scratch("timings");
+  const Run a = envelope(concat({small_envelope(), {"--json", "--timings", (dir / "a.json").string()}}));
+  const Run b = envelope(concat({small_envelope(), {"--json", "--timings", (dir / "b.json").string(), "--threads", "2"}}));
+  INFO(a.err);
+  REQUIRE(a.code == 0);
+  REQUIRE(b.code == 0);
+  CHECK(a.out == b.out);
+  CHECK(a.out.find("wall") == std::string::npos);
+  check_timings(dir / "a.json", "verify-envelope", 12);
+  check_timings(dir / "b.json", "verify-envelope", 12);
+  CHECK(json::parse(slurp(dir / "b.json")).at("threads") == 2);
+}
+
+TEST_CASE("verify-envelope uncertainty: every-draw verdicts, worst draw reported, shard-independent draws",
+          "[apps][verify-envelope][ftmr-merge]") {
+  const Args unc = words("--controller PD --uncertainty-mass 0.1 --uncertainty-inertia 0.1 --uncertainty-thrust 0.05 "
+                         "--draws 3 --seed 5");
+  const Run nominal = envelope(concat({small_envelope(), words("--controller PD --json")}));
+  const Run u = envelope(concat({small_envelope(), unc, {"--json"}}));
+  INFO(u.err);
+  REQUIRE(nominal.code == 0);
+  REQUIRE(u.code == 0);
+  const json jn = json::parse(nominal.out), ju = json::parse(u.out);
+  CHECK(ju.at("settings").at("uncertainty").at("draws") == 3);
+  REQUIRE(ju.at("cells").size() == jn.at("cells").size());
+  for (size_t i = 0; i < ju.at("cells").size(); ++i) {
+    const json& c = ju.at("cells")[i];
+    INFO("cell " << i);
+    // Certified only if certified for every draw, recovered only if every draw recovered.
+    CHECK(c.at("certified") == (c.at("draws_certified") == 3));
+    CHECK(c.at("simulated_recovered") == (c.at("draws_recovered") == 3));
+    CHECK(c.at("worst_draw").get<int>() >= 0);
+    CHECK(c.at("worst_draw").get<int>() < 3);
+    // The draws are checked against the nominal plan: a draw can remove a certificate, never add one.
+    if (c.at("certified").get<bool>()) CHECK(jn.at("cells")[i].at("certified").get<bool>());
+  }
+  // Draws with all fractions 0 are the nominal vehicle: the verdicts of the nominal run.
+  const Run zero = envelope(concat({small_envelope(), words("--controller PD --draws 2 --json")}));
+  REQUIRE(zero.code == 0);
+  const json jz = json::parse(zero.out);
+  for (const char* k : {"certified", "simulated_recovered", "certified_and_recovered"})
+    CHECK(jz.at("summary").at("PD").at(k) == jn.at("summary").at("PD").at(k));
+  // Sharded: the same draws (seeded from seed, cell and draw index), so the merge is the run.
+  const fs::path s = scratch("unc_shards");
+  for (const char* k : {"0/2", "1/2"}) REQUIRE(envelope(concat({small_envelope(), unc, {"--shard", k, "--out", s.string()}})).code == 0);
+  const Run m = merge({s.string(), "--json"});
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  CHECK(m.out == u.out);
+  // Bad input names the flag.
+  const Run big = envelope(concat({small_envelope(), words("--uncertainty-mass 0.7 --draws 2")}));
+  CHECK(big.code == 2);
+  CHECK(big.err.find("--uncertainty-mass: expected a fraction in [0, 0.5]") != std::string::npos);
+  const Run nodraws = envelope(concat({small_envelope(), words("--uncertainty-inertia 0.1")}));
+  CHECK(nodraws.code == 2);
+  CHECK(nodraws.err.find("--draws: expected") != std::string::npos);
+}
