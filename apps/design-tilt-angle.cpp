@@ -9,18 +9,25 @@
 // 90 deg with v_min <= m g after any single failure). Library call: analysis::design_tilt.
 //
 // stdout: a table, or one JSON object with --json; stderr: progress. CSV and SVG in --out.
+// --airframes F...: each airframe studied alone, one JSON object (table) per airframe; --shard K/N
+// studies those with index % N == K and writes tilt_shard_K_of_N.jsonl to --out (ftmr-merge
+// combines the shards into this output; docs/sharding.md). --timings FILE: the wall clock.
 // Exit codes: 0 ok, 2 bad input (flag or airframe file), 1 run-time failure.
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "ftmr/analysis/tilt_design.hpp"
 #include "ftmr/core/constants.hpp"
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/output.hpp"
+#include "ftmr/io/shard_io.hpp"
 #include "ftmr/io/tilt_design_io.hpp"
+#include "ftmr/io/timings.hpp"
 
 namespace {
 
@@ -34,7 +41,70 @@ struct Cli {
   std::string out;
   bool plot = false;
   bool json = false;
+  std::vector<std::string> airframes;  ///< --airframes: the list mode
+  std::string shard = "0/1";
+  std::string timings;
 };
+
+/// The options of the study for `airframe` (the flags were checked in degrees before).
+ftmr::analysis::TiltDesignOptions study_options(const Cli& c, const ftmr::Airframe& airframe, const std::string& flag) {
+  const auto& r = c.req;
+  ftmr::analysis::TiltDesignOptions o;
+  o.sweep.theta_min = ftmr::deg_to_rad(r.theta_min_deg);
+  o.sweep.theta_max = ftmr::deg_to_rad(r.theta_max_deg);
+  o.sweep.theta_step = ftmr::deg_to_rad(r.step_deg);
+  o.sweep.q_max = c.qmax;
+  if (c.failed != "all")
+    o.sweep.failed_rotor = ftmr::io::rotors_from_cli(c.failed, airframe.num_rotors(), "--failed (" + flag + ")").at(0);
+  o.torque_plus_thrust = c.torque_plus_thrust;
+  return o;
+}
+
+void progress(std::string_view line) { std::cerr << kProg << ": " << line << "\n"; }
+
+/// design-tilt-angle --airframes F...: case i = airframe i (docs/sharding.md).
+int run_list(const Cli& c) {
+  using ftmr::io::BadInput;
+  if (c.plot) throw BadInput("--plot: expected a single --airframe (a list run writes no curves or plots)");
+  int k = 0, n = 1;
+  ftmr::io::parse_shard_arg(c.shard, "--shard", &k, &n);
+  std::vector<ftmr::Airframe> frames;
+  std::vector<ftmr::analysis::TiltDesignOptions> opts;
+  for (size_t i = 0; i < c.airframes.size(); ++i) {
+    const std::string flag = "--airframes[" + std::to_string(i) + "]";
+    frames.push_back(ftmr::io::load_airframe_arg(c.airframes[i], flag));
+    opts.push_back(study_options(c, frames.back(), flag));
+  }
+  if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
+  const ftmr::io::WallClock clock;
+  std::vector<ftmr::io::TiltListPiece> pieces;
+  for (size_t i = static_cast<size_t>(k); i < frames.size(); i += static_cast<size_t>(n)) {
+    std::cerr << kProg << ": airframe " << i << ": " << c.airframes[i] << "\n";
+    const auto report = ftmr::analysis::design_tilt(frames[i], opts[i], progress);
+    ftmr::io::TiltDesignRequest req = c.req;
+    req.airframe_file = c.airframes[i];
+    pieces.push_back({static_cast<long>(i), c.airframes[i], ftmr::io::tilt_design_json(report, frames[i], req),
+                      ftmr::io::tilt_design_table(report, frames[i])});
+  }
+  const double wall = clock.seconds();
+  std::cerr << kProg << ": " << pieces.size() << " airframes in " << wall << " s\n";
+  if (!c.out.empty()) {
+    const std::filesystem::path dir(c.out);
+    const std::string request =
+        ftmr::io::tilt_request_json(c.req, c.airframes, c.qmax, c.failed, c.torque_plus_thrust);
+    const auto f = dir / ftmr::io::shard_file_name("tilt", k, n);
+    ftmr::io::write_file_atomic(f, ftmr::io::tilt_shard_jsonl(request, static_cast<long>(frames.size()), k, n, pieces));
+    std::cerr << kProg << ": wrote " << f.string() << "\n";
+    if (n == 1) {
+      ftmr::io::write_file_atomic(dir / "tilt_sweeps.json", ftmr::io::tilt_list_json(pieces));
+      std::cerr << kProg << ": wrote " << (dir / "tilt_sweeps.json").string() << "\n";
+    }
+  }
+  if (!c.timings.empty())
+    ftmr::io::write_timings(c.timings, {kProg, wall, 1, k, n, static_cast<long>(pieces.size())});
+  ftmr::io::write_stdout(c.json ? ftmr::io::tilt_list_json(pieces) : ftmr::io::tilt_list_text(pieces));
+  return ftmr::io::kExitOk;
+}
 
 int run(const Cli& c) {
   using ftmr::io::BadInput;
@@ -51,23 +121,21 @@ int run(const Cli& c) {
   if (!(r.step_deg > 0) || !std::isfinite(r.step_deg)) bad("--step", "a step > 0 deg", r.step_deg);
   if (r.step_deg > r.theta_max_deg - r.theta_min_deg) bad("--step", "a step <= theta-max - theta-min", r.step_deg);
   if ((r.theta_max_deg - r.theta_min_deg) / r.step_deg > 1e5) bad("--step", "at most 1e5 grid points", r.step_deg);
+  if (!c.airframes.empty() && !r.airframe_file.empty())
+    throw BadInput("--airframes: expected either --airframe F or --airframes F..., got both");
+  if (!c.airframes.empty()) return run_list(c);
+  if (r.airframe_file.empty()) throw BadInput("--airframe: expected an airframe file (or --airframes F...), got none");
+  if (c.shard != "0/1") throw BadInput("--shard: expected --airframes F... (a list of airframes to shard), got one --airframe");
 
   const ftmr::Airframe airframe = ftmr::io::load_airframe_arg(r.airframe_file, "--airframe");
-  ftmr::analysis::TiltDesignOptions o;
-  o.sweep.theta_min = ftmr::deg_to_rad(r.theta_min_deg);
-  o.sweep.theta_max = ftmr::deg_to_rad(r.theta_max_deg);
-  o.sweep.theta_step = ftmr::deg_to_rad(r.step_deg);
-  o.sweep.q_max = c.qmax;
-  if (c.failed != "all") o.sweep.failed_rotor = ftmr::io::rotors_from_cli(c.failed, airframe.num_rotors(), "--failed").at(0);
-  o.torque_plus_thrust = c.torque_plus_thrust;
+  const ftmr::analysis::TiltDesignOptions o = study_options(c, airframe, "--airframe");
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
 
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto report = ftmr::analysis::design_tilt(airframe, o, [](std::string_view line) {
-    std::cerr << kProg << ": " << line << "\n";
-  });
-  std::cerr << kProg << ": done in " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-            << " s\n";
+  const ftmr::io::WallClock clock;
+  const auto report = ftmr::analysis::design_tilt(airframe, o, progress);
+  const double wall = clock.seconds();
+  std::cerr << kProg << ": done in " << wall << " s\n";
+  if (!c.timings.empty()) ftmr::io::write_timings(c.timings, {kProg, wall, 1, 0, 1, -1});
 
   if (!c.out.empty()) {
     const std::filesystem::path dir(c.out);
@@ -93,8 +161,15 @@ int main(int argc, char** argv) {
       "min thrust (Lemma 3/4), worst-case effort f, positive-kernel margin, thrust loss and the attainable torque\n"
       "ball, and recommends angles. theta = 90 deg is the vertical rotor."};
   Cli c;
-  app.add_option("--airframe", c.req.airframe_file, "Airframe TOML file (e.g. data/airframes/hexacopter_paper.toml)")
-      ->required();
+  app.add_option("--airframe", c.req.airframe_file, "Airframe TOML file (e.g. data/airframes/hexacopter_paper.toml)");
+  app.add_option("--airframes", c.airframes,
+                 "A list of airframe files, each studied alone (instead of --airframe): one JSON object / table per "
+                 "airframe; shards with --shard")
+      ->expected(1, 100000);
+  app.add_option("--shard", c.shard, "K/N with --airframes: study the airframes with index % N == K; with --out the "
+                                     "shard file tilt_shard_K_of_N.jsonl (ftmr-merge combines the shards)")
+      ->capture_default_str();
+  app.add_option("--timings", c.timings, "write the wall-clock figures (JSON) to this file (never in --json)");
   app.add_option("--qmax", c.qmax, "Torque bound q_max to allocate after a failure [N m]")->capture_default_str();
   app.add_option("--failed", c.failed, "Failed rotor: 'all' or a 1-based rotor number as in the paper")
       ->capture_default_str();

@@ -1,11 +1,13 @@
 // ftmr-merge: combines the --out directories of the shards of one sharded sweep (verify-envelope
-// --shard K/N, simulate-scenario --scenario I / I-2 --shard K/N) into exactly the output of the
+// --shard K/N, simulate-scenario --scenario I / I-2 --shard K/N, design-tilt-angle --airframes ...
+// --shard K/N) into exactly the output of the
 // unsharded run: the same text or --json on stdout (byte-identical) and, with --out DIR, the same
 // files. Missing or duplicate cases, shards of different sweeps, a changed input file or a
 // malformed shard file are bad input (exit 2, message lists them).
 // Library calls: io/shard_io.hpp (read_shard_file, check_one_sweep), then by format
-// io/envelope_io.hpp (merge_envelope_shards) or io/scenario_shard_io.hpp (merge_scenario_shards:
-// re-runs the recorded invocation with every case replayed from the shards). docs/sharding.md.
+// io/envelope_io.hpp (merge_envelope_shards), io/scenario_shard_io.hpp (merge_scenario_shards:
+// re-runs the recorded invocation with every case replayed from the shards) or
+// io/tilt_design_io.hpp (merge_tilt_shards: the airframes' rendered results). docs/sharding.md.
 #include <iostream>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/scenario_shard_io.hpp"
 #include "ftmr/io/shard_io.hpp"
+#include "ftmr/io/tilt_design_io.hpp"
 
 namespace {
 
@@ -52,6 +55,18 @@ int run(const Cli& c) {
         std::cerr << "wrote " << p.string() << "\n";
     }
     ftmr::io::write_stdout(c.json ? ftmr::io::scenario_json(m.report) : ftmr::io::scenario_text(m.report));
+    return ftmr::io::kExitOk;
+  }
+  if (files.front().format == "ftmr-tilt-shard") {
+    const ftmr::io::MergedTilt m = ftmr::io::merge_tilt_shards(files);
+    if (!c.out.empty()) {
+      const std::filesystem::path dir(c.out);
+      const auto f = dir / ftmr::io::shard_file_name("tilt", 0, 1);
+      ftmr::io::write_file_atomic(f, ftmr::io::tilt_shard_jsonl(m.request_json, m.total_cases, 0, 1, m.pieces));
+      ftmr::io::write_file_atomic(dir / "tilt_sweeps.json", ftmr::io::tilt_list_json(m.pieces));
+      std::cerr << "wrote " << f.string() << "\nwrote " << (dir / "tilt_sweeps.json").string() << "\n";
+    }
+    ftmr::io::write_stdout(c.json ? ftmr::io::tilt_list_json(m.pieces) : ftmr::io::tilt_list_text(m.pieces));
     return ftmr::io::kExitOk;
   }
   std::vector<ftmr::io::EnvelopeShard> shards;

@@ -2,6 +2,7 @@
 // content (the "seconds" timing field left the JSON: wall-clock time is printed on stderr).
 #include "ftmr/io/tilt_design_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -352,6 +353,100 @@ std::vector<NamedPlot> write_tilt_design_plots(const fs::path& dir, const TiltDe
     out.push_back({f.file, write_svg_plot(dir / f.file, g.str())});
   }
   return out;
+}
+
+}  // namespace ftmr::io
+
+// ------------------------------------------------------------------------- a list of airframes
+
+namespace ftmr::io {
+
+namespace {
+constexpr const char* kTiltFormat = "ftmr-tilt-shard";
+constexpr int kTiltVersion = 1;
+}  // namespace
+
+std::string tilt_list_json(const std::vector<TiltListPiece>& pieces) {
+  nlohmann::json j;
+  j["tool"] = "design-tilt-angle";
+  nlohmann::json list = nlohmann::json::array();
+  for (const TiltListPiece& p : pieces) list.push_back(nlohmann::json::parse(p.json));
+  j["airframes"] = list;
+  return j.dump(2) + "\n";
+}
+
+std::string tilt_list_text(const std::vector<TiltListPiece>& pieces) {
+  std::ostringstream os;
+  for (const TiltListPiece& p : pieces) {
+    os << "== airframe " << p.index << ": " << single_line(p.airframe_file) << " ==\n" << p.text;
+    if (!p.text.empty() && p.text.back() != '\n') os << '\n';
+  }
+  return os.str();
+}
+
+std::string tilt_request_json(const TiltDesignRequest& req, const std::vector<std::string>& airframes, double qmax,
+                              const std::string& failed, bool torque_plus_thrust) {
+  nlohmann::json j;
+  j["theta_min_deg"] = req.theta_min_deg;
+  j["theta_max_deg"] = req.theta_max_deg;
+  j["step_deg"] = req.step_deg;
+  j["qmax_N_m"] = qmax;
+  j["failed"] = failed;
+  j["torque_plus_thrust"] = torque_plus_thrust;
+  nlohmann::json a = nlohmann::json::array();
+  for (const std::string& f : airframes) a.push_back({{"path", f}, {"digest", file_digest(f)}});
+  j["airframes"] = a;
+  return j.dump();
+}
+
+std::string tilt_shard_jsonl(const std::string& request_json, long total_cases, int shard_index, int shard_count,
+                             const std::vector<TiltListPiece>& pieces) {
+  nlohmann::json h;
+  h["format"] = kTiltFormat;
+  h["version"] = kTiltVersion;
+  h["request"] = nlohmann::json::parse(request_json);
+  h["total_cases"] = total_cases;
+  h["shard"] = {{"index", shard_index}, {"count", shard_count}};
+  h["cases"] = pieces.size();
+  std::string out = h.dump() + "\n";
+  for (const TiltListPiece& p : pieces)
+    out += nlohmann::json{{"case", p.index}, {"airframe", p.airframe_file}, {"json", p.json}, {"text", p.text}}.dump() +
+           "\n";
+  return out;
+}
+
+MergedTilt merge_tilt_shards(const std::vector<ShardFile>& shards) {
+  if (shards.empty()) throw BadInput("DIR: expected at least one tilt shard file, got none");
+  const ShardFile& first = shards.front();
+  const std::string head = first.file.string() + ":1: ";
+  if (first.format != kTiltFormat) throw BadInput(head + "format: expected \"" + std::string(kTiltFormat) + "\"");
+  const nlohmann::json h = nlohmann::json::parse(first.header);
+  if (!h.contains("version") || h["version"] != kTiltVersion)
+    throw BadInput(head + "version: expected " + std::to_string(kTiltVersion));
+  if (!h.contains("total_cases") || !h["total_cases"].is_number_integer() || h["total_cases"].get<long>() < 0)
+    throw BadInput(head + "total_cases: expected an integer >= 0");
+  if (!h.contains("request") || !h["request"].is_object()) throw BadInput(head + "request: expected an object");
+  MergedTilt m;
+  m.total_cases = h["total_cases"].get<long>();
+  m.request_json = h["request"].dump();
+  check_one_sweep(shards, m.total_cases);  // equal headers, every case exactly once
+  for (const ShardFile& s : shards)
+    for (size_t i = 0; i < s.case_lines.size(); ++i) {
+      const nlohmann::json c = nlohmann::json::parse(s.case_lines[i]);
+      const std::string where = s.file.string() + ":" + std::to_string(s.line_numbers[i]) + ": ";
+      for (const char* k : {"airframe", "json", "text"})
+        if (!c.contains(k) || !c[k].is_string()) throw BadInput(where + k + ": expected a string");
+      TiltListPiece p;
+      p.index = s.indices[i];
+      p.airframe_file = c["airframe"].get<std::string>();
+      p.json = c["json"].get<std::string>();
+      p.text = c["text"].get<std::string>();
+      if (!nlohmann::json::accept(p.json)) throw BadInput(where + "json: expected the JSON text of one airframe's result");
+      m.pieces.push_back(std::move(p));
+    }
+  std::sort(m.pieces.begin(), m.pieces.end(),
+            [](const TiltListPiece& a, const TiltListPiece& b) { return a.index < b.index; });
+  return m;
 }
 
 }  // namespace ftmr::io

@@ -216,3 +216,32 @@ TEST_CASE("verify-envelope uncertainty: every-draw verdicts, worst draw reported
   CHECK(nodraws.code == 2);
   CHECK(nodraws.err.find("--draws: expected") != std::string::npos);
 }
+
+TEST_CASE("design-tilt-angle --airframes: 2 shards merged are byte-identical to the list run, a piece is the single run",
+          "[apps][design-tilt-angle][ftmr-merge]") {
+  const std::string a = std::string(FTMR_SOURCE_DIR) + "/data/airframes/";
+  const Args list = {"--airframes", a + "hexacopter_paper.toml", a + "rotors_firefly.toml", a + "quadrotor_paper.toml",
+                     "--step", "5"};
+  auto tilt = [](const Args& x) { return ftmr::test::run_process(FTMR_DESIGN_TILT_ANGLE_EXE, x); };
+  const fs::path whole = scratch("tilt_whole"), shards = scratch("tilt_shards");
+  const Run u = tilt(concat({list, {"--json", "--out", whole.string(), "--timings", (whole / "t.json").string()}}));
+  INFO(u.err);
+  REQUIRE(u.code == 0);
+  check_timings(whole / "t.json", "design-tilt-angle", 3);
+  for (const char* k : {"0/2", "1/2"}) REQUIRE(tilt(concat({list, {"--shard", k, "--out", shards.string()}})).code == 0);
+  const Run m = merge({shards.string(), "--json"});
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  CHECK(m.out == u.out);
+  CHECK(slurp(whole / "tilt_sweeps.json") == u.out);
+  CHECK(merge({shards.string()}).out == tilt(list).out);  // the text too
+  // Airframe 1 of the list is exactly the single-airframe study of that file.
+  const Run one = tilt({"--airframe", a + "rotors_firefly.toml", "--step", "5", "--json"});
+  REQUIRE(one.code == 0);
+  CHECK(json::parse(u.out).at("airframes")[1] == json::parse(one.out));
+  const Run bad = tilt({"--airframe", a + "rotors_firefly.toml", "--shard", "0/2"});
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("--shard: expected --airframes") != std::string::npos);
+  const Run missing = merge({shards.string(), whole.string()});  // shard count 2 and 1 are not one sweep
+  CHECK(missing.code == 2);
+}

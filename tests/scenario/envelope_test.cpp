@@ -341,3 +341,60 @@ TEST_CASE("envelope: a vehicle the planner cannot fly is refused", "[scenario][e
   o.phi_pe = {85 * kDeg};  // beyond the PE-feasible range [0, 64.46] deg (README, optimise-phiPE)
   CHECK_THROWS_WITH(envelope_layout(paper_airframe(), o), Catch::Contains("PE-feasible"));
 }
+
+TEST_CASE("envelope_draw: seeded by (seed, cell, draw) only, uniform on [-f, f]", "[scenario][envelope]") {
+  EnvelopeUncertainty u;
+  u.mass = 0.1;
+  u.inertia = 0.2;
+  u.thrust = 0.05;
+  u.draws = 8;
+  u.seed = 7;
+  const EnvelopeDraw a = envelope_draw(u, 12, 3), b = envelope_draw(u, 12, 3);
+  CHECK(a.mass == b.mass);
+  CHECK(a.inertia == b.inertia);
+  CHECK(a.thrust == b.thrust);
+  // Other cell, other draw, other seed: other numbers (the draws count is not an input).
+  CHECK(envelope_draw(u, 13, 3).mass != a.mass);
+  CHECK(envelope_draw(u, 12, 4).mass != a.mass);
+  EnvelopeUncertainty w = u;
+  w.draws = 2;
+  CHECK(envelope_draw(w, 12, 3).mass == a.mass);
+  w.seed = 8;
+  CHECK(envelope_draw(w, 12, 3).mass != a.mass);
+  // Uniform on [-f, f]: mean 0 and variance f^2 / 3. Over n = 3000 draws the sample mean has sd
+  // f / sqrt(3 n) = 0.0105 f (bound 0.05 f: 4.7 sd) and the sample variance about
+  // sqrt(0.8 / n) sigma^2 = 0.016 sigma^2 (uniform kurtosis 1.8; bound 10 %: 6 sd).
+  const int n = 3000;
+  double sum[3] = {0, 0, 0}, sq[3] = {0, 0, 0};
+  const double f[3] = {u.mass, u.inertia, u.thrust};
+  for (int i = 0; i < n; ++i) {
+    const EnvelopeDraw d = envelope_draw(u, i / 8, i % 8);
+    const double x[3] = {d.mass, d.inertia, d.thrust};
+    for (int k = 0; k < 3; ++k) {
+      CHECK(std::abs(x[k]) <= f[k]);
+      sum[k] += x[k];
+      sq[k] += x[k] * x[k];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double mean = sum[k] / n, var = sq[k] / n - mean * mean;
+    CHECK(std::abs(mean) < 0.05 * f[k]);
+    CHECK(var == Approx(f[k] * f[k] / 3).epsilon(0.1));
+  }
+}
+
+TEST_CASE("perturbed_airframe: mass, inertia and every rotor's thrust limit scaled", "[scenario][envelope]") {
+  const Airframe& a = paper_airframe();
+  const EnvelopeDraw d{0.1, -0.2, 0.05};
+  const Airframe p = perturbed_airframe(a, d);
+  CHECK(p.body.mass == Approx(1.1 * a.body.mass).epsilon(1e-15));
+  CHECK((p.body.inertia - 0.8 * a.body.inertia).norm() <= 1e-14 * a.body.inertia.norm());
+  for (size_t i = 0; i < a.rotors.size(); ++i) {
+    CHECK(p.rotors[i].command_max == Approx(1.05 * a.rotors[i].command_max).epsilon(1e-15));
+    CHECK(p.rotors[i].thrust_coefficient == a.rotors[i].thrust_coefficient);
+  }
+  // The fault model's F_max = k command_max (planner/quad_fault_model.hpp) follows.
+  const QuadFaultModelResult qa = quad_fault_model(a, 3), qp = quad_fault_model(p, 3);
+  CHECK(qp.model.Fmax == Approx(1.05 * qa.model.Fmax).epsilon(1e-12));
+  CHECK(qp.model.m == Approx(1.1 * qa.model.m).epsilon(1e-12));
+}
