@@ -477,6 +477,28 @@ struct CertificateBounds {
     return (A * u + B) * u + C;
   }
 
+  /// From rest (v = acc = 0) and d > 0 only: excludes(T_min, T) as a scalar formula. There
+  /// phi_a'' = d u^2 Hd''(s): its max d u^2 10/sqrt(3) and min -d u^2 10/sqrt(3) are at s
+  /// independent of u, its sign change at s = 1/2 (so excludes() takes s* = 1/2 + 1e-3), phi_a
+  /// stays in [phi0, phi_PE] (max phi_a = ends_max), and every interval bound over [T_a, T] is
+  /// its value at T: line 2 with u_p = D r_lb^2 tan_ends_max + I_x d u^2 10/sqrt(3), line 3 with
+  /// phi_a(s*) and the lower yaw rate at s* T. Violated lines decrease with T (u^2 terms shrink,
+  /// exp(-k s* T) too), so the predicate is monotone: used only to ORDER the bound evaluations.
+  bool rest_excludes(double T) const noexcept {
+    const double slack = 1e-9, c = 5.773502691896258, u2 = 1 / (T * T);  // c = 10 / sqrt(3)
+    const double up_lb = D * r_lb * r_lb * tan_ends_max + Ix * d * c * u2;
+    if (up_lb > lF + slack * (std::abs(lF) + std::abs(up_lb))) return true;
+    const double s_star = 0.501, ddmin_ub = -d * c * u2;
+    const double phis = phi0 + d * Hd(s_star);
+    const double tB = phis > 0 ? std::tan(std::min(phis, phi_lim)) : 0.0;
+    double rl = 0;
+    if (tB > 0) {
+      const double Rub = ur_coef * (mg_over_cos_absmin_ub - 2 * up_lb / l_arm);
+      rl = std::max(Rub + (r0a - Rub) * std::exp(-k * s_star * T), 0.0);
+    }
+    return D / Ix * rl * rl * tB + ddmin_ub < -slack * (1 + std::abs(ddmin_ub));
+  }
+
   /// True if NO T in [Ta, Tb] satisfies (29) as asmp_feasibility() evaluates it (a sufficient
   /// test: false means "not excluded"). Lines 1-3 only; docs/asmp-horizon.md derives each bound.
   /// *margin_ub: an upper bound of asmp_margin() over the interval, from the conditions bounded
@@ -639,6 +661,26 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   // index just past the excluded range goes straight to the certificate (the range bound up to it
   // failed, so its point bound would almost always fail too).
   bool range_next = true, point_next = false;
+  // From rest (phi_dot0 = phi_ddot0 = 0, phi_PE > phi0) the first range search starts from a
+  // guess: the largest grid index j with rest_excludes(T_j), by bisection over the indices of
+  // that scalar (monotone) formula of the bounds. The guess only ORDERS the bound evaluations
+  // (excludes(T_0, T_guess), then excludes(T_0, T_guess+1)); every skipped index is still inside
+  // a range that excludes() itself excluded, so the first certified index is unchanged
+  // (docs/asmp-horizon.md).
+  const bool from_rest = init.phi_dot == 0 && init.phi_ddot == 0;
+  int guess = -1;
+  if (from_rest && cb.d > 0 && cb.D >= 0 && cb.phi_lim > 0 && cb.ends_abs_max <= cb.phi_lim &&
+      cb.rest_excludes(s.T_min)) {
+    int lo = 0, hi = N;  // rest_excludes(T_lo) holds; hi: first index known not to (N: none yet)
+    if (cb.rest_excludes(s.T_max)) lo = N - 1;
+    else hi = N - 1;
+    while (hi - lo > 1) {
+      const int m = lo + (hi - lo) / 2;
+      if (cb.rest_excludes(grid_T(s, lr, m))) lo = m;
+      else hi = m;
+    }
+    guess = std::min(lo, N - 2);
+  }
   while (i < N) {
     const double Ti = grid_T(s, lr, i);
     if (!range_next) {
@@ -661,10 +703,34 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
     // Largest excluded [i, j]: good = last index known excluded from i (i - 1: none yet).
     int good = range_next ? i - 1 : i, bad = N;
     double ub_good = g_last;
-    if (excl(Ti, s.T_max)) {
-      good = N - 1;
-    } else {
-      bad = N - 1;
+    bool searched = false;
+    if (guess >= i && range_next) {
+      // [T_i, T_guess] excluded and [T_i, T_guess+1] not: done with two bounds.
+      if (excl(Ti, grid_T(s, lr, guess))) {
+        good = guess;
+        ub_good = ub;
+        if (!excl(Ti, grid_T(s, lr, guess + 1))) {
+          bad = guess + 1;
+          searched = true;
+        } else {
+          good = guess + 1;
+          ub_good = ub;
+        }
+      } else {
+        bad = guess;
+        searched = bad - good <= 1;
+      }
+      guess = -1;
+    }
+    if (!searched) {
+      if (bad == N) {
+        if (excl(Ti, s.T_max)) {
+          good = N - 1;
+          ub_good = ub;
+        } else {
+          bad = N - 1;
+        }
+      }
       while (bad - good > 1) {
         const int m = good + (bad - good) / 2;
         if (excl(Ti, grid_T(s, lr, m))) {

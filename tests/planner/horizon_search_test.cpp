@@ -94,6 +94,47 @@ TEST_CASE("Pruned horizon search never misses what the dense grid search certifi
   CHECK(pruned_certs * 4 < dense_certs);
 }
 
+TEST_CASE("Pruned horizon search from rest (guessed first range) never misses a dense-search horizon",
+          "[planner][asmp][horizon]") {
+  // Source: independent computation, as above, on the states of an envelope / a first re-plan
+  // from rest (phi_dot0 = phi_ddot0 = 0), where the pruned search orders its bounds by the
+  // closed-form guess CertificateBounds::rest_excludes (asmp.cpp): phi0 in [-40, 40] deg,
+  // phi_PE in [5, 60] deg (phi_PE > phi0 and < phi0 both drawn), r0 = 0 or in [-5, 10] rad/s.
+  const HorizonSearch dense_opts = [] { HorizonSearch h; h.method = HorizonMethod::kDenseGrid; return h; }();
+  const HorizonSearch pruned_opts;
+  const double tol = pruned_opts.tol;
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> U(0, 1);
+  int certified = 0, refused = 0;
+  long bounds = 0, certs = 0;
+  for (const Vehicle& veh : vehicles()) {
+    for (int c = 0; c < 400; ++c) {
+      const RollInitial in{(-40 + 80 * U(rng)) * kDeg, 0, 0};
+      const double pe = (5 + 55 * U(rng)) * kDeg;
+      const double r0 = U(rng) < 0.5 ? 0.0 : -5 + 15 * U(rng);
+      const AsmpHorizon d = minimal_certified_horizon(veh.q, 0, in, pe, r0, dense_opts);
+      const AsmpHorizon p = minimal_certified_horizon(veh.q, 0, in, pe, r0, pruned_opts);
+      INFO(veh.name << ": phi0 " << in.phi / kDeg << " deg, phi_PE " << pe / kDeg << " deg, r0 " << r0 << ": dense "
+                    << d.T << " (" << d.message << "), pruned " << p.T << " (" << p.message << ")");
+      REQUIRE(d.status == p.status);
+      bounds += p.bounds;
+      certs += p.certificates;
+      if (!p) {
+        ++refused;
+        continue;
+      }
+      ++certified;
+      CHECK(std::abs(p.T - d.T) <= tol);
+      CHECK(asmp_feasibility(veh.q, make_asmp(0, p.T, in, pe), r0));
+    }
+  }
+  WARN("from rest: " << certified << " certified by both, " << refused << " refused by both; pruned: "
+                     << double(certs) / (certified + refused) << " certificates, "
+                     << double(bounds) / (certified + refused) << " bounds per search");
+  CHECK(certified > 100);
+  CHECK(refused > 100);
+}
+
 TEST_CASE("Pruned horizon search: the paper's cases and invalid options", "[planner][asmp][horizon]") {
   const QuadFaultModel q = test::table1_model();
   HorizonSearch dense;
