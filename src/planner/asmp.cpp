@@ -484,13 +484,17 @@ struct CertificateBounds {
   /// its value at T: line 2 with u_p = D r_lb^2 tan_ends_max + I_x d u^2 10/sqrt(3), line 3 with
   /// phi_a(s*) and the lower yaw rate at s* T. Violated lines decrease with T (u^2 terms shrink,
   /// exp(-k s* T) too), so the predicate is monotone: used only to ORDER the bound evaluations.
-  bool rest_excludes(double T) const noexcept {
+  /// tB = rest_tan_b() (T-independent).
+  static constexpr double kRestS = 0.501;
+  double rest_tan_b() const noexcept {
+    const double phis = phi0 + d * Hd(kRestS);
+    return phis > 0 ? std::tan(std::min(phis, phi_lim)) : 0.0;
+  }
+  bool rest_excludes(double T, double tB) const noexcept {
     const double slack = 1e-9, c = 5.773502691896258, u2 = 1 / (T * T);  // c = 10 / sqrt(3)
     const double up_lb = D * r_lb * r_lb * tan_ends_max + Ix * d * c * u2;
     if (up_lb > lF + slack * (std::abs(lF) + std::abs(up_lb))) return true;
-    const double s_star = 0.501, ddmin_ub = -d * c * u2;
-    const double phis = phi0 + d * Hd(s_star);
-    const double tB = phis > 0 ? std::tan(std::min(phis, phi_lim)) : 0.0;
+    const double s_star = kRestS, ddmin_ub = -d * c * u2;
     double rl = 0;
     if (tB > 0) {
       const double Rub = ur_coef * (mg_over_cos_absmin_ub - 2 * up_lb / l_arm);
@@ -669,14 +673,15 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   // (docs/asmp-horizon.md).
   const bool from_rest = init.phi_dot == 0 && init.phi_ddot == 0;
   int guess = -1;
+  const double rest_tb = from_rest && cb.d > 0 ? cb.rest_tan_b() : 0.0;
   if (from_rest && cb.d > 0 && cb.D >= 0 && cb.phi_lim > 0 && cb.ends_abs_max <= cb.phi_lim &&
-      cb.rest_excludes(s.T_min)) {
+      cb.rest_excludes(s.T_min, rest_tb)) {
     int lo = 0, hi = N;  // rest_excludes(T_lo) holds; hi: first index known not to (N: none yet)
-    if (cb.rest_excludes(s.T_max)) lo = N - 1;
+    if (cb.rest_excludes(s.T_max, rest_tb)) lo = N - 1;
     else hi = N - 1;
     while (hi - lo > 1) {
       const int m = lo + (hi - lo) / 2;
-      if (cb.rest_excludes(grid_T(s, lr, m))) lo = m;
+      if (cb.rest_excludes(grid_T(s, lr, m), rest_tb)) lo = m;
       else hi = m;
     }
     guess = std::min(lo, N - 2);
