@@ -46,7 +46,8 @@ struct Cli {
   std::string timings;
 };
 
-/// The options of the study for `airframe` (the flags were checked in degrees before).
+/// The options of the study for `airframe` (the flags were checked in degrees before); `flag`
+/// names the airframe in a --failed error of a list run ("" for the single --airframe).
 ftmr::analysis::TiltDesignOptions study_options(const Cli& c, const ftmr::Airframe& airframe, const std::string& flag) {
   const auto& r = c.req;
   ftmr::analysis::TiltDesignOptions o;
@@ -55,7 +56,9 @@ ftmr::analysis::TiltDesignOptions study_options(const Cli& c, const ftmr::Airfra
   o.sweep.theta_step = ftmr::deg_to_rad(r.step_deg);
   o.sweep.q_max = c.qmax;
   if (c.failed != "all")
-    o.sweep.failed_rotor = ftmr::io::rotors_from_cli(c.failed, airframe.num_rotors(), "--failed (" + flag + ")").at(0);
+    o.sweep.failed_rotor =
+        ftmr::io::rotors_from_cli(c.failed, airframe.num_rotors(), flag.empty() ? "--failed" : "--failed (" + flag + ")")
+            .at(0);
   o.torque_plus_thrust = c.torque_plus_thrust;
   return o;
 }
@@ -128,7 +131,7 @@ int run(const Cli& c) {
   if (c.shard != "0/1") throw BadInput("--shard: expected --airframes F... (a list of airframes to shard), got one --airframe");
 
   const ftmr::Airframe airframe = ftmr::io::load_airframe_arg(r.airframe_file, "--airframe");
-  const ftmr::analysis::TiltDesignOptions o = study_options(c, airframe, "--airframe");
+  const ftmr::analysis::TiltDesignOptions o = study_options(c, airframe, "");
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
 
   const ftmr::io::WallClock clock;

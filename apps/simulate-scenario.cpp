@@ -75,7 +75,7 @@ int run(const Cli& c) {
     try {
       return ftmr::run_scenario(spec, airframe, hooks);
     } catch (const std::invalid_argument& e) {  // an option the library refuses for this vehicle
-      throw ftmr::io::scenario_input_error(e, c.sc.set);
+      throw ftmr::io::scenario_input_error(e, p.set);
     }
   }();
   const double wall = clock.seconds();

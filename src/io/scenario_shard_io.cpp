@@ -93,9 +93,15 @@ std::vector<std::string> scenario_flag_args(const CLI::App& app) {
   std::vector<std::string> v;
   for (const CLI::Option* o : app.get_options()) {
     if (o->get_group() != kScenarioFlagGroup || o->count() == 0) continue;
+    // "--name=value" (a flag too: "--replan=true" reads back as the flag); several values
+    // (none of the scenario flags today) as "--name" then the values.
+    const std::vector<std::string>& r = o->results();
+    if (r.size() == 1) {
+      v.push_back(o->get_name() + "=" + r.front());
+      continue;
+    }
     v.push_back(o->get_name());
-    if (o->get_type_size_max() == 0) continue;  // a flag
-    for (const std::string& r : o->results()) v.push_back(r);
+    for (const std::string& x : r) v.push_back(x);
   }
   return v;
 }
@@ -119,6 +125,7 @@ PreparedScenario prepare_scenario(ScenarioCli c, const std::string& data_dir, bo
   if (const std::string over = work_limit_violation(p.spec, with_out, {}, work_key_names(c.set)); !over.empty())
     throw BadInput(over);
   p.airframe = load_airframe_arg(p.spec.airframe, c.set.airframe ? "--airframe" : "airframe (of " + p.file + ")");
+  p.set = c.set;
   return p;
 }
 
@@ -341,7 +348,7 @@ MergedScenario merge_scenario_shards(const std::vector<ShardFile>& shards, const
   } catch (const BadInput&) {
     throw;
   } catch (const std::invalid_argument& e) {
-    throw BadInput(first.file.string() + ": " + e.what());
+    throw BadInput(first.file.string() + ": " + scenario_input_error(e, m.prepared.set).what());
   }
   if (total_of(m.report) != total)
     throw BadInput(first.file.string() + ":1: total_cases: expected " + std::to_string(total_of(m.report)) +

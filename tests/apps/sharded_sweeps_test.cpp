@@ -36,7 +36,8 @@ std::string paper() { return std::string(FTMR_SOURCE_DIR) + "/data/airframes/qua
 /// I-2 at 20 deg steps (5 x 5 cells), 2 s runs, PD only: 25 x (1 + 4 candidates) runs.
 Args small_grid() { return words("--scenario I-2 --grid-step 20 --duration 2 --controller PD"); }
 /// Scenario I, 7 draws, 0.5 s runs, every controller.
-Args small_mc() { return words("--scenario I --runs 7 --duration 0.5 --seed 3"); }
+/// (--replan: a flag recorded in the shard header as "--replan=true" and parsed back by the merge.)
+Args small_mc() { return words("--scenario I --runs 7 --duration 0.5 --seed 3 --replan"); }
 
 /// A small envelope: phi0 in {-30, -10, 10, 30} x theta0 in {-20, 0, 20} deg, 3 s runs.
 Args small_envelope() {

@@ -286,5 +286,8 @@ TEST_CASE("simulate-scenario: SIGINT leaves earlier outputs complete and no temp
     ++entries;
     CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
   }
-  CHECK(entries == 2);  // scenario_I_runs.csv and scenario_I_summary.json, nothing else
+  // scenario_I_runs.csv, scenario_I_summary.json and the sweep's shard file scenario_shard_0_of_1.jsonl
+  // (docs/sharding.md), nothing else
+  CHECK(entries == 3);
+  CHECK(fs::exists(out / "o" / "scenario_shard_0_of_1.jsonl"));
 }

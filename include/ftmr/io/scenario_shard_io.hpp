@@ -40,8 +40,8 @@ struct ScenarioCli {
 /// Adds the scenario-defining flags (group kScenarioFlagGroup) to `app`, bound to `c`.
 void add_scenario_flags(CLI::App& app, ScenarioCli& c);
 
-/// The given options of `app` in group kScenarioFlagGroup as an argument list ("--name" then
-/// its values as typed; a flag alone), in the order of the options' definition.
+/// The given options of `app` in group kScenarioFlagGroup as an argument list ("--name=value" as
+/// typed, a flag as "--name=true"), in the order of the options' definition.
 std::vector<std::string> scenario_flag_args(const CLI::App& app);
 
 /// The spec and airframe of the flags: the scenario file (or data_dir/scenarios/<name>.toml),
@@ -49,6 +49,7 @@ std::vector<std::string> scenario_flag_args(const CLI::App& app);
 /// naming the flag or file.
 struct PreparedScenario {
   std::string file;  ///< the scenario file read
+  ScenarioOverrides set;  ///< the overrides as applied (--phi-pe, --upstream filled in)
   ScenarioSpec spec;
   Airframe airframe;
 };
