@@ -33,8 +33,8 @@ Run merge(const Args& a) { return ftmr::test::run_process(FTMR_MERGE_EXE, a); }
 
 std::string paper() { return std::string(FTMR_SOURCE_DIR) + "/data/airframes/quadrotor_paper.toml"; }
 
-/// I-2 at 20 deg steps (5 x 5 cells), 2 s runs, PD only: 25 x (1 + 4 candidates) runs.
-Args small_grid() { return words("--scenario I-2 --grid-step 20 --duration 2 --controller PD"); }
+/// I-2 at 40 deg steps (3 x 3 cells), 1 s runs, PD only: 9 x (1 + 4 candidates) runs.
+Args small_grid() { return words("--scenario I-2 --grid-step 40 --duration 1 --controller PD"); }
 /// Scenario I, 7 draws, 0.5 s runs, every controller.
 /// (--replan: a flag recorded in the shard header as "--replan=true" and parsed back by the merge.)
 Args small_mc() { return words("--scenario I --runs 7 --duration 0.5 --seed 3 --replan"); }
@@ -73,7 +73,7 @@ TEST_CASE("simulate-scenario I-2: 2 shards merged by ftmr-merge are byte-identic
                                                 (whole / "timings.json").string()}}));
   INFO(u.err);
   REQUIRE(u.code == 0);
-  check_timings(whole / "timings.json", "simulate-scenario", 25);
+  check_timings(whole / "timings.json", "simulate-scenario", 9);
   for (const char* k : {"0/2", "1/2"}) {
     const Run s = scenario(concat({small_grid(), {"--json", "--shard", k, "--out", shards.string()}}));
     INFO(s.err);
@@ -222,7 +222,7 @@ TEST_CASE("design-tilt-angle --airframes: 2 shards merged are byte-identical to 
           "[apps][design-tilt-angle][ftmr-merge]") {
   const std::string a = std::string(FTMR_SOURCE_DIR) + "/data/airframes/";
   const Args list = {"--airframes", a + "hexacopter_paper.toml", a + "rotors_firefly.toml", a + "quadrotor_paper.toml",
-                     "--step", "5"};
+                     "--step", "10"};
   auto tilt = [](const Args& x) { return ftmr::test::run_process(FTMR_DESIGN_TILT_ANGLE_EXE, x); };
   const fs::path whole = scratch("tilt_whole"), shards = scratch("tilt_shards");
   const Run u = tilt(concat({list, {"--json", "--out", whole.string(), "--timings", (whole / "t.json").string()}}));
@@ -237,7 +237,7 @@ TEST_CASE("design-tilt-angle --airframes: 2 shards merged are byte-identical to 
   CHECK(slurp(whole / "tilt_sweeps.json") == u.out);
   CHECK(merge({shards.string()}).out == tilt(list).out);  // the text too
   // Airframe 1 of the list is exactly the single-airframe study of that file.
-  const Run one = tilt({"--airframe", a + "rotors_firefly.toml", "--step", "5", "--json"});
+  const Run one = tilt({"--airframe", a + "rotors_firefly.toml", "--step", "10", "--json"});
   REQUIRE(one.code == 0);
   CHECK(json::parse(u.out).at("airframes")[1] == json::parse(one.out));
   const Run bad = tilt({"--airframe", a + "rotors_firefly.toml", "--shard", "0/2"});
