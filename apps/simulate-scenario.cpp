@@ -7,7 +7,8 @@
 // phi_PE, the ASMP horizon and the PSMP amplitude a file does not give (or all of them, when
 // --airframe replaces the file's airframe) are derived for the airframe flown
 // (scenario/vehicle_values.hpp, docs/vehicle-defaults.md); the choices go to stderr and the JSON.
-// Library call: ftmr::run_scenario (scenario/scenario.hpp); output: io/scenario_io.hpp.
+// Flags: io/scenario_cli.hpp; library call: ftmr::run_scenario (scenario/scenario.hpp); output:
+// io/scenario_io.hpp.
 //
 // stdout: a text table, or ONE JSON object with --json (never NaN: null + reason); stderr:
 // progress and errors; --out DIR: per-run / per-cell CSV, time series and the summary JSON, and
@@ -15,6 +16,7 @@
 // with index % N == K and writes only that file; ftmr-merge combines the shards into this
 // output, docs/sharding.md); --timings FILE: the wall-clock figures (never in stdout).
 // Exit codes: 0 ok, 2 bad input (flag, scenario or airframe file), 1 run-time failure.
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -22,33 +24,21 @@
 
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/output.hpp"
+#include "ftmr/io/scenario_cli.hpp"
 #include "ftmr/io/scenario_io.hpp"
 #include "ftmr/io/scenario_shard_io.hpp"
+#include "ftmr/io/shard_io.hpp"
 #include "ftmr/io/timings.hpp"
 
 namespace {
 
 constexpr const char* kProg = "simulate-scenario";
 
-struct Cli {
-  ftmr::io::ScenarioCli sc;
-  std::string out;
-  bool json = false;
-  int threads = 2;
-  int record_every = 10;
-  std::string shard = "0/1";
-  std::string timings;
-  std::vector<std::string> args;  ///< the scenario-defining flags as typed (shard header)
-};
-
-int run(const Cli& c) {
+int run(const ftmr::io::ScenarioCli& c, const std::vector<std::string>& args) {
   using ftmr::io::BadInput;
-  if (c.threads < 1 || c.threads > ftmr::io::kMaxThreads)
-    throw BadInput("--threads: expected 1.." + std::to_string(ftmr::io::kMaxThreads) + ", got " + std::to_string(c.threads));
-  if (c.record_every < 1) throw BadInput("--record-every: expected >= 1, got " + std::to_string(c.record_every));
   int shard_k = 0, shard_n = 1;
   ftmr::io::parse_shard_arg(c.shard, "--shard", &shard_k, &shard_n);
-  const ftmr::io::PreparedScenario p = ftmr::io::prepare_scenario(c.sc, FTMR_DATA_DIR, !c.out.empty());
+  const ftmr::io::PreparedScenario p = ftmr::io::prepare_scenario(c, FTMR_DATA_DIR);
   const ftmr::ScenarioSpec& spec = p.spec;
   const ftmr::Airframe& airframe = p.airframe;
   const bool sweep = ftmr::io::scenario_shards(spec);
@@ -82,12 +72,16 @@ int run(const Cli& c) {
   if (!c.out.empty()) {
     if (sweep) {
       const std::filesystem::path f = std::filesystem::path(c.out) / ftmr::io::shard_file_name("scenario", shard_k, shard_n);
-      ftmr::io::write_file_atomic(f, ftmr::io::scenario_shard_jsonl(report, p, c.args, shard_k, shard_n));
+      ftmr::io::write_file_atomic(f, ftmr::io::scenario_shard_jsonl(report, p, args, shard_k, shard_n));
       std::cerr << "wrote " << f.string() << "\n";
     }
-    if (shard_n == 1)
-      for (const auto& path : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every))
+    if (shard_n == 1) {
+      std::vector<std::string> warnings;
+      for (const auto& path :
+           ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every, &warnings))
         std::cerr << "wrote " << path.string() << "\n";
+      for (const std::string& w : warnings) std::cerr << w << "\n";
+    }
   }
   if (!c.timings.empty()) {
     ftmr::io::Timings t{kProg, wall, c.threads, shard_k, shard_n, -1};
@@ -103,20 +97,9 @@ int run(const Cli& c) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Simulate the fault scenarios of Nam et al. Section 5 (I, I-2, II, III) or a scenario file of your own"};
-  Cli c;
-  c.sc.upstream = std::string(FTMR_DATA_DIR) + "/reference/upstream_grid.json";
-  ftmr::io::add_scenario_flags(app, c.sc);
-  app.add_option("--out", c.out, "directory for CSV / time series / summary JSON (none if empty)");
-  app.add_flag("--json", c.json, "JSON summary on stdout (default: a text table)");
-  app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
-  app.add_option("--record-every", c.record_every, "II, III: write every k-th step of the time series to --out")
-      ->capture_default_str();
-  app.add_option("--shard", c.shard,
-                 "K/N: I, I-2: run the cases (runs, cells) with index % N == K (0 <= K < N); with --out the shard "
-                 "file scenario_shard_K_of_N.jsonl (ftmr-merge combines the shards)")
-      ->capture_default_str();
-  app.add_option("--timings", c.timings, "write the wall-clock figures (JSON) to this file (never in --json)");
+  ftmr::io::ScenarioCli c;
+  ftmr::io::add_scenario_flags(app, c, FTMR_DATA_DIR);
   if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;
-  c.args = ftmr::io::scenario_flag_args(app);
-  return ftmr::io::run_cli(kProg, [&] { return run(c); });
+  const std::vector<std::string> args = ftmr::io::scenario_flag_args(app);  // the shard header's invocation
+  return ftmr::io::run_cli(kProg, [&] { return run(c, args); });
 }

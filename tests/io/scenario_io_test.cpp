@@ -46,6 +46,9 @@ TEST_CASE("apply_overrides: flags replace the file's values, degrees become radi
   o.runs = 3;
   o.noise_sd = 0.02;
   o.governor_set = "code";
+  o.governor = "one_step";
+  o.governor_horizon_steps = 4;  // below the file's blocks (5): blocks follow
+  o.governor_horizon_sweep = {0.2, 0.4};
   o.waypoints = "rrtstar";
   o.rrt_seed = 7;
   io::apply_overrides(o, s);
@@ -60,6 +63,11 @@ TEST_CASE("apply_overrides: flags replace the file's values, degrees become radi
   CHECK(s.governor_comparison->runs == 3);
   CHECK(s.governor_comparison->noise.sd == 0.02);
   CHECK(s.governor_comparison->governor.options.input_set == GovernorInputSet::kCodeBox);
+  CHECK(s.governor_comparison->governor.variant == GovernorVariant::kOneStep);
+  CHECK(s.governor_comparison->governor.predictive.horizon_steps == 4);
+  CHECK(s.governor_comparison->governor.predictive.blocks == 4);
+  CHECK(s.governor_comparison->horizon_sweep_s == std::vector<double>{0.2, 0.4});
+  CHECK(s.compare_governor);  // the sweep is a governor mode
   CHECK(s.waypoint.plan_route);
   CHECK(s.waypoint.rrt_star->seed == 7);
   // "all" keeps the file's comparison law (Fig. 22: PD); "0" and "certified" select eq. (29).
@@ -150,6 +158,13 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"I", [](io::ScenarioOverrides& o) { o.setup = "ftmr"; }, "--setup: expected paper or authors, got 'ftmr'"},
       {"I-2", [](io::ScenarioOverrides& o) { o.grid_range_deg = 90.0; }, "--grid-range: expected 0 <= range < 90"},
       {"I", [](io::ScenarioOverrides& o) { o.phi_pe_deg = NAN; }, "--phi-pe: expected a finite |phi_PE| < 90 deg"},
+      // A flag the scenario has no use for is refused (it was silently ignored).
+      {"II", [](io::ScenarioOverrides& o) { o.seed = 3; }, "--seed: expected a Monte Carlo scenario (I), got scenario II"},
+      {"II", [](io::ScenarioOverrides& o) { o.runs = 3; }, "--runs: expected a Monte Carlo (I) or governor-comparison"},
+      {"II", [](io::ScenarioOverrides& o) { o.grid_step_deg = 1.0; }, "--grid-step: expected an initial-condition grid (I-2)"},
+      {"I", [](io::ScenarioOverrides& o) { o.inflation = 0.2; }, "--inflation: expected a waypoint scenario (II, III)"},
+      {"II", [](io::ScenarioOverrides& o) { o.rrt_seed = 2; }, "--rrt-seed: expected a scenario with an [rrt_star] table"},
+      {"II", [](io::ScenarioOverrides& o) { o.noise_sd = 0.1; }, "--noise-sd: expected a scenario with a [governor_comparison]"},
   };
   for (const Case& c : cases) {
     io::ScenarioOverrides o;
