@@ -45,14 +45,15 @@ int run(const Cli& c) {
   if (files.front().format == "ftmr-scenario-shard") {
     ftmr::ScenarioHooks hooks;
     hooks.progress = [](const std::string& line) { std::cerr << line << "\n"; };
-    const ftmr::io::MergedScenario m = ftmr::io::merge_scenario_shards(
-        files, FTMR_DATA_DIR, std::string(FTMR_DATA_DIR) + "/reference/upstream_grid.json", !c.out.empty(), hooks);
+    const ftmr::io::MergedScenario m = ftmr::io::merge_scenario_shards(files, FTMR_DATA_DIR, c.out, hooks);
     if (!c.out.empty()) {
       const std::filesystem::path f = std::filesystem::path(c.out) / ftmr::io::shard_file_name("scenario", 0, 1);
       ftmr::io::write_file_atomic(f, ftmr::io::scenario_shard_jsonl(m.report, m.prepared, m.args, 0, 1));
       std::cerr << "wrote " << f.string() << "\n";
-      for (const auto& p : ftmr::io::write_scenario_files(c.out, m.report, nullptr, 1))
+      std::vector<std::string> warnings;
+      for (const auto& p : ftmr::io::write_scenario_files(c.out, m.report, nullptr, 1, &warnings))
         std::cerr << "wrote " << p.string() << "\n";
+      for (const std::string& w : warnings) std::cerr << w << "\n";
     }
     ftmr::io::write_stdout(c.json ? ftmr::io::scenario_json(m.report) : ftmr::io::scenario_text(m.report));
     return ftmr::io::kExitOk;

@@ -35,6 +35,11 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
                  "other flags (scenario/spec.hpp SetupPreset); default: the file's set-up");
   app.add_option("--gains", s.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh); shipped: paper");
   app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
+  app.add_option("--shard", c.shard,
+                 "K/N: I, I-2: run the cases (runs, cells) with index % N == K (0 <= K < N); with --out the shard "
+                 "file scenario_shard_K_of_N.jsonl (ftmr-merge combines the shards, docs/sharding.md)")
+      ->capture_default_str();
+  app.add_option("--timings", c.timings, "write the wall-clock figures (JSON) to this file (never in --json)");
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
   app.add_option("--dt", s.dt, "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms)");
   app.add_option("--duration", s.duration,

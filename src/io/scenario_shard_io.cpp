@@ -1,131 +1,49 @@
-// simulate-scenario's scenario flags and the scenario shard files (include/ftmr/io/scenario_shard_io.hpp).
+// The scenario shard files (include/ftmr/io/scenario_shard_io.hpp).
 #include "ftmr/io/scenario_shard_io.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "ftmr/core/validation.hpp"
 #include "ftmr/io/cli.hpp"
-#include "ftmr/scenario/scenario_file.hpp"
-#include "ftmr/scenario/work.hpp"
 
 namespace ftmr::io {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-void add_scenario_flags(CLI::App& app, ScenarioCli& c) {
-  auto& s = c.set;
-  app.option_defaults()->group(kScenarioFlagGroup);
-  app.add_option("--scenario", c.scenario,
-                 "I | I-2 | II | II-rest | III: the shipped data/scenarios/<name>.toml (default I; II flies the "
-                 "healthy pre-failure flight first, II-rest starts at rest)");
-  app.add_option("--scenario-file", c.scenario_file, "a scenario TOML file of your own (instead of --scenario)");
-  app.add_option("--airframe", s.airframe, "airframe TOML (a '+' or X quadrotor; default: the scenario file's)");
-  app.add_option("--controller", s.controller, "PD | SMC | BSC | all (default: the file's; shipped: all)");
-  app.add_option("--runs", s.runs, "I: Monte Carlo runs (shipped 100); III --compare-governor: runs each (25)");
-  app.add_option("--seed", s.seed, "I: std::mt19937_64 seed of the phi0 draws (shipped 1)")
-      ->check(ftmr::io::seed_text(64));
-  app.add_option("--grid-step", s.grid_step_deg, "I-2: grid step (deg; shipped 1)");
-  app.add_option("--grid-range", s.grid_range_deg, "I-2: phi0, theta0 in [-range, range] (deg; shipped 40)");
-  app.add_option("--upstream", c.upstream, "I-2: the authors' grids to compare with (default: the shipped "
-                 "data/reference/upstream_grid.json; the comparison is skipped with a message if the file is absent)")
-      ->capture_default_str();
-  app.add_option("--setup", s.setup,
-                 "paper (printed laws and gains, eq. (29) horizons, re-planning) | authors (the released code: SMC "
-                 "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold); applied before the "
-                 "other flags (scenario/spec.hpp SetupPreset); default: the file's set-up");
-  app.add_option("--gains", s.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh); shipped: paper");
-  app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
-  app.add_option("--dt", s.dt, "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms)");
-  app.add_option("--duration", s.duration,
-                 "run length (s, > 0, after the fault; shipped I: 10, I-2: 15, II: 80, II-rest: 120, III: 200)");
-  app.add_option("--window-start", s.window_start, "metrics window start (s from the fault, >= 0; shipped 0)");
-  app.add_option("--window-end", s.window_end,
-                 "metrics window end (s from the fault, > start; shipped I: 5, II: 80, others: the whole run)");
-  app.add_option("--excess-threshold", s.excess_threshold, "N; a step is saturated if its excess is > this (shipped 1e-9)");
-  app.add_option("--inflation", s.inflation, "II, III: obstacle inflation of the collision check (m; shipped III 0.2)");
-  app.add_option("--phi-pe", c.phi_pe,
-                 "I, II, III: phi_PE: degrees | paper (40 deg, Nam et al.) | optimal (Remark 4 optimum of this "
-                 "airframe and failed rotor). Default: the file's value (shipped: 40 = paper) for the file's airframe; "
-                 "optimal when the file has none or --airframe replaces its airframe");
-  app.add_option("--psmp-amplitude", s.psmp_amplitude,
-                 "II, III: margin (a <= 0.8 x bound (35) and keeps --margin along the PSMP) | bound35 (the paper's "
-                 "0.8 x bound (35) only) | DEG (a cap). Default: the file's (shipped: bound35) for its airframe, "
-                 "margin otherwise");
-  app.add_option("--bsc-filter", s.bsc_filter,
-                 "BSC command-filter bandwidth: spin_scaled (10 x the PE spin rate of this vehicle) | code (100 "
-                 "rad/s, authors' code A8) | RAD_S. Default: the file's (shipped: 100) for its airframe, "
-                 "spin_scaled otherwise");
-  app.add_option("--margin", s.margin,
-                 "II, III: saturation margin kept by --psmp-amplitude margin: newtons (0.5, 0.5N) or a "
-                 "percentage of the rotor limit F_max (10%); default: the file's, else 10%");
-  app.add_option("--asmp-horizon", s.asmp_horizon,
-                 "ASMP horizon: seconds > 0, or 0 / certified = the minimal certified horizon of eq. (29) "
-                 "(shipped I, I-2: 1 s; II, III: certified; certified when the file has none or --airframe "
-                 "replaces its airframe)");
-  app.add_option("--heading-tol", s.heading_tol_deg,
-                 "II, III: PSMP heading tolerance (deg, >= 0) at a leg start (PlannerOptions::heading_tolerance; "
-                 "shipped II, III: 0)");
-  app.add_option("--waypoints", s.waypoints,
-                 "II, III: file (or authors: the file's list; shipped III: the authors' precomputed RRT* list) | "
-                 "rrtstar (plan with OMPL RRT* from the file's [rrt_star] table)");
-  app.add_option("--rrt-seed", s.rrt_seed, "--waypoints rrtstar: seed of every RRT* random draw (>= 1; shipped 1)")
-      ->check(ftmr::io::seed_text(32));
-  app.add_option("--rrt-inflation", s.rrt_inflation,
-                 "--waypoints rrtstar: planning inflation around every obstacle (m; shipped 2.0 = vehicle 0.2 + PE "
-                 "orbit radius 0.2016 + largest tracking deviation seen 1.33 = 1.73, rounded up; see "
-                 "data/scenarios/III.toml)");
-  app.add_option("--rrt-iterations", s.rrt_iterations, "--waypoints rrtstar: RRT* iterations (shipped 3000)");
-  app.add_flag("--compare-governor", s.compare_governor,
-               "III: planner vs reference governor (paper ref. [26], Table 4), --runs runs each (shipped 25)");
-  app.add_option("--noise-seed", s.noise_seed, "--compare-governor: seed of the position noise (run k: seed + k; shipped 1)")
-      ->check(ftmr::io::seed_text(64));
-  app.add_option("--noise-sd", s.noise_sd, "--compare-governor: position noise sd (m; shipped 0.01 as the paper)");
-  app.add_option("--governor-set", s.governor_set,
-                 "--compare-governor: exact (0 <= F_i <= Fmax; shipped) | code (u_f in [mg, 2mg], u_p in [0, l mg])");
-  app.option_defaults()->group("Options");
-}
-
 std::vector<std::string> scenario_flag_args(const CLI::App& app) {
+  static const char* const runtime[] = {"--out", "--json", "--threads", "--record-every", "--shard", "--timings", "--help"};
   std::vector<std::string> v;
   for (const CLI::Option* o : app.get_options()) {
-    if (o->get_group() != kScenarioFlagGroup || o->count() == 0) continue;
+    if (o->count() == 0) continue;
+    const std::string name = o->get_name();
+    if (std::find(std::begin(runtime), std::end(runtime), name) != std::end(runtime)) continue;
     // "--name=value" (a flag too: "--replan=true" reads back as the flag); several values
     // (none of the scenario flags today) as "--name" then the values.
     const std::vector<std::string>& r = o->results();
     if (r.size() == 1) {
-      v.push_back(o->get_name() + "=" + r.front());
+      v.push_back(name + "=" + r.front());
       continue;
     }
-    v.push_back(o->get_name());
+    v.push_back(name);
     for (const std::string& x : r) v.push_back(x);
   }
   return v;
 }
 
-PreparedScenario prepare_scenario(ScenarioCli c, const std::string& data_dir, bool with_out) {
-  if (c.scenario && c.scenario_file) throw BadInput("--scenario-file: expected either --scenario or --scenario-file");
-  const std::string name = c.scenario.value_or("I");
-  if (!c.scenario_file && name != "I" && name != "I-2" && name != "II" && name != "II-rest" && name != "III")
-    throw BadInput("--scenario: expected I, I-2, II, II-rest or III (or --scenario-file FILE), got '" + name + "'");
+PreparedScenario prepare_scenario(const ScenarioCli& c, const std::string& data_dir) {
+  ResolvedScenario r = resolve_scenario_cli(c, data_dir);
   PreparedScenario p;
-  p.file = c.scenario_file.value_or(data_dir + "/scenarios/" + name + ".toml");
-  try {
-    p.spec = load_scenario_file(p.file);
-  } catch (const ScenarioFileError& e) {
-    throw BadInput(std::string(c.scenario_file ? "--scenario-file" : "--scenario") + ": " + e.what());
-  }
-  c.set.upstream = c.upstream;
-  if (c.phi_pe) set_phi_pe_flag(*c.phi_pe, c.set);
-  apply_overrides(c.set, p.spec);
-  ValidateOrThrow(p.spec, "ScenarioSpec");
-  if (const std::string over = work_limit_violation(p.spec, with_out, {}, work_key_names(c.set)); !over.empty())
-    throw BadInput(over);
-  p.airframe = load_airframe_arg(p.spec.airframe, c.set.airframe ? "--airframe" : "airframe (of " + p.file + ")");
+  p.file = r.file;
+  p.spec = std::move(r.spec);
   p.set = c.set;
+  p.set.upstream = c.upstream;
+  if (c.phi_pe) set_phi_pe_flag(*c.phi_pe, p.set);
+  p.airframe = load_airframe_arg(p.spec.airframe, c.set.airframe ? "--airframe" : "airframe (of " + p.file + ")");
   return p;
 }
 
@@ -289,7 +207,7 @@ std::string scenario_shard_jsonl(const ScenarioReport& r, const PreparedScenario
 }
 
 MergedScenario merge_scenario_shards(const std::vector<ShardFile>& shards, const std::string& data_dir,
-                                     const std::string& default_upstream, bool with_out, const ScenarioHooks& hooks) {
+                                     const std::string& out, const ScenarioHooks& hooks) {
   if (shards.empty()) throw BadInput("DIR: expected at least one scenario shard file, got none");
   const ShardFile& first = shards.front();
   Reader rd;
@@ -309,10 +227,9 @@ MergedScenario merge_scenario_shards(const std::vector<ShardFile>& shards, const
     m.args.push_back(a.get<std::string>());
   }
   ScenarioCli c;
-  c.upstream = default_upstream;
   {
     CLI::App app;
-    add_scenario_flags(app, c);
+    add_scenario_flags(app, c, data_dir);
     std::vector<std::string> rev(m.args.rbegin(), m.args.rend());  // CLI11 parses a reversed list
     try {
       app.parse(rev);
@@ -320,7 +237,8 @@ MergedScenario merge_scenario_shards(const std::vector<ShardFile>& shards, const
       rd.fail("args", std::string("simulate-scenario flags (") + e.what() + ")");
     }
   }
-  m.prepared = prepare_scenario(c, data_dir, with_out);
+  c.out = out;
+  m.prepared = prepare_scenario(c, data_dir);
   const json recorded = rd.at(h, "inputs");
   const json now = inputs_json(m.prepared);
   if (recorded != now)

@@ -22,6 +22,8 @@ struct ScenarioCli {
   int threads = 2;                                     ///< --threads 1..kMaxThreads
   int record_every = 10;                               ///< --record-every >= 1
   std::optional<std::string> phi_pe;                   ///< --phi-pe DEG | paper | optimal
+  std::string shard = "0/1";                           ///< --shard K/N (I, I-2; docs/sharding.md)
+  std::string timings;                                 ///< --timings FILE (wall clock, never in stdout)
 };
 
 /// Adds every flag of simulate-scenario to `app`, bound to `c`. `data_dir` is the folder of the
