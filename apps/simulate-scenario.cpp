@@ -11,8 +11,12 @@
 // io/scenario_io.hpp.
 //
 // stdout: a text table, or ONE JSON object with --json (never NaN: null + reason); stderr:
-// progress and errors; --out DIR: per-run / per-cell CSV, time series and the summary JSON.
+// progress and errors; --out DIR: per-run / per-cell CSV, time series and the summary JSON, and
+// for the sweeps I and I-2 the shard file scenario_shard_K_of_N.jsonl (--shard K/N runs the cases
+// with index % N == K and writes only that file; ftmr-merge combines the shards into this
+// output, docs/sharding.md); --timings FILE: the wall-clock figures (never in stdout).
 // Exit codes: 0 ok, 2 bad input (flag, scenario or airframe file), 1 run-time failure.
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -22,17 +26,25 @@
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/scenario_cli.hpp"
 #include "ftmr/io/scenario_io.hpp"
+#include "ftmr/io/scenario_shard_io.hpp"
+#include "ftmr/io/shard_io.hpp"
+#include "ftmr/io/timings.hpp"
 
 namespace {
 
 constexpr const char* kProg = "simulate-scenario";
 
-int run(ftmr::io::ScenarioCli c) {
-  const ftmr::io::ResolvedScenario resolved = ftmr::io::resolve_scenario_cli(c, FTMR_DATA_DIR);
-  const ftmr::ScenarioSpec& spec = resolved.spec;
-  const std::string& file = resolved.file;
-  const ftmr::Airframe airframe =
-      ftmr::io::load_airframe_arg(spec.airframe, c.set.airframe ? "--airframe" : "airframe (of " + file + ")");
+int run(const ftmr::io::ScenarioCli& c, const std::vector<std::string>& args) {
+  using ftmr::io::BadInput;
+  int shard_k = 0, shard_n = 1;
+  ftmr::io::parse_shard_arg(c.shard, "--shard", &shard_k, &shard_n);
+  const ftmr::io::PreparedScenario p = ftmr::io::prepare_scenario(c, FTMR_DATA_DIR);
+  const ftmr::ScenarioSpec& spec = p.spec;
+  const ftmr::Airframe& airframe = p.airframe;
+  const bool sweep = ftmr::io::scenario_shards(spec);
+  if (shard_n > 1 && !sweep)
+    throw BadInput("--shard: expected scenario I or I-2 (the sweeps that shard), got scenario " + spec.name +
+                   (spec.compare_governor ? " --compare-governor" : ""));
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
 
   // CSV command columns are in N when the commands are rotor thrusts (thrust_coefficient 1).
@@ -41,23 +53,41 @@ int run(ftmr::io::ScenarioCli c) {
   std::optional<ftmr::io::ScenarioRecorders> recs;
   ftmr::ScenarioHooks hooks;
   hooks.threads = c.threads;
+  hooks.shard_index = shard_k;
+  hooks.shard_count = shard_n;
   hooks.progress = [](const std::string& line) { std::cerr << line << "\n"; };
   if (!c.out.empty() && spec.kind == ftmr::ScenarioKind::kWaypoint) {
     recs.emplace(spec, thrusts ? "N" : "");
     hooks.recorders = [&recs](ftmr::VirtualControl law, bool planner) { return (*recs)(law, planner); };
   }
+  const ftmr::io::WallClock clock;
   const ftmr::ScenarioReport report = [&] {
     try {
       return ftmr::run_scenario(spec, airframe, hooks);
     } catch (const std::invalid_argument& e) {  // an option the library refuses for this vehicle
-      throw ftmr::io::scenario_input_error(e, c.set);
+      throw ftmr::io::scenario_input_error(e, p.set);
     }
   }();
+  const double wall = clock.seconds();
   if (!c.out.empty()) {
-    std::vector<std::string> warnings;
-    for (const auto& p : ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every, &warnings))
-      std::cerr << "wrote " << p.string() << "\n";
-    for (const std::string& w : warnings) std::cerr << w << "\n";
+    if (sweep) {
+      const std::filesystem::path f = std::filesystem::path(c.out) / ftmr::io::shard_file_name("scenario", shard_k, shard_n);
+      ftmr::io::write_file_atomic(f, ftmr::io::scenario_shard_jsonl(report, p, args, shard_k, shard_n));
+      std::cerr << "wrote " << f.string() << "\n";
+    }
+    if (shard_n == 1) {
+      std::vector<std::string> warnings;
+      for (const auto& path :
+           ftmr::io::write_scenario_files(c.out, report, recs ? &*recs : nullptr, c.record_every, &warnings))
+        std::cerr << "wrote " << path.string() << "\n";
+      for (const std::string& w : warnings) std::cerr << w << "\n";
+    }
+  }
+  if (!c.timings.empty()) {
+    ftmr::io::Timings t{kProg, wall, c.threads, shard_k, shard_n, -1};
+    if (sweep) t.cases = static_cast<long>(report.grid ? report.grid->cases.size() : report.monte_carlo->cases.size());
+    ftmr::io::write_timings(c.timings, t);
+    std::cerr << "wrote " << c.timings << "\n";
   }
   ftmr::io::write_stdout(c.json ? ftmr::io::scenario_json(report) : ftmr::io::scenario_text(report));
   return ftmr::io::kExitOk;
@@ -70,5 +100,6 @@ int main(int argc, char** argv) {
   ftmr::io::ScenarioCli c;
   ftmr::io::add_scenario_flags(app, c, FTMR_DATA_DIR);
   if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;
-  return ftmr::io::run_cli(kProg, [&] { return run(c); });
+  const std::vector<std::string> args = ftmr::io::scenario_flag_args(app);  // the shard header's invocation
+  return ftmr::io::run_cli(kProg, [&] { return run(c, args); });
 }
