@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "write the JSON here (atomically) instead of stdout");
   if (auto rc = ftmr::io::parse_command_line(app, argc, argv, kProg)) return *rc;
   return ftmr::io::run_cli(kProg, [&] {
+    if (!out_path.empty()) ftmr::io::check_output_file(out_path, "--out");  // before minutes of work
     const auto reports = ftmr::equilibrium::summarise_directory(dir);  // std::invalid_argument -> exit 2
     const std::string text = ftmr::io::airframe_summaries_json(dir, reports);
     if (out_path.empty()) {

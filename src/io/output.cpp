@@ -70,6 +70,16 @@ void write_file_atomic(const fs::path& target, std::string_view bytes) {
   tmp.pending.reset();
 }
 
+void check_output_file(const fs::path& target, std::string_view flag) {
+  const std::string where = std::string(flag) + ": " + target.string();
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st))
+    throw BadInput(where + ": exists and is not a regular file; refusing to replace it");
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) throw IoError(where + ": its directory " + dir.string() + " does not exist");
+}
+
 void ensure_directory(const fs::path& dir, std::string_view flag) {
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -100,8 +100,11 @@ TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in
 }
 
 TEST_CASE("every CLI: lost standard output is exit 1 with a message", "[apps][contract]") {
+  // ftmr-report on a folder of one preset (the whole data/airframes takes ~40 s under ASan).
+  const fs::path one = scratch("report_one_preset");
+  fs::copy_file(kAf + "quadrotor_paper.toml", one / "quadrotor_paper.toml", fs::copy_options::overwrite_existing);
   const std::vector<std::pair<std::string, std::vector<std::string>>> runs = {
-      {FTMR_REPORT_EXE, {}},
+      {FTMR_REPORT_EXE, {"--airframes", one.string()}},
       {FTMR_DESIGN_TILT_ANGLE_EXE, {"--airframe", kAf + "hexacopter_paper.toml", "--step", "10", "--json"}},
       {FTMR_OPTIMISE_PHIPE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--solver", "nlopt", "--json"}},
       {FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "4"}},

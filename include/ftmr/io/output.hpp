@@ -21,6 +21,11 @@ namespace ftmr::io {
 /// Writes `bytes` to `target` atomically (see the file comment). Throws IoError.
 void write_file_atomic(const std::filesystem::path& target, std::string_view bytes);
 
+/// The checks write_file_atomic makes before it writes, for a CLI to make before its work (so a
+/// bad --out fails at once, not after minutes): BadInput if `target` exists and is not a regular
+/// file, IoError if its directory does not exist. `flag` (e.g. "--out") prefixes the message.
+void check_output_file(const std::filesystem::path& target, std::string_view flag);
+
 /// Creates `dir` (and parents) if missing; throws BadInput (the user's path is unusable) if it
 /// cannot be created or exists and is not a directory. `flag` (e.g. "--out") prefixes the message.
 void ensure_directory(const std::filesystem::path& dir, std::string_view flag);
