@@ -672,9 +672,15 @@ BadInput scenario_input_error(const std::invalid_argument& e, const ScenarioOver
   for (const Name& n : names) {
     const size_t at = m.find(n.internal);
     if (at == std::string::npos) continue;
-    const std::string rest = m.substr(at + std::strlen(n.internal));
+    std::string rest = m.substr(at + std::strlen(n.internal));
     std::string who = n.typed ? std::string(n.flag) + " " + format_number(*n.typed) + " " + n.unit
                               : std::string(n.file_key) + " (scenario file)";
+    // The library states the value in its own unit ("got 1.55334 rad"): the flag already shows
+    // the value as typed, so that part is dropped.
+    if (const size_t g = rest.find(", got "); n.typed && g != std::string::npos) {
+      const size_t e = rest.find(" rad", g);
+      if (e != std::string::npos && e - g < 40) rest.erase(g, e + 4 - g);
+    }
     m = m.substr(0, at) + who + rest;
     break;
   }

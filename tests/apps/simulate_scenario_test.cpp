@@ -251,7 +251,7 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       // A value the library refuses for this vehicle is reported with the flag as typed, not the
       // library's option name (PlannerOptions.phi_pe in rad): the paper's quadrotor has its PE
       // range below 89 deg (docs/papers.md, the phi_PE range of Remark 4).
-      {"--scenario II --phi-pe 89", "error: --phi-pe 89 deg: expected a feasible periodic equilibrium"},
+      {"--scenario II --phi-pe 89", "error: --phi-pe 89 deg: expected a feasible periodic equilibrium ("},
       // Seeds: digits that fit, never wrapped.
       {"--scenario I --seed -1", "--seed: expected a 64-bit seed: decimal digits, 0..18446744073709551615, got '-1'"},
       {"--scenario I --seed 18446744073709551616", "--seed: expected a 64-bit seed"},
