@@ -235,96 +235,70 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
   return "unknown Ipopt status";
 }
 
-/// The thread's application, initialised once (nullptr if Initialize failed).
-Ipopt::SmartPtr<Ipopt::IpoptApplication> application() {
-  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  thread_local bool tried = false;
-  if (!tried) {
-    tried = true;
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
-    const char* pl = std::getenv("FTMR_IPOPT_PRINT_LEVEL");  // debugging aid (0 = silent)
-    a->Options()->SetIntegerValue("print_level", pl ? std::atoi(pl) : 0);
-    a->Options()->SetStringValue("sb", "yes");
-    a->Options()->SetStringValue("hessian_approximation", "exact");
-    // Monotone barrier: 3-4 x fewer iterations than "adaptive" on these problems.
+/// A new application with the options both problem kinds share, initialised (nullptr if
+/// Initialize failed). `dense`: the dense hover NLPs' monotone barrier (3-4 x fewer iterations
+/// than "adaptive" on them) and MUMPS workspace +100 % instead of +1000 % (the allocation per
+/// factorisation dominated); otherwise the adaptive barrier (sparse recovery transcription).
+Ipopt::SmartPtr<Ipopt::IpoptApplication> new_application(bool dense) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
+  const char* pl = std::getenv("FTMR_IPOPT_PRINT_LEVEL");  // debugging aid (0 = silent)
+  a->Options()->SetIntegerValue("print_level", pl ? std::atoi(pl) : 0);
+  a->Options()->SetStringValue("sb", "yes");
+  a->Options()->SetStringValue("hessian_approximation", "exact");
+  if (dense) {
     a->Options()->SetStringValue("mu_strategy", "monotone");
-    // MUMPS workspace +100 % instead of +1000 %: the allocation per factorisation dominated.
     a->Options()->SetIntegerValue("mumps_mem_percent", 100);
-    if (a->Initialize() == Ipopt::Solve_Succeeded) app = a;
+  } else {
+    a->Options()->SetStringValue("mu_strategy", "adaptive");
   }
-  return app;
+  if (a->Initialize() != Ipopt::Solve_Succeeded) return nullptr;
+  return a;
+}
+
+/// The thread's application of each kind, initialised once (nullptr if Initialize failed).
+Ipopt::SmartPtr<Ipopt::IpoptApplication> application(bool dense) {
+  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app[2];
+  thread_local bool tried[2] = {false, false};
+  if (!tried[dense]) {
+    tried[dense] = true;
+    app[dense] = new_application(dense);
+  }
+  return app[dense];
+}
+
+/// Solves `tnlp` (started at x0) with the thread's application of its kind: time, iterations,
+/// status message, the final point (x0 if it is not finite) and convergence.
+template <class Tnlp>
+NlpRun run_ipopt(bool dense, Ipopt::SmartPtr<Tnlp> tnlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
+  NlpRun r;
+  r.x = x0;
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = application(dense);
+  if (!Ipopt::IsValid(app)) {
+    r.message = "Ipopt: Initialize failed";
+    return r;
+  }
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
+  r.message = std::string("Ipopt: ") + status_name(st);
+  r.x = tnlp->x_final();
+  r.converged = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level) && r.x.allFinite();
+  if (!r.x.allFinite()) r.x = x0;
+  return r;
 }
 
 }  // namespace
 
 NlpRun solve_with_ipopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
-  NlpRun r;
-  r.x = x0;
-  const auto t0 = std::chrono::steady_clock::now();
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = application();
-  if (!Ipopt::IsValid(app)) {
-    r.message = "Ipopt: Initialize failed";
-    return r;
-  }
-  app->Options()->SetNumericValue("tol", settings.tolerance);
-  app->Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
-  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
-  Ipopt::SmartPtr<DenseTnlp> tnlp = new DenseTnlp(nlp, x0);
-  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
-  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
-  r.message = std::string("Ipopt: ") + status_name(st);
-  r.x = tnlp->x_final();
-  r.converged = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level) && r.x.allFinite();
-  if (!r.x.allFinite()) r.x = x0;
-  return r;
+  return run_ipopt(true, Ipopt::SmartPtr<DenseTnlp>(new DenseTnlp(nlp, x0)), x0, settings);
 }
-
-}  // namespace ftmr::equilibrium
-
-namespace ftmr::equilibrium {
-namespace {
-
-/// The thread's application for the sparse problems (nullptr if Initialize failed).
-Ipopt::SmartPtr<Ipopt::IpoptApplication> sparse_application() {
-  thread_local Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
-  thread_local bool tried = false;
-  if (!tried) {
-    tried = true;
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> a = IpoptApplicationFactory();
-    const char* pl = std::getenv("FTMR_IPOPT_PRINT_LEVEL");  // debugging aid (0 = silent)
-    a->Options()->SetIntegerValue("print_level", pl ? std::atoi(pl) : 0);
-    a->Options()->SetStringValue("sb", "yes");
-    a->Options()->SetStringValue("hessian_approximation", "exact");
-    a->Options()->SetStringValue("mu_strategy", "adaptive");
-    if (a->Initialize() == Ipopt::Solve_Succeeded) app = a;
-  }
-  return app;
-}
-
-}  // namespace
 
 NlpRun solve_sparse_with_ipopt(const SparseNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
-  NlpRun r;
-  r.x = x0;
-  const auto t0 = std::chrono::steady_clock::now();
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = sparse_application();
-  if (!Ipopt::IsValid(app)) {
-    r.message = "Ipopt: Initialize failed";
-    return r;
-  }
-  app->Options()->SetNumericValue("tol", settings.tolerance);
-  app->Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
-  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
-  Ipopt::SmartPtr<SparseTnlp> tnlp = new SparseTnlp(nlp, x0);
-  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
-  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (Ipopt::IsValid(app->Statistics())) r.iterations = app->Statistics()->IterationCount();
-  r.message = std::string("Ipopt: ") + status_name(st);
-  r.x = tnlp->x_final();
-  r.converged = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level) && r.x.allFinite();
-  if (!r.x.allFinite()) r.x = x0;
-  return r;
+  return run_ipopt(false, Ipopt::SmartPtr<SparseTnlp>(new SparseTnlp(nlp, x0)), x0, settings);
 }
 
 }  // namespace ftmr::equilibrium
