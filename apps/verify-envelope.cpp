@@ -47,8 +47,7 @@ int run(const Cli& c) {
   if (c.threads < 1 || c.threads > ftmr::io::kMaxThreads)
     throw BadInput("--threads: expected 1.." + std::to_string(ftmr::io::kMaxThreads) + ", got " + std::to_string(c.threads));
   const ftmr::Airframe airframe = ftmr::io::load_airframe_arg(c.a.airframe, "--airframe");
-  const ftmr::EnvelopeOptions opt =
-      ftmr::io::envelope_options_from_args(c.a, static_cast<int>(airframe.rotors.size()));
+  const ftmr::EnvelopeOptions opt = ftmr::io::envelope_options_from_args(c.a, airframe);
   if (const std::string over = ftmr::envelope_work_violation(opt, {}, ftmr::io::envelope_key_names()); !over.empty())
     throw BadInput(over);
   const ftmr::EnvelopeReport layout = [&] {
@@ -77,6 +76,7 @@ int run(const Cli& c) {
     std::cerr << kProg << ": " << done << "/" << total << " cases (" << (total ? done * 100 / total : 100)
               << " %), elapsed " << clock_text(t) << ", ETA " << clock_text(eta) << "\n";
   };
+  for (const std::string& line : ftmr::io::envelope_value_lines(opt)) std::cerr << kProg << ": " << line << "\n";
   std::cerr << kProg << ": " << layout.n_phi << " x " << layout.n_theta << " cells, shard " << opt.shard_index << "/"
             << opt.shard_count << ", " << opt.controllers.size() << " controllers x " << layout.phi_pe.size()
             << " phi_PE, " << c.threads << " threads\n";
@@ -113,14 +113,29 @@ int main(int argc, char** argv) {
   app.add_option("--theta0-range", a.theta0_range_deg, "LO HI: initial pitch range (deg, |.| < 90)")->required()->expected(2);
   app.add_option("--step", a.step_deg, "grid step of both axes (deg, > 0)")->required();
   app.add_option("--controller", a.controller, "PD | SMC | BSC | all")->capture_default_str();
-  app.add_option("--phi-pe", a.phi_pe_deg, "phi_PE candidates (deg); per cell the best is reported (default 40)")
+  app.add_option("--setup", a.setup,
+                 "ftmr: every vehicle value computed for this airframe and rotor (optimal phi_PE, limit-aware "
+                 "allocation, the authors' tanh SMC, BSC filter 10 x the PE spin rate) | paper: phi_PE 40 deg, "
+                 "unclipped allocation, paper gains, BSC filter 100 rad/s; the flags below override")
+      ->capture_default_str();
+  app.add_option("--phi-pe", a.phi_pe,
+                 "phi_PE candidates (deg; per cell the best is reported) | paper (40 deg) | optimal (Remark 4 "
+                 "optimum of this airframe and rotor). Default: the setup's")
       ->expected(1, 64);
+  app.add_option("--thrust-allocation", a.thrust_allocation,
+                 "NDI command outside the rotor limits: unclipped (the paper's: the plant clips each rotor) | "
+                 "limit_aware (thrusts within [0, F_max] closest to the commanded accelerations) | derived. "
+                 "Default: the setup's");
+  app.add_option("--bsc-filter", a.bsc_filter,
+                 "BSC command-filter bandwidth: spin_scaled (10 x the fastest candidate's PE spin rate) | code "
+                 "(100 rad/s, authors' code A8) | RAD_S. Default: the setup's");
   app.add_option("--shard", a.shard, "K/N: run the cases with index % N == K (0 <= K < N)")->capture_default_str();
   app.add_option("--out", c.out, "directory for the shard file (and, unsharded, JSON, CSV, SVG heat maps)");
   app.add_flag("--json", c.json, "one JSON object on stdout (default: a text summary)");
   app.add_option("--timings", c.timings, "write the wall-clock figures (JSON: wall_s, cells/s) to this file (never in --json)");
   app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
-  app.add_option("--gains", a.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh)")->capture_default_str();
+  app.add_option("--gains", a.gains,
+                 "paper (Table 2 / A.6) | code (authors' SMC surface + tanh). Default: the setup's (ftmr: code)");
   app.add_option("--dt", a.dt, "simulation step (s, > 0; default 0.01 as scenario I-2)");
   app.add_option("--duration", a.duration, "simulated time per run (s, > 0; default 15 as scenario I-2)");
   app.add_option("--pe-tolerance", a.pe_tolerance_deg,

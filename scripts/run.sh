@@ -42,8 +42,8 @@ if [ -x "$B/apps/simulate-scenario" ]; then
   "$B/apps/simulate-scenario" --scenario II --controller all 2>/dev/null
 fi
 if [ -x "$B/apps/verify-envelope" ]; then
-  echo "== verify-envelope: quadrotor paper, rotor 4 lost, phi0/theta0 in [-40, 40] deg step 5, PD/SMC/BSC -> $OUT/envelope.json, $OUT/envelope/" >&2
-  "$B/apps/verify-envelope" --airframe data/airframes/quadrotor_paper.toml --failed-rotor 4 --phi0-range -40 40 \
+  echo "== verify-envelope: quadrotor paper, rotor 4 lost, phi0/theta0 in [-40, 40] deg step 5, PD/SMC/BSC, the paper's set-up (--setup paper) -> $OUT/envelope.json, $OUT/envelope/" >&2
+  "$B/apps/verify-envelope" --airframe data/airframes/quadrotor_paper.toml --failed-rotor 4 --setup paper --phi0-range -40 40 \
     --theta0-range -40 40 --step 5 --controller all --out "$OUT/envelope" --json > "$OUT/envelope.json.tmp" \
     && mv "$OUT/envelope.json.tmp" "$OUT/envelope.json"
 fi

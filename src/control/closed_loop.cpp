@@ -135,7 +135,8 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
       break;
     }
     ++rep.steps;
-    const double excess_N = sim.last_excess() * k_thrust;
+    // The plant's clipping, or (limit-aware allocation) the NDI demand the allocation cut.
+    const double excess_N = std::fmax(sim.last_excess() * k_thrust, out.demand_excess);
     if (in_window) {
       rep.sat_excess_max_N = std::fmax(rep.sat_excess_max_N, excess_N);
       if (excess_N > options.excess_threshold) rep.sat_time_s += options.dt;

@@ -298,6 +298,7 @@ NdiOutput NdiFtc::compute(const State& x, const AttitudeReference& ref, double d
   if (options_.allocation == ThrustAllocation::kLimitAware) {
     const Vec3 F0 = rotor_thrusts(q, u);
     if ((F0.array() < 0).any() || (F0.array() > q.Fmax).any()) {
+      out.demand_excess = std::max((F0.array() - q.Fmax).maxCoeff(), (-F0.array()).maxCoeff());
       // min |W (M F - c)|^2 over 0 <= F <= F_max, M = J h A (A: eq. (5), u = A F), c = nu - J f,
       // W = diag(1, 1, altitude_weight). M is invertible (det A = 2 l^2, J h checked above), so
       // every reduced normal matrix is positive definite: each active set (F_i free, at 0 or at

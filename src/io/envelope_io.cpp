@@ -20,6 +20,7 @@
 #include "ftmr/io/gnuplot.hpp"
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/shard_io.hpp"
+#include "ftmr/scenario/vehicle_values.hpp"
 
 namespace ftmr::io {
 
@@ -30,7 +31,7 @@ namespace {
 
 constexpr double kDeg = kRadPerDeg;
 constexpr const char* kFormat = "ftmr-envelope-shard";
-constexpr int kVersion = 2;  // 2: parameter uncertainty
+constexpr int kVersion = 3;  // 2: parameter uncertainty; 3: allocation, BSC filter, value sources
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -76,25 +77,79 @@ void range_of(const std::vector<double>& v, const char* flag, double* lo, double
 
 }  // namespace
 
-EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, int num_rotors) {
+EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, const Airframe& airframe) {
   EnvelopeOptions o;
-  o.failed_rotor = rotor_from_cli(a.failed_rotor, num_rotors, "--failed-rotor");
+  o.failed_rotor = rotor_from_cli(a.failed_rotor, static_cast<int>(airframe.rotors.size()), "--failed-rotor");
   range_of(a.phi0_range_deg, "--phi0-range", &o.phi0_lo, &o.phi0_hi);
   range_of(a.theta0_range_deg, "--theta0-range", &o.theta0_lo, &o.theta0_hi);
   if (!a.step_deg) bad_flag("--step", "a grid step (deg)", "none");
   if (!(std::isfinite(*a.step_deg) && *a.step_deg > 0)) bad_flag("--step", "> 0 (deg)", format_number(*a.step_deg));
   o.step = *a.step_deg * kDeg;
   o.controllers = laws_of(a.controller);
-  if (a.gains == "paper") o.gains = GainPreset::kPaper;
-  else if (a.gains == "code") o.gains = GainPreset::kCode;
-  else bad_flag("--gains", "paper or code", "'" + a.gains + "'");
-  if (a.phi_pe_deg.empty()) bad_flag("--phi-pe", "at least one value (deg)", "none");
-  o.phi_pe.clear();
-  for (double p : a.phi_pe_deg) {
-    if (!(std::isfinite(p) && std::abs(p) < 90)) bad_flag("--phi-pe", "values with |.| < 90 (deg)", format_number(p));
-    if (std::find(o.phi_pe.begin(), o.phi_pe.end(), p * kDeg) != o.phi_pe.end())
-      bad_flag("--phi-pe", "distinct values (deg)", format_number(p) + " twice");
-    o.phi_pe.push_back(p * kDeg);
+  // Vehicle values: the setup's choice, then each flag (docs/vehicle-defaults.md).
+  EnvelopeValueChoices choice;
+  if (a.setup == "paper")
+    choice = {ValueSource::kPaper, ValueSource::kPaper, ValueSource::kPaper, ValueSource::kPaper};
+  else if (a.setup != "ftmr")
+    bad_flag("--setup", "ftmr (every vehicle value derived) or paper (40 deg, unclipped, paper gains, 100 rad/s)",
+             "'" + a.setup + "'");
+  if (a.phi_pe.size() == 1 && (a.phi_pe[0] == "paper" || a.phi_pe[0] == "optimal")) {
+    choice.phi_pe = a.phi_pe[0] == "paper" ? ValueSource::kPaper : ValueSource::kDerived;
+  } else if (!a.phi_pe.empty()) {
+    choice.phi_pe = ValueSource::kGiven;
+    o.phi_pe.clear();
+    for (const std::string& t : a.phi_pe) {
+      double p = 0;
+      size_t used = 0;
+      try {
+        p = std::stod(t, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != t.size())
+        bad_flag("--phi-pe", "degrees (one or more), paper (40 deg) or optimal (this vehicle's optimum)", "'" + t + "'");
+      if (!(std::isfinite(p) && std::abs(p) < 90)) bad_flag("--phi-pe", "values with |.| < 90 (deg)", format_number(p));
+      if (std::find(o.phi_pe.begin(), o.phi_pe.end(), p * kDeg) != o.phi_pe.end())
+        bad_flag("--phi-pe", "distinct values (deg)", format_number(p) + " twice");
+      o.phi_pe.push_back(p * kDeg);
+    }
+  }
+  if (!a.gains.empty()) {
+    choice.gains = ValueSource::kGiven;
+    if (a.gains == "paper") o.gains = GainPreset::kPaper;
+    else if (a.gains == "code") o.gains = GainPreset::kCode;
+    else bad_flag("--gains", "paper or code", "'" + a.gains + "'");
+  }
+  if (!a.thrust_allocation.empty()) {
+    const std::string& t = a.thrust_allocation;
+    if (t == "derived") {
+      choice.allocation = ValueSource::kDerived;
+    } else if (t == "unclipped" || t == "limit_aware") {
+      choice.allocation = ValueSource::kGiven;
+      o.allocation = t == "unclipped" ? ThrustAllocation::kUnclipped : ThrustAllocation::kLimitAware;
+    } else {
+      bad_flag("--thrust-allocation", "unclipped, limit_aware or derived", "'" + t + "'");
+    }
+  }
+  if (!a.bsc_filter.empty()) {
+    const std::string& b = a.bsc_filter;
+    if (b == "spin_scaled") {
+      choice.bsc_filter = ValueSource::kDerived;
+    } else if (b == "code") {
+      choice.bsc_filter = ValueSource::kPaper;
+    } else {
+      double v = 0;
+      size_t used = 0;
+      try {
+        v = std::stod(b, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != b.size() || !std::isfinite(v) || !(v > 0))
+        bad_flag("--bsc-filter", "spin_scaled, code (100 rad/s) or a bandwidth > 0 rad/s", "'" + b + "'");
+      choice.bsc_filter = ValueSource::kGiven;
+      o.bsc_filter_bandwidth = v;
+    }
   }
   parse_shard_arg(a.shard, "--shard", &o.shard_index, &o.shard_count);
   if (a.dt) {
@@ -147,6 +202,12 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, int num_rotors
     o.uncertainty.seed = *a.seed;
   }
   std::string why;
+  if (!o.IsValid(&why)) throw BadInput("EnvelopeOptions." + why);
+  try {
+    resolve_envelope_values(o, airframe, choice);
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(std::string("--airframe / --failed-rotor / --phi-pe: ") + e.what());
+  }
   if (!o.IsValid(&why)) throw BadInput("EnvelopeOptions." + why);
   return o;
 }
@@ -255,6 +316,14 @@ json settings_json(const EnvelopeReport& r) {
   s["gains"] = to_string(o.gains);
   s["phi_pe_deg"] = deg_list(r.phi_pe);
   s["phi_pe_rejected_deg"] = deg_list(r.phi_pe_rejected);
+  s["thrust_allocation"] = to_string(o.allocation);
+  s["bsc_filter_rad_s"] = num(o.bsc_filter_bandwidth);
+  const EnvelopeValueSources& vs = o.sources;
+  s["vehicle_values"] = {{"phi_pe_source", to_string(vs.phi_pe)},         {"phi_pe_reason", vs.phi_pe_reason},
+                         {"thrust_allocation_source", to_string(vs.allocation)},
+                         {"thrust_allocation_reason", vs.allocation_reason},
+                         {"gains_source", to_string(vs.gains)},           {"gains_reason", vs.gains_reason},
+                         {"bsc_filter_source", to_string(vs.bsc_filter)}, {"bsc_filter_reason", vs.bsc_filter_reason}};
   s["z0_m"] = num(o.z0);
   s["body_rates_deg_s"] = {num(o.p0 / kDeg), num(o.q0 / kDeg), num(o.r0 / kDeg)};
   s["vz0_m_s"] = num(o.vz0);
@@ -338,6 +407,23 @@ std::string envelope_json(const EnvelopeReport& r, const EnvelopeSource& src) {
   return j.dump(1) + "\n";
 }
 
+std::vector<std::string> envelope_value_lines(const EnvelopeOptions& o) {
+  const EnvelopeValueSources& v = o.sources;
+  auto fixed = [](double x, int digits) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", digits, x);
+    return std::string(b);
+  };
+  std::string pe;
+  for (double p : o.phi_pe) pe += (pe.empty() ? "" : " ") + fixed(p / kDeg, 3);
+  return {"phi_PE " + pe + " deg [" + to_string(v.phi_pe) + "]: " + v.phi_pe_reason,
+          std::string("thrust allocation ") + to_string(o.allocation) + " [" + to_string(v.allocation) +
+              "]: " + v.allocation_reason,
+          std::string("SMC gains ") + to_string(o.gains) + " [" + to_string(v.gains) + "]: " + v.gains_reason,
+          "BSC command filter " + fixed(o.bsc_filter_bandwidth, 1) + " rad/s [" + to_string(v.bsc_filter) +
+              "]: " + v.bsc_filter_reason};
+}
+
 std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src) {
   std::ostringstream t;
   char buf[256];
@@ -352,6 +438,7 @@ std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src) {
   t << "\nphi_PE candidates (deg):";
   for (double p : r.phi_pe) t << " " << grid_deg(p);
   t << "\n";
+  for (const std::string& line : envelope_value_lines(r.options)) t << single_line(line) << "\n";
   if (const EnvelopeUncertainty& u = r.options.uncertainty; u.draws > 0) {
     std::snprintf(buf, sizeof buf,
                   "parameter uncertainty: %d true vehicles per cell (seed %llu): mass +-%g %%, inertia +-%g %%, "
@@ -431,6 +518,13 @@ json options_json(const EnvelopeOptions& o) {
   j["controllers"] = laws;
   j["gains"] = to_string(o.gains);
   j["phi_pe_rad"] = o.phi_pe;
+  j["thrust_allocation"] = to_string(o.allocation);
+  j["bsc_filter_rad_s"] = o.bsc_filter_bandwidth;
+  const EnvelopeValueSources& vs = o.sources;
+  j["sources"] = {{"phi_pe", to_string(vs.phi_pe)},         {"phi_pe_reason", vs.phi_pe_reason},
+                  {"allocation", to_string(vs.allocation)}, {"allocation_reason", vs.allocation_reason},
+                  {"gains", to_string(vs.gains)},           {"gains_reason", vs.gains_reason},
+                  {"bsc_filter", to_string(vs.bsc_filter)}, {"bsc_filter_reason", vs.bsc_filter_reason}};
   j["z0_m"] = o.z0;
   j["body_rates_rad_s"] = {o.p0, o.q0, o.r0};
   j["vz0_m_s"] = o.vz0;
@@ -566,6 +660,26 @@ EnvelopeOptions options_from_json(const Reader& rd, const json& j) {
   else if (g == "code") o.gains = GainPreset::kCode;
   else rd.fail("options.gains", "paper or code");
   o.phi_pe = finite_list(rd, j, "phi_pe_rad");
+  const std::string al = rd.string(j, "thrust_allocation");
+  if (al == "unclipped") o.allocation = ThrustAllocation::kUnclipped;
+  else if (al == "limit_aware") o.allocation = ThrustAllocation::kLimitAware;
+  else rd.fail("options.thrust_allocation", "unclipped or limit_aware");
+  o.bsc_filter_bandwidth = rd.finite(j, "bsc_filter_rad_s");
+  const json& src = rd.at(j, "sources");
+  auto source = [&](const char* key) {
+    const std::string v = rd.string(src, key);
+    for (ValueSource x : {ValueSource::kGiven, ValueSource::kPaper, ValueSource::kDerived})
+      if (v == to_string(x)) return x;
+    rd.fail(std::string("options.sources.") + key, "given, paper or derived");
+  };
+  o.sources.phi_pe = source("phi_pe");
+  o.sources.allocation = source("allocation");
+  o.sources.gains = source("gains");
+  o.sources.bsc_filter = source("bsc_filter");
+  o.sources.phi_pe_reason = rd.string(src, "phi_pe_reason");
+  o.sources.allocation_reason = rd.string(src, "allocation_reason");
+  o.sources.gains_reason = rd.string(src, "gains_reason");
+  o.sources.bsc_filter_reason = rd.string(src, "bsc_filter_reason");
   const std::vector<double> w = finite_list(rd, j, "body_rates_rad_s");
   if (w.size() != 3) rd.fail("options.body_rates_rad_s", "three numbers");
   o.p0 = w[0];

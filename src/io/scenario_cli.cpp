@@ -65,7 +65,7 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
                  "spin_scaled otherwise");
   app.add_option("--thrust-allocation", s.thrust_allocation,
                  "NDI command outside the rotor limits: unclipped (the paper's: the plant clips each rotor) | "
-                 "limit_aware (thrusts within [0, F_max], attitude before altitude) | derived. Default: the file's "
+                 "limit_aware (thrusts within [0, F_max] closest to the commanded accelerations) | derived. Default: the file's "
                  "(shipped: unclipped) for its airframe, limit_aware otherwise");
   app.add_option("--margin", s.margin,
                  "II, III: saturation margin kept by --psmp-amplitude margin: newtons (0.5, 0.5N) or a "

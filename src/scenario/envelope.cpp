@@ -151,6 +151,8 @@ bool EnvelopeOptions::IsValid(std::string* why) const {
     for (size_t j = 0; j < i; ++j)
       if (phi_pe[i] == phi_pe[j]) return bad(why, "phi_pe", "distinct candidates (rad)", phi_pe[i]);
   }
+  if (!(std::isfinite(bsc_filter_bandwidth) && bsc_filter_bandwidth > 0))
+    return bad(why, "bsc_filter_bandwidth", "finite and > 0 (rad/s)", bsc_filter_bandwidth);
   if (!(std::isfinite(z0) && z0 > 0)) return bad(why, "z0", "finite and > 0 (m, above the ground z = 0)", z0);
   if (!std::isfinite(p0)) return bad(why, "p0", "finite (rad/s)", p0);
   if (!std::isfinite(q0)) return bad(why, "q0", "finite (rad/s)", q0);
@@ -401,6 +403,8 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
     for (double p : layout.phi_pe) {
       ScenarioRunOptions ro;
       ro.controller = controller_options(law, o.gains);
+      ro.controller.allocation = o.allocation;
+      ro.controller.bsc.filter_bandwidth = o.bsc_filter_bandwidth;
       ro.reference = ReferenceSource::kPlanner;
       ro.planner = planner_of(o, p);
       ro.loop.dt = o.dt;

@@ -26,6 +26,28 @@ std::string fix(double v, int digits) {
 }
 std::string deg(double rad, int digits = 2) { return fix(rad * kDegPerRad, digits) + " deg"; }
 
+/// Why the limit-aware allocation is the derived choice, with this vehicle's 2 F_max / (m g).
+std::string derived_allocation_reason(const QuadFaultModel& q) {
+  const double ratio = 2 * q.Fmax / (q.m * q.g);
+  return "derived: thrusts kept within [0, F_max], the closest to the NDI's roll, pitch and altitude accelerations "
+         "(the plant's per-rotor clipping of the unclipped NDI command drops the pitch torque when the collective "
+         "demand exceeds 2 F_max; here "
+         "2 F_max / (m g) = " + fix(ratio, 3) +
+         (ratio > 1 ? ", so from a start roll above acos(m g / 2 F_max) = " + fix(std::acos(1 / ratio) * kDegPerRad, 1) + " deg"
+                    : " < 1, so from every start") +
+         "; docs/vehicle-defaults.md)";
+}
+
+constexpr const char* kDerivedGainsReason =
+    "derived: the authors' SMC (surface e + lambda e_dot, tanh), measured on the test vehicles with the "
+    "limit-aware allocation: the paper's sign switch crashed the 3 kg one in scenario II and in 10 of "
+    "10 scenario-I draws at 3 m, the tanh law in none and 3 (docs/vehicle-defaults.md)";
+
+std::string derived_bsc_filter_reason(double spin, bool fastest) {
+  return "derived: " + fix(kBscFilterSpinRatio, 0) + " x the PE spin rate |psi_dot_PE| = " + fix(spin, 2) + " rad/s" +
+         (fastest ? " (fastest candidate)" : "");
+}
+
 /// Time (s) to fly a final leg from d0 to r_safe with the planner's speed rule
 /// v(d) = min(v_max, d / T_f) (eq. (34) with t_f - t_p = T_f, capped by (35)): constant speed down
 /// to d* = v_max T_f, then the exponential approach d' = -d / T_f.
@@ -165,8 +187,7 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
     }
     if (spin > 0) {
       spec.bsc_filter_bandwidth = kBscFilterSpinRatio * spin;
-      rep.bsc_filter_reason = "derived: " + fix(kBscFilterSpinRatio, 0) + " x the PE spin rate |psi_dot_PE| = " +
-                              fix(spin, 2) + " rad/s" + (grid ? " (fastest candidate)" : "") + replaced;
+      rep.bsc_filter_reason = derived_bsc_filter_reason(spin, grid) + replaced;
     } else {
       rep.bsc_filter_reason = "derived, but no PE exists: the BscGains default";
     }
@@ -179,15 +200,7 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   rep.allocation_source = v.allocation;
   if (v.allocation == ValueSource::kDerived) {
     spec.thrust_allocation = ThrustAllocation::kLimitAware;
-    const double ratio = 2 * q.Fmax / (q.m * q.g);
-    rep.allocation_reason =
-        "derived: thrusts kept within [0, F_max], the closest to the NDI's roll, pitch and altitude accelerations "
-        "(the plant's per-rotor clipping of the unclipped NDI command drops the pitch torque when the collective "
-        "demand exceeds 2 F_max; here "
-        "2 F_max / (m g) = " + fix(ratio, 3) +
-        (ratio > 1 ? ", so from a start roll above acos(m g / 2 F_max) = " + fix(std::acos(1 / ratio) * 180 / 3.14159265358979323846, 1) + " deg"
-                   : " < 1, so from every start") +
-        "; docs/vehicle-defaults.md)" + replaced;
+    rep.allocation_reason = derived_allocation_reason(q) + replaced;
   } else {
     rep.allocation_reason = "given";
   }
@@ -197,9 +210,7 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   rep.gains_source = v.gains;
   if (v.gains == ValueSource::kDerived) {
     spec.gains = GainPreset::kCode;
-    rep.gains_reason = "derived: the authors' SMC (surface e + lambda e_dot, tanh), measured on the test vehicles with the "
-                       "limit-aware allocation: the paper's sign switch crashed the 3 kg one in scenario II and in 10 of "
-                       "10 scenario-I draws at 3 m, the tanh law in none and 3 (docs/vehicle-defaults.md)" + replaced;
+    rep.gains_reason = kDerivedGainsReason + replaced;
   } else {
     rep.gains_reason = "given";
   }
@@ -272,6 +283,77 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
                       "]: " + rep.gains_reason);
   if (rep.progress) rep.lines.push_back("progress: " + rep.progress->note);
   return rep;
+}
+
+void resolve_envelope_values(EnvelopeOptions& o, const Airframe& airframe, const EnvelopeValueChoices& c) {
+  const QuadFaultModelResult qm = quad_fault_model(airframe, o.failed_rotor);
+  if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
+    throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
+  const QuadFaultModel& q = qm.model;
+  const std::string who = "airframe '" + airframe.name + "' with rotor " + std::to_string(o.failed_rotor + 1) + " lost";
+  EnvelopeValueSources& s = o.sources;
+
+  // ---- phi_PE candidates
+  s.phi_pe = c.phi_pe;
+  if (c.phi_pe == ValueSource::kDerived) {
+    PhiPeOptimiserOptions oo;
+    oo.solvers = PhiPeSolvers::kNlopt;  // one back-end suffices here (optimise-phiPE cross-checks)
+    const PhiPeOptimum opt = optimise_phi_pe(q, oo);
+    if (!opt)
+      throw std::invalid_argument("phi_pe: no phi_PE can be derived for " + who + ": " + opt.message);
+    o.phi_pe = {opt.phi_opt};
+    s.phi_pe_reason = "derived: the optimum of Remark 4 for " + who + " (PE saturation margin " + fix(opt.margin, 4) +
+                      " N, allowable range [" + deg(opt.range.phi_min) + ", " + deg(opt.range.phi_max) + "])";
+  } else if (c.phi_pe == ValueSource::kPaper) {
+    o.phi_pe = {kPaperPhiPe};
+    s.phi_pe_reason = "the paper's value (Nam et al. Section 5)";
+  } else {
+    s.phi_pe_reason = "given";
+  }
+
+  // ---- NDI thrust allocation
+  s.allocation = c.allocation;
+  if (c.allocation == ValueSource::kDerived) {
+    o.allocation = ThrustAllocation::kLimitAware;
+    s.allocation_reason = derived_allocation_reason(q);
+  } else if (c.allocation == ValueSource::kPaper) {
+    o.allocation = ThrustAllocation::kUnclipped;
+    s.allocation_reason = "the paper's (and the authors' code): unclipped, the plant clips each rotor";
+  } else {
+    s.allocation_reason = "given";
+  }
+
+  // ---- SMC gains preset
+  s.gains = c.gains;
+  if (c.gains == ValueSource::kDerived) {
+    o.gains = GainPreset::kCode;
+    s.gains_reason = kDerivedGainsReason;
+  } else if (c.gains == ValueSource::kPaper) {
+    o.gains = GainPreset::kPaper;
+    s.gains_reason = "the paper's Table 2 / A.6";
+  } else {
+    s.gains_reason = "given";
+  }
+
+  // ---- BSC command filter: the fastest candidate's spin (as scenario I-2)
+  s.bsc_filter = c.bsc_filter;
+  if (c.bsc_filter == ValueSource::kDerived) {
+    double spin = 0;
+    for (double p : o.phi_pe)
+      if (const PeriodicEquilibrium pe = periodic_equilibrium(q, p)) spin = std::max(spin, std::abs(pe.psi_dot));
+    if (spin > 0) {
+      o.bsc_filter_bandwidth = kBscFilterSpinRatio * spin;
+      s.bsc_filter_reason = derived_bsc_filter_reason(spin, o.phi_pe.size() > 1);
+    } else {
+      o.bsc_filter_bandwidth = BscGains{}.filter_bandwidth;
+      s.bsc_filter_reason = "derived, but no candidate has a PE: the BscGains default";
+    }
+  } else if (c.bsc_filter == ValueSource::kPaper) {
+    o.bsc_filter_bandwidth = BscGains{}.filter_bandwidth;
+    s.bsc_filter_reason = "the authors' code (A8): 100 rad/s";
+  } else {
+    s.bsc_filter_reason = "given";
+  }
 }
 
 }  // namespace ftmr

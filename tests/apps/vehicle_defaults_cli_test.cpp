@@ -226,3 +226,53 @@ TEST_CASE("optimise-phiPE --margin and --phi-pe accept newtons, percent and name
   CHECK(s.code == 2);
   CHECK_THAT(s.err, Catch::Contains("--margin: expected newtons"));
 }
+
+TEST_CASE("verify-envelope on one's own airframe derives phi_PE, allocation, gains and BSC filter", "[apps][vehicle_defaults]") {
+  // One cell, PD, 1 s: the values are resolved before anything is flown.
+  const Args cell{"--failed-rotor", "4", "--phi0-range", "10", "10", "--theta0-range", "0", "0",
+                  "--step", "5", "--duration", "1", "--controller", "PD"};
+  auto with = [&](const std::string& airframe, const Args& extra) {
+    Args a{"--airframe", airframe};
+    a.insert(a.end(), cell.begin(), cell.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  // Independent source: simulate-scenario's own resolution (scenario/vehicle_values.cpp
+  // resolve_vehicle_values) for scenario II on the same vehicle: the same rules, another code path.
+  const Out sim = run_json(FTMR_SIMULATE_SCENARIO_EXE, {"--scenario", "II", "--duration", "0.1", "--controller", "BSC",
+                                                        "--airframe", vehicle("micro_30g")});
+  const json& sv = sim.j.at("settings").at("vehicle_values");
+  const Out env = run_json(FTMR_VERIFY_ENVELOPE_EXE, with(vehicle("micro_30g"), {}));
+  const json& s = env.j.at("settings");
+  const json& v = s.at("vehicle_values");
+  CHECK(v.at("phi_pe_source") == "derived");
+  REQUIRE(s.at("phi_pe_deg").size() == 1);
+  CHECK(s.at("phi_pe_deg")[0].get<double>() == Approx(sv.at("phi_pe_deg").get<double>()).margin(1e-6));
+  CHECK(s.at("thrust_allocation") == "limit_aware");
+  CHECK(v.at("thrust_allocation_source") == "derived");
+  CHECK(s.at("gains") == "code");
+  CHECK(v.at("gains_source") == "derived");
+  CHECK(s.at("bsc_filter_rad_s").get<double>() == Approx(sv.at("bsc_filter_rad_s").get<double>()).epsilon(1e-9));
+  CHECK(v.at("bsc_filter_source") == "derived");
+  CHECK_THAT(env.err, Catch::Contains("phi_PE ") && Catch::Contains("[derived]: derived: the optimum of Remark 4"));
+
+  // --setup paper: the paper's values (40 deg, unclipped, Table 2 / A.6, 100 rad/s); a flag overrides one.
+  const Out paper = run_json(FTMR_VERIFY_ENVELOPE_EXE, with(vehicle("micro_30g"), {"--setup", "paper",
+                                                                                   "--thrust-allocation", "limit_aware"}));
+  const json& p = paper.j.at("settings");
+  CHECK(p.at("phi_pe_deg")[0].get<double>() == Approx(40.0).margin(1e-9));
+  CHECK(p.at("vehicle_values").at("phi_pe_source") == "paper");
+  CHECK(p.at("gains") == "paper");
+  CHECK(p.at("bsc_filter_rad_s").get<double>() == 100.0);
+  CHECK(p.at("thrust_allocation") == "limit_aware");
+  CHECK(p.at("vehicle_values").at("thrust_allocation_source") == "given");
+
+  // Bad text: exit 2 naming the flag.
+  for (const Args& a : {Args{"--setup", "authors"}, Args{"--phi-pe", "forty"}, Args{"--thrust-allocation", "clip"},
+                        Args{"--bsc-filter", "-3"}, Args{"--gains", "derived"}}) {
+    const ftmr::test::RunResult r = ftmr::test::run_process(FTMR_VERIFY_ENVELOPE_EXE, with(vehicle("micro_30g"), a));
+    INFO(a[0] << " " << a[1]);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains(a[0] + ": expected"));
+  }
+}

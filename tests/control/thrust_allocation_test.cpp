@@ -65,6 +65,8 @@ TEST_CASE("Limit-aware allocation: within the limits it is the NDI command itsel
   REQUIRE(((a.thrust_paper.array() >= 0).all() && (a.thrust_paper.array() <= q.Fmax).all()));
   CHECK(b.thrust_paper == a.thrust_paper);
   CHECK(b.u == a.u);
+  CHECK(b.demand_excess == 0.0);  // nothing was cut
+  CHECK(a.demand_excess == 0.0);  // kUnclipped never reports it (the plant's clipping does)
 }
 
 TEST_CASE("Limit-aware allocation: outside the limits it is the box-constrained optimum", "[control][allocation]") {
@@ -85,6 +87,12 @@ TEST_CASE("Limit-aware allocation: outside the limits it is the box-constrained 
     REQUIRE(((Fa.array() < 0).any() || (Fa.array() > q.Fmax).any()));  // the case of interest
     CHECK(((Fb.array() >= 0).all() && (Fb.array() <= q.Fmax).all()));
     CHECK(b.thrust_paper[3] == 0.0);
+    // The demand the allocation cut = the unclipped command's distance from [0, F_max], computed
+    // here from the kUnclipped output (the plant's clipping excess of that command).
+    const double cut = std::max((Fa.array() - q.Fmax).maxCoeff(), (-Fa.array()).maxCoeff());
+    CHECK(cut > 0);
+    CHECK(b.demand_excess == Approx(cut).epsilon(1e-12));
+    CHECK(a.demand_excess == 0.0);
     const double wz = o.altitude_weight;
     const double rb = residual(q, x, b, Fb, wz);
     // Never worse than the plant's per-rotor clipping of the unclipped command.

@@ -193,6 +193,11 @@ struct [[nodiscard]] NdiOutput {
   Vec3 error_rate = Vec3::Zero();  ///< e_dot = y_d_dot - L(X)
   Vec4 thrust_paper = Vec4::Zero();     ///< N, commanded F1..F4 (F4 = 0), unclipped
   Vec4 thrust_airframe = Vec4::Zero();  ///< N, the same by airframe rotor index
+  /// N, ThrustAllocation::kLimitAware only: how far the NDI thrusts of eq. (12) left
+  /// [0, F_max] before the allocation, max_i max(F_i - F_max, -F_i) (0 when inside, and always 0
+  /// with kUnclipped, whose demand the plant's clipping excess measures). The closed loop counts
+  /// it as saturation: the NDI law was not realised.
+  double demand_excess = 0;
   explicit operator bool() const noexcept { return status == NdiStatus::kOk; }
 };
 

@@ -6,7 +6,7 @@
 // two runs of one sweep are byte-identical (docs/envelope.md).
 //
 // Shard file (one per run, named envelope_shard_file(K, N)): JSON Lines, line 1 the header
-//   {"format":"ftmr-envelope-shard","version":1,"airframe":{...},"options":{...},"layout":{...},
+//   {"format":"ftmr-envelope-shard","version":3,"airframe":{...},"options":{...},"layout":{...},
 //    "shard":{"index":K,"count":N},"cases":<cases in this file>}
 // with the options in SI / radians as doubles that round-trip exactly, then one line per case
 //   {"case":i,"certificates":[...per phi_PE...],"runs":[[...per phi_PE...] per controller]}.
@@ -32,9 +32,12 @@ struct EnvelopeArgs {
   std::vector<double> theta0_range_deg;    ///< --theta0-range LO HI
   std::optional<double> step_deg;          ///< --step
   std::string controller = "all";          ///< --controller PD | SMC | BSC | all
-  std::vector<double> phi_pe_deg{40.0};    ///< --phi-pe DEG...
+  std::string setup = "ftmr";              ///< --setup ftmr (every vehicle value derived) | paper
+  std::vector<std::string> phi_pe;         ///< --phi-pe DEG... | paper | optimal (empty: the setup's)
   std::string shard = "0/1";               ///< --shard K/N (0 <= K < N)
-  std::string gains = "paper";             ///< --gains paper | code
+  std::string gains;                       ///< --gains paper | code (empty: the setup's)
+  std::string thrust_allocation;           ///< --thrust-allocation unclipped | limit_aware | derived
+  std::string bsc_filter;                  ///< --bsc-filter spin_scaled | code | RAD_S
   std::optional<double> dt;                ///< --dt (s)
   std::optional<double> duration;          ///< --duration (s)
   std::optional<double> pe_tolerance_deg;  ///< --pe-tolerance
@@ -48,9 +51,11 @@ struct EnvelopeArgs {
   std::optional<std::uint64_t> seed;          ///< --seed (of the draws)
 };
 
-/// The options of `a` for an airframe of `num_rotors` rotors; BadInput naming the flag and the
-/// violated condition.
-EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, int num_rotors);
+/// The options of `a` for `airframe`, its vehicle values resolved (resolve_envelope_values,
+/// scenario/vehicle_values.hpp: --setup ftmr derives phi_PE, allocation, SMC gains and BSC filter
+/// for this airframe and rotor, --setup paper takes the paper's; a flag overrides its value);
+/// BadInput naming the flag and the violated condition.
+EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, const Airframe& airframe);
 
 /// The work-limit names of the CLI flags (--step, --phi0-range / --theta0-range, --dt, --duration).
 EnvelopeKeyNames envelope_key_names();
@@ -64,6 +69,9 @@ struct EnvelopeSource {
 /// The JSON object of --json (pretty-printed, trailing newline): settings, summary per
 /// controller, and `cells`: one record per (case, controller) in case order.
 std::string envelope_json(const EnvelopeReport& r, const EnvelopeSource& src);
+/// One line per vehicle value (phi_PE, allocation, SMC gains, BSC filter): the value, its source
+/// and why (stderr of verify-envelope, and the text summary).
+std::vector<std::string> envelope_value_lines(const EnvelopeOptions& o);
 /// The text summary (stdout without --json).
 std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src);
 /// One CSV row per (case, controller).

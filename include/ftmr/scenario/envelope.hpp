@@ -70,6 +70,18 @@ EnvelopeDraw envelope_draw(const EnvelopeUncertainty& u, long index, int draw) n
 /// `airframe` with the deviations of `d` applied (EnvelopeUncertainty comment).
 Airframe perturbed_airframe(const Airframe& airframe, const EnvelopeDraw& d);
 
+/// Where the vehicle-dependent values of a sweep came from (reported, and kept in the shard
+/// header; run_envelope flies the numbers in EnvelopeOptions, not these). Set by
+/// resolve_envelope_values (scenario/vehicle_values.hpp); a sweep built in code reports "given".
+struct EnvelopeValueSources {
+  ValueSource phi_pe = ValueSource::kGiven;
+  ValueSource allocation = ValueSource::kGiven;
+  ValueSource gains = ValueSource::kGiven;
+  ValueSource bsc_filter = ValueSource::kGiven;
+  std::string phi_pe_reason = "given", allocation_reason = "given", gains_reason = "given",
+              bsc_filter_reason = "given";
+};
+
 /// The sweep. Radians, SI. IsValid names the first invalid field.
 struct EnvelopeOptions {
   double phi0_lo = -40 * kScenarioDeg;    ///< rad, |.| < pi/2
@@ -83,6 +95,12 @@ struct EnvelopeOptions {
   /// rad, phi_PE candidates (>= 1, distinct); a candidate the Planner rejects (not PE-feasible)
   /// is skipped and listed in the report (as scenario I-2 does).
   std::vector<double> phi_pe{40 * kScenarioDeg};
+  /// NDI thrust allocation of every controller (control/ndi_ftc.hpp); default: the paper's.
+  ThrustAllocation allocation = ThrustAllocation::kUnclipped;
+  /// rad/s, > 0: the BSC command-filter bandwidth (BscGains::filter_bandwidth; default the
+  /// authors' code, 100 rad/s).
+  double bsc_filter_bandwidth = BscGains{}.filter_bandwidth;
+  EnvelopeValueSources sources;           ///< reported only (see there)
   double z0 = 3.0;                        ///< m, initial altitude (> ground 0); I-2: 3 m
   double p0 = 0, q0 = 0, r0 = 0;          ///< rad/s, initial body rates in P (finite)
   double vz0 = 0;                         ///< m/s, initial vertical speed (world, up; finite)

@@ -16,6 +16,7 @@
 
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/optim/vehicle_defaults.hpp"
+#include "ftmr/scenario/envelope.hpp"
 #include "ftmr/scenario/spec.hpp"
 
 namespace ftmr {
@@ -65,5 +66,23 @@ struct [[nodiscard]] VehicleValuesReport {
 /// waypoint route (spec.planner.waypoints as they will be flown). Throws std::invalid_argument when
 /// a derived value cannot be computed (the airframe cannot hold a PE, naming it).
 VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& airframe);
+
+/// verify-envelope's choice for each vehicle-dependent value of a sweep.
+struct EnvelopeValueChoices {
+  ValueSource phi_pe = ValueSource::kDerived;
+  ValueSource allocation = ValueSource::kDerived;
+  ValueSource gains = ValueSource::kDerived;
+  ValueSource bsc_filter = ValueSource::kDerived;
+};
+
+/// The recovery envelope's counterpart of resolve_vehicle_values, same rules
+/// (docs/vehicle-defaults.md), recorded in o.sources:
+///   phi_pe      derived = {the Remark 4 optimum for this airframe and o.failed_rotor} | paper = {40 deg};
+///   allocation  derived = limit-aware | paper = unclipped;
+///   gains       derived = GainPreset::kCode (tanh SMC) | paper = kPaper;
+///   bsc_filter  derived = kBscFilterSpinRatio x the fastest candidate's |psi_dot_PE| | paper = 100 rad/s.
+/// kGiven keeps the field as set. (The ASMP horizon is always the minimal certified one.) Throws
+/// std::invalid_argument naming the airframe when a derived phi_PE cannot be computed.
+void resolve_envelope_values(EnvelopeOptions& o, const Airframe& airframe, const EnvelopeValueChoices& c);
 
 }  // namespace ftmr
