@@ -141,7 +141,13 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
       rep.sat_excess_max_N = std::fmax(rep.sat_excess_max_N, excess_N);
       if (excess_N > options.excess_threshold) rep.sat_time_s += options.dt;
     }
-    if (hooks.recorder) hooks.recorder->record(sim);
+    if (hooks.recorder) {
+      // The recorded excess (command units) is the one counted above: the NDI demand the
+      // limit-aware allocation cut, when it exceeds the plant's clipping.
+      const double plant = sim.last_excess();
+      hooks.recorder->record(sim.time(), sim.state(), sim.last_commanded(), sim.last_applied(),
+                             out.demand_excess > plant * k_thrust ? out.demand_excess / k_thrust : plant);
+    }
     if (hooks.on_step) {
       ClosedLoopStep s;
       s.t = t;
