@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <new>
@@ -103,6 +104,18 @@ std::vector<int> rotors_from_cli(std::string_view list, int num_rotors, std::str
   if (std::adjacent_find(out.begin(), out.end()) != out.end())
     throw BadInput(std::string(flag) + ": rotor listed twice in \"" + text + "\"");
   return out;
+}
+
+std::optional<double> number_from_text(const std::string& text) {
+  size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 }  // namespace ftmr::io

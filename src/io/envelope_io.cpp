@@ -99,16 +99,10 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, const Airframe
     choice.phi_pe = ValueSource::kGiven;
     o.phi_pe.clear();
     for (const std::string& t : a.phi_pe) {
-      double p = 0;
-      size_t used = 0;
-      try {
-        p = std::stod(t, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != t.size())
-        bad_flag("--phi-pe", "degrees (one or more), paper (40 deg) or optimal (this vehicle's optimum)", "'" + t + "'");
-      if (!(std::isfinite(p) && std::abs(p) < 90)) bad_flag("--phi-pe", "values with |.| < 90 (deg)", format_number(p));
+      const std::optional<double> n = number_from_text(t);
+      if (!n) bad_flag("--phi-pe", "degrees (one or more), paper (40 deg) or optimal (this vehicle's optimum)", "'" + t + "'");
+      const double p = *n;
+      if (!(std::abs(p) < 90)) bad_flag("--phi-pe", "values with |.| < 90 (deg)", format_number(p));
       if (std::find(o.phi_pe.begin(), o.phi_pe.end(), p * kDeg) != o.phi_pe.end())
         bad_flag("--phi-pe", "distinct values (deg)", format_number(p) + " twice");
       o.phi_pe.push_back(p * kDeg);
@@ -138,17 +132,11 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, const Airframe
     } else if (b == "code") {
       choice.bsc_filter = ValueSource::kPaper;
     } else {
-      double v = 0;
-      size_t used = 0;
-      try {
-        v = std::stod(b, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != b.size() || !std::isfinite(v) || !(v > 0))
+      const std::optional<double> v = number_from_text(b);
+      if (!v || !(*v > 0))
         bad_flag("--bsc-filter", "spin_scaled, code (100 rad/s) or a bandwidth > 0 rad/s", "'" + b + "'");
       choice.bsc_filter = ValueSource::kGiven;
-      o.bsc_filter_bandwidth = v;
+      o.bsc_filter_bandwidth = *v;
     }
   }
   parse_shard_arg(a.shard, "--shard", &o.shard_index, &o.shard_count);

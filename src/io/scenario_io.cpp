@@ -705,16 +705,9 @@ void set_phi_pe_flag(const std::string& text, ScenarioOverrides& o) {
     o.phi_pe_deg.reset();
     return;
   }
-  double v = 0;
-  size_t used = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
-    bad_flag("--phi-pe", "degrees, paper (40 deg) or optimal (this vehicle's optimum)", "'" + text + "'");
-  o.phi_pe_deg = v;
+  const std::optional<double> v = number_from_text(text);
+  if (!v) bad_flag("--phi-pe", "degrees, paper (40 deg) or optimal (this vehicle's optimum)", "'" + text + "'");
+  o.phi_pe_deg = *v;
   o.phi_pe_choice.reset();
 }
 
@@ -847,16 +840,10 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     } else if (a == "bound35" || a == "paper") {
       s.vehicle.amplitude = ValueSource::kPaper;
     } else {
-      double v = 0;
-      size_t used = 0;
-      try {
-        v = std::stod(a, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != a.size() || !(v > 0 && v < 90))
+      const std::optional<double> v = number_from_text(a);
+      if (!v || !(*v > 0 && *v < 90))
         bad_flag("--psmp-amplitude", "margin, bound35 or a cap in (0, 90) deg", "'" + a + "'");
-      s.planner.max_amplitude = v * kDeg;
+      s.planner.max_amplitude = *v * kDeg;
       s.vehicle.amplitude = ValueSource::kGiven;
     }
   }
@@ -868,17 +855,11 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.vehicle.bsc_filter = ValueSource::kGiven;
       s.bsc_filter_bandwidth.reset();
     } else {
-      double v = 0;
-      size_t used = 0;
-      try {
-        v = std::stod(b, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != b.size() || !std::isfinite(v) || !(v > 0))
+      const std::optional<double> v = number_from_text(b);
+      if (!v || !(*v > 0))
         bad_flag("--bsc-filter", "spin_scaled, code (100 rad/s) or a bandwidth > 0 rad/s", "'" + b + "'");
       s.vehicle.bsc_filter = ValueSource::kGiven;
-      s.bsc_filter_bandwidth = v;
+      s.bsc_filter_bandwidth = *v;
     }
   }
   if (o.thrust_allocation) {
@@ -906,18 +887,12 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     if (h == "certified" || h == "minimal_certified") {
       s.planner.asmp_horizon = std::nullopt;
     } else {
-      double v = 0;
-      size_t used = 0;
-      try {
-        v = std::stod(h, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != h.size() || !std::isfinite(v) || v < 0)
+      const std::optional<double> v = number_from_text(h);
+      if (!v || *v < 0)
         bad_flag("--asmp-horizon", "a horizon > 0 s, or 0 / certified for the minimal certified horizon of eq. (29)",
                  "'" + h + "'");
-      if (v == 0) s.planner.asmp_horizon = std::nullopt;
-      else s.planner.asmp_horizon = v;
+      if (*v == 0) s.planner.asmp_horizon = std::nullopt;
+      else s.planner.asmp_horizon = *v;
     }
   }
   if (o.heading_tol_deg && wp) {

@@ -65,3 +65,14 @@ TEST_CASE("fuzz corpus and regressions: rotor lists give sorted indices or BadIn
   }
   CHECK(inputs.size() >= 3);
 }
+
+TEST_CASE("number_from_text: a whole finite number or nothing", "[io][cli]") {
+  // Expected values: the decimal texts themselves (hand).
+  CHECK(ftmr::io::number_from_text("40") == 40.0);
+  CHECK(ftmr::io::number_from_text("-1.5e-3") == -1.5e-3);
+  CHECK(ftmr::io::number_from_text("0") == 0.0);
+  for (const char* bad : {"", "forty", "40deg", "40 ", " 4 0", "inf", "nan", "1e999", "--1"}) {
+    INFO("'" << bad << "'");
+    CHECK_FALSE(ftmr::io::number_from_text(bad).has_value());
+  }
+}

@@ -55,6 +55,11 @@ inline constexpr int kMaxThreads = 256;
   return unsigned_text(bits >= 64 ? ~0ULL : (1ULL << bits) - 1, bits >= 64 ? "a 64-bit seed" : "a 32-bit seed");
 }
 
+/// The finite number a whole flag value spells ("40", "1.5e-3"; std::stod with nothing left
+/// over), or std::nullopt for anything else (words, "40deg", "", inf, nan): flags that take a
+/// number or a word try the words first, then this.
+[[nodiscard]] std::optional<double> number_from_text(const std::string& text);
+
 /// The 1-based number shown to a user for the 0-based rotor index `index`.
 [[nodiscard]] inline int rotor_to_cli(int index) { return index + 1; }
 
