@@ -19,6 +19,7 @@ ftmr_add_module(NAME io
     import_io.cpp
     html_report.cpp
     envelope_io.cpp
+    envelope_cli.cpp
     shard_io.cpp
     scenario_shard_io.cpp
     timings.cpp
