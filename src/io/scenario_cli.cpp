@@ -31,7 +31,8 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_flag("--json", c.json, "JSON summary on stdout (default: a text table)");
   app.add_option("--setup", s.setup,
                  "paper (printed laws and gains, eq. (29) horizons, re-planning) | authors (the released code: SMC "
-                 "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold); applied before the "
+                 "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold, PSMP a = 0.02 rad at omega_p = "
+                 "1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) filter); applied before the "
                  "other flags (scenario/spec.hpp SetupPreset) | ftmr (the paper's laws with every vehicle value computed for "
                  "the airframe: optimal phi_PE, certified horizons, PSMP amplitude keeping the margin, spin-scaled "
                  "BSC filter); default: the file's set-up");
@@ -59,6 +60,12 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
                  "II, III: margin (a <= 0.8 x bound (35) and keeps --margin along the PSMP) | bound35 (the paper's "
                  "0.8 x bound (35) only) | DEG (a cap). Default: the file's (shipped: bound35) for its airframe, "
                  "margin otherwise");
+  app.add_option("--psmp-fixed-amplitude", s.psmp_fixed_amplitude_deg,
+                 "II, III: a constant PSMP amplitude (deg, 0 <= a < 90) at every leg instead of (34)-(35); bound (35) "
+                 "is evaluated, not enforced (--setup authors: 0.02 rad = 1.146 deg, the authors' code A1); 0 = "
+                 "designed (not with --psmp-amplitude)");
+  app.add_option("--psmp-frequency-factor", s.psmp_frequency_factor,
+                 "II, III: omega_p = factor x psi_dot_PSMP (0.5..2; eq. (34): 1, shipped; --setup authors: 1.0004)");
   app.add_option("--bsc-filter", s.bsc_filter,
                  "BSC command-filter bandwidth: spin_scaled (10 x the PE spin rate of this vehicle) | code (100 "
                  "rad/s, authors' code A8) | RAD_S. Default: the file's (shipped: 100) for its airframe, "

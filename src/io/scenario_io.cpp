@@ -593,6 +593,10 @@ json vehicle_json(const ScenarioReport& rep) {
     j["psmp_amplitude_source"] = to_string(v.amplitude_source);
     j["psmp_amplitude_cap_deg"] = v.amplitude_cap ? num(*v.amplitude_cap / kDeg) : json(nullptr);
     j["psmp_amplitude_fraction"] = rep.spec.planner.amplitude_fraction;
+    j["psmp_fixed_amplitude_deg"] = rep.spec.planner.psmp_fixed_amplitude > 0
+                                        ? num(rep.spec.planner.psmp_fixed_amplitude / kDeg)
+                                        : json(nullptr);
+    j["psmp_frequency_factor"] = rep.spec.planner.psmp_frequency_factor;
     j["psmp_margin_N"] = num(v.margin_N);
     j["psmp_margin"] = v.margin_text;
     j["psmp_amplitude_reason"] = v.amplitude_reason;
@@ -846,6 +850,27 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.planner.max_amplitude = *v * kDeg;
       s.vehicle.amplitude = ValueSource::kGiven;
     }
+    s.planner.psmp_fixed_amplitude = 0.0;  // the rule typed replaces a preset's constant amplitude
+  }
+  if (o.psmp_fixed_amplitude_deg) {
+    const double v = *o.psmp_fixed_amplitude_deg;
+    if (!wp) bad_flag("--psmp-fixed-amplitude", "a waypoint scenario (II, III or a file of kind waypoint)", format_number(v));
+    if (o.psmp_amplitude) bad_flag("--psmp-fixed-amplitude", "not together with --psmp-amplitude", format_number(v));
+    if (!(std::isfinite(v) && v >= 0 && v < 90))
+      bad_flag("--psmp-fixed-amplitude", "0 <= a < 90 deg (0 = design the amplitude by (34)-(35))", format_number(v));
+    s.planner.psmp_fixed_amplitude = v * kDeg;
+    if (v > 0) {
+      s.vehicle.amplitude = ValueSource::kGiven;
+      s.planner.max_amplitude = std::numeric_limits<double>::infinity();
+    }
+  }
+  if (o.psmp_frequency_factor) {
+    const double v = *o.psmp_frequency_factor;
+    if (!wp) bad_flag("--psmp-frequency-factor", "a waypoint scenario (II, III or a file of kind waypoint)", format_number(v));
+    if (!(std::isfinite(v) && v >= 0.5 && v <= 2))
+      bad_flag("--psmp-frequency-factor", "0.5 <= factor <= 2 (omega_p = factor x psi_dot_PSMP; 1 = eq. (34))",
+               format_number(v));
+    s.planner.psmp_frequency_factor = v;
   }
   if (o.bsc_filter) {
     const std::string& b = *o.bsc_filter;

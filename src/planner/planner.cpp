@@ -64,6 +64,10 @@ bool PlannerOptions::IsValid(std::string* why) const {
   if (!(amplitude_fraction > 0 && amplitude_fraction <= 1))
     return bad(why, "amplitude_fraction", "0 < fraction <= 1", amplitude_fraction);
   if (!(max_amplitude > 0)) return bad(why, "max_amplitude", "> 0 rad (+inf = none)", max_amplitude);
+  if (!fin(psmp_fixed_amplitude) || !(psmp_fixed_amplitude >= 0 && psmp_fixed_amplitude < 0.5 * kPi))
+    return bad(why, "psmp_fixed_amplitude", "0 <= a < pi/2 (rad; 0 = design by (34)-(35))", psmp_fixed_amplitude);
+  if (!fin(psmp_frequency_factor) || !(psmp_frequency_factor >= 0.5 && psmp_frequency_factor <= 2))
+    return bad(why, "psmp_frequency_factor", "0.5 <= factor <= 2 (1 = eq. (34))", psmp_frequency_factor);
   if (!fin(psmp_leg_time)) return bad(why, "psmp_leg_time", "finite (<= 0 = fastest)", psmp_leg_time);
   if (!fin(heading_tolerance) || !(heading_tolerance >= 0 && heading_tolerance < kPi))
     return bad(why, "heading_tolerance", "0 <= tol < pi", heading_tolerance);
@@ -136,7 +140,8 @@ PlanReport Planner::replan(double t, const State& x, double phi_ddot0) noexcept 
     // Prospective leg: yaw extrapolated at psi_dot_PE from the ASMP end (F.1).
     const double t_start = t + T + opt_.hold_time;
     rep.psmp = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), w.x, w.y, t_start, opt_.psmp_leg_time,
-                           opt_.amplitude_fraction, opt_.max_amplitude);
+                           opt_.amplitude_fraction, opt_.max_amplitude, opt_.psmp_fixed_amplitude,
+                           opt_.psmp_frequency_factor);
   }
   rep.status = certified_ ? PlanStatus::kOk : PlanStatus::kInfeasible;
   rep.message = msg;
@@ -170,7 +175,8 @@ bool Planner::design_leg(double t, const State& x) noexcept {
   double leg_time = opt_.psmp_leg_time;
   if (wp_ == opt_.num_waypoints - 1) leg_time = std::max(leg_time, q_.m / q_.kt);
   PsmpPlan p = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), ax, ay, t, leg_time,
-                           opt_.amplitude_fraction, opt_.max_amplitude);
+                           opt_.amplitude_fraction, opt_.max_amplitude, opt_.psmp_fixed_amplitude,
+                           opt_.psmp_frequency_factor);
   if (!p) return false;
   // Start at once if the yaw is already close to the desired psi(t_p) (avoids waiting one orbit).
   const double err = wrap_pi(p.heading + 0.5 * kPi - x(kPsi));

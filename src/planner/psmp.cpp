@@ -46,7 +46,7 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x, double y,
                      double psi, double x_d, double y_d, double t_earliest, double duration,
-                     double frac, double a_cap) noexcept {
+                     double frac, double a_cap, double a_fixed, double w_factor) noexcept {
   PsmpPlan p;
   p.phi_pe = pe.phi;
   if (!pe) {
@@ -55,9 +55,11 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
     return p;
   }
   if (!(q.kt > 0) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(psi) || !std::isfinite(x_d) ||
-      !std::isfinite(y_d) || !(frac > 0 && frac <= 1) || !std::isfinite(t0) || !std::isfinite(duration) || !(a_cap > 0)) {
+      !std::isfinite(y_d) || !(frac > 0 && frac <= 1) || !std::isfinite(t0) || !std::isfinite(duration) || !(a_cap > 0) ||
+      !(a_fixed >= 0 && a_fixed < 0.5 * kPi) || !(w_factor >= 0.5 && w_factor <= 2)) {
     p.status = PlanStatus::kInvalidInput;
-    p.message = "PSMP: expected k_t > 0, finite positions/times, 0 < amplitude_fraction <= 1, max_amplitude > 0";
+    p.message = "PSMP: expected k_t > 0, finite positions/times, 0 < amplitude_fraction <= 1, max_amplitude > 0, "
+                "0 <= fixed_amplitude < pi/2, 0.5 <= frequency_factor <= 2";
     return p;
   }
   const double dx = x_d - x, dy = y_d - y;
@@ -69,13 +71,15 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   double tp = t0 + dpsi / std::abs(w_pe);
   if (tp < t_earliest) tp += std::ceil((t_earliest - tp) / Tpe) * Tpe;
   p.t_p = tp;
-  // Amplitude: (34), bounded by (35); psi_dot_PSMP depends on a -> fixed point.
+  // Amplitude: (34), bounded by (35); psi_dot_PSMP depends on a -> fixed point. A fixed amplitude
+  // (the authors' constant a) skips both; (35) is then only evaluated, below.
   const double c = std::cos(pe.phi);
+  const bool fixed = a_fixed > 0;
   double a_req = duration > 0 ? 2 * q.kt * c * c * p.distance / (q.m * q.g * duration)
                               : std::numeric_limits<double>::infinity();
   a_req = std::min(a_req, a_cap);
-  double a = std::min(a_req, 0.5 * pe.phi);
-  for (int it = 0; it < 8; ++it) {
+  double a = fixed ? a_fixed : std::min(a_req, 0.5 * pe.phi);
+  for (int it = 0; !fixed && it < 8; ++it) {
     p.phi_psmp = pe.phi - a;
     p.r_psmp = pe_yaw_rate(q, p.phi_psmp);
     p.psi_dot_psmp = p.r_psmp / std::cos(p.phi_psmp);
@@ -85,7 +89,7 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   }
   const double printed = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, true);
   p.a_max_printed = std::isfinite(printed) ? printed : 0.0;
-  if (!(p.a_max > 0) || !(a > 0) || !std::isfinite(a)) {
+  if (!fixed && (!(p.a_max > 0) || !(a > 0) || !std::isfinite(a))) {
     p.status = PlanStatus::kInfeasible;
     p.message = "PSMP: amplitude bound (35) <= 0 at this phi_PE";
     return p;
@@ -97,7 +101,12 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   p.a_max = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, false);
   const double pr = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, true);
   p.a_max_printed = std::isfinite(pr) ? pr : 0.0;
-  p.omega = p.psi_dot_psmp;  // (34)
+  if (!std::isfinite(p.psi_dot_psmp) || p.psi_dot_psmp == 0) {
+    p.status = PlanStatus::kInfeasible;
+    p.message = "PSMP: no periodic equilibrium at the PSMP mean roll phi_PE - a";
+    return p;
+  }
+  p.omega = w_factor * p.psi_dot_psmp;  // (34) with w_factor = 1
   p.mean_speed = psmp_mean_speed(q, pe.phi, a);
   p.status = PlanStatus::kOk;
   return p;

@@ -239,7 +239,8 @@ void read_planner(const Reader& r, const toml::table& t, ScenarioSpec& s) {
                {"phi_pe_deg", "asmp_horizon_s", "asmp_horizon_fallback_s", "attitude_replanning",
                 "heading_tolerance_deg", "lookahead_distance_m", "switch_on_closest_approach", "hold_time_s",
                 "eps_attitude_rad", "eps_pe_rad", "eps_position_m", "replan_every_orbit", "min_replan_interval_s",
-                "amplitude_fraction", "psmp_amplitude", "psmp_max_amplitude_deg", "psmp_margin"});
+                "amplitude_fraction", "psmp_amplitude", "psmp_max_amplitude_deg", "psmp_margin",
+                "psmp_fixed_amplitude_deg", "psmp_frequency_factor"});
   PlannerOptions& o = s.planner;
   // Vehicle values (docs/vehicle-defaults.md): a number is given, "paper" the paper's choice, an
   // absent key (or "optimal" / "margin") is derived for the airframe flown.
@@ -261,6 +262,16 @@ void read_planner(const Reader& r, const toml::table& t, ScenarioSpec& s) {
                                "in (0, 90) deg") * kDeg;
     s.vehicle.amplitude = ValueSource::kGiven;
   }
+  if (const toml::node* n = t.get("psmp_fixed_amplitude_deg")) {
+    if (t.get("psmp_amplitude") || t.get("psmp_max_amplitude_deg"))
+      r.fail(n, p + "psmp_fixed_amplitude_deg", "not allowed together with psmp_amplitude or psmp_max_amplitude_deg");
+    o.psmp_fixed_amplitude = r.number(*n, p + "psmp_fixed_amplitude_deg", [](double v) { return v >= 0 && v < 90; },
+                                      "in [0, 90) deg (0 = designed by (34)-(35))") * kDeg;
+    if (o.psmp_fixed_amplitude > 0) s.vehicle.amplitude = ValueSource::kGiven;
+  }
+  if (const toml::node* n = t.get("psmp_frequency_factor"))
+    o.psmp_frequency_factor = r.number(*n, p + "psmp_frequency_factor", [](double v) { return v >= 0.5 && v <= 2; },
+                                       "in [0.5, 2] (omega_p / psi_dot_PSMP; 1 = eq. (34))");
   if (const toml::node* n = t.get("psmp_margin")) {
     try {
       s.vehicle.margin = parse_thrust_margin(r.string(*n, p + "psmp_margin"));

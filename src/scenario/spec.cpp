@@ -71,6 +71,8 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.planner.asmp_horizon = std::nullopt;  // eq. (29) at every plan
       spec.vehicle.horizon_given = true;          // this choice, not a derived one
       spec.attitude_replanning = true;
+      spec.planner.psmp_fixed_amplitude = 0.0;   // (34)-(35)
+      spec.planner.psmp_frequency_factor = 1.0;  // omega_p = psi_dot_PSMP (34)
       break;
     case SetupPreset::kAuthors:  // docs/authors-code.md A1, A7, A8
       spec.gains = GainPreset::kCode;
@@ -81,8 +83,12 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.attitude_replanning = false;
       spec.planner.phi_pe = 40 * kScenarioDeg;
       spec.vehicle.phi_pe = ValueSource::kPaper;
-      spec.vehicle.amplitude = ValueSource::kPaper;  // amplitude_fraction x bound (35), as the code
+      spec.vehicle.amplitude = ValueSource::kGiven;    // the code's constant amplitude (A1), not (34)-(35)
+      spec.planner.max_amplitude = std::numeric_limits<double>::infinity();
+      spec.planner.psmp_fixed_amplitude = kAuthorsPsmpAmplitude;
+      spec.planner.psmp_frequency_factor = kAuthorsPsmpFrequencyFactor;
       spec.vehicle.bsc_filter = ValueSource::kGiven;  // BscGains' 100 rad/s, the authors' code (A8)
+      spec.bsc_filter_bandwidth.reset();
       spec.planner.hold_time = 15.0;
       break;
     case SetupPreset::kFtmr:  // docs/vehicle-defaults.md: every vehicle value computed
@@ -94,6 +100,8 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.vehicle.amplitude = ValueSource::kDerived;  // bound (35) with the margin kept
       spec.vehicle.bsc_filter = ValueSource::kDerived;  // 10 x the PE spin rate
       spec.vehicle.allocation = ValueSource::kDerived;  // limit-aware thrust allocation
+      spec.planner.psmp_fixed_amplitude = 0.0;          // (34)-(35) with the margin
+      spec.planner.psmp_frequency_factor = 1.0;         // omega_p = psi_dot_PSMP (34)
       break;
   }
 }

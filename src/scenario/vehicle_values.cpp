@@ -166,13 +166,21 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
       spec.planner.max_amplitude = std::numeric_limits<double>::infinity();
       rep.amplitude_reason = "the paper's rule: a = " + fix(spec.planner.amplitude_fraction, 2) +
                              " x bound (35), no saturation margin kept";
+    } else if (spec.planner.psmp_fixed_amplitude > 0) {
+      rep.amplitude_reason = "given: the constant a = " + fix(spec.planner.psmp_fixed_amplitude, 4) + " rad (" +
+                             deg(spec.planner.psmp_fixed_amplitude, 3) +
+                             ") at every PSMP leg, as the authors' code (docs/authors-code.md A1): no (34), bound (35) "
+                             "evaluated but not enforced";
     } else {
       rep.amplitude_reason = std::isfinite(spec.planner.max_amplitude)
                                  ? "given cap " + deg(spec.planner.max_amplitude, 3) + " (and " +
                                        fix(spec.planner.amplitude_fraction, 2) + " x bound (35))"
                                  : "given: " + fix(spec.planner.amplitude_fraction, 2) + " x bound (35)";
     }
-    if (std::isfinite(spec.planner.max_amplitude)) rep.amplitude_cap = spec.planner.max_amplitude;
+    if (std::isfinite(spec.planner.max_amplitude) && !(spec.planner.psmp_fixed_amplitude > 0))
+      rep.amplitude_cap = spec.planner.max_amplitude;
+    if (spec.planner.psmp_frequency_factor != 1.0)
+      rep.amplitude_reason += "; omega_p = " + fix(spec.planner.psmp_frequency_factor, 4) + " x psi_dot_PSMP";
   }
 
   // ---- BSC command filter
@@ -221,7 +229,10 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
     pg.duration_s = spec.loop.duration;
     const PeriodicEquilibrium pe = periodic_equilibrium(q, rep.phi_pe);
     double x = spec.x0(kX), y = spec.x0(kY);
-    const double T_f = std::max(spec.planner.psmp_leg_time, q.kt > 0 ? q.m / q.kt : 0.0);
+    // A fixed amplitude (the authors' code) has no final-leg slow-down: constant speed to the zone.
+    const double T_f = spec.planner.psmp_fixed_amplitude > 0
+                           ? 0.0
+                           : std::max(spec.planner.psmp_leg_time, q.kt > 0 ? q.m / q.kt : 0.0);
     double route_time = 0;
     bool ok = static_cast<bool>(pe);
     for (int i = 0; ok && i < spec.planner.num_waypoints; ++i) {
@@ -231,7 +242,8 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
       pg.route_length_m += len;
       // The amplitude of a leg flown as fast as allowed (no leg time): v_max of this leg.
       const PsmpPlan p = design_psmp(q, pe, 0.0, x, y, xp(kPsi), w.x, w.y, 0.0, 0.0, spec.planner.amplitude_fraction,
-                                     spec.planner.max_amplitude);
+                                     spec.planner.max_amplitude, spec.planner.psmp_fixed_amplitude,
+                                     spec.planner.psmp_frequency_factor);
       if (!p || !(p.mean_speed > 0)) {
         ok = false;
         break;

@@ -115,12 +115,41 @@ TEST_CASE("apply_overrides --setup: the named presets, applied before the other 
   CHECK_FALSE(a.attitude_replanning);
   CHECK(a.planner.phi_pe == Approx(40 * kScenarioDeg));
   CHECK(a.planner.hold_time == 15.0);
+  // A1: the code's constant PSMP amplitude 0.02 rad at omega_p = 1.0004 psi_dot_PSMP; A8: BSC
+  // with BscGains' 100/(s + 100) filter and c1 = 22.
+  CHECK(a.planner.psmp_fixed_amplitude == 0.02);
+  CHECK(a.planner.psmp_frequency_factor == 1.0004);
+  CHECK(a.vehicle.amplitude == ValueSource::kGiven);
+  CHECK(controller_options(a, VirtualControl::kBSC).bsc.filter_bandwidth == 100.0);
+  CHECK(controller_options(a, VirtualControl::kBSC).bsc.c1_attitude == 22.0);
   CHECK(a.loop.metrics_end == 80.0);  // the window stays the file's
   CHECK(json::parse(io::scenario_json([&] {
           ScenarioReport r;
           r.spec = a;
           return r;
         }())).at("setup") == "authors");
+  {
+    // A flag after the preset wins: a typed amplitude rule drops the constant amplitude.
+    ScenarioSpec b = shipped("II");
+    io::ScenarioOverrides ob;
+    ob.setup = "authors";
+    ob.psmp_amplitude = "bound35";
+    ob.psmp_frequency_factor = 1.0;
+    io::apply_overrides(ob, b);
+    CHECK(b.planner.psmp_fixed_amplitude == 0.0);
+    CHECK(b.planner.psmp_frequency_factor == 1.0);
+    CHECK(b.vehicle.amplitude == ValueSource::kPaper);
+    io::ScenarioOverrides bad;
+    bad.psmp_fixed_amplitude_deg = -1.0;
+    CHECK_THROWS_WITH(io::apply_overrides(bad, b), Catch::Contains("--psmp-fixed-amplitude") && Catch::Contains("0 <= a < 90"));
+    bad = io::ScenarioOverrides{};
+    bad.psmp_frequency_factor = 2.5;
+    CHECK_THROWS_WITH(io::apply_overrides(bad, b), Catch::Contains("--psmp-frequency-factor") && Catch::Contains("0.5 <= factor <= 2"));
+    ScenarioSpec hover = shipped("I");
+    bad = io::ScenarioOverrides{};
+    bad.psmp_fixed_amplitude_deg = 1.0;
+    CHECK_THROWS_WITH(io::apply_overrides(bad, hover), Catch::Contains("--psmp-fixed-amplitude") && Catch::Contains("waypoint"));
+  }
   ScenarioSpec p = shipped("I");
   o.setup = "paper";
   o.gains = "code";  // a flag after the preset wins

@@ -1,6 +1,7 @@
 // ASMP (eqs. (25)-(29)) and PSMP (eqs. (30)-(35)) of Nam et al.; docs/papers.md Q5-Q10.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/psmp.hpp"
@@ -201,4 +202,43 @@ TEST_CASE("Minimal certified horizon: default (coarse) search equals a fine grid
           }
   WARN("minimal certified horizon: " << feasible << " of " << compared << " initial states certified");
   CHECK(feasible > 50);
+}
+
+TEST_CASE("PSMP with the authors' constant amplitude and frequency factor (docs/authors-code.md A1)",
+          "[planner][psmp]") {
+  const QuadFaultModel q = test::table1_model();
+  const PeriodicEquilibrium pe = periodic_equilibrium(q, 40 * kDeg);
+  REQUIRE(pe);
+  const double x = 1, y = 2, psi = 0.3, xd = 26, yd = -8, t0 = 5;
+  // A1: a = 0.02 rad whatever (34) asks (here a 200 s leg asks a smaller one, a 0 s leg a larger
+  // one) and omega_p = 1.0004 psi_dot_PSMP.
+  for (double duration : {0.0, 200.0}) {
+    const PsmpPlan p = design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, duration, 0.8,
+                                   std::numeric_limits<double>::infinity(), 0.02, 1.0004);
+    REQUIRE(p);
+    CHECK(p.a == 0.02);
+    CHECK(p.phi_psmp == Approx(pe.phi - 0.02).epsilon(1e-15));
+    // psi_dot_PSMP by eqs. (20), (21) at phi_PE - a; omega_p = 1.0004 of it.
+    const double psi_dot = pe_yaw_rate(q, pe.phi - 0.02) / std::cos(pe.phi - 0.02);
+    CHECK(p.psi_dot_psmp == Approx(psi_dot).epsilon(1e-14));
+    CHECK(p.omega == Approx(1.0004 * psi_dot).epsilon(1e-14));
+    // (35) is evaluated at that a (and 0.02 rad lies inside it at 40 deg: a_max > 0.5 deg above).
+    CHECK(p.a_max == Approx(psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp)).epsilon(1e-15));
+    CHECK(p.mean_speed == Approx(q.m * q.g * 0.02 / (2 * q.kt * std::pow(std::cos(pe.phi), 2))).epsilon(1e-14));
+    // The reference is (33) at that frequency: one period 2 pi / omega_p returns to phi_PE.
+    const AttitudeReference end = p.reference(p.t_p + 2 * M_PI / std::abs(p.omega), 0);
+    CHECK(end.phi == Approx(pe.phi).margin(1e-12));
+    CHECK(p.reference(p.t_p + M_PI / std::abs(p.omega), 0).phi == Approx(pe.phi - 2 * 0.02).margin(1e-12));
+  }
+  // Not enforced: a constant amplitude above the bound is flown (the code never checks (35)).
+  const PsmpPlan big = design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 0.0, 0.8,
+                                   std::numeric_limits<double>::infinity(), 0.3, 1.0);
+  REQUIRE(big);
+  CHECK(big.a == 0.3);
+  CHECK(big.a > big.a_max);
+  // Out of range: invalid input, not a plan.
+  CHECK(design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 0.0, 0.8, std::numeric_limits<double>::infinity(), -0.1, 1.0)
+            .status == PlanStatus::kInvalidInput);
+  CHECK(design_psmp(q, pe, t0, x, y, psi, xd, yd, t0, 0.0, 0.8, std::numeric_limits<double>::infinity(), 0.02, 3.0)
+            .status == PlanStatus::kInvalidInput);
 }

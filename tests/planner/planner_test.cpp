@@ -84,6 +84,46 @@ TEST_CASE("PlannerOptions validation names the field", "[planner][options]") {
   o = PlannerOptions{};
   o.amplitude_fraction = 0;
   CHECK_THROWS_AS(Planner(q, o), std::invalid_argument);
+  o = PlannerOptions{};
+  o.psmp_fixed_amplitude = -0.02;
+  CHECK_THROWS_WITH(Planner(q, o), Catch::Contains("psmp_fixed_amplitude"));
+  o = PlannerOptions{};
+  o.psmp_frequency_factor = 0.4;  // outside [0.5, 2]
+  CHECK_THROWS_WITH(Planner(q, o), Catch::Contains("psmp_frequency_factor"));
+  o.psmp_frequency_factor = 1.0004;  // the authors' (docs/authors-code.md A1)
+  o.psmp_fixed_amplitude = 0.02;
+  CHECK_NOTHROW(Planner(q, o));
+}
+
+TEST_CASE("Planner with the authors' PSMP: constant a = 0.02 rad, omega_p = 1.0004 psi_dot_PSMP",
+          "[planner][psmp]") {
+  // docs/authors-code.md A1; the leg the planner designs is design_psmp's with those two values.
+  const QuadFaultModel q = test::table1_model();
+  PlannerOptions opt;
+  opt.phi_pe = 40 * kDeg;
+  opt.waypoints[0] = {25, -10};
+  opt.num_waypoints = 1;
+  opt.psmp_fixed_amplitude = 0.02;
+  opt.psmp_frequency_factor = 1.0004;
+  Planner planner(q, opt);
+  State x = State::Zero();
+  x(kZ) = 3;
+  const PlanReport rep = planner.replan(0.0, x);
+  REQUIRE(rep.psmp);
+  CHECK(rep.psmp.a == 0.02);
+  const double psi_dot = pe_yaw_rate(q, 40 * kDeg - 0.02) / std::cos(40 * kDeg - 0.02);  // eqs. (20), (21)
+  CHECK(rep.psmp.omega == Approx(1.0004 * psi_dot).epsilon(1e-14));
+  // The default options design a by (34)-(35): 0.8 x bound (35) for the fastest leg, not 0.02.
+  Planner paper(q, [&] {
+    PlannerOptions o = opt;
+    o.psmp_fixed_amplitude = 0;
+    o.psmp_frequency_factor = 1;
+    return o;
+  }());
+  const PlanReport p2 = paper.replan(0.0, x);
+  REQUIRE(p2.psmp);
+  CHECK(p2.psmp.a == Approx(0.8 * p2.psmp.a_max).epsilon(1e-3));
+  CHECK(p2.psmp.omega == Approx(p2.psmp.psi_dot_psmp).epsilon(1e-15));
 }
 
 TEST_CASE("Closed loop: ASMP -> PE hold -> PSMP reaches the safe zone of scenario II and stays",

@@ -37,6 +37,8 @@ struct ScenarioOverrides {
   std::optional<double> phi_pe_deg;            ///< --phi-pe DEG (given)
   std::optional<std::string> phi_pe_choice;    ///< --phi-pe paper | optimal
   std::optional<std::string> psmp_amplitude;   ///< --psmp-amplitude margin | bound35 | DEG (cap)
+  std::optional<double> psmp_fixed_amplitude_deg;  ///< --psmp-fixed-amplitude DEG (0 = (34)-(35))
+  std::optional<double> psmp_frequency_factor;  ///< --psmp-frequency-factor (omega_p / psi_dot_PSMP)
   std::optional<std::string> margin;           ///< --margin 0.5 | 0.5N | 10% (kept by a derived amplitude)
   std::optional<std::string> bsc_filter;       ///< --bsc-filter spin_scaled | code | RAD_S
   std::optional<std::string> thrust_allocation;  ///< --thrust-allocation unclipped | limit_aware | derived

@@ -60,6 +60,14 @@ struct PlannerOptions {
   /// rad, > 0 (+inf = none): a <= max_amplitude as well, e.g. the largest amplitude that keeps a
   /// saturation margin along the PSMP (optim/vehicle_defaults.hpp, psmp_amplitude a_margin).
   double max_amplitude = std::numeric_limits<double>::infinity();
+  /// rad, 0 <= a < pi/2: 0 = design the amplitude by (34)-(35) (the rules above); > 0 = fly this
+  /// constant amplitude at every PSMP leg, ignoring (34), amplitude_fraction and max_amplitude;
+  /// bound (35) is still evaluated (PsmpPlan::a_max) but not enforced. The authors' code flies
+  /// a = 0.02 rad (docs/authors-code.md A1; scenario --setup authors).
+  double psmp_fixed_amplitude = 0.0;
+  /// omega_p = psmp_frequency_factor x psi_dot_PSMP, in [0.5, 2]: 1 = eq. (34); the authors' code
+  /// sets 1.0004 (docs/authors-code.md A1; --setup authors). The PSMP period is 2 pi / |omega_p|.
+  double psmp_frequency_factor = 1.0;
   /// s, planned duration t_f - t_p of a PSMP leg for eq. (34); <= 0 = fastest allowed by (35).
   /// The final leg always uses at least m / k_t (drag time constant): mean speed <= (k_t/m) d,
   /// so the coast after the stop (speed * m / k_t) does not overshoot the goal.

@@ -53,12 +53,17 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 ///   a   = 2 k_t cos^2(phi_PE) d / (m g duration)  (34 with t_f - t_p = duration), then
 ///   a   = min(a, amplitude_fraction * a_max, max_amplitude)  (35, docs/papers.md Q10), a_max at
 ///         phi_PSMP = phi_PE - a (eight fixed-point passes, since psi_dot_PSMP depends on a);
-///         max_amplitude (rad, > 0, +inf = none) is an extra cap (PlannerOptions::max_amplitude).
+///         max_amplitude (rad, > 0, +inf = none) is an extra cap (PlannerOptions::max_amplitude);
+///   omega_p = frequency_factor * psi_dot_PSMP  (34 with frequency_factor = 1).
 /// duration <= 0 means "as fast as allowed": a = amplitude_fraction * a_max.
-/// kInfeasible if the bound is <= 0 or the PSMP mean state is infeasible.
+/// fixed_amplitude > 0 (rad) replaces the amplitude rule: a = fixed_amplitude whatever (34),
+/// amplitude_fraction and max_amplitude say; a_max is still evaluated at that a but not enforced
+/// (the authors' code, docs/authors-code.md A1: a = 0.02 rad, omega_p = 1.0004 psi_dot_PSMP).
+/// kInfeasible if the bound is <= 0 (designed amplitude only) or the PSMP mean state is infeasible.
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x,
                      double y, double psi, double x_d, double y_d, double t_earliest, double duration,
                      double amplitude_fraction,
-                     double max_amplitude = std::numeric_limits<double>::infinity()) noexcept;
+                     double max_amplitude = std::numeric_limits<double>::infinity(),
+                     double fixed_amplitude = 0.0, double frequency_factor = 1.0) noexcept;
 
 }  // namespace ftmr

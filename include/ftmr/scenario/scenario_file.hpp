@@ -24,7 +24,10 @@
 //   [planner]      phi_pe_deg (number, "paper" = 40 deg, or "optimal"; absent = optimal for the
 //                  airframe flown), asmp_horizon_s (> 0, or "minimal_certified" for eq. (29); absent
 //                  = minimal certified), psmp_amplitude ("margin" = derived, the default; "bound35" =
-//                  the paper's amplitude_fraction x (35) only) or psmp_max_amplitude_deg (a given cap),
+//                  the paper's amplitude_fraction x (35) only) or psmp_max_amplitude_deg (a given cap)
+//                  or psmp_fixed_amplitude_deg (a constant amplitude, [0, 90) deg, bound (35) not
+//                  enforced: the authors' code), psmp_frequency_factor (omega_p / psi_dot_PSMP in
+//                  [0.5, 2], default 1 = eq. (34)),
 //                  psmp_margin ("10%" of F_max, the default, or newtons "0.5" / "0.5N"),
 //                  attitude_replanning, heading_tolerance_deg, lookahead_distance_m,
 //                  switch_on_closest_approach, hold_time_s, eps_attitude_rad, eps_pe_rad,

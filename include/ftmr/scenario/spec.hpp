@@ -144,6 +144,11 @@ struct VehicleValueChoices {
   /// replaced (--airframe) and they were therefore re-derived: named in the reasons. "" = none.
   std::string replaced_airframe;
 };
+/// The released code's PSMP (docs/authors-code.md A1): constant amplitude a = 0.02 rad and
+/// omega_p = 1.0004 psi_dot_PSMP (PlannerOptions::psmp_fixed_amplitude / psmp_frequency_factor).
+inline constexpr double kAuthorsPsmpAmplitude = 0.02;
+inline constexpr double kAuthorsPsmpFrequencyFactor = 1.0004;
+
 /// A named set-up (apply_setup below).
 enum class SetupPreset { kPaper, kAuthors, kFtmr };
 const char* to_string(SetupPreset p) noexcept;  ///< "paper", "authors", "ftmr"
@@ -193,15 +198,16 @@ struct ScenarioSpec {
 ///             Algorithm 1's eps_2 re-planning on;
 ///   kAuthors  the released code's choices (docs/authors-code.md A1, A7, A8): gains "code" (SMC
 ///             s = e + lambda e_dot with tanh), a fixed 1 s ASMP horizon, no eps_2 re-planning,
-///             phi_PE = 40 deg, the roll held at phi_PE for 15 s before the first PSMP leg.
-///             (BSC c1 = 22 with the 100/(s + 100) filter is the default of both.) Not
-///             reproduced: the code's constant PSMP amplitude a = 0.02 rad and its frequency
-///             1.0004 psi_dot_PSMP (ftmr's PSMP designs them by (34)-(35)).
+///             phi_PE = 40 deg, the roll held at phi_PE for 15 s before the first PSMP leg, the
+///             code's constant PSMP amplitude a = 0.02 rad (no (34), bound (35) not enforced)
+///             at omega_p = 1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) command
+///             filter (BscGains' defaults; a file's bsc_filter_bandwidth is dropped).
 ///   kFtmr     the paper's printed laws and gains (as kPaper) with every vehicle value computed
 ///             for the airframe flown (docs/vehicle-defaults.md): phi_PE the Remark 4 optimum,
 ///             the minimal certified ASMP horizon of eq. (29), the PSMP amplitude of bound (35)
 ///             that keeps the margin, the BSC filter at 10 x the PE spin rate, the limit-aware
-///             thrust allocation; re-planning on. (kPaper and kAuthors fly the unclipped one.)
+///             thrust allocation; re-planning on. (kPaper and kAuthors fly the unclipped one;
+///             kPaper and kFtmr design the PSMP amplitude by (34)-(35) with omega_p = psi_dot_PSMP.)
 /// The metrics window, the start and the route stay the file's; spec.setup records the preset.
 void apply_setup(SetupPreset preset, ScenarioSpec& spec);
 
