@@ -32,7 +32,7 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_option("--setup", s.setup,
                  "paper (printed laws and gains, eq. (29) horizons, re-planning) | authors (the released code: SMC "
                  "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold, PSMP a = 0.02 rad at omega_p = "
-                 "1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) filter); applied before the "
+                 "1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) filter, saturated = any excess > 0 N); applied before the "
                  "other flags (scenario/spec.hpp SetupPreset) | ftmr (the paper's laws with every vehicle value computed for "
                  "the airframe: optimal phi_PE, certified horizons, PSMP amplitude keeping the margin, spin-scaled "
                  "BSC filter); default: the file's set-up");
@@ -44,7 +44,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
       ->capture_default_str();
   app.add_option("--timings", c.timings, "write the wall-clock figures (JSON) to this file (never in --json)");
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
-  app.add_option("--dt", s.dt, "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms)");
+  app.add_option("--dt", s.dt,
+                 "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms); III --compare-governor: also the "
+                 "predictive governor's model step (must divide its 0.1 s period)");
   app.add_option("--duration", s.duration,
                  "run length (s, > 0, after the fault; shipped I: 10, I-2: 15, II: 80, II-rest: 120, III: 200)");
   app.add_option("--window-start", s.window_start, "metrics window start (s from the fault, >= 0; shipped 0)");
@@ -70,6 +72,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
                  "BSC command-filter bandwidth: spin_scaled (10 x the PE spin rate of this vehicle) | code (100 "
                  "rad/s, authors' code A8) | RAD_S. Default: the file's (shipped: 100) for its airframe, "
                  "spin_scaled otherwise");
+  app.add_option("--bsc-c1", s.bsc_c1,
+                 "BSC roll / pitch virtual-control gain c1 (1/s, > 0; default 22, the authors' code A8)");
+  app.add_option("--bsc-k", s.bsc_k, "BSC roll / pitch gain K_BSC (1/s, > 0; default 4, Table 2)");
   app.add_option("--thrust-allocation", s.thrust_allocation,
                  "NDI command outside the rotor limits: unclipped (the paper's: the plant clips each rotor) | "
                  "limit_aware (thrusts within [0, F_max] closest to the commanded accelerations) | derived. Default: the file's "

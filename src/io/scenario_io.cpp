@@ -604,6 +604,11 @@ json vehicle_json(const ScenarioReport& rep) {
   j["bsc_filter_rad_s"] = num(v.bsc_filter_rad_s);
   j["bsc_filter_source"] = to_string(v.bsc_filter_source);
   j["bsc_filter_reason"] = v.bsc_filter_reason;
+  {
+    const BscGains bsc = controller_options(rep.spec, VirtualControl::kBSC).bsc;
+    j["bsc_c1_per_s"] = num(bsc.c1_attitude);
+    j["bsc_k_per_s"] = num(bsc.k_attitude);
+  }
   j["thrust_allocation"] = to_string(v.allocation);
   j["thrust_allocation_source"] = to_string(v.allocation_source);
   j["thrust_allocation_reason"] = v.allocation_reason;
@@ -887,6 +892,14 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.bsc_filter_bandwidth = *v;
     }
   }
+  if (o.bsc_c1) {
+    if (!(std::isfinite(*o.bsc_c1) && *o.bsc_c1 > 0)) bad_flag("--bsc-c1", "> 0 (1/s)", format_number(*o.bsc_c1));
+    s.bsc_c1 = *o.bsc_c1;
+  }
+  if (o.bsc_k) {
+    if (!(std::isfinite(*o.bsc_k) && *o.bsc_k > 0)) bad_flag("--bsc-k", "> 0 (1/s)", format_number(*o.bsc_k));
+    s.bsc_k = *o.bsc_k;
+  }
   if (o.thrust_allocation) {
     const std::string& a = *o.thrust_allocation;
     if (a == "derived") {
@@ -1009,6 +1022,25 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     if (o.noise_sd) {
       if (!(std::isfinite(*o.noise_sd) && *o.noise_sd >= 0)) bad_flag("--noise-sd", ">= 0 (m)", format_number(*o.noise_sd));
       s.governor_comparison->noise.sd = *o.noise_sd;
+    }
+  }
+  if (o.dt && s.governor_comparison) {
+    // The predictive governor predicts with the closed loop the simulator flies, at the
+    // simulator's step (baselines/predictive_governor.hpp): --dt moves both, or is refused.
+    PredictiveGovernorOptions& p = s.governor_comparison->governor.predictive;
+    const double kept = p.model_step;
+    p.model_step = *o.dt;
+    std::string why;
+    if (!p.IsValid(&why)) {
+      std::ostringstream period;
+      period.precision(10);
+      period << p.period;
+      if (s.governor_comparison->governor.variant == GovernorVariant::kPredictive)
+        bad_flag("--dt",
+                 "a divisor of the predictive governor's period " + period.str() +
+                     " s with at most 1000 steps per period (its prediction steps at the simulator's step)",
+                 format_number(*o.dt));
+      p.model_step = kept;  // the one-step governor flies: the predictive model is not used
     }
   }
 }

@@ -476,6 +476,10 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
     if (const toml::node* n = gt.get("method"))
       o.method = r.choice(*n, q + "method", {"slsqp", "cobyla"}) == 0 ? GovernorMethod::kSlsqp : GovernorMethod::kCobyla;
   }
+  // Absent model_step_s: the predictive model steps at the simulator's step (it is the closed loop
+  // the simulator flies, baselines/predictive_governor.hpp).
+  const double default_model_step = g.governor.predictive.model_step;
+  g.governor.predictive.model_step = s.loop.dt;
   if (const toml::node* pn = t.get("predictive")) {
     const std::string q = p + "predictive.";
     const toml::table& pt = r.table(*pn, p + "predictive");
@@ -503,7 +507,14 @@ void read_governor_comparison(const Reader& r, const toml::table& t, ScenarioSpe
       o.max_evaluations = static_cast<int>(r.integer(*n, q + "max_evaluations", 1, 100000));
     if (const toml::node* n = pt.get("xtol_deg")) o.xtol = r.number(*n, q + "xtol_deg", positive, "> 0 deg") * kDeg;
     std::string why;
-    if (!o.IsValid(&why)) r.fail(pn, q.substr(0, q.size() - 1), why);
+    if (!o.IsValid(&why))
+      r.fail(pn, q.substr(0, q.size() - 1), why + (pt.get("model_step_s") ? "" : " (model_step_s absent: simulation.step_s)"));
+  } else if (std::string why; !g.governor.predictive.IsValid(&why)) {
+    if (g.governor.variant == GovernorVariant::kPredictive)
+      r.fail(&t, p + "predictive.model_step_s",
+             "absent, so simulation.step_s " + short_num(s.loop.dt) + " s, which is not a divisor of the period " +
+                 short_num(g.governor.predictive.period) + " s with at most 1000 steps: give model_step_s");
+    g.governor.predictive.model_step = default_model_step;  // the one-step governor flies; not used
   }
   if (const toml::node* n = t.get("horizon_sweep_s")) {
     const toml::array& a = r.array(*n, p + "horizon_sweep_s");

@@ -90,6 +90,7 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.vehicle.bsc_filter = ValueSource::kGiven;  // BscGains' 100 rad/s, the authors' code (A8)
       spec.bsc_filter_bandwidth.reset();
       spec.planner.hold_time = 15.0;
+      spec.loop.excess_threshold = 0.0;  // A3: saturated while the excess is > 0 (round-off included)
       break;
     case SetupPreset::kFtmr:  // docs/vehicle-defaults.md: every vehicle value computed
       spec.gains = GainPreset::kPaper;
@@ -116,6 +117,8 @@ PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
 NdiFtcOptions controller_options(const ScenarioSpec& spec, VirtualControl law) {
   NdiFtcOptions o = controller_options(law, spec.gains);
   if (spec.bsc_filter_bandwidth) o.bsc.filter_bandwidth = *spec.bsc_filter_bandwidth;
+  if (spec.bsc_c1) o.bsc.c1_attitude = *spec.bsc_c1;
+  if (spec.bsc_k) o.bsc.k_attitude = *spec.bsc_k;
   o.allocation = spec.thrust_allocation;
   return o;
 }
@@ -134,6 +137,8 @@ bool ScenarioSpec::IsValid(std::string* why) const {
   if (!IsMemberValid(vehicle.margin, "vehicle.margin", why)) return false;
   if (bsc_filter_bandwidth && !(std::isfinite(*bsc_filter_bandwidth) && *bsc_filter_bandwidth > 0))
     return bad(why, "bsc_filter_bandwidth", "finite and > 0 (rad/s)", *bsc_filter_bandwidth);
+  if (bsc_c1 && !(std::isfinite(*bsc_c1) && *bsc_c1 > 0)) return bad(why, "bsc_c1", "finite and > 0 (1/s)", *bsc_c1);
+  if (bsc_k && !(std::isfinite(*bsc_k) && *bsc_k > 0)) return bad(why, "bsc_k", "finite and > 0 (1/s)", *bsc_k);
   const bool hover = kind != ScenarioKind::kWaypoint;
   if (hover && planner.num_waypoints != 0)
     return bad(why, "planner.num_waypoints", std::string("0 for kind ") + to_string(kind) + " (a hover)", planner.num_waypoints);

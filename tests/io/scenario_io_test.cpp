@@ -118,6 +118,7 @@ TEST_CASE("apply_overrides --setup: the named presets, applied before the other 
   // A1: the code's constant PSMP amplitude 0.02 rad at omega_p = 1.0004 psi_dot_PSMP; A8: BSC
   // with BscGains' 100/(s + 100) filter and c1 = 22.
   CHECK(a.planner.psmp_fixed_amplitude == 0.02);
+  CHECK(a.loop.excess_threshold == 0.0);  // A3: any excess > 0 counts (the file: 1e-9 N)
   CHECK(a.planner.psmp_frequency_factor == 1.0004);
   CHECK(a.vehicle.amplitude == ValueSource::kGiven);
   CHECK(controller_options(a, VirtualControl::kBSC).bsc.filter_bandwidth == 100.0);
@@ -177,6 +178,31 @@ TEST_CASE("apply_overrides --setup: the named presets, applied before the other 
   CHECK(f.attitude_replanning);
 }
 
+TEST_CASE("apply_overrides --dt: the predictive governor's model step follows the simulator's", "[io][scenario][governor]") {
+  // baselines/predictive_governor.hpp: the prediction is the simulated closed loop at its step;
+  // data/scenarios/III.toml: step_s = model_step_s = 0.005 s.
+  ScenarioSpec s = shipped("III");
+  REQUIRE(s.governor_comparison);
+  REQUIRE(s.governor_comparison->governor.predictive.model_step == s.loop.dt);
+  io::ScenarioOverrides o;
+  o.dt = 0.0025;  // 0.1 s / 2.5 ms = 40 model steps per period
+  io::apply_overrides(o, s);
+  CHECK(s.loop.dt == 0.0025);
+  CHECK(s.governor_comparison->governor.predictive.model_step == 0.0025);
+  std::string why;
+  CHECK(s.IsValid(&why));
+  // The one-step governor flies: a step the predictive model cannot take is not refused, and
+  // the unused predictive model keeps its step (the spec stays valid).
+  ScenarioSpec one = shipped("III");
+  io::ScenarioOverrides g;
+  g.governor = "one_step";
+  g.dt = 0.003;
+  io::apply_overrides(g, one);
+  CHECK(one.loop.dt == 0.003);
+  CHECK(one.governor_comparison->governor.predictive.model_step == 0.005);
+  CHECK(one.IsValid(&why));
+}
+
 TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scenario]") {
   struct Case {
     const char* scenario;
@@ -195,6 +221,9 @@ TEST_CASE("apply_overrides: bad values are BadInput naming the flag", "[io][scen
       {"III", [](io::ScenarioOverrides& o) { o.rrt_seed = 0; }, "--rrt-seed: RrtStarOptions.seed: expected >= 1"},
       {"III", [](io::ScenarioOverrides& o) { o.rrt_inflation = -1.0; }, "--rrt-inflation: RrtStarOptions.inflation: expected finite and >= 0"},
       {"III", [](io::ScenarioOverrides& o) { o.noise_sd = -0.1; }, "--noise-sd: expected >= 0 (m)"},
+      // 0.1 s / 3 ms is not whole: the predictive governor cannot predict at the simulator's step.
+      {"III", [](io::ScenarioOverrides& o) { o.dt = 0.003; },
+       "--dt: expected a divisor of the predictive governor's period 0.1 s"},
       {"I", [](io::ScenarioOverrides& o) { o.window_end = 0.0; }, "--window-end: expected > the window start"},
       {"II", [](io::ScenarioOverrides& o) { o.window_start = -1.0; }, "--window-start: expected >= 0 s"},
       {"II", [](io::ScenarioOverrides& o) { o.window_start = NAN; }, "--window-start: expected >= 0 s"},

@@ -233,6 +233,18 @@ switching_radius_m = 1
   CHECK(s.paper == PaperFigures::kNone);
   CHECK(s.loop.duration == 1.0);  // integers are numbers
   CHECK_THROWS_AS(parse_scenario(text + "extra = 1\n", "x.toml"), ScenarioFileError);
+  // No model_step_s: the predictive governor predicts at the simulator's step (10 ms here), not
+  // at PredictiveGovernorOptions' 5 ms default; a step that does not divide its period is refused.
+  const std::string gov = "[governor_comparison]\nruns = 1\n[governor_comparison.governor]\nvariant = \"predictive\"\n";
+  CHECK(parse_scenario(text + gov, "g.toml").governor_comparison->governor.predictive.model_step == 0.01);
+  std::string odd = text;
+  odd.replace(odd.find("step_s = 0.01"), 13, "step_s = 0.003");
+  try {
+    (void)parse_scenario(odd + gov, "g.toml");
+    FAIL("step 3 ms with a predictive governor of period 0.1 s was accepted");
+  } catch (const ScenarioFileError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("governor_comparison.predictive.model_step_s") && Catch::Contains("0.003"));
+  }
 }
 
 TEST_CASE("A user's obstacle field: straight through is reported as a collision, RRT* flies around",

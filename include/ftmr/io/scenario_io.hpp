@@ -41,6 +41,8 @@ struct ScenarioOverrides {
   std::optional<double> psmp_frequency_factor;  ///< --psmp-frequency-factor (omega_p / psi_dot_PSMP)
   std::optional<std::string> margin;           ///< --margin 0.5 | 0.5N | 10% (kept by a derived amplitude)
   std::optional<std::string> bsc_filter;       ///< --bsc-filter spin_scaled | code | RAD_S
+  std::optional<double> bsc_c1;                ///< --bsc-c1 (1/s, roll / pitch virtual-control gain)
+  std::optional<double> bsc_k;                 ///< --bsc-k (1/s, roll / pitch K_BSC)
   std::optional<std::string> thrust_allocation;  ///< --thrust-allocation unclipped | limit_aware | derived
   std::optional<std::string> asmp_horizon;     ///< --asmp-horizon: seconds or "certified"
   std::optional<double> heading_tol_deg;       ///< --heading-tol

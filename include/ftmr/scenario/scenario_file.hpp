@@ -58,7 +58,8 @@
 //                  period_s, horizon_s, roll_min_deg, roll_max_deg, input_set (exact | code),
 //                  method (slsqp | cobyla) (the one-step governor), and
 //                  [governor_comparison.predictive] period_s, horizon_steps (1-400), blocks
-//                  (1-16, <= horizon_steps), model_step_s (divides period_s), roll_min_deg,
+//                  (1-16, <= horizon_steps), model_step_s (divides period_s; absent = step_s, the
+//                  simulator's; simulate-scenario --dt moves it with the step), roll_min_deg,
 //                  roll_max_deg (in (-90, 90)), weight_path, weight_attitude, weight_altitude,
 //                  weight_saturation (>= 0), max_evaluations (>= 1), xtol_deg (> 0)
 //                  (baselines/predictive_governor.hpp)

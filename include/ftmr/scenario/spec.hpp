@@ -164,6 +164,11 @@ struct ScenarioSpec {
   GainPreset gains = GainPreset::kPaper;
   /// rad/s, > 0: BscGains::filter_bandwidth of every BSC run; unset = the BscGains default.
   std::optional<double> bsc_filter_bandwidth;
+  /// 1/s, > 0: BscGains::c1_attitude / k_attitude of every BSC run (roll and pitch); unset = the
+  /// BscGains defaults c1 = 22 (authors' code, A8) and K = 4 (Table 2). simulate-scenario
+  /// --bsc-c1 / --bsc-k: the alternatives examined for the authors' BSC grids (docs/results.md).
+  std::optional<double> bsc_c1;
+  std::optional<double> bsc_k;
   /// NdiFtcOptions::allocation of every run (file key thrust_allocation; the paper's: kUnclipped).
   ThrustAllocation thrust_allocation = ThrustAllocation::kUnclipped;
   /// Start state (frame B, core/state.hpp). I and I-2 use its altitude only: their attitude
@@ -201,7 +206,9 @@ struct ScenarioSpec {
 ///             phi_PE = 40 deg, the roll held at phi_PE for 15 s before the first PSMP leg, the
 ///             code's constant PSMP amplitude a = 0.02 rad (no (34), bound (35) not enforced)
 ///             at omega_p = 1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) command
-///             filter (BscGains' defaults; a file's bsc_filter_bandwidth is dropped).
+///             filter (BscGains' defaults; a file's bsc_filter_bandwidth is dropped), and the
+///             code's saturation count: a step is saturated when its excess is > 0 N
+///             (loop.excess_threshold = 0, A3: the round-off at the 0 N bound counts).
 ///   kFtmr     the paper's printed laws and gains (as kPaper) with every vehicle value computed
 ///             for the airframe flown (docs/vehicle-defaults.md): phi_PE the Remark 4 optimum,
 ///             the minimal certified ASMP horizon of eq. (29), the PSMP amplitude of bound (35)
