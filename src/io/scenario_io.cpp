@@ -761,6 +761,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.vehicle.phi_pe = ValueSource::kDerived;
       s.vehicle.horizon_given = false;
       s.vehicle.amplitude = ValueSource::kDerived;
+      s.planner.psmp_fixed_amplitude = 0.0;  // a constant amplitude was chosen for the file's airframe
       s.vehicle.bsc_filter = ValueSource::kDerived;
       s.vehicle.allocation = ValueSource::kDerived;
       s.vehicle.gains = ValueSource::kDerived;

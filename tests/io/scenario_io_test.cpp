@@ -146,6 +146,14 @@ TEST_CASE("apply_overrides --setup: the named presets, applied before the other 
     bad = io::ScenarioOverrides{};
     bad.psmp_frequency_factor = 2.5;
     CHECK_THROWS_WITH(io::apply_overrides(bad, b), Catch::Contains("--psmp-frequency-factor") && Catch::Contains("0.5 <= factor <= 2"));
+    // Another airframe re-derives the vehicle values: the authors' 0.02 rad was chosen for theirs.
+    ScenarioSpec other = shipped("II");
+    io::ScenarioOverrides oa;
+    oa.setup = "authors";
+    oa.airframe = std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper_x.toml";
+    io::apply_overrides(oa, other);
+    CHECK(other.planner.psmp_fixed_amplitude == 0.0);
+    CHECK(other.vehicle.amplitude == ValueSource::kDerived);
     ScenarioSpec hover = shipped("I");
     bad = io::ScenarioOverrides{};
     bad.psmp_fixed_amplitude_deg = 1.0;
