@@ -514,6 +514,42 @@ TEST_CASE("Scenario I-2 grid (10 deg step): planner lowers the maximum attitude 
   }
 }
 
+TEST_CASE("Scenario I-2 --setup authors: saturated time of the cell whose history the authors stored",
+          "[scenario][I-2][setup]") {
+  // The stand-alone cell phi0 = theta0 = 40 deg (the last cell of the authors' grids, whose time
+  // series their result files keep). Expected values: data/reference/upstream_grid.json
+  // "checks" / "last_cell_sat_time_vs_excess_threshold" (read out of the authors' data_*_0.mat,
+  // data/reference/README.md): saturated time (s) with an excess above 1e-6 N / 1e-3 N:
+  // PD 0.44 / 0.44, SMC 2.11 / 1.21, BSC 0.46 / 0.46. Above these thresholds the round-off at the
+  // 0 N bound (the authors' any-excess count: SMC 4.66 s, BSC 3.21 s) no longer counts, so an
+  // independent implementation of the same plant and laws (A2-A8) must agree up to the
+  // integrator: within 0.05 s = 5 samples of 10 ms (docs/results.md, "Scenario I-2").
+  struct Expected {
+    VirtualControl law;
+    double above_1e6, above_1e3;
+  };
+  const Expected expected[] = {{VirtualControl::kPD, 0.44, 0.44}, {VirtualControl::kSMC, 2.11, 1.21},
+                               {VirtualControl::kBSC, 0.46, 0.46}};
+  for (double threshold : {1e-6, 1e-3}) {
+    ScenarioSpec o = shipped("I-2");
+    apply_setup(SetupPreset::kAuthors, o);
+    REQUIRE(o.loop.excess_threshold == 0.0);  // the authors' count (A3)
+    o.loop.excess_threshold = threshold;
+    o.grid.lo = o.grid.hi = 40 * kDeg;  // one cell
+    o.grid.phi_pe = {40 * kDeg};
+    const GridReport g = run_grid(paper_airframe(), o);
+    REQUIRE(g.controllers.size() == 3);
+    for (const GridController& c : g.controllers) {
+      REQUIRE(c.cells.size() == 1);
+      for (const Expected& e : expected)
+        if (e.law == c.law) {
+          INFO(to_string(c.law) << " above " << threshold << " N");
+          CHECK(c.cells[0].standalone.sat_time_s == Approx(threshold < 1e-4 ? e.above_1e6 : e.above_1e3).margin(0.05));
+        }
+    }
+  }
+}
+
 TEST_CASE("Scenario I-2: results do not depend on the thread count, a missing upstream file is a status",
           "[scenario][I-2]") {
   ScenarioSpec o = shipped("I-2");
