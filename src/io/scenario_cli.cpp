@@ -31,7 +31,8 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_flag("--json", c.json, "JSON summary on stdout (default: a text table)");
   app.add_option("--setup", s.setup,
                  "paper (printed laws and gains, eq. (29) horizons, re-planning) | authors (the released code: SMC "
-                 "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold); applied before the "
+                 "tanh gains, fixed 1 s ASMP, no re-planning, phi_PE 40 deg, 15 s PE hold, PSMP a = 0.02 rad at omega_p = "
+                 "1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) filter, saturated = any excess > 0 N); applied before the "
                  "other flags (scenario/spec.hpp SetupPreset) | ftmr (the paper's laws with every vehicle value computed for "
                  "the airframe: optimal phi_PE, certified horizons, PSMP amplitude keeping the margin, spin-scaled "
                  "BSC filter); default: the file's set-up");
@@ -43,7 +44,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
       ->capture_default_str();
   app.add_option("--timings", c.timings, "write the wall-clock figures (JSON) to this file (never in --json)");
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
-  app.add_option("--dt", s.dt, "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms)");
+  app.add_option("--dt", s.dt,
+                 "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms); III --compare-governor: also the "
+                 "predictive governor's model step (must divide its 0.1 s period)");
   app.add_option("--duration", s.duration,
                  "run length (s, > 0, after the fault; shipped I: 10, I-2: 15, II: 80, II-rest: 120, III: 200)");
   app.add_option("--window-start", s.window_start, "metrics window start (s from the fault, >= 0; shipped 0)");
@@ -59,10 +62,19 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
                  "II, III: margin (a <= 0.8 x bound (35) and keeps --margin along the PSMP) | bound35 (the paper's "
                  "0.8 x bound (35) only) | DEG (a cap). Default: the file's (shipped: bound35) for its airframe, "
                  "margin otherwise");
+  app.add_option("--psmp-fixed-amplitude", s.psmp_fixed_amplitude_deg,
+                 "II, III: a constant PSMP amplitude (deg, 0 <= a < 90) at every leg instead of (34)-(35); bound (35) "
+                 "is evaluated, not enforced (--setup authors: 0.02 rad = 1.146 deg, the authors' code A1); 0 = "
+                 "designed (not with --psmp-amplitude)");
+  app.add_option("--psmp-frequency-factor", s.psmp_frequency_factor,
+                 "II, III: omega_p = factor x psi_dot_PSMP (0.5..2; eq. (34): 1, shipped; --setup authors: 1.0004)");
   app.add_option("--bsc-filter", s.bsc_filter,
                  "BSC command-filter bandwidth: spin_scaled (10 x the PE spin rate of this vehicle) | code (100 "
                  "rad/s, authors' code A8) | RAD_S. Default: the file's (shipped: 100) for its airframe, "
                  "spin_scaled otherwise");
+  app.add_option("--bsc-c1", s.bsc_c1,
+                 "BSC roll / pitch virtual-control gain c1 (1/s, > 0; default 22, the authors' code A8)");
+  app.add_option("--bsc-k", s.bsc_k, "BSC roll / pitch gain K_BSC (1/s, > 0; default 4, Table 2)");
   app.add_option("--thrust-allocation", s.thrust_allocation,
                  "NDI command outside the rotor limits: unclipped (the paper's: the plant clips each rotor) | "
                  "limit_aware (thrusts within [0, F_max] closest to the commanded accelerations) | derived. Default: the file's "

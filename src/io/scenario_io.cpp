@@ -593,6 +593,10 @@ json vehicle_json(const ScenarioReport& rep) {
     j["psmp_amplitude_source"] = to_string(v.amplitude_source);
     j["psmp_amplitude_cap_deg"] = v.amplitude_cap ? num(*v.amplitude_cap / kDeg) : json(nullptr);
     j["psmp_amplitude_fraction"] = rep.spec.planner.amplitude_fraction;
+    j["psmp_fixed_amplitude_deg"] = rep.spec.planner.psmp_fixed_amplitude > 0
+                                        ? num(rep.spec.planner.psmp_fixed_amplitude / kDeg)
+                                        : json(nullptr);
+    j["psmp_frequency_factor"] = rep.spec.planner.psmp_frequency_factor;
     j["psmp_margin_N"] = num(v.margin_N);
     j["psmp_margin"] = v.margin_text;
     j["psmp_amplitude_reason"] = v.amplitude_reason;
@@ -600,6 +604,11 @@ json vehicle_json(const ScenarioReport& rep) {
   j["bsc_filter_rad_s"] = num(v.bsc_filter_rad_s);
   j["bsc_filter_source"] = to_string(v.bsc_filter_source);
   j["bsc_filter_reason"] = v.bsc_filter_reason;
+  {
+    const BscGains bsc = controller_options(rep.spec, VirtualControl::kBSC).bsc;
+    j["bsc_c1_per_s"] = num(bsc.c1_attitude);
+    j["bsc_k_per_s"] = num(bsc.k_attitude);
+  }
   j["thrust_allocation"] = to_string(v.allocation);
   j["thrust_allocation_source"] = to_string(v.allocation_source);
   j["thrust_allocation_reason"] = v.allocation_reason;
@@ -752,6 +761,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.vehicle.phi_pe = ValueSource::kDerived;
       s.vehicle.horizon_given = false;
       s.vehicle.amplitude = ValueSource::kDerived;
+      s.planner.psmp_fixed_amplitude = 0.0;  // a constant amplitude was chosen for the file's airframe
       s.vehicle.bsc_filter = ValueSource::kDerived;
       s.vehicle.allocation = ValueSource::kDerived;
       s.vehicle.gains = ValueSource::kDerived;
@@ -846,6 +856,27 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.planner.max_amplitude = *v * kDeg;
       s.vehicle.amplitude = ValueSource::kGiven;
     }
+    s.planner.psmp_fixed_amplitude = 0.0;  // the rule typed replaces a preset's constant amplitude
+  }
+  if (o.psmp_fixed_amplitude_deg) {
+    const double v = *o.psmp_fixed_amplitude_deg;
+    if (!wp) bad_flag("--psmp-fixed-amplitude", "a waypoint scenario (II, III or a file of kind waypoint)", format_number(v));
+    if (o.psmp_amplitude) bad_flag("--psmp-fixed-amplitude", "not together with --psmp-amplitude", format_number(v));
+    if (!(std::isfinite(v) && v >= 0 && v < 90))
+      bad_flag("--psmp-fixed-amplitude", "0 <= a < 90 deg (0 = design the amplitude by (34)-(35))", format_number(v));
+    s.planner.psmp_fixed_amplitude = v * kDeg;
+    if (v > 0) {
+      s.vehicle.amplitude = ValueSource::kGiven;
+      s.planner.max_amplitude = std::numeric_limits<double>::infinity();
+    }
+  }
+  if (o.psmp_frequency_factor) {
+    const double v = *o.psmp_frequency_factor;
+    if (!wp) bad_flag("--psmp-frequency-factor", "a waypoint scenario (II, III or a file of kind waypoint)", format_number(v));
+    if (!(std::isfinite(v) && v >= 0.5 && v <= 2))
+      bad_flag("--psmp-frequency-factor", "0.5 <= factor <= 2 (omega_p = factor x psi_dot_PSMP; 1 = eq. (34))",
+               format_number(v));
+    s.planner.psmp_frequency_factor = v;
   }
   if (o.bsc_filter) {
     const std::string& b = *o.bsc_filter;
@@ -861,6 +892,14 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       s.vehicle.bsc_filter = ValueSource::kGiven;
       s.bsc_filter_bandwidth = *v;
     }
+  }
+  if (o.bsc_c1) {
+    if (!(std::isfinite(*o.bsc_c1) && *o.bsc_c1 > 0)) bad_flag("--bsc-c1", "> 0 (1/s)", format_number(*o.bsc_c1));
+    s.bsc_c1 = *o.bsc_c1;
+  }
+  if (o.bsc_k) {
+    if (!(std::isfinite(*o.bsc_k) && *o.bsc_k > 0)) bad_flag("--bsc-k", "> 0 (1/s)", format_number(*o.bsc_k));
+    s.bsc_k = *o.bsc_k;
   }
   if (o.thrust_allocation) {
     const std::string& a = *o.thrust_allocation;
@@ -984,6 +1023,25 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     if (o.noise_sd) {
       if (!(std::isfinite(*o.noise_sd) && *o.noise_sd >= 0)) bad_flag("--noise-sd", ">= 0 (m)", format_number(*o.noise_sd));
       s.governor_comparison->noise.sd = *o.noise_sd;
+    }
+  }
+  if (o.dt && s.governor_comparison) {
+    // The predictive governor predicts with the closed loop the simulator flies, at the
+    // simulator's step (baselines/predictive_governor.hpp): --dt moves both, or is refused.
+    PredictiveGovernorOptions& p = s.governor_comparison->governor.predictive;
+    const double kept = p.model_step;
+    p.model_step = *o.dt;
+    std::string why;
+    if (!p.IsValid(&why)) {
+      std::ostringstream period;
+      period.precision(10);
+      period << p.period;
+      if (s.governor_comparison->governor.variant == GovernorVariant::kPredictive)
+        bad_flag("--dt",
+                 "a divisor of the predictive governor's period " + period.str() +
+                     " s with at most 1000 steps per period (its prediction steps at the simulator's step)",
+                 format_number(*o.dt));
+      p.model_step = kept;  // the one-step governor flies: the predictive model is not used
     }
   }
 }

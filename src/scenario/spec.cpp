@@ -71,6 +71,8 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.planner.asmp_horizon = std::nullopt;  // eq. (29) at every plan
       spec.vehicle.horizon_given = true;          // this choice, not a derived one
       spec.attitude_replanning = true;
+      spec.planner.psmp_fixed_amplitude = 0.0;   // (34)-(35)
+      spec.planner.psmp_frequency_factor = 1.0;  // omega_p = psi_dot_PSMP (34)
       break;
     case SetupPreset::kAuthors:  // docs/authors-code.md A1, A7, A8
       spec.gains = GainPreset::kCode;
@@ -81,9 +83,14 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.attitude_replanning = false;
       spec.planner.phi_pe = 40 * kScenarioDeg;
       spec.vehicle.phi_pe = ValueSource::kPaper;
-      spec.vehicle.amplitude = ValueSource::kPaper;  // amplitude_fraction x bound (35), as the code
+      spec.vehicle.amplitude = ValueSource::kGiven;    // the code's constant amplitude (A1), not (34)-(35)
+      spec.planner.max_amplitude = std::numeric_limits<double>::infinity();
+      spec.planner.psmp_fixed_amplitude = kAuthorsPsmpAmplitude;
+      spec.planner.psmp_frequency_factor = kAuthorsPsmpFrequencyFactor;
       spec.vehicle.bsc_filter = ValueSource::kGiven;  // BscGains' 100 rad/s, the authors' code (A8)
+      spec.bsc_filter_bandwidth.reset();
       spec.planner.hold_time = 15.0;
+      spec.loop.excess_threshold = 0.0;  // A3: saturated while the excess is > 0 (round-off included)
       break;
     case SetupPreset::kFtmr:  // docs/vehicle-defaults.md: every vehicle value computed
       spec.gains = GainPreset::kPaper;
@@ -94,6 +101,8 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.vehicle.amplitude = ValueSource::kDerived;  // bound (35) with the margin kept
       spec.vehicle.bsc_filter = ValueSource::kDerived;  // 10 x the PE spin rate
       spec.vehicle.allocation = ValueSource::kDerived;  // limit-aware thrust allocation
+      spec.planner.psmp_fixed_amplitude = 0.0;          // (34)-(35) with the margin
+      spec.planner.psmp_frequency_factor = 1.0;         // omega_p = psi_dot_PSMP (34)
       break;
   }
 }
@@ -108,6 +117,8 @@ PlannerOptions planner_options(const ScenarioSpec& spec, double phi_pe) {
 NdiFtcOptions controller_options(const ScenarioSpec& spec, VirtualControl law) {
   NdiFtcOptions o = controller_options(law, spec.gains);
   if (spec.bsc_filter_bandwidth) o.bsc.filter_bandwidth = *spec.bsc_filter_bandwidth;
+  if (spec.bsc_c1) o.bsc.c1_attitude = *spec.bsc_c1;
+  if (spec.bsc_k) o.bsc.k_attitude = *spec.bsc_k;
   o.allocation = spec.thrust_allocation;
   return o;
 }
@@ -126,6 +137,8 @@ bool ScenarioSpec::IsValid(std::string* why) const {
   if (!IsMemberValid(vehicle.margin, "vehicle.margin", why)) return false;
   if (bsc_filter_bandwidth && !(std::isfinite(*bsc_filter_bandwidth) && *bsc_filter_bandwidth > 0))
     return bad(why, "bsc_filter_bandwidth", "finite and > 0 (rad/s)", *bsc_filter_bandwidth);
+  if (bsc_c1 && !(std::isfinite(*bsc_c1) && *bsc_c1 > 0)) return bad(why, "bsc_c1", "finite and > 0 (1/s)", *bsc_c1);
+  if (bsc_k && !(std::isfinite(*bsc_k) && *bsc_k > 0)) return bad(why, "bsc_k", "finite and > 0 (1/s)", *bsc_k);
   const bool hover = kind != ScenarioKind::kWaypoint;
   if (hover && planner.num_waypoints != 0)
     return bad(why, "planner.num_waypoints", std::string("0 for kind ") + to_string(kind) + " (a hover)", planner.num_waypoints);

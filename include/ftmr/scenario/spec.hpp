@@ -144,6 +144,11 @@ struct VehicleValueChoices {
   /// replaced (--airframe) and they were therefore re-derived: named in the reasons. "" = none.
   std::string replaced_airframe;
 };
+/// The released code's PSMP (docs/authors-code.md A1): constant amplitude a = 0.02 rad and
+/// omega_p = 1.0004 psi_dot_PSMP (PlannerOptions::psmp_fixed_amplitude / psmp_frequency_factor).
+inline constexpr double kAuthorsPsmpAmplitude = 0.02;
+inline constexpr double kAuthorsPsmpFrequencyFactor = 1.0004;
+
 /// A named set-up (apply_setup below).
 enum class SetupPreset { kPaper, kAuthors, kFtmr };
 const char* to_string(SetupPreset p) noexcept;  ///< "paper", "authors", "ftmr"
@@ -159,6 +164,11 @@ struct ScenarioSpec {
   GainPreset gains = GainPreset::kPaper;
   /// rad/s, > 0: BscGains::filter_bandwidth of every BSC run; unset = the BscGains default.
   std::optional<double> bsc_filter_bandwidth;
+  /// 1/s, > 0: BscGains::c1_attitude / k_attitude of every BSC run (roll and pitch); unset = the
+  /// BscGains defaults c1 = 22 (authors' code, A8) and K = 4 (Table 2). simulate-scenario
+  /// --bsc-c1 / --bsc-k: the alternatives examined for the authors' BSC grids (docs/results.md).
+  std::optional<double> bsc_c1;
+  std::optional<double> bsc_k;
   /// NdiFtcOptions::allocation of every run (file key thrust_allocation; the paper's: kUnclipped).
   ThrustAllocation thrust_allocation = ThrustAllocation::kUnclipped;
   /// Start state (frame B, core/state.hpp). I and I-2 use its altitude only: their attitude
@@ -193,15 +203,18 @@ struct ScenarioSpec {
 ///             Algorithm 1's eps_2 re-planning on;
 ///   kAuthors  the released code's choices (docs/authors-code.md A1, A7, A8): gains "code" (SMC
 ///             s = e + lambda e_dot with tanh), a fixed 1 s ASMP horizon, no eps_2 re-planning,
-///             phi_PE = 40 deg, the roll held at phi_PE for 15 s before the first PSMP leg.
-///             (BSC c1 = 22 with the 100/(s + 100) filter is the default of both.) Not
-///             reproduced: the code's constant PSMP amplitude a = 0.02 rad and its frequency
-///             1.0004 psi_dot_PSMP (ftmr's PSMP designs them by (34)-(35)).
+///             phi_PE = 40 deg, the roll held at phi_PE for 15 s before the first PSMP leg, the
+///             code's constant PSMP amplitude a = 0.02 rad (no (34), bound (35) not enforced)
+///             at omega_p = 1.0004 psi_dot_PSMP, BSC c1 = 22 with the 100/(s + 100) command
+///             filter (BscGains' defaults; a file's bsc_filter_bandwidth is dropped), and the
+///             code's saturation count: a step is saturated when its excess is > 0 N
+///             (loop.excess_threshold = 0, A3: the round-off at the 0 N bound counts).
 ///   kFtmr     the paper's printed laws and gains (as kPaper) with every vehicle value computed
 ///             for the airframe flown (docs/vehicle-defaults.md): phi_PE the Remark 4 optimum,
 ///             the minimal certified ASMP horizon of eq. (29), the PSMP amplitude of bound (35)
 ///             that keeps the margin, the BSC filter at 10 x the PE spin rate, the limit-aware
-///             thrust allocation; re-planning on. (kPaper and kAuthors fly the unclipped one.)
+///             thrust allocation; re-planning on. (kPaper and kAuthors fly the unclipped one;
+///             kPaper and kFtmr design the PSMP amplitude by (34)-(35) with omega_p = psi_dot_PSMP.)
 /// The metrics window, the start and the route stay the file's; spec.setup records the preset.
 void apply_setup(SetupPreset preset, ScenarioSpec& spec);
 
