@@ -12,9 +12,10 @@
 //
 // stdout: a text table, or ONE JSON object with --json (never NaN: null + reason); stderr:
 // progress and errors; --out DIR: per-run / per-cell CSV, time series and the summary JSON, and
-// for the sweeps I and I-2 the shard file scenario_shard_K_of_N.jsonl (--shard K/N runs the cases
-// with index % N == K and writes only that file; ftmr-merge combines the shards into this
-// output, docs/sharding.md); --timings FILE: the wall-clock figures (never in stdout).
+// for the sweeps I, I-2 and III --compare-governor the shard file scenario_shard_K_of_N.jsonl
+// (--shard K/N runs the cases with index % N == K and writes only that file; ftmr-merge combines
+// the shards into this output, docs/sharding.md); --timings FILE: the wall-clock figures, with
+// Table 4's computation per period (never in stdout: also printed on stderr).
 // Exit codes: 0 ok, 2 bad input (flag, scenario or airframe file), 1 run-time failure.
 #include <filesystem>
 #include <iostream>
@@ -43,8 +44,11 @@ int run(const ftmr::io::ScenarioCli& c, const std::vector<std::string>& args) {
   const ftmr::Airframe& airframe = p.airframe;
   const bool sweep = ftmr::io::scenario_shards(spec);
   if (shard_n > 1 && !sweep)
-    throw BadInput("--shard: expected scenario I or I-2 (the sweeps that shard), got scenario " + spec.name +
-                   (spec.compare_governor ? " --compare-governor" : ""));
+    throw BadInput("--shard: expected scenario I, I-2 or III --compare-governor without --governor-horizon-sweep "
+                   "(the sweeps that shard), got scenario " + spec.name +
+                   (spec.compare_governor ? " --compare-governor" : "") +
+                   (spec.governor_comparison && !spec.governor_comparison->horizon_sweep_s.empty()
+                        ? " --governor-horizon-sweep" : ""));
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
 
   // CSV command columns are in N when the commands are rotor thrusts (thrust_coefficient 1).
@@ -83,9 +87,18 @@ int run(const ftmr::io::ScenarioCli& c, const std::vector<std::string>& args) {
       for (const std::string& w : warnings) std::cerr << w << "\n";
     }
   }
+  // Measured figures (Table 4's computation per period, an RRT* planning time): stderr and
+  // --timings only, so stdout and --json are the same on every run.
+  std::cerr << ftmr::io::scenario_timings_text(report);
   if (!c.timings.empty()) {
     ftmr::io::Timings t{kProg, wall, c.threads, shard_k, shard_n, -1};
-    if (sweep) t.cases = static_cast<long>(report.grid ? report.grid->cases.size() : report.monte_carlo->cases.size());
+    if (report.grid) t.cases = static_cast<long>(report.grid->cases.size());
+    if (report.monte_carlo) t.cases = static_cast<long>(report.monte_carlo->cases.size());
+    if (report.governor_comparison) {
+      t.cases = static_cast<long>(report.governor_comparison->cases.size());
+      t.threads = 1;  // its runs fly one after the other (scenario/scenarios.hpp)
+    }
+    t.computation = ftmr::io::scenario_timings_json(report);
     ftmr::io::write_timings(c.timings, t);
     std::cerr << "wrote " << c.timings << "\n";
   }

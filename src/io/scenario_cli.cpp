@@ -4,6 +4,7 @@
 
 #include "ftmr/core/validation.hpp"
 #include "ftmr/io/cli.hpp"
+#include "ftmr/io/shard_io.hpp"
 #include "ftmr/scenario/scenario_file.hpp"
 #include "ftmr/scenario/work.hpp"
 
@@ -38,10 +39,12 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_option("--gains", s.gains, "paper (Table 2 / A.6) | code (authors' SMC surface + tanh); shipped: paper");
   app.add_option("--threads", c.threads, "worker threads (results do not depend on it)")->capture_default_str();
   app.add_option("--shard", c.shard,
-                 "K/N: I, I-2: run the cases (runs, cells) with index % N == K (0 <= K < N); with --out the shard "
+                 "K/N: I, I-2, III --compare-governor: run the cases (runs, cells) with index % N == K (0 <= K < N); with --out the shard "
                  "file scenario_shard_K_of_N.jsonl (ftmr-merge combines the shards, docs/sharding.md)")
       ->capture_default_str();
-  app.add_option("--timings", c.timings, "write the wall-clock figures (JSON) to this file (never in --json)");
+  app.add_option("--timings", c.timings,
+                 "write the wall-clock figures (JSON) to this file (never in --json); III --compare-governor: "
+                 "with Table 4's computation per period (\"computation\")");
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
   app.add_option("--dt", s.dt, "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms)");
   app.add_option("--duration", s.duration,
@@ -128,7 +131,11 @@ ResolvedScenario resolve_scenario_cli(ScenarioCli c, const std::string& data_dir
   if (c.phi_pe) set_phi_pe_flag(*c.phi_pe, c.set);
   apply_overrides(c.set, r.spec);
   ValidateOrThrow(r.spec, "ScenarioSpec");
-  if (const std::string over = work_limit_violation(r.spec, !c.out.empty(), {}, work_key_names(c.set)); !over.empty())
+  WorkShare share;  // a shard counts only its own cases (scenario/work.hpp)
+  parse_shard_arg(c.shard, "--shard", &share.shard_index, &share.shard_count);
+  share.replayed = c.replayed;
+  if (const std::string over = work_limit_violation(r.spec, !c.out.empty(), {}, work_key_names(c.set), share);
+      !over.empty())
     throw BadInput(over);
   return r;
 }

@@ -158,7 +158,6 @@ json route_json(const ScenarioReport& r) {
     route["rrt_seed"] = p.rrt_problem.seed;
     route["rrt_planning_inflation_m"] = p.rrt_problem.inflation;
     route["rrt_iterations"] = pr.iterations;
-    route["rrt_planning_time_ms"] = num(pr.planning_time_ms);
     route["rrt_raw_waypoints"] = pr.raw_waypoints;
     route["rrt_raw_length_m"] = num(pr.raw_length_m);
   }
@@ -359,8 +358,7 @@ void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) 
     text << "  route: " << (rp.planned ? "rrtstar" : "file") << ", " << route.size() << " waypoints, "
          << txt_num(rp.length_m) << " m, route clearance " << txt_num(rp.min_clearance_m.value_or(NAN)) << " m";
     if (rp.rrt)
-      text << ", RRT* " << rp.rrt->iterations << " iterations in " << txt_num(rp.rrt->planning_time_ms, 1)
-           << " ms (seed " << rp.rrt_problem.seed << ", planning inflation " << rp.rrt_problem.inflation << " m)";
+      text << ", RRT* " << rp.rrt->iterations << " iterations (seed " << rp.rrt_problem.seed << ", planning inflation " << rp.rrt_problem.inflation << " m)";
     text << "\n";
   }
   pre_failure_out(s, r.pre_failure, j, text);
@@ -474,8 +472,6 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
     sj["crashes"] = cs.crashes;
     sj["rmse_attitude_deg_mean"] = num(cs.rmse_attitude_deg.mean);
     sj["rmse_attitude_deg_sd"] = num(cs.rmse_attitude_deg.sd);
-    sj["compute_mean_s"] = num(cs.compute_mean_s);
-    sj["compute_worst_s"] = num(cs.compute_worst_s);
     sj["compute_calls"] = cs.compute_calls;
     sj["governor_failed_solves"] = cs.governor_failed_solves;
     const Table4Row p = cs.paper.value_or(Table4Row{"", NAN, NAN, NAN, NAN});
@@ -483,51 +479,85 @@ void comparison_out(const ScenarioReport& rep, json& j, std::ostringstream& text
       sj["paper_table4"] = {{"collision_rate_percent", p.collision_percent}, {"rmse_attitude_deg", p.rmse_deg},
                             {"mean_s", p.mean_s}, {"worst_s", p.worst_s}};
     json runs = json::array();
-    for (size_t i = 0; i < cs.per_run.size(); ++i) {
-      const WaypointSide& w = cs.per_run[i];
-      runs.push_back({{"collided", w.collided}, {"collision_obstacle", w.collision_obstacle},
+    for (const ComparisonRun& cr : cs.per_run) {
+      const WaypointSide& w = cr.side;
+      runs.push_back({{"run", cr.index}, {"collided", w.collided}, {"collision_obstacle", w.collision_obstacle},
                       {"arrived", w.arrival_time_s.has_value()}, {"final_distance_m", num(w.final_distance_m)},
                       {"min_clearance_m", num(w.min_clearance_m)}, {"t_end_s", num(w.t_end_s)},
                       {"rmse_attitude_deg", num(w.figures.rmse_attitude_rad / kDeg)},
-                      {"compute_mean_s", num(cs.per_run_compute_mean_s[i])},
-                      {"compute_max_s", num(cs.per_run_compute_max_s[i])}});
+                      {"compute_calls", cr.compute_calls}});
     }
     sj["per_run"] = runs;
     j["comparison"][name] = sj;
-    pf(text,
-       "  %-18s %5.1f %% (%d/%d) [%4.0f %%]  %8.4f deg [%6.4f]  %9.3g s [%9.3g]  %9.3g s [%6.3g]  arrivals %d/%d\n",
-       name, cs.collision_rate_percent, cs.collisions, cs.runs, p.collision_percent, cs.rmse_attitude_deg.mean,
-       p.rmse_deg, cs.compute_mean_s, p.mean_s, cs.compute_worst_s, p.worst_s, cs.arrivals, cs.runs);
+    pf(text, "  %-18s %5.1f %% (%d/%d) [%4.0f %%]  %8.4f deg [%6.4f]  arrivals %d/%d\n", name,
+       cs.collision_rate_percent, cs.collisions, cs.runs, p.collision_percent, cs.rmse_attitude_deg.mean, p.rmse_deg,
+       cs.arrivals, cs.runs);
   };
   text << "Scenario " << s.name << ", Table 4: " << to_string(g.law) << ", " << g.runs << " runs, position noise "
        << g.noise.sd << " m / " << g.noise.period * 1e3 << " ms (seed " << g.noise.seed << "), governor "
        << governor_label(g.governor) << "; [paper]\n"
-       << "  side               collision rate          attitude RMSE          mean time/step         "
-          "worst time/step\n";
+       << "  side               collision rate          attitude RMSE\n";
   pre_failure_out(s, r.pre_failure, j, text);
   side("planner", r.planner);
   side("governor", r.governor);
+  text << "  (computation per period, Table 4's time columns: measured, so on stderr and in --timings FILE only)\n";
+  text << "  " << r.message << "\n";
+}
+
+/// The measured computation of a comparison side (timed runs only).
+json side_timing_json(const ComparisonSide& cs) {
+  long calls = 0;
+  json runs = json::array();
+  for (const ComparisonRun& r : cs.per_run) {
+    if (!r.timed) continue;
+    calls += r.compute_calls;
+    runs.push_back({{"run", r.index}, {"compute_mean_s", num(r.compute_mean_s)}, {"compute_max_s", num(r.compute_max_s)}});
+  }
+  json j = {{"timed_runs", cs.timed_runs}, {"timed_calls", calls}, {"compute_mean_s", num(cs.compute_mean_s)},
+            {"compute_worst_s", num(cs.compute_worst_s)}, {"per_run", runs}};
+  if (cs.paper) j["paper_table4"] = {{"mean_s", cs.paper->mean_s}, {"worst_s", cs.paper->worst_s}};
+  return j;
+}
+
+/// Table 4's computation columns of a comparison (JSON for --timings, text for stderr).
+void comparison_timing_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const ScenarioSpec& s = rep.spec;
+  const GovernorComparisonSpec& g = *s.governor_comparison;
+  const GovernorComparisonReport& r = *rep.governor_comparison;
   // Like for like: the same steady_clock around each source's step() (scenario/run.hpp), no I/O.
-  const double ratio = r.planner.compute_mean_s > 0 ? r.governor.compute_mean_s / r.planner.compute_mean_s : NAN;
+  const bool timed = r.planner.compute_mean_s > 0 && r.governor.compute_mean_s > 0;
+  const double ratio = timed ? r.governor.compute_mean_s / r.planner.compute_mean_s : 0.0;
   const double per_s_planner = r.planner.compute_mean_s / s.loop.dt;
   const double per_s_governor = r.governor.compute_mean_s / g.governor.period();
-  j["comparison"]["timing"] = {
+  json t = {
       {"method", "steady_clock around Planner::step() (every sample) / the governor's step() (every governor period), "
                  "computation only"},
       {"planner_period_s", s.loop.dt},
       {"governor_period_s", g.governor.period()},
+      {"planner", side_timing_json(r.planner)},
+      {"governor", side_timing_json(r.governor)},
       {"planner_mean_per_period_s", num(r.planner.compute_mean_s)},
       {"governor_mean_per_period_s", num(r.governor.compute_mean_s)},
-      {"governor_to_planner_per_period", r.planner.compute_mean_s > 0 ? num(ratio) : json(nullptr)},
+      {"governor_to_planner_per_period", timed ? num(ratio) : json(nullptr)},
       {"planner_compute_per_flight_second_s", num(per_s_planner)},
       {"governor_compute_per_flight_second_s", num(per_s_governor)},
-      {"governor_to_planner_per_flight_second", per_s_planner > 0 ? num(per_s_governor / per_s_planner) : json(nullptr)}};
+      {"governor_to_planner_per_flight_second", timed ? num(per_s_governor / per_s_planner) : json(nullptr)}};
+  if (!timed) t["null_reasons"] = {{"governor_to_planner_per_period", "no timed run on a side"},
+                                   {"governor_to_planner_per_flight_second", "no timed run on a side"}};
+  j["comparison"] = t;
+  text << "Scenario " << s.name << ", Table 4 computation (measured, machine-dependent; [paper]):\n"
+       << "  side        mean time/period          worst time/period       timed runs\n";
+  for (const auto& [name, cs] : {std::pair<const char*, const ComparisonSide*>{"planner", &r.planner},
+                                 {"governor", &r.governor}}) {
+    const Table4Row p = cs->paper.value_or(Table4Row{"", NAN, NAN, NAN, NAN});
+    pf(text, "  %-10s %9.3g s [%9.3g]  %9.3g s [%6.3g]  %d/%d\n", name, cs->compute_mean_s, p.mean_s,
+       cs->compute_worst_s, p.worst_s, cs->timed_runs, cs->runs);
+  }
   text << "  (planner: Planner::step() per " << s.loop.dt * 1e3 << " ms sample; governor: its step() per "
-       << g.governor.period() * 1e3 << " ms period; timings are machine-dependent)\n";
-  if (r.planner.compute_mean_s > 0)
+       << g.governor.period() * 1e3 << " ms period)\n";
+  if (timed)
     pf(text, "  computation per period: governor / planner = %.4g; per second of flight: %.4g\n", ratio,
-       per_s_planner > 0 ? per_s_governor / per_s_planner : 0.0);
-  text << "  " << r.message << "\n";
+       per_s_governor / per_s_planner);
 }
 
 // ------------------------------------------------------------------------- III: horizon sweep
@@ -541,7 +571,7 @@ void sweep_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
   text << "Scenario " << s.name << ", governor horizon sweep: " << to_string(g.law) << ", " << g.runs
        << " runs per horizon, position noise " << g.noise.sd << " m (seed " << g.noise.seed << "), governor "
        << governor_label(g.governor) << " with the horizon swept\n"
-       << "  horizon [s]  steps  collisions      arrivals        crashes  RMSE [deg]  mean time/period  failed solves\n";
+       << "  horizon [s]  steps  collisions      arrivals        crashes  RMSE [deg]  failed solves\n";
   pre_failure_out(s, r.pre_failure, j, text);
   json pts = json::array();
   for (const GovernorSweepPoint& p : r.points) {
@@ -551,14 +581,30 @@ void sweep_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
                    {"collisions", c.collisions}, {"collision_rate_percent", num(c.collision_rate_percent)},
                    {"arrivals", c.arrivals}, {"arrival_rate_percent", num(arr)}, {"crashes", c.crashes},
                    {"rmse_attitude_deg_mean", num(c.rmse_attitude_deg.mean)},
-                   {"compute_mean_s", num(c.compute_mean_s)}, {"compute_worst_s", num(c.compute_worst_s)},
                    {"compute_calls", c.compute_calls}, {"governor_failed_solves", c.governor_failed_solves}});
-    pf(text, "  %10.3f  %5d  %3d/%-3d %5.1f %%  %3d/%-3d %5.1f %%  %3d/%-3d  %9.4f  %14.3g s  %ld\n", p.horizon_s,
+    pf(text, "  %10.3f  %5d  %3d/%-3d %5.1f %%  %3d/%-3d %5.1f %%  %3d/%-3d  %9.4f  %ld\n", p.horizon_s,
        p.horizon_steps, c.collisions, c.runs, c.collision_rate_percent, c.arrivals, c.runs, arr, c.crashes, c.runs,
-       c.rmse_attitude_deg.mean, c.compute_mean_s, c.governor_failed_solves);
+       c.rmse_attitude_deg.mean, c.governor_failed_solves);
   }
   j["horizon_sweep"] = pts;
+  text << "  (computation per period: measured, so on stderr and in --timings FILE only)\n";
   text << "  " << r.message << "\n";
+}
+
+/// The measured computation of a horizon sweep (JSON for --timings, text for stderr).
+void sweep_timing_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
+  const GovernorSweepReport& r = *rep.governor_sweep;
+  json pts = json::array();
+  text << "Scenario " << rep.spec.name << ", governor horizon sweep computation (measured, machine-dependent):\n"
+       << "  horizon [s]  mean time/period  worst time/period\n";
+  for (const GovernorSweepPoint& p : r.points) {
+    json pj = side_timing_json(p.governor);
+    pj["horizon_s"] = p.horizon_s;
+    pts.push_back(pj);
+    pf(text, "  %10.3f  %14.3g s  %15.3g s\n", p.horizon_s, p.governor.compute_mean_s, p.governor.compute_worst_s);
+  }
+  j["method"] = "steady_clock around the governor's step() (every governor period), computation only";
+  j["horizon_sweep"] = pts;
 }
 
 /// CSV (horizon_s, collision %, arrival %) and SVG of the sweep.
@@ -1016,6 +1062,31 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
 std::string scenario_json(const ScenarioReport& r) { return render(r).first.dump(1) + "\n"; }
 
 std::string scenario_text(const ScenarioReport& r) { return render(r).second; }
+
+namespace {
+
+/// The measured figures of a report: JSON object (empty if none) and text.
+std::pair<json, std::string> render_timings(const ScenarioReport& r) {
+  json j = json::object();
+  std::ostringstream text;
+  if (r.route && r.route->rrt) {
+    j["route_rrt_planning_time_ms"] = num(r.route->rrt->planning_time_ms);
+    text << "Scenario " << r.spec.name << ": RRT* route planned in " << txt_num(r.route->rrt->planning_time_ms, 1)
+         << " ms\n";
+  }
+  if (r.governor_comparison) comparison_timing_out(r, j, text);
+  if (r.governor_sweep) sweep_timing_out(r, j, text);
+  return {j, text.str()};
+}
+
+}  // namespace
+
+std::string scenario_timings_json(const ScenarioReport& r) {
+  const json j = render_timings(r).first;
+  return j.empty() ? "" : j.dump();
+}
+
+std::string scenario_timings_text(const ScenarioReport& r) { return render_timings(r).second; }
 
 ScenarioRecorders::ScenarioRecorders(const ScenarioSpec& spec, std::string command_unit)
     : capacity_(static_cast<size_t>(spec.loop.duration / spec.loop.dt) + 2), unit_(std::move(command_unit)) {}

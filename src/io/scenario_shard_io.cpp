@@ -48,7 +48,9 @@ PreparedScenario prepare_scenario(const ScenarioCli& c, const std::string& data_
 }
 
 bool scenario_shards(const ScenarioSpec& spec) {
-  return spec.kind == ScenarioKind::kHoverMonteCarlo || spec.kind == ScenarioKind::kGrid;
+  return spec.kind == ScenarioKind::kHoverMonteCarlo || spec.kind == ScenarioKind::kGrid ||
+         (spec.kind == ScenarioKind::kWaypoint && spec.compare_governor && spec.governor_comparison &&
+          spec.governor_comparison->horizon_sweep_s.empty());
 }
 
 namespace {
@@ -76,6 +78,28 @@ json figures_json(const RunFigures& f) {
           {"crash_ground", f.crash_ground},
           {"crash_time_s", f.crash_time_s ? exact(*f.crash_time_s) : json(nullptr)},
           {"controller_fail_steps", f.controller_fail_steps}};
+}
+
+json optional_exact(const std::optional<double>& v) { return v ? exact(*v) : json(nullptr); }
+
+/// One run of the governor comparison, without its measured computation (ComparisonRun::timed).
+json comparison_run_json(const ComparisonRun& r) {
+  const WaypointSide& w = r.side;
+  return {{"run", r.index},
+          {"figures", figures_json(w.figures)},
+          {"arrival_time_s", optional_exact(w.arrival_time_s)},
+          {"final_distance_m", exact(w.final_distance_m)},
+          {"min_distance_m", exact(w.min_distance_m)},
+          {"inside_at_end", w.inside_at_end},
+          {"replans", w.replans},
+          {"collided", w.collided},
+          {"collision_time_s", optional_exact(w.collision_time_s)},
+          {"collision_obstacle", w.collision_obstacle},
+          {"min_clearance_m", exact(w.min_clearance_m)},
+          {"t_end_s", exact(w.t_end_s)},
+          {"final_phase", to_string(w.final_phase)},
+          {"compute_calls", r.compute_calls},
+          {"governor_failed_solves", r.governor_failed_solves}};
 }
 
 struct Reader {
@@ -136,6 +160,40 @@ RunFigures figures_from(const Reader& rd, const json& j) {
   return f;
 }
 
+std::optional<double> optional_exact(const Reader& rd, const json& j, const std::string& key) {
+  if (rd.at(j, key).is_null()) return std::nullopt;
+  return rd.exact(j, key);
+}
+
+ComparisonRun comparison_run_from(const Reader& rd, const json& j) {
+  ComparisonRun r;
+  r.index = static_cast<long>(rd.integer(j, "run"));
+  WaypointSide& w = r.side;
+  w.figures = figures_from(rd, rd.at(j, "figures"));
+  w.arrival_time_s = optional_exact(rd, j, "arrival_time_s");
+  w.final_distance_m = rd.exact(j, "final_distance_m");
+  w.min_distance_m = rd.exact(j, "min_distance_m");
+  w.inside_at_end = rd.boolean(j, "inside_at_end");
+  w.replans = static_cast<int>(rd.integer(j, "replans"));
+  w.collided = rd.boolean(j, "collided");
+  w.collision_time_s = optional_exact(rd, j, "collision_time_s");
+  w.collision_obstacle = static_cast<int>(rd.integer(j, "collision_obstacle"));
+  w.min_clearance_m = rd.exact(j, "min_clearance_m");
+  w.t_end_s = rd.exact(j, "t_end_s");
+  const std::string phase = rd.string(j, "final_phase");
+  bool known = false;
+  for (PlannerPhase v : {PlannerPhase::kIdle, PlannerPhase::kAsmp, PlannerPhase::kPeHold, PlannerPhase::kPsmp,
+                         PlannerPhase::kArrived})
+    if (phase == to_string(v)) {
+      w.final_phase = v;
+      known = true;
+    }
+  if (!known) rd.fail("comparison.final_phase", "a planner phase (idle, asmp, ...)");
+  r.compute_calls = rd.integer(j, "compute_calls");
+  r.governor_failed_solves = rd.integer(j, "governor_failed_solves");
+  return r;
+}
+
 ScenarioCase case_from(const Reader& rd, const json& j) {
   ScenarioCase cs;
   cs.index = static_cast<long>(rd.integer(j, "case"));
@@ -148,10 +206,18 @@ ScenarioCase case_from(const Reader& rd, const json& j) {
     if (!x.is_number_integer()) rd.fail("flags", "an array of integers");
     cs.flags.push_back(x.get<int>());
   }
+  if (j.contains("comparison")) {
+    const json& cmp = j.at("comparison");
+    if (!cmp.is_array()) rd.fail("comparison", "an array of runs");
+    for (const json& r : cmp) cs.comparison.push_back(comparison_run_from(rd, r));
+  }
   return cs;
 }
 
-const char* kind_name(const ScenarioSpec& s) { return s.kind == ScenarioKind::kGrid ? "grid" : "monte_carlo"; }
+const char* kind_name(const ScenarioSpec& s) {
+  if (s.kind == ScenarioKind::kGrid) return "grid";
+  return s.kind == ScenarioKind::kHoverMonteCarlo ? "monte_carlo" : "governor_comparison";
+}
 
 /// The files the flags read: scenario file, airframe, and for the grid the authors' grid.
 json inputs_json(const PreparedScenario& p) {
@@ -167,12 +233,14 @@ const std::vector<ScenarioCase>& cases_of(const ScenarioReport& r) {
   static const std::vector<ScenarioCase> none;
   if (r.grid) return r.grid->cases;
   if (r.monte_carlo) return r.monte_carlo->cases;
+  if (r.governor_comparison) return r.governor_comparison->cases;
   return none;
 }
 
 long total_of(const ScenarioReport& r) {
   if (r.grid) return r.grid->total_cases;
   if (r.monte_carlo) return r.monte_carlo->total_cases;
+  if (r.governor_comparison) return r.governor_comparison->total_cases;
   return 0;
 }
 
@@ -181,7 +249,8 @@ long total_of(const ScenarioReport& r) {
 std::string scenario_shard_jsonl(const ScenarioReport& r, const PreparedScenario& p,
                                  const std::vector<std::string>& args, int shard_index, int shard_count) {
   if (!scenario_shards(r.spec))
-    throw BadInput("--shard: expected scenario I or I-2 (a sweep), got scenario " + r.spec.name);
+    throw BadInput("--shard: expected scenario I, I-2 or III --compare-governor (a sweep), got scenario " +
+                   r.spec.name);
   json h;
   h["format"] = kFormat;
   h["version"] = kVersion;
@@ -201,6 +270,11 @@ std::string scenario_shard_jsonl(const ScenarioReport& r, const PreparedScenario
     for (const RunFigures& f : cs.runs) runs.push_back(figures_json(f));
     j["runs"] = runs;
     j["flags"] = cs.flags;
+    if (!cs.comparison.empty()) {
+      json cmp = json::array();
+      for (const ComparisonRun& c : cs.comparison) cmp.push_back(comparison_run_json(c));
+      j["comparison"] = cmp;
+    }
     out += j.dump() + "\n";
   }
   return out;
@@ -238,6 +312,7 @@ MergedScenario merge_scenario_shards(const std::vector<ShardFile>& shards, const
     }
   }
   c.out = out;
+  c.replayed = true;  // the merge flies nothing: work limits on what it holds only
   m.prepared = prepare_scenario(c, data_dir);
   const json recorded = rd.at(h, "inputs");
   const json now = inputs_json(m.prepared);

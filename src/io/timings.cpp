@@ -30,6 +30,7 @@ std::string timings_json(const Timings& t) {
     why["cases"] = why["cases_per_s"] = why["cases_per_s_per_thread"] = "not a sweep";
   }
   if (!why.empty()) j["null_reasons"] = why;
+  if (!t.computation.empty()) j["computation"] = nlohmann::json::parse(t.computation);
   return j.dump(1) + "\n";
 }
 

@@ -68,14 +68,20 @@ std::vector<long> shard_cases(long n, const ScenarioHooks& hooks) {
   return v;
 }
 
-/// A replayed case must be case `index` with `runs` runs and `flags` flags.
-void check_case(const ScenarioCase& cs, long index, size_t runs, size_t flags) {
-  if (cs.index != index || cs.runs.size() != runs || cs.flags.size() != flags)
+/// A replayed case must be case `index` with `runs` runs, `flags` flags and `comparison`
+/// comparison runs (each of run `index`).
+void check_case(const ScenarioCase& cs, long index, size_t runs, size_t flags, size_t comparison = 0) {
+  bool ok = cs.index == index && cs.runs.size() == runs && cs.flags.size() == flags &&
+            cs.comparison.size() == comparison;
+  for (const ComparisonRun& r : cs.comparison) ok = ok && r.index == index;
+  if (!ok)
     throw std::invalid_argument("ScenarioHooks.replay: case " + std::to_string(index) + ": expected index " +
-                                std::to_string(index) + " with " + std::to_string(runs) + " runs and " +
-                                std::to_string(flags) + " flags (the spec's controllers and candidates), got index " +
-                                std::to_string(cs.index) + " with " + std::to_string(cs.runs.size()) + " runs and " +
-                                std::to_string(cs.flags.size()) + " flags");
+                                std::to_string(index) + " with " + std::to_string(runs) + " runs, " +
+                                std::to_string(flags) + " flags and " + std::to_string(comparison) +
+                                " comparison runs of that index (the spec's controllers, candidates and sides), got "
+                                "index " + std::to_string(cs.index) + " with " + std::to_string(cs.runs.size()) +
+                                " runs, " + std::to_string(cs.flags.size()) + " flags and " +
+                                std::to_string(cs.comparison.size()) + " comparison runs");
 }
 
 /// Elementwise best over the candidates (FTMP_Simulation_Results.m, data/reference/README.md).
@@ -653,31 +659,53 @@ ScenarioRunOptions comparison_run_options(const ScenarioSpec& spec) {
   return ro;
 }
 
-/// Run k (noise seed noise.seed + k) of one side, added into cs.
-void fly_comparison_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& ro, ReferenceSource source,
-                        int k, ComparisonSide& cs, std::vector<double>& rmse_deg, double& compute_sum) {
+/// Run k (noise seed noise.seed + k) of one side, timed.
+ComparisonRun fly_comparison_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& ro,
+                                 ReferenceSource source, long k) {
   ScenarioRunOptions r = ro;
   r.reference = source;
   r.noise.seed = ro.noise.seed + static_cast<std::uint64_t>(k);
   const ScenarioRunReport rr = simulate_run(airframe, x0, r);
-  cs.per_run.push_back(waypoint_side(rr));
-  ++cs.runs;
-  cs.collisions += rr.collided ? 1 : 0;
-  cs.arrivals += rr.arrival_time_s ? 1 : 0;
-  cs.crashes += rr.loop.crash_time_s ? 1 : 0;
-  rmse_deg.push_back(rr.loop.rmse_attitude_rad / kScenarioDeg);
-  cs.compute_calls += rr.compute_calls;
-  compute_sum += rr.compute_time_mean_s * static_cast<double>(rr.compute_calls);
-  cs.compute_worst_s = std::fmax(cs.compute_worst_s, rr.compute_time_max_s);
-  cs.governor_failed_solves += rr.governor_failed_solves;
-  cs.per_run_compute_mean_s.push_back(rr.compute_time_mean_s);
-  cs.per_run_compute_max_s.push_back(rr.compute_time_max_s);
+  ComparisonRun c;
+  c.index = k;
+  c.side = waypoint_side(rr);
+  c.compute_calls = rr.compute_calls;
+  c.governor_failed_solves = rr.governor_failed_solves;
+  c.timed = true;
+  c.compute_mean_s = rr.compute_time_mean_s;
+  c.compute_max_s = rr.compute_time_max_s;
+  return c;
 }
 
-void finish_side(ComparisonSide& cs, const std::vector<double>& rmse_deg, double compute_sum) {
-  cs.rmse_attitude_deg = sample_stats(rmse_deg);
+/// What a side accumulates before finish_side.
+struct SideSums {
+  std::vector<double> rmse_deg;
+  double timed_sum_s = 0;  ///< sum of the call times of the timed runs
+  long timed_calls = 0;
+};
+
+/// Adds run `r` into cs.
+void add_run(ComparisonSide& cs, SideSums& sums, const ComparisonRun& r) {
+  ++cs.runs;
+  cs.collisions += r.side.collided ? 1 : 0;
+  cs.arrivals += r.side.arrival_time_s ? 1 : 0;
+  cs.crashes += r.side.figures.crash_time_s ? 1 : 0;
+  sums.rmse_deg.push_back(r.side.figures.rmse_attitude_rad / kScenarioDeg);
+  cs.compute_calls += r.compute_calls;
+  cs.governor_failed_solves += r.governor_failed_solves;
+  if (r.timed) {
+    ++cs.timed_runs;
+    sums.timed_sum_s += r.compute_mean_s * static_cast<double>(r.compute_calls);
+    sums.timed_calls += r.compute_calls;
+    cs.compute_worst_s = std::fmax(cs.compute_worst_s, r.compute_max_s);
+  }
+  cs.per_run.push_back(r);
+}
+
+void finish_side(ComparisonSide& cs, const SideSums& sums) {
+  cs.rmse_attitude_deg = sample_stats(sums.rmse_deg);
   cs.collision_rate_percent = cs.runs > 0 ? 100.0 * cs.collisions / static_cast<double>(cs.runs) : 0.0;
-  cs.compute_mean_s = cs.compute_calls > 0 ? compute_sum / static_cast<double>(cs.compute_calls) : 0.0;
+  cs.compute_mean_s = sums.timed_calls > 0 ? sums.timed_sum_s / static_cast<double>(sums.timed_calls) : 0.0;
 }
 
 }  // namespace
@@ -692,18 +720,28 @@ GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const
   GovernorComparisonReport rep;
   const FaultStart start = fault_start(airframe, spec);
   rep.pre_failure = start.pre_failure;
-  std::vector<double> rmse[2];
-  double sum[2] = {0, 0};
+  rep.total_cases = o.runs;
+  SideSums sums[2];
   ComparisonSide* sides[2] = {&rep.planner, &rep.governor};
-  for (int k = 0; k < o.runs; ++k) {
-    for (int side = 0; side < 2; ++side)
-      fly_comparison_run(airframe, start.x0, ro, side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor, k,
-                         *sides[side], rmse[side], sum[side]);
+  const std::vector<long> mine = shard_cases(o.runs, hooks);
+  for (long k : mine) {
+    ScenarioCase cs;
+    if (hooks.replay && hooks.replay(k, &cs)) {
+      check_case(cs, k, 0, 0, 2);
+      for (ComparisonRun& r : cs.comparison) r.timed = false;  // figures from a shard: not measured here
+    } else {
+      cs.index = k;
+      for (int side = 0; side < 2; ++side)
+        cs.comparison.push_back(fly_comparison_run(
+            airframe, start.x0, ro, side == 0 ? ReferenceSource::kPlanner : ReferenceSource::kGovernor, k));
+    }
+    for (int side = 0; side < 2; ++side) add_run(*sides[side], sums[side], cs.comparison[static_cast<size_t>(side)]);
+    rep.cases.push_back(std::move(cs));
     say(hooks, "  run " + std::to_string(k + 1) + "/" + std::to_string(o.runs));
   }
   for (int side = 0; side < 2; ++side) {
     ComparisonSide& cs = *sides[side];
-    finish_side(cs, rmse[side], sum[side]);
+    finish_side(cs, sums[side]);
     if (spec.paper == PaperFigures::kTable4) cs.paper = paper_table4()[static_cast<size_t>(side)];
   }
   std::ostringstream msg;
@@ -743,10 +781,10 @@ GovernorSweepReport run_governor_horizon_sweep(const Airframe& airframe, const S
     }
     say(hooks, "scenario " + spec.name + ": governor (" + to_string(o.governor.variant) + ") horizon " +
                    std::to_string(h) + " s, " + std::to_string(o.runs) + " runs ...");
-    std::vector<double> rmse;
-    double sum = 0;
-    for (int k = 0; k < o.runs; ++k) fly_comparison_run(airframe, start.x0, ro, ReferenceSource::kGovernor, k, pt.governor, rmse, sum);
-    finish_side(pt.governor, rmse, sum);
+    SideSums sums;
+    for (int k = 0; k < o.runs; ++k)
+      add_run(pt.governor, sums, fly_comparison_run(airframe, start.x0, ro, ReferenceSource::kGovernor, k));
+    finish_side(pt.governor, sums);
     msg << (rep.points.empty() ? "" : "; ") << h << " s: " << pt.governor.collisions << " collisions, "
         << pt.governor.arrivals << "/" << pt.governor.runs << " arrivals";
     rep.points.push_back(pt);

@@ -607,7 +607,8 @@ TEST_CASE("governor comparison: short scenario III, deterministic for a fixed no
     CHECK(std::isfinite(s->collision_rate_percent));
   }
   // 20 s at 5 ms: the planner is called at every sample (4001), the governor every 10 ms (2001).
-  CHECK(a.planner.per_run_compute_mean_s.size() == 2);
+  CHECK(a.planner.per_run.size() == 2);
+  CHECK(a.planner.timed_runs == 2);
   CHECK(a.governor.compute_calls == 2 * 2001);
   CHECK(a.governor.governor_failed_solves == 0);
   // Determinism: the same seed gives the same trajectories (timings differ, they are measured).
@@ -616,15 +617,15 @@ TEST_CASE("governor comparison: short scenario III, deterministic for a fixed no
     const ComparisonSide& x = side ? a.governor : a.planner;
     const ComparisonSide& y = side ? b.governor : b.planner;
     for (size_t k = 0; k < 2; ++k) {
-      CHECK(same(x.per_run[k].figures, y.per_run[k].figures));
-      CHECK(x.per_run[k].final_distance_m == y.per_run[k].final_distance_m);
+      CHECK(same(x.per_run[k].side.figures, y.per_run[k].side.figures));
+      CHECK(x.per_run[k].side.final_distance_m == y.per_run[k].side.final_distance_m);
     }
   }
   // The noise matters: a different seed changes the flown trajectory (noise enters the
   // planner's and the governor's measured position).
   o.governor_comparison->noise.seed = 99;
   const GovernorComparisonReport c = run_governor_comparison(paper_airframe(), o);
-  CHECK(c.governor.per_run[0].final_distance_m != a.governor.per_run[0].final_distance_m);
+  CHECK(c.governor.per_run[0].side.final_distance_m != a.governor.per_run[0].side.final_distance_m);
 }
 
 TEST_CASE("governor comparison: the predictive governor makes progress where the one-step governor does not", "[scenario][governor]") {
@@ -645,7 +646,7 @@ TEST_CASE("governor comparison: the predictive governor makes progress where the
     CHECK(r.governor.governor_failed_solves == 0);
     // Distance from the start (0, 0) = goal distance at the start minus at the end, bounded below
     // by the triangle inequality: |goal - start| - final distance <= distance travelled.
-    travelled[v] = std::hypot(40.0, 44.0) - r.governor.per_run[0].final_distance_m;
+    travelled[v] = std::hypot(40.0, 44.0) - r.governor.per_run[0].side.final_distance_m;
   }
   CHECK(travelled[1] > 1.5);
   CHECK(travelled[1] > travelled[0] + 1.0);

@@ -22,8 +22,11 @@ struct ScenarioCli {
   int threads = 2;                                     ///< --threads 1..kMaxThreads
   int record_every = 10;                               ///< --record-every >= 1
   std::optional<std::string> phi_pe;                   ///< --phi-pe DEG | paper | optimal
-  std::string shard = "0/1";                           ///< --shard K/N (I, I-2; docs/sharding.md)
+  std::string shard = "0/1";                           ///< --shard K/N (I, I-2, III --compare-governor; docs/sharding.md)
   std::string timings;                                 ///< --timings FILE (wall clock, never in stdout)
+  /// Not a flag: ftmr-merge replays every case from the shards (the work limits then count what
+  /// the merge holds, not what the shards flew; scenario/work.hpp WorkShare).
+  bool replayed = false;
 };
 
 /// Adds every flag of simulate-scenario to `app`, bound to `c`. `data_dir` is the folder of the
@@ -32,7 +35,7 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
 
 /// The scenario the parsed flags describe: the shipped data/scenarios/<name>.toml (or the user's
 /// --scenario-file) with every flag applied, validated, and within the work limits of
-/// scenario/work.hpp. Opens the scenario file only (not the airframe). Throws BadInput naming the
+/// scenario/work.hpp for the share of --shard (or, with c.replayed, of a merge). Opens the scenario file only (not the airframe). Throws BadInput naming the
 /// flag (or file:line: key) and the violated condition.
 struct ResolvedScenario {
   ScenarioSpec spec;

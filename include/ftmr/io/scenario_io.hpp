@@ -78,6 +78,14 @@ BadInput scenario_input_error(const std::invalid_argument& e, const ScenarioOver
 std::string scenario_json(const ScenarioReport& r);
 /// The text table of the CLI.
 std::string scenario_text(const ScenarioReport& r);
+/// The measured (wall-clock) figures of a report, which scenario_json / scenario_text leave out
+/// so that two runs of one scenario print byte-identical results: the computation per period of
+/// each side of a governor comparison (Table 4's time columns: mean, worst, per run, ratios) or
+/// of a horizon sweep, and the RRT* planning time of a planned route. As one JSON object (text,
+/// compact; "" when the report has none), stored under "computation" of the --timings file, and
+/// as text lines for stderr ("" when none).
+std::string scenario_timings_json(const ScenarioReport& r);
+std::string scenario_timings_text(const ScenarioReport& r);
 
 /// Time-series recorders of a waypoint scenario (one per law and side), for
 /// ScenarioHooks::recorders. `command_unit` names the CSV command columns ("N" for thrusts).

@@ -1,5 +1,6 @@
 #pragma once
-// The shard files of the scenario sweeps (I hover Monte Carlo, I-2 grid; issue 10 part 2, docs/sharding.md).
+// The shard files of the scenario sweeps (I hover Monte Carlo, I-2 grid, III governor comparison;
+// issue 10 part 2, docs/sharding.md).
 //
 // A scenario shard (io/shard_io.hpp layer, prefix "scenario") records the INVOCATION, not the
 // set-up: the header holds the scenario-defining flags as typed (scenario_flag_args), the digests of the files they read
@@ -11,6 +12,8 @@
 //   {"format":"ftmr-scenario-shard","version":1,"scenario":"I-2","kind":"grid","args":[...],
 //    "inputs":{"scenario_file":{"path":...,"digest":...},...},"total_cases":n,"shard":{...},"cases":m}
 //   {"case":i,"runs":[{...RunFigures...},...],"flags":[...]}
+//   III: {"case":k,"runs":[],"flags":[],"comparison":[{"run":k,"figures":{...},...},{...}]}
+//   (planner run k, governor run k, without their measured computation: never in a shard file)
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <optional>
@@ -40,7 +43,8 @@ struct PreparedScenario {
 };
 PreparedScenario prepare_scenario(const ScenarioCli& c, const std::string& data_dir);
 
-/// True for the sweeps that shard: scenario I (hover Monte Carlo) and I-2 (grid).
+/// True for the sweeps that shard: scenario I (hover Monte Carlo), I-2 (grid) and the governor
+/// comparison of III (--compare-governor, without a horizon sweep).
 bool scenario_shards(const ScenarioSpec& spec);
 
 /// The shard file of a sweep report (I or I-2) run with `args` (scenario_flag_args) from the

@@ -2,7 +2,8 @@
 // Wall-clock figures of a CLI run (issue 10 part 2): never in stdout or --json (so two runs of one
 // sweep are byte-identical), only on stderr and in the separate --timings FILE, one JSON object:
 //   {"tool":..., "wall_s":..., "threads":..., "shard":{"index":K,"count":N}, "cases":n | null,
-//    "cases_per_s":... | null, "cases_per_s_per_thread":... | null, "null_reasons":{...}}
+//    "cases_per_s":... | null, "cases_per_s_per_thread":... | null, "null_reasons":{...},
+//    "computation":{...} (a tool's own measured figures, e.g. scenario III's Table 4 times; if any)}
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -26,6 +27,9 @@ struct Timings {
   int threads = 1;
   int shard_index = 0, shard_count = 1;
   long cases = -1;         ///< cases run (-1: not a sweep)
+  /// "" or one JSON object (text) of the tool's own measured figures, written as "computation"
+  /// (e.g. io/scenario_io.hpp scenario_timings_json).
+  std::string computation = {};
 };
 
 /// The JSON object (pretty-printed, trailing newline; no NaN: null + reason).

@@ -40,12 +40,13 @@ struct ScenarioHooks {
   std::function<void(const std::string&)> progress;
   /// II / III (may be empty): called per (law, with_planner) to get a Recorder* (or null).
   std::function<Recorder*(VirtualControl, bool with_planner)> recorders;
-  /// I, I-2: run only the cases with index % shard_count == shard_index (0 <= K < N); the
-  /// report then holds those cases only (its figures are over them). Nothing in a case depends
-  /// on the shard or the thread: scenario I's draw k is the k-th normal of the seed's stream,
-  /// computed in full by every shard (hover_initial_rolls), I-2 has no random draw.
+  /// I, I-2, III --compare-governor: run only the cases with index % shard_count == shard_index
+  /// (0 <= K < N); the report then holds those cases only (its figures are over them). Nothing
+  /// in a case depends on the shard or the thread: scenario I's draw k is the k-th normal of the
+  /// seed's stream, computed in full by every shard (hover_initial_rolls), I-2 has no random
+  /// draw, III's run k is seeded noise.seed + k.
   int shard_index = 0, shard_count = 1;
-  /// I, I-2 (may be empty): supplies case `index` (results of an earlier run, e.g. ftmr-merge's
+  /// I, I-2, III --compare-governor (may be empty): supplies case `index` (results of an earlier run, e.g. ftmr-merge's
   /// shards) instead of simulating it. Returns false if it has no such case (then it is
   /// simulated). A case whose sizes do not fit the spec is std::invalid_argument.
   std::function<bool(long index, ScenarioCase* out)> replay;
@@ -75,16 +76,21 @@ struct RunFigures {
 };
 RunFigures figures_of(const ScenarioRunReport& r);
 
-/// The raw results of one case of a sweep (issue 10 part 2, docs/sharding.md): scenario I run k
-/// or scenario I-2 cell k. Layout per controller c (spec.controllers order):
+struct ComparisonRun;  // scenario III, below
+
+/// The raw results of one case of a sweep (issue 10 part 2, docs/sharding.md): scenario I run k,
+/// scenario I-2 cell k or run k of the scenario III governor comparison. Layout per controller c
+/// (spec.controllers order):
 ///   I:   runs = [standalone_c, planner_c] for every c, flags = [first ASMP uncertified_c];
 ///   I-2: runs = [standalone_c, planner_c,0, ..., planner_c,np-1] for every c (np usable
-///        phi_PE candidates), flags empty.
+///        phi_PE candidates), flags empty;
+///   III --compare-governor: runs and flags empty, comparison = [planner run k, governor run k].
 /// A sharded run reports the cases it ran; a merge feeds them back through ScenarioHooks::replay.
 struct ScenarioCase {
   long index = 0;
   std::vector<RunFigures> runs;
   std::vector<int> flags;
+  std::vector<ComparisonRun> comparison;
 };
 
 
@@ -273,16 +279,30 @@ double route_length(const Waypoint& start, const std::vector<Waypoint>& waypoint
 
 // ------------------------------------------------------------------------- scenario III: Table 4
 
+/// One run of one side of the comparison: run k flies with the noise seed noise.seed + k. The
+/// measured computation (steady_clock, machine-dependent) is not part of the run's record: a run
+/// replayed from a shard (ScenarioHooks::replay) has timed == false and zero times.
+struct ComparisonRun {
+  long index = 0;                       ///< run k
+  WaypointSide side;
+  long compute_calls = 0;               ///< Planner::step() / governor step() calls
+  long governor_failed_solves = 0;      ///< ScenarioRunReport::governor_failed_solves
+  bool timed = false;                   ///< flown (and timed) by this process
+  double compute_mean_s = 0, compute_max_s = 0;  ///< s, per call (timed only)
+};
+
 struct ComparisonSide {
   int runs = 0, collisions = 0, arrivals = 0, crashes = 0;
   double collision_rate_percent = 0;
   SampleStats rmse_attitude_deg;        ///< per-run tracking RMSE (loop.rmse_attitude_rad)
-  double compute_mean_s = 0;            ///< mean over every call of every run
-  double compute_worst_s = 0;           ///< worst call over all runs
-  long compute_calls = 0;
+  long compute_calls = 0;               ///< calls of every run
   long governor_failed_solves = 0;
-  std::vector<WaypointSide> per_run;
-  std::vector<double> per_run_compute_mean_s, per_run_compute_max_s;
+  // Measured computation over the timed runs only (ComparisonRun::timed; the CLI writes these
+  // to --timings, never to its --json, so two runs of one comparison are byte-identical):
+  int timed_runs = 0;
+  double compute_mean_s = 0;            ///< s, mean over every call of every timed run (0: none)
+  double compute_worst_s = 0;           ///< s, worst call over the timed runs
+  std::vector<ComparisonRun> per_run;   ///< by increasing run index
   std::optional<Table4Row> paper;  ///< PaperFigures::kTable4: the published row of this side
 };
 
@@ -291,6 +311,8 @@ struct [[nodiscard]] GovernorComparisonReport {
   std::string message;
   ComparisonSide planner, governor;
   std::optional<HealthyFlightReport> pre_failure;  ///< as WaypointReport::pre_failure
+  long total_cases = 0;             ///< runs of the whole comparison (all shards)
+  std::vector<ScenarioCase> cases;  ///< the runs of this report as cases (ScenarioCase layout)
 };
 
 /// One horizon of the governor's horizon sweep: the governor side flown at that horizon.
@@ -315,6 +337,10 @@ GovernorSweepReport run_governor_horizon_sweep(const Airframe& airframe, const S
 
 /// Scenario III, Table 4 (spec.governor_comparison): planner vs reference governor (paper ref.
 /// [26]) on the route of spec.planner, N noisy runs each. hooks.progress gets a line per run.
+/// Case k = run k of both sides (noise seed + k, nothing else differs): hooks.shard_index /
+/// shard_count select the runs flown and hooks.replay supplies runs (ScenarioHooks; the runs are
+/// flown one after the other on the calling thread, whatever hooks.threads, so the measured
+/// computation is not shared with other runs).
 GovernorComparisonReport run_governor_comparison(const Airframe& airframe, const ScenarioSpec& spec,
                                                  const ScenarioHooks& hooks = {});
 
