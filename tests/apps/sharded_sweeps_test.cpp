@@ -146,12 +146,56 @@ TEST_CASE("simulate-scenario I: 3 Monte Carlo shards merge byte-identically, mis
   CHECK(changed.err.find("inputs: expected the files the shards read, unchanged") != std::string::npos);
 }
 
+TEST_CASE("simulate-scenario III --compare-governor: 2 shards merged are byte-identical, the computation only in --timings",
+          "[apps][simulate-scenario][ftmr-merge]") {
+  // 3 runs (noise seeds 1, 2, 3 = seed + k) of both sides, 2 s each: shard 0 flies runs 0, 2.
+  const Args iii = words("--scenario III --compare-governor --runs 3 --duration 2 --noise-seed 1");
+  const fs::path whole = scratch("iii_whole"), shards = scratch("iii_shards"), merged = scratch("iii_merged");
+  const Run u = scenario(concat({iii, {"--json", "--out", whole.string()}}));
+  INFO(u.err);
+  REQUIRE(u.code == 0);
+  for (int k = 0; k < 2; ++k) {
+    const fs::path t = shards / ("t" + std::to_string(k) + ".json");
+    const Run s = scenario(concat({iii, {"--shard", std::to_string(k) + "/2", "--out", shards.string(), "--timings",
+                                         t.string()}}));
+    INFO(s.err);
+    REQUIRE(s.code == 0);
+    check_timings(t, "simulate-scenario", k == 0 ? 2 : 1);
+    // The shard's own measured computation: every run it flew is timed, on both sides.
+    const json c = json::parse(slurp(t)).at("computation").at("comparison");
+    CHECK(c.at("planner").at("timed_runs") == (k == 0 ? 2 : 1));
+    CHECK(c.at("governor").at("per_run").size() == (k == 0 ? 2u : 1u));
+  }
+  CHECK_FALSE(fs::exists(shards / "scenario_III_governor_comparison.json"));  // a shard writes only its shard file
+  const Run m = merge({shards.string(), "--json", "--out", merged.string()});
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  CHECK(m.out == u.out);
+  CHECK(json::parse(m.out).at("comparison").at("planner").at("runs") == 3);
+  for (const char* f : {"scenario_III_governor_comparison.json", "scenario_shard_0_of_1.jsonl"}) {
+    INFO(f);
+    CHECK_FALSE(slurp(whole / f).empty());
+    CHECK(slurp(merged / f) == slurp(whole / f));
+  }
+  // A shard file never holds a measured time.
+  CHECK(slurp(shards / "scenario_shard_0_of_2.jsonl").find("compute_mean") == std::string::npos);
+  // The text table too.
+  const Run ut = scenario(iii);
+  const Run mt = merge({shards.string()});
+  REQUIRE(mt.code == 0);
+  CHECK(mt.out == ut.out);
+}
+
 TEST_CASE("simulate-scenario --shard: only the sweeps shard, a bad K/N names the flag", "[apps][simulate-scenario]") {
   const fs::path out = scratch("bad_shard");
   fs::remove_all(out);
   const Run ii = scenario(concat({words("--scenario II --shard 0/2 --duration 0.1"), {"--out", out.string()}}));
   CHECK(ii.code == 2);
-  CHECK(ii.err.find("--shard: expected scenario I or I-2") != std::string::npos);
+  CHECK(ii.err.find("--shard: expected scenario I, I-2 or III --compare-governor") != std::string::npos);
+  // The governor's horizon sweep is one invocation (not sharded).
+  const Run hs = scenario(words("--scenario III --governor-horizon-sweep 0.2 --runs 2 --duration 0.1 --shard 1/2"));
+  CHECK(hs.code == 2);
+  CHECK(hs.err.find("--governor-horizon-sweep") != std::string::npos);
   const Run kn = scenario(concat({small_mc(), {"--shard", "3/3"}}));
   CHECK(kn.code == 2);
   CHECK(kn.err.find("--shard: expected K/N") != std::string::npos);

@@ -121,32 +121,48 @@ TEST_CASE("simulate-scenario III --compare-governor: Table 4 as JSON with finite
   CHECK(j.at("comparison").at("planner").at("paper_table4").at("mean_s") == 2.6141e-6);
 }
 
-TEST_CASE("simulate-scenario III --compare-governor: the predictive governor, timing like for like, same seed same JSON", "[apps][simulate-scenario]") {
+/// True if `key` is a member name anywhere in `j`.
+bool has_key(const json& j, const std::string& key) {
+  if (j.is_object() && j.contains(key)) return true;
+  if (j.is_structured())
+    for (const auto& v : j)
+      if (has_key(v, key)) return true;
+  return false;
+}
+
+TEST_CASE("simulate-scenario III --compare-governor: the predictive governor, same seed byte-identical JSON, timing in --timings", "[apps][simulate-scenario]") {
   // The shipped III default (data/scenarios/III.toml: variant predictive, period 0.1 s).
   const Args args = words("--scenario III --compare-governor --runs 1 --noise-seed 2 --duration 4");
-  const json j = run_json(args);
+  const fs::path dir = scratch("iii_timings");
+  const Run a = run(concat({args, {"--json", "--timings", (dir / "a.json").string()}}));
+  INFO(a.err);
+  REQUIRE(a.code == 0);
+  const json j = json::parse(a.out);
   CHECK(j.at("settings").at("governor_variant") == "predictive");
   CHECK(j.at("settings").at("governor_period_s") == 0.1);
   // 4 s at 5 ms: the planner is called at every sample (801), the governor every 0.1 s (41).
   CHECK(j.at("comparison").at("planner").at("compute_calls") == 801);
   CHECK(j.at("comparison").at("governor").at("compute_calls") == 41);
-  const json& t = j.at("comparison").at("timing");
+  // No measured figure in the result: the same flags print the same bytes (issue 10).
+  for (const char* k : {"timing", "compute_mean_s", "compute_worst_s", "compute_max_s"}) {
+    INFO(k);
+    CHECK_FALSE(has_key(j, k));
+  }
+  const Run b = run(concat({args, {"--json"}}));
+  REQUIRE(b.code == 0);
+  CHECK(b.out == a.out);
+  // Table 4's computation per period is in the --timings file (and on stderr).
+  CHECK(a.err.find("Table 4 computation") != std::string::npos);
+  const json t = json::parse(ftmr::test::slurp(dir / "a.json")).at("computation").at("comparison");
+  CHECK(t.at("planner").at("timed_runs") == 1);
+  CHECK(t.at("planner").at("timed_calls") == 801);   // every call of the run timed
+  CHECK(t.at("governor").at("timed_calls") == 41);
+  CHECK(t.at("governor").at("compute_mean_s").get<double>() > 0);
+  CHECK(t.at("governor").at("compute_worst_s").get<double>() >= t.at("governor").at("compute_mean_s").get<double>());
+  CHECK(t.at("governor").at("paper_table4").at("mean_s") == 4.068e-3);  // Table 4, governor row
+  // The ratio is the quotient of the two means it is printed with.
   CHECK(t.at("governor_to_planner_per_period").get<double>() ==
         Approx(t.at("governor_mean_per_period_s").get<double>() / t.at("planner_mean_per_period_s").get<double>()));
-  // Determinism: the same flags give the same JSON apart from the measured times.
-  auto strip = [](json x) {
-    x["comparison"].erase("timing");
-    for (const char* side : {"planner", "governor"}) {
-      json& c = x["comparison"][side];
-      for (const char* k : {"compute_mean_s", "compute_worst_s"}) c.erase(k);
-      for (json& r : c["per_run"]) {
-        r.erase("compute_mean_s");
-        r.erase("compute_max_s");
-      }
-    }
-    return x;
-  };
-  CHECK(strip(j) == strip(run_json(args)));
 }
 
 TEST_CASE("simulate-scenario III --governor-horizon-sweep: JSON per horizon, SVG, bad horizons refused", "[apps][simulate-scenario]") {

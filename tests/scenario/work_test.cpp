@@ -101,6 +101,64 @@ TEST_CASE("work limits name the setting, the value, the limit and the implied wo
   CHECK(why.find("max_total_steps") != std::string::npos);
 }
 
+TEST_CASE("work limits of a shard count its own cases; a merge flies nothing but holds every case", "[scenario][work]") {
+  // Cases of shard K/N among n: #{i < n : i % N == K} = ceil((n - K) / N). Hand counts for n = 7,
+  // N = 3: {0, 3, 6}, {1, 4}, {2, 5}.
+  ScenarioSpec i = shipped("I");
+  i.monte_carlo.runs = 7;
+  for (int k = 0; k < 3; ++k) {
+    const ScenarioWork w = estimate_work(i, WorkShare{k, 3, false});
+    CHECK(w.sweep_cases == 7);
+    CHECK(w.share_cases == (k == 0 ? 3 : 2));
+    CHECK(w.runs == w.share_cases * 3 * 2);  // x 3 laws x (stand-alone, planner)
+  }
+  CHECK(estimate_work(i, WorkShare{7, 8, false}).share_cases == 0);  // a shard past the last case
+  // 1e6 runs x 6 x 1e4 steps = 6e10 > 1e10 in one invocation; shard 0/8 flies 125000 runs:
+  // 125000 x 6 x 1e4 = 7.5e9 steps, inside. A merge flies none.
+  i.monte_carlo.runs = 1000000;
+  const std::string whole = work_limit_violation(i, false);
+  CHECK_THAT(whole, Catch::Contains("x 6e+06 runs = 6e+10 steps; the limit is 1e+10"));
+  CHECK(work_limit_violation(i, false, {}, {}, WorkShare{0, 8, false}).empty());
+  CHECK(estimate_work(i, WorkShare{0, 8, false}).total_steps == 125000.0 * 6 * 1e4);
+  // Shard 0/2: 500000 runs x 6 x 1e4 = 3e10 steps, refused naming the shard's cases.
+  CHECK_THAT(work_limit_violation(i, false, {}, {}, WorkShare{0, 2, false}),
+             Catch::Contains("x 3e+06 runs (500000 cases in shard 0/2) = 3e+10 steps"));
+  CHECK(work_limit_violation(i, false, {}, {}, WorkShare{0, 1, true}).empty());
+  CHECK(estimate_work(i, WorkShare{0, 1, true}).total_steps == 0);
+  // The runs limit (1e6) counts the shard's runs; a merge holds all of them.
+  i.monte_carlo.runs = 1500000;
+  i.loop.duration = 0.5;  // 500 steps: 750000 x 6 x 500 = 2.25e9 steps per shard of 2
+  CHECK_THAT(work_limit_violation(i, false), Catch::Contains("monte_carlo.runs 1500000: the limit is 1e+06 runs"));
+  CHECK(work_limit_violation(i, false, {}, {}, WorkShare{1, 2, false}).empty());
+  CHECK_THAT(work_limit_violation(i, false, {}, {}, WorkShare{0, 1, true}),
+             Catch::Contains("the limit is 1e+06 runs in a merge"));
+
+  // I-2 with n = 2000 values per axis (step = span / 1999): 4e6 cells > 1e6; shard K/4 holds
+  // ceil((4e6 - K) / 4) = 1e6 cells, at the limit.
+  ScenarioSpec g = shipped("I-2");
+  g.controllers = {VirtualControl::kPD};
+  g.loop.duration = 0.1;  // 10 steps at 10 ms
+  g.grid.step = (g.grid.hi - g.grid.lo) / 1999;
+  REQUIRE(estimate_work(g).grid_cells == 4e6);
+  CHECK_THAT(work_limit_violation(g, false), Catch::Contains("= 4e+06 cells; the limit is 1e+06 cells"));
+  for (int k : {0, 3}) {
+    INFO(k);
+    CHECK(estimate_work(g, WorkShare{k, 4, false}).share_cases == 1e6);
+    CHECK(work_limit_violation(g, false, {}, {}, WorkShare{k, 4, false}).empty());
+  }
+  CHECK_THAT(work_limit_violation(g, false, {}, {}, WorkShare{0, 3, false}),
+             Catch::Contains("cells (1.33333e+06 cases in shard 0/3); the limit is 1e+06 cells"));
+
+  // III --compare-governor: case k = run k of both sides; shard 1/2 of 25 runs flies 12 of them,
+  // with the predictive governor's model samples of 12 governor runs (hand count above).
+  ScenarioSpec c = shipped("III");
+  c.compare_governor = true;
+  const ScenarioWork w = estimate_work(c, WorkShare{1, 2, false});
+  CHECK(w.share_cases == 12);
+  CHECK(w.runs == 24);
+  CHECK(w.prediction_steps == Approx(2000.0 * 61 * 200 * 12));
+}
+
 TEST_CASE("a scenario whose every run the simulator rejects reports no_result, never ok", "[scenario][status]") {
   ScenarioSpec s = shipped("II-rest");  // no pre-failure flight: the failed runs start at x0
   s.controllers = {VirtualControl::kPD};
