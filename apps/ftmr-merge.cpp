@@ -1,5 +1,5 @@
 // ftmr-merge: combines the --out directories of the shards of one sharded sweep (verify-envelope
-// --shard K/N, simulate-scenario --scenario I / I-2 --shard K/N, design-tilt-angle --airframes ...
+// --shard K/N, simulate-scenario --scenario I / I-2 / III --compare-governor --shard K/N, design-tilt-angle --airframes ...
 // --shard K/N) into exactly the output of the
 // unsharded run: the same text or --json on stdout (byte-identical) and, with --out DIR, the same
 // files. Missing or duplicate cases, shards of different sweeps, a changed input file or a
