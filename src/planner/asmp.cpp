@@ -224,6 +224,12 @@ namespace {
 struct CertificateMemo {
   double in[5] = {NAN, NAN, NAN, NAN, NAN};
   double out[5] = {0, 0, 0, 0, 0};
+  /// Records out = fn(x) computed elsewhere (with the same std function) if `valid`.
+  void seed(int k, double x, double out_k, bool valid) noexcept {
+    if (!valid) return;
+    in[k] = x;
+    out[k] = out_k;
+  }
   template <class F>
   double get(int k, double x, F fn) noexcept {
     if (!(x == in[k])) {
@@ -425,7 +431,10 @@ inline void quad_range(double A, double B, double C, double x0, double x1, doubl
 /// Closed-form bounds of lines 1-3 of (29) over T-intervals (T-independent parts precomputed).
 struct CertificateBounds {
   double phi0 = 0, d = 0, v = 0, acc = 0;
-  double Ix = 0, D = 0, lF = 0, l_arm = 1, k = 0, r0a = 0, phi_lim = -1, tan_lim = 0;
+  double Ix = 0, D = 0, lF = 0, l_arm = 1, k = 0, r0a = 0, phi_lim = -1;
+  double ratio = 0;             // m g / (2 F_max): phi_lim = acos(ratio)
+  double cos_ends_abs_max = 0;  // std::cos(ends_abs_max) (0 if ends_abs_max >= pi/2)
+  double abs_min_ends = 0, cos_abs_min_ends = 1;  // min(|phi0|, |phi_PE|) and its std::cos
   double ends_abs_max = 0;      // max(|phi0|, |phi_PE|) <= max |phi_a|
   double ends_max = 0;          // max(phi0, phi_PE) <= max phi_a
   double tan_ends_max = 0;      // max(tan(min(ends_max, phi_lim)), 0)
@@ -446,16 +455,19 @@ struct CertificateBounds {
     l_arm = q.l;
     k = q.kr / q.Iz;
     r0a = q.b > 0 ? r0 : -r0;
-    const double mg = q.m * q.g, ratio = mg / (2 * q.Fmax), babs = std::abs(q.b);
+    const double mg = q.m * q.g, babs = std::abs(q.b);
+    ratio = mg / (2 * q.Fmax);
     phi_lim = (ratio >= 0 && ratio <= 1) ? std::acos(ratio) : -1.0;
-    tan_lim = phi_lim > 0 ? std::tan(phi_lim) : 0.0;
     ends_abs_max = std::max(std::abs(phi0), std::abs(phi_pe));
     ends_max = std::max(phi0, phi_pe);
     tan_ends_max = ends_max > 0 && phi_lim > 0 ? std::tan(std::min(ends_max, phi_lim)) : 0.0;
     ur_coef = babs / q.kr;
     const double c_hi = ends_abs_max < 0.5 * kPi ? std::cos(ends_abs_max) : 0.0;
+    cos_ends_abs_max = c_hi;
     r_lb = std::max(c_hi > 0 ? ur_coef * mg / c_hi : 0.0, std::abs(r0a));
-    const double c_lo = std::cos(std::min(std::abs(phi0), std::abs(phi_pe)));
+    abs_min_ends = std::min(std::abs(phi0), std::abs(phi_pe));
+    const double c_lo = std::cos(abs_min_ends);
+    cos_abs_min_ends = c_lo;
     mg_over_cos_absmin_ub = c_lo > 0 ? mg / c_lo : std::numeric_limits<double>::infinity();
     for (int i = 0; i < 3; ++i) {
       const double sv = sample_s[i];
@@ -501,6 +513,49 @@ struct CertificateBounds {
       rl = std::max(Rub + (r0a - Rub) * std::exp(-k * s_star * T), 0.0);
     }
     return D / Ix * rl * rl * tB + ddmin_ub < -slack * (1 + std::abs(ddmin_ub));
+  }
+
+  /// From rest, as rest_excludes(): an estimate of the horizon where rest_excludes() turns false,
+  /// in [T_lo, T_hi] (T_hi if it never does), only the starting index of the bisection of the
+  /// guess below (the guess itself is still decided by rest_excludes()). Without the slack terms:
+  ///   line 2: u_p(T) = A0 + A1 / T^2 <= l F_max  <=>  T >= T2 = sqrt(A1 / (l F_max - A0)),
+  ///           A0 = D r_lb^2 tan_ends_max, A1 = I_x d 10/sqrt(3) (closed form);
+  ///   line 3: h(T) = (D / I_x) tB rl(T)^2 - d 10/sqrt(3) / T^2 >= 0, rl = max(R + (r0 - R) E, 0),
+  ///           R(T) = R0 - R1 / T^2, E = exp(-k s* T) (R0, R1 from R_ub of rest_excludes): h
+  ///           increases with T (as the predicate is monotone), root by safeguarded Newton.
+  double rest_boundary(double T_lo, double T_hi, double tB) const noexcept {
+    const double c = 5.773502691896258, A0 = D * r_lb * r_lb * tan_ends_max, A1 = Ix * d * c;
+    const double den = lF - A0;
+    if (!(den > 0) || !(tB > 0)) return T_hi;  // line 2, or line 3 with rl = 0, excludes every T
+    const double T2 = std::sqrt(A1 / den);
+    if (!(T2 < T_hi)) return T_hi;
+    const double K = D / Ix * tB, ks = k * kRestS, dc = d * c;
+    const double R0 = ur_coef * (mg_over_cos_absmin_ub - 2 * A0 / l_arm), R1 = 2 * ur_coef * A1 / l_arm;
+    auto h = [&](double T, double* dh) {
+      const double u2 = 1 / (T * T), R = R0 - R1 * u2, E = std::exp(-ks * T), rl = R + (r0a - R) * E;
+      if (!(rl > 0)) {  // clamped: h = -d c / T^2
+        *dh = 2 * dc * u2 / T;
+        return -dc * u2;
+      }
+      const double dR = 2 * R1 * u2 / T, drl = dR * (1 - E) - ks * (r0a - R) * E;
+      *dh = 2 * K * rl * drl + 2 * dc * u2 / T;
+      return K * rl * rl - dc * u2;
+    };
+    double a = std::max(T_lo, T2), b = T_hi, dh = 0;
+    const double ha = h(a, &dh);
+    if (!(ha < 0)) return a;
+    double x = a, hx = ha;
+    for (int it = 0; it < 8; ++it) {
+      double xn = dh > 0 ? x - hx / dh : 0.5 * (a + b);
+      if (!(xn > a && xn < b)) xn = std::sqrt(a * b);
+      const bool done = std::abs(xn - x) <= 1e-3 * x;
+      x = xn;
+      if (done) break;
+      hx = h(x, &dh);
+      if (hx < 0) a = x;
+      else b = x;
+    }
+    return x;
   }
 
   /// True if NO T in [Ta, Tb] satisfies (29) as asmp_feasibility() evaluates it (a sufficient
@@ -644,6 +699,13 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   cb.init(q, init, phi_pe, r0);
   const double lr = std::log(s.T_max / s.T_min) / (s.grid - 1);
   CertificateMemo memo;
+  // The certificate's elementary functions of the end values, already evaluated by cb.init (the
+  // same std function of the same argument: bit-identical). From rest max |phi_a| and min |phi_a|
+  // are the end values at every T, so the certificates need none of these again.
+  memo.seed(0, cb.ratio, cb.phi_lim, cb.ratio >= 0 && cb.ratio <= 1);
+  memo.seed(1, cb.ends_abs_max, cb.cos_ends_abs_max, cb.ends_abs_max < 0.5 * kPi);
+  memo.seed(3, cb.abs_min_ends, cb.cos_abs_min_ends, true);
+  memo.seed(2, cb.ends_max, cb.tan_ends_max, cb.ends_max > 0 && cb.phi_lim > 0 && cb.ends_max <= cb.phi_lim);
   auto cert = [&](double T, AsmpFeasibility* f) {
     ++h.certificates;
     *f = certify(q, make_asmp(t0, T, init, phi_pe), r0, memo);
@@ -677,8 +739,32 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   if (from_rest && cb.d > 0 && cb.D >= 0 && cb.phi_lim > 0 && cb.ends_abs_max <= cb.phi_lim &&
       cb.rest_excludes(s.T_min, rest_tb)) {
     int lo = 0, hi = N;  // rest_excludes(T_lo) holds; hi: first index known not to (N: none yet)
-    if (cb.rest_excludes(s.T_max, rest_tb)) lo = N - 1;
-    else hi = N - 1;
+    if (cb.rest_excludes(s.T_max, rest_tb)) {
+      lo = N - 1;
+    } else {
+      hi = N - 1;
+      // Narrow the bracket [lo, hi] at the index of the estimated boundary and its neighbour
+      // (two evaluations when the estimate is right, instead of a bisection over all indices;
+      // the predicate is monotone, so the bisection below ends at the same index either way).
+      const double Tb = cb.rest_boundary(s.T_min, s.T_max, rest_tb);
+      double jd = std::floor(std::log(Tb / s.T_min) / lr);
+      if (!(jd >= 1)) jd = 1;  // also NaN: no conversion of a non-finite value
+      if (!(jd <= N - 2)) jd = N - 2;
+      const int j = static_cast<int>(jd);
+      if (cb.rest_excludes(grid_T(s, lr, j), rest_tb)) {
+        lo = j;
+        if (j + 1 < hi) {
+          if (cb.rest_excludes(grid_T(s, lr, j + 1), rest_tb)) lo = j + 1;
+          else hi = j + 1;
+        }
+      } else {
+        hi = j;
+        if (j - 1 > lo) {
+          if (cb.rest_excludes(grid_T(s, lr, j - 1), rest_tb)) lo = j - 1;
+          else hi = j - 1;
+        }
+      }
+    }
     while (hi - lo > 1) {
       const int m = lo + (hi - lo) / 2;
       if (cb.rest_excludes(grid_T(s, lr, m), rest_tb)) lo = m;

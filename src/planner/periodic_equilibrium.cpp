@@ -77,11 +77,15 @@ const char* to_string(PlanStatus s) noexcept {
 }
 
 double pe_yaw_rate(const QuadFaultModel& q, double phi) noexcept {
+  return pe_yaw_rate_tc(q, std::tan(phi), std::cos(phi));
+}
+
+double pe_yaw_rate_tc(const QuadFaultModel& q, double tan_phi, double cos_phi) noexcept {
   const double babs = std::abs(q.b);
   if (!(babs > 0) || !(q.kr > 0)) return 0.0;
-  const double a = 2.0 * (q.Iz - q.Iy) * std::tan(phi) / q.l;  // (B.4) r^2 coefficient
-  const double k = q.kr / babs;                                // (B.4) r coefficient
-  const double c = q.m * q.g / std::cos(phi);                  // (B.4) constant (negated)
+  const double a = 2.0 * (q.Iz - q.Iy) * tan_phi / q.l;  // (B.4) r^2 coefficient
+  const double k = q.kr / babs;                          // (B.4) r coefficient
+  const double c = q.m * q.g / cos_phi;                  // (B.4) constant (negated)
   const double disc = k * k + 4.0 * a * c;
   if (!(disc >= 0)) return 0.0;
   // a r^2 + k r - c = 0; root continuous with c/k at a = 0: r = 2c / (k + sqrt(k^2 + 4ac)).

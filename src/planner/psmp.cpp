@@ -11,6 +11,30 @@ double wrap_2pi(double x) noexcept {
   x = std::fmod(x, 2 * kPi);
   return x < 0 ? x + 2 * kPi : x;
 }
+
+/// psmp_amplitude_bound from tan(phi) and cos(phi) (bit-identical with std::tan / std::cos).
+double amplitude_bound_tc(const QuadFaultModel& q, double tan_phi, double c, double r, double psi_dot,
+                          bool printed) noexcept {
+  const double D = q.Iz - q.Iy;
+  const double beta1 = D * r * r * tan_phi;
+  const double beta2 = 2 * D * r * r / (c * c);
+  const double w2 = q.Ix * psi_dot * psi_dot;
+  const double first = (q.l * q.Fmax - beta1) / w2;  // (G.4) line 1
+  const double den = printed ? beta2 - w2 : beta2 + w2;
+  const double second = den > 0 ? beta1 / den : std::numeric_limits<double>::infinity();
+  return std::min(first, second);
+}
+
+/// The PSMP means at phi = phi_psmp (design_psmp's iteration): r = r_PE(phi), psi_dot = r / cos(phi),
+/// a_max = bound (35); tan(phi) and cos(phi) evaluated once (they were evaluated 2 and 3 times).
+void psmp_means(const QuadFaultModel& q, double phi, PsmpPlan& p, double* tan_phi, double* cos_phi) noexcept {
+  *tan_phi = std::tan(phi);
+  *cos_phi = std::cos(phi);
+  p.phi_psmp = phi;
+  p.r_psmp = pe_yaw_rate_tc(q, *tan_phi, *cos_phi);
+  p.psi_dot_psmp = p.r_psmp / *cos_phi;
+  p.a_max = amplitude_bound_tc(q, *tan_phi, *cos_phi, p.r_psmp, p.psi_dot_psmp, false);
+}
 }  // namespace
 
 AttitudeReference PsmpPlan::reference(double t, double z_d) const noexcept {
@@ -29,14 +53,7 @@ AttitudeReference PsmpPlan::reference(double t, double z_d) const noexcept {
 
 double psmp_amplitude_bound(const QuadFaultModel& q, double phi, double r, double psi_dot,
                             bool printed) noexcept {
-  const double D = q.Iz - q.Iy, c = std::cos(phi);
-  const double beta1 = D * r * r * std::tan(phi);
-  const double beta2 = 2 * D * r * r / (c * c);
-  const double w2 = q.Ix * psi_dot * psi_dot;
-  const double first = (q.l * q.Fmax - beta1) / w2;  // (G.4) line 1
-  const double den = printed ? beta2 - w2 : beta2 + w2;
-  const double second = den > 0 ? beta1 / den : std::numeric_limits<double>::infinity();
-  return std::min(first, second);
+  return amplitude_bound_tc(q, std::tan(phi), std::cos(phi), r, psi_dot, printed);
 }
 
 double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcept {
@@ -75,27 +92,29 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
                               : std::numeric_limits<double>::infinity();
   a_req = std::min(a_req, a_cap);
   double a = std::min(a_req, 0.5 * pe.phi);
+  // At most 8 iterations a <- min(a_req, frac a_max(phi_PE - a)). An iteration that returns the
+  // a it started from (bit for bit) has reached the fixed point: every further iteration would
+  // repeat it exactly, so stopping there gives the same plan as the 8 iterations (typically
+  // after one iteration, when a_req binds). Each iteration costs one tan and one cos.
+  bool fixed = false;
+  double tan_p = 0, cos_p = 1;  // tan, cos of p.phi_psmp
   for (int it = 0; it < 8; ++it) {
-    p.phi_psmp = pe.phi - a;
-    p.r_psmp = pe_yaw_rate(q, p.phi_psmp);
-    p.psi_dot_psmp = p.r_psmp / std::cos(p.phi_psmp);
-    p.a_max = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, false);
-    a = std::min(a_req, frac * p.a_max);
-    if (!(a > 0)) break;
+    psmp_means(q, pe.phi - a, p, &tan_p, &cos_p);
+    const double a_next = std::min(a_req, frac * p.a_max);
+    fixed = a_next == a;
+    a = a_next;
+    if (!(a > 0) || fixed) break;
   }
-  const double printed = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, true);
-  p.a_max_printed = std::isfinite(printed) ? printed : 0.0;
   if (!(p.a_max > 0) || !(a > 0) || !std::isfinite(a)) {
+    const double printed = amplitude_bound_tc(q, tan_p, cos_p, p.r_psmp, p.psi_dot_psmp, true);
+    p.a_max_printed = std::isfinite(printed) ? printed : 0.0;
     p.status = PlanStatus::kInfeasible;
     p.message = "PSMP: amplitude bound (35) <= 0 at this phi_PE";
     return p;
   }
   p.a = a;
-  p.phi_psmp = pe.phi - a;
-  p.r_psmp = pe_yaw_rate(q, p.phi_psmp);
-  p.psi_dot_psmp = p.r_psmp / std::cos(p.phi_psmp);
-  p.a_max = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, false);
-  const double pr = psmp_amplitude_bound(q, p.phi_psmp, p.r_psmp, p.psi_dot_psmp, true);
+  if (!fixed) psmp_means(q, pe.phi - a, p, &tan_p, &cos_p);  // at the fixed point: the last iteration's already
+  const double pr = amplitude_bound_tc(q, tan_p, cos_p, p.r_psmp, p.psi_dot_psmp, true);
   p.a_max_printed = std::isfinite(pr) ? pr : 0.0;
   p.omega = p.psi_dot_psmp;  // (34)
   p.mean_speed = psmp_mean_speed(q, pe.phi, a);

@@ -57,6 +57,9 @@ struct [[nodiscard]] PeriodicEquilibrium {
 /// Signed PE yaw rate r_PE(phi) (rad/s), cancellation-free root of (B.4). Returns 0 if the
 /// quadratic has no real root (then periodic_equilibrium() reports kInfeasible).
 double pe_yaw_rate(const QuadFaultModel& q, double phi) noexcept;
+/// The same from tan(phi) and cos(phi) (pe_yaw_rate(q, phi) is this with std::tan(phi),
+/// std::cos(phi): bit-identical), for callers that hold them already (design_psmp).
+double pe_yaw_rate_tc(const QuadFaultModel& q, double tan_phi, double cos_phi) noexcept;
 
 /// PE for phi_PE (rad), theta_PE = 0. Status kInfeasible if no PE exists (k_r <= 0 or b == 0) or
 /// if a rotor thrust leaves [0, F_max] at this phi_PE (docs/papers.md Q2; 2 F_max < m g alone
