@@ -1,6 +1,9 @@
 // ASMP (eqs. (25)-(29)) and PSMP (eqs. (30)-(35)) of Nam et al.; docs/papers.md Q5-Q10.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 
 #include "ftmr/planner/asmp.hpp"
 #include "ftmr/planner/psmp.hpp"
@@ -168,6 +171,71 @@ TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)"
   const int N = 100000;
   for (int k = 0; k < N; ++k) mean += p.reference(p.t_p + (k + 0.5) * Tp / N, 0).phi / N;
   CHECK(mean == Approx(pe.phi - p.a).epsilon(1e-9));  // (1/T) integral = phi_PE - a
+}
+
+TEST_CASE("design_psmp's amplitude is the 8-step fixed-point iteration, bit for bit (seeded property)", "[planner][psmp]") {
+  // Source: the definition written out independently of psmp.cpp with the public functions
+  // (eq. (34) a_req, bound (35) psmp_amplitude_bound at phi_PE - a, r_PE by pe_yaw_rate, psi_dot
+  // = r / cos): a_0 = min(a_req, phi_PE / 2), a_(i+1) = min(a_req, frac a_max(phi_PE - a_i)),
+  // 8 steps, then the plan's means at phi_PE - a_8. design_psmp evaluates tan and cos once per
+  // step and stops at an exact fixed point; both must give the same bits. Seeded draws cover the
+  // a_req-bound case (short or long legs, small caps: a fixed point after one step) and the
+  // bound-(35) case (no fixed point within 8 steps).
+  const QuadFaultModel base = test::table1_model();
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> U(0, 1);
+  int checked = 0, capped = 0;
+  for (int c = 0; c < 3000; ++c) {
+    QuadFaultModel q = base;
+    q.Fmax = base.Fmax * (0.7 + 0.6 * U(rng));
+    const PeriodicEquilibrium pe = periodic_equilibrium(q, (10 + 60 * U(rng)) * kDeg);
+    const double x = -20 + 40 * U(rng), y = -20 + 40 * U(rng), xd = -50 + 100 * U(rng), yd = -50 + 100 * U(rng);
+    const double duration = U(rng) < 0.2 ? 0.0 : 0.5 + 60 * U(rng), frac = 0.2 + 0.8 * U(rng);
+    const double cap = U(rng) < 0.3 ? (0.1 + 5 * U(rng)) * kDeg : 1.0;
+    const PsmpPlan p = design_psmp(q, pe, 0, x, y, 0.3, xd, yd, 1.0, duration, frac, cap);
+    if (!pe) {
+      CHECK_FALSE(p);
+      continue;
+    }
+    const double cpe = std::cos(pe.phi);
+    double a_req = duration > 0 ? 2 * q.kt * cpe * cpe * std::hypot(xd - x, yd - y) / (q.m * q.g * duration)
+                                : std::numeric_limits<double>::infinity();
+    a_req = std::min(a_req, cap);
+    double a = std::min(a_req, 0.5 * pe.phi), a_max = 0, phi = 0, r = 0, w = 0;
+    for (int it = 0; it < 8; ++it) {
+      phi = pe.phi - a;
+      r = pe_yaw_rate(q, phi);
+      w = r / std::cos(phi);
+      a_max = psmp_amplitude_bound(q, phi, r, w, false);
+      a = std::min(a_req, frac * a_max);
+      if (!(a > 0)) break;
+    }
+    INFO("case " << c << ": phi_PE " << pe.phi / kDeg << " deg, a_req " << a_req << ", a " << a);
+    if (!(a_max > 0) || !(a > 0) || !std::isfinite(a)) {
+      CHECK_FALSE(p);
+      CHECK(p.a_max == a_max);
+      continue;
+    }
+    REQUIRE(p);
+    ++checked;
+    if (a == a_req) ++capped;
+    CHECK(p.a == a);
+    phi = pe.phi - a;
+    r = pe_yaw_rate(q, phi);
+    w = r / std::cos(phi);
+    CHECK(p.phi_psmp == phi);
+    CHECK(p.r_psmp == r);
+    CHECK(p.psi_dot_psmp == w);
+    CHECK(p.omega == w);
+    CHECK(p.a_max == psmp_amplitude_bound(q, phi, r, w, false));
+    const double printed = psmp_amplitude_bound(q, phi, r, w, true);
+    CHECK(p.a_max_printed == (std::isfinite(printed) ? printed : 0.0));
+    // pe_yaw_rate_tc is pe_yaw_rate with the trigonometric values given.
+    CHECK(pe_yaw_rate_tc(q, std::tan(phi), std::cos(phi)) == pe_yaw_rate(q, phi));
+  }
+  CHECK(checked > 2000);
+  CHECK(capped > 300);              // the early-stopping branch is exercised ...
+  CHECK(checked - capped > 300);    // ... and so is the 8-step branch
 }
 
 TEST_CASE("Minimal certified horizon: default (coarse) search equals a fine grid search", "[planner][asmp]") {

@@ -135,6 +135,47 @@ TEST_CASE("Pruned horizon search from rest (guessed first range) never misses a 
   CHECK(refused > 100);
 }
 
+TEST_CASE("Pruned horizon search from rest on perturbed vehicles: the guess estimate never costs a horizon",
+          "[planner][asmp][horizon]") {
+  // Source: independent computation, as above. The from-rest guess starts its bisection at the
+  // estimate CertificateBounds::rest_boundary (closed-form line 2, Newton on line 3; asmp.cpp):
+  // vehicles with F_max scaled by 0.55..1.5 and I_z by 0.7..1.6 move the boundary between the
+  // line-2 root (large T2 for a weak rotor) and the line-3 root, and across the grid ends
+  // (F_max low enough that no T is certified). phi0 in [0, 40] deg below phi_PE in [5, 70] deg, r0 = 0 or in
+  // [-5, 10] rad/s.
+  const HorizonSearch dense_opts = [] { HorizonSearch h; h.method = HorizonMethod::kDenseGrid; return h; }();
+  const HorizonSearch pruned_opts;
+  const double tol = pruned_opts.tol;
+  const QuadFaultModel base = test::table1_model();
+  std::mt19937_64 rng(101217);
+  std::uniform_real_distribution<double> U(0, 1);
+  int certified = 0, refused = 0;
+  for (int c = 0; c < 1500; ++c) {
+    QuadFaultModel q = base;
+    q.Fmax = base.Fmax * (0.55 + 0.95 * U(rng));
+    q.Iz = base.Iz * (0.7 + 0.9 * U(rng));
+    const double pe = (5 + 65 * U(rng)) * kDeg;
+    const RollInitial in{U(rng) * std::min(40 * kDeg, pe), 0, 0};
+    const double r0 = U(rng) < 0.5 ? 0.0 : -5 + 15 * U(rng);
+    const AsmpHorizon d = minimal_certified_horizon(q, 0, in, pe, r0, dense_opts);
+    const AsmpHorizon p = minimal_certified_horizon(q, 0, in, pe, r0, pruned_opts);
+    INFO("case " << c << ": F_max " << q.Fmax << " N, I_z " << q.Iz << ", phi0 " << in.phi / kDeg << " deg, phi_PE "
+                 << pe / kDeg << " deg, r0 " << r0 << ": dense " << d.T << " (" << d.message << "), pruned " << p.T
+                 << " (" << p.message << ")");
+    REQUIRE(d.status == p.status);
+    if (!p) {
+      ++refused;
+      continue;
+    }
+    ++certified;
+    CHECK(std::abs(p.T - d.T) <= tol);
+    CHECK(asmp_feasibility(q, make_asmp(0, p.T, in, pe), r0));
+  }
+  WARN("from rest, perturbed vehicles: " << certified << " certified by both, " << refused << " refused by both");
+  CHECK(certified > 300);
+  CHECK(refused > 100);
+}
+
 TEST_CASE("Pruned horizon search: the paper's cases and invalid options", "[planner][asmp][horizon]") {
   const QuadFaultModel q = test::table1_model();
   HorizonSearch dense;
