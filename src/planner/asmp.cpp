@@ -698,6 +698,19 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   CertificateBounds cb;
   cb.init(q, init, phi_pe, r0);
   const double lr = std::log(s.T_max / s.T_min) / (s.grid - 1);
+  // Grid points by index, memoised: the search revisits a few indices (the guess and its
+  // neighbour, the first index past an excluded range, the final bracket). Bit-identical.
+  int memo_k[8];
+  double memo_T[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int& k : memo_k) k = std::numeric_limits<int>::min();
+  auto T_at = [&](int k) {
+    const int slot = k & 7;
+    if (memo_k[slot] != k) {
+      memo_k[slot] = k;
+      memo_T[slot] = grid_T(s, lr, k);
+    }
+    return memo_T[slot];
+  };
   CertificateMemo memo;
   // The certificate's elementary functions of the end values, already evaluated by cb.init (the
   // same std function of the same argument: bit-identical). From rest max |phi_a| and min |phi_a|
@@ -751,29 +764,29 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
       if (!(jd >= 1)) jd = 1;  // also NaN: no conversion of a non-finite value
       if (!(jd <= N - 2)) jd = N - 2;
       const int j = static_cast<int>(jd);
-      if (cb.rest_excludes(grid_T(s, lr, j), rest_tb)) {
+      if (cb.rest_excludes(T_at(j), rest_tb)) {
         lo = j;
         if (j + 1 < hi) {
-          if (cb.rest_excludes(grid_T(s, lr, j + 1), rest_tb)) lo = j + 1;
+          if (cb.rest_excludes(T_at(j + 1), rest_tb)) lo = j + 1;
           else hi = j + 1;
         }
       } else {
         hi = j;
         if (j - 1 > lo) {
-          if (cb.rest_excludes(grid_T(s, lr, j - 1), rest_tb)) lo = j - 1;
+          if (cb.rest_excludes(T_at(j - 1), rest_tb)) lo = j - 1;
           else hi = j - 1;
         }
       }
     }
     while (hi - lo > 1) {
       const int m = lo + (hi - lo) / 2;
-      if (cb.rest_excludes(grid_T(s, lr, m), rest_tb)) lo = m;
+      if (cb.rest_excludes(T_at(m), rest_tb)) lo = m;
       else hi = m;
     }
     guess = std::min(lo, N - 2);
   }
   while (i < N) {
-    const double Ti = grid_T(s, lr, i);
+    const double Ti = T_at(i);
     if (!range_next) {
       if (point_next && excl(Ti, Ti)) {
         last_leaf = i;
@@ -797,10 +810,10 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
     bool searched = false;
     if (guess >= i && range_next) {
       // [T_i, T_guess] excluded and [T_i, T_guess+1] not: done with two bounds.
-      if (excl(Ti, grid_T(s, lr, guess))) {
+      if (excl(Ti, T_at(guess))) {
         good = guess;
         ub_good = ub;
-        if (!excl(Ti, grid_T(s, lr, guess + 1))) {
+        if (!excl(Ti, T_at(guess + 1))) {
           bad = guess + 1;
           searched = true;
         } else {
@@ -824,7 +837,7 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
       }
       while (bad - good > 1) {
         const int m = good + (bad - good) / 2;
-        if (excl(Ti, grid_T(s, lr, m))) {
+        if (excl(Ti, T_at(m))) {
           good = m;
           ub_good = ub;
         } else {
@@ -847,7 +860,7 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
     return h;
   }
   h.status = PlanStatus::kOk;
-  double b = grid_T(s, lr, found);
+  double b = T_at(found);
   if (found == 0) {
     h.T = b;
     h.message = "T_min already feasible";
@@ -856,7 +869,7 @@ AsmpHorizon minimal_certified_horizon(const QuadFaultModel& q, double t0, const 
   }
   // Bracket [T_(k-1) uncertified, T_k certified], closed to tol by Illinois regula falsi on the
   // margin (bisection step when one end is kept twice in a row).
-  double a = grid_T(s, lr, found - 1);
+  double a = T_at(found - 1);
   double fa;
   if (last_leaf == found - 1) {
     fa = g_last;  // certificate margin, or the bound of it when the point was excluded
