@@ -299,8 +299,9 @@ AsmpFeasibility certify(const QuadFaultModel& q, const AsmpTrajectory& tr, doubl
   f.line2 = f.u_p_max;
   f.line2_limit = q.l * q.Fmax;
   // Line 3: on [t_c2, T] (deceleration phase), underline r clamped at 0 (docs/papers.md Q6).
-  const double rl = std::max(std::min(r_low(f.tc.tc2), r_low(tr.T)), 0.0);
-  f.r_low_tc2 = std::max(r_low(f.tc.tc2), 0.0);
+  const double r_low_tc2 = r_low(f.tc.tc2);  // one exp for both uses
+  const double rl = std::max(std::min(r_low_tc2, r_low(tr.T)), 0.0);
+  f.r_low_tc2 = std::max(r_low_tc2, 0.0);
   const double phi_min_B = roll_min_on(tr, e, f.tc.tc2, tr.T);
   const double tanB = mm.get(4, phi_min_B, m_tan);
   const double rho = tanB >= 0 ? rl * rl : r_bar * r_bar;
