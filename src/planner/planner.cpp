@@ -83,6 +83,7 @@ Planner::Planner(const QuadFaultModel& model, const PlannerOptions& options) : q
   }
   if (opt_.num_waypoints > 0 && !(q_.kt > 0))
     throw std::invalid_argument("QuadFaultModel.kt: expected > 0 for PSMP legs (eq. (34)), got 0");
+  psmp_free_ = psmp_free_amplitude(q_, pe_, opt_.amplitude_fraction);  // a planner constant
 }
 
 void Planner::reset() noexcept {
@@ -136,7 +137,7 @@ PlanReport Planner::replan(double t, const State& x, double phi_ddot0) noexcept 
     // Prospective leg: yaw extrapolated at psi_dot_PE from the ASMP end (F.1).
     const double t_start = t + T + opt_.hold_time;
     rep.psmp = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), w.x, w.y, t_start, opt_.psmp_leg_time,
-                           opt_.amplitude_fraction, opt_.max_amplitude);
+                           opt_.amplitude_fraction, opt_.max_amplitude, &psmp_free_);
   }
   rep.status = certified_ ? PlanStatus::kOk : PlanStatus::kInfeasible;
   rep.message = msg;
@@ -170,7 +171,7 @@ bool Planner::design_leg(double t, const State& x) noexcept {
   double leg_time = opt_.psmp_leg_time;
   if (wp_ == opt_.num_waypoints - 1) leg_time = std::max(leg_time, q_.m / q_.kt);
   PsmpPlan p = design_psmp(q_, pe_, t, x(kX), x(kY), x(kPsi), ax, ay, t, leg_time,
-                           opt_.amplitude_fraction, opt_.max_amplitude);
+                           opt_.amplitude_fraction, opt_.max_amplitude, &psmp_free_);
   if (!p) return false;
   // Start at once if the yaw is already close to the desired psi(t_p) (avoids waiting one orbit).
   const double err = wrap_pi(p.heading + 0.5 * kPi - x(kPsi));

@@ -35,7 +35,61 @@ void psmp_means(const QuadFaultModel& q, double phi, PsmpPlan& p, double* tan_ph
   p.psi_dot_psmp = p.r_psmp / *cos_phi;
   p.a_max = amplitude_bound_tc(q, *tan_phi, *cos_phi, p.r_psmp, p.psi_dot_psmp, false);
 }
+/// The amplitude of design_psmp for the leg's a_req (eq. (34), capped): at most 8 iterations
+/// a <- min(a_req, frac a_max(phi_PE - a)) from a_0 = min(a_req, phi_PE / 2). An iteration that
+/// returns the a it started from (bit for bit) has reached the fixed point: every further
+/// iteration would repeat it exactly, so stopping there gives the same plan as the 8 iterations
+/// (typically after one iteration, when a_req binds). Sets p.a (if feasible), p.phi_psmp,
+/// r_psmp, psi_dot_psmp, a_max, a_max_printed; false if the bound leaves no amplitude.
+/// *a_used_max: the largest a the iteration used (a_0 and every update).
+bool amplitude_fixed_point(const QuadFaultModel& q, double phi_pe, double a_req, double frac, PsmpPlan& p,
+                           double* a_used_max) noexcept {
+  double a = std::min(a_req, 0.5 * phi_pe);
+  double used = a;
+  bool fixed = false, finite = std::isfinite(a);
+  double tan_p = 0, cos_p = 1;  // tan, cos of p.phi_psmp
+  for (int it = 0; it < 8; ++it) {
+    psmp_means(q, phi_pe - a, p, &tan_p, &cos_p);
+    const double a_next = std::min(a_req, frac * p.a_max);
+    fixed = a_next == a;
+    a = a_next;
+    finite = finite && std::isfinite(a);
+    used = std::max(used, a);
+    if (!(a > 0) || fixed) break;
+  }
+  *a_used_max = finite ? used : std::numeric_limits<double>::quiet_NaN();
+  if (!(p.a_max > 0) || !(a > 0) || !std::isfinite(a)) {
+    const double printed = amplitude_bound_tc(q, tan_p, cos_p, p.r_psmp, p.psi_dot_psmp, true);
+    p.a_max_printed = std::isfinite(printed) ? printed : 0.0;
+    return false;
+  }
+  p.a = a;
+  if (!fixed) psmp_means(q, phi_pe - a, p, &tan_p, &cos_p);  // at the fixed point: the last iteration's already
+  const double pr = amplitude_bound_tc(q, tan_p, cos_p, p.r_psmp, p.psi_dot_psmp, true);
+  p.a_max_printed = std::isfinite(pr) ? pr : 0.0;
+  return true;
+}
+
 }  // namespace
+
+PsmpFreeAmplitude psmp_free_amplitude(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double frac) noexcept {
+  PsmpFreeAmplitude f;
+  f.phi_pe = pe.phi;
+  f.frac = frac;
+  if (!pe || !(frac > 0 && frac <= 1)) return f;
+  PsmpPlan p;
+  double used = 0;
+  f.valid = amplitude_fixed_point(q, pe.phi, std::numeric_limits<double>::infinity(), frac, p, &used) &&
+            std::isfinite(used);
+  f.a_used_max = used;
+  f.a = p.a;
+  f.phi_psmp = p.phi_psmp;
+  f.r_psmp = p.r_psmp;
+  f.psi_dot_psmp = p.psi_dot_psmp;
+  f.a_max = p.a_max;
+  f.a_max_printed = p.a_max_printed;
+  return f;
+}
 
 AttitudeReference PsmpPlan::reference(double t, double z_d) const noexcept {
   AttitudeReference r;
@@ -63,7 +117,7 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x, double y,
                      double psi, double x_d, double y_d, double t_earliest, double duration,
-                     double frac, double a_cap) noexcept {
+                     double frac, double a_cap, const PsmpFreeAmplitude* free) noexcept {
   PsmpPlan p;
   p.phi_pe = pe.phi;
   if (!pe) {
@@ -91,33 +145,27 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
   double a_req = duration > 0 ? 2 * q.kt * c * c * p.distance / (q.m * q.g * duration)
                               : std::numeric_limits<double>::infinity();
   a_req = std::min(a_req, a_cap);
-  double a = std::min(a_req, 0.5 * pe.phi);
-  // At most 8 iterations a <- min(a_req, frac a_max(phi_PE - a)). An iteration that returns the
-  // a it started from (bit for bit) has reached the fixed point: every further iteration would
-  // repeat it exactly, so stopping there gives the same plan as the 8 iterations (typically
-  // after one iteration, when a_req binds). Each iteration costs one tan and one cos.
-  bool fixed = false;
-  double tan_p = 0, cos_p = 1;  // tan, cos of p.phi_psmp
-  for (int it = 0; it < 8; ++it) {
-    psmp_means(q, pe.phi - a, p, &tan_p, &cos_p);
-    const double a_next = std::min(a_req, frac * p.a_max);
-    fixed = a_next == a;
-    a = a_next;
-    if (!(a > 0) || fixed) break;
+  bool feasible = false;
+  if (free && free->valid && free->phi_pe == pe.phi && free->frac == frac && a_req >= free->a_used_max) {
+    // The leg's a_req limits no step of the iteration: its result is the free one (bit for bit).
+    p.a = free->a;
+    p.phi_psmp = free->phi_psmp;
+    p.r_psmp = free->r_psmp;
+    p.psi_dot_psmp = free->psi_dot_psmp;
+    p.a_max = free->a_max;
+    p.a_max_printed = free->a_max_printed;
+    feasible = true;
+  } else {
+    double used = 0;
+    feasible = amplitude_fixed_point(q, pe.phi, a_req, frac, p, &used);
   }
-  if (!(p.a_max > 0) || !(a > 0) || !std::isfinite(a)) {
-    const double printed = amplitude_bound_tc(q, tan_p, cos_p, p.r_psmp, p.psi_dot_psmp, true);
-    p.a_max_printed = std::isfinite(printed) ? printed : 0.0;
+  if (!feasible) {
     p.status = PlanStatus::kInfeasible;
     p.message = "PSMP: amplitude bound (35) <= 0 at this phi_PE";
     return p;
   }
-  p.a = a;
-  if (!fixed) psmp_means(q, pe.phi - a, p, &tan_p, &cos_p);  // at the fixed point: the last iteration's already
-  const double pr = amplitude_bound_tc(q, tan_p, cos_p, p.r_psmp, p.psi_dot_psmp, true);
-  p.a_max_printed = std::isfinite(pr) ? pr : 0.0;
   p.omega = p.psi_dot_psmp;  // (34)
-  p.mean_speed = psmp_mean_speed(q, pe.phi, a);
+  p.mean_speed = psmp_mean_speed(q, pe.phi, p.a);
   p.status = PlanStatus::kOk;
   return p;
 }

@@ -149,6 +149,7 @@ class Planner {
   QuadFaultModel q_;
   PlannerOptions opt_;
   PeriodicEquilibrium pe_;
+  PsmpFreeAmplitude psmp_free_;  ///< the bound-(35) amplitude of pe_ (design_psmp shortcut)
   AsmpTrajectory asmp_;
   AsmpFeasibility feas_;
   PsmpPlan psmp_;

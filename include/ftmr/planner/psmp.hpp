@@ -56,9 +56,28 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 ///         max_amplitude (rad, > 0, +inf = none) is an extra cap (PlannerOptions::max_amplitude).
 /// duration <= 0 means "as fast as allowed": a = amplitude_fraction * a_max.
 /// kInfeasible if the bound is <= 0 or the PSMP mean state is infeasible.
+/// `free` (optional, from psmp_free_amplitude for the same q, pe and amplitude_fraction) skips
+/// the fixed-point passes when the leg's a (34, with max_amplitude) limits none of them: the
+/// plan is the same, bit for bit.
+struct PsmpFreeAmplitude;
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x,
                      double y, double psi, double x_d, double y_d, double t_earliest, double duration,
                      double amplitude_fraction,
-                     double max_amplitude = std::numeric_limits<double>::infinity()) noexcept;
+                     double max_amplitude = std::numeric_limits<double>::infinity(),
+                     const PsmpFreeAmplitude* free = nullptr) noexcept;
+
+/// The fixed-point passes of design_psmp without the leg's limit (34) (a_req = +inf): the
+/// amplitude the bound (35) alone sets at this PE and fraction, and the largest a the passes
+/// used. A leg whose a_req is >= a_used_max takes exactly this result (min(a_req, x) = x at
+/// every pass), so a planner computes it once (Planner, at construction) instead of per leg.
+struct PsmpFreeAmplitude {
+  bool valid = false;        ///< the passes ended with an amplitude (else design_psmp iterates)
+  double phi_pe = 0;         ///< rad, the PE it was computed for
+  double frac = 0;           ///< the amplitude_fraction it was computed for
+  double a_used_max = 0;     ///< rad, largest a of the passes
+  double a = 0, phi_psmp = 0, r_psmp = 0, psi_dot_psmp = 0, a_max = 0, a_max_printed = 0;  ///< as PsmpPlan
+};
+PsmpFreeAmplitude psmp_free_amplitude(const QuadFaultModel& q, const PeriodicEquilibrium& pe,
+                                      double amplitude_fraction) noexcept;
 
 }  // namespace ftmr
