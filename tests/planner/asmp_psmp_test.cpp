@@ -173,7 +173,7 @@ TEST_CASE("PSMP reference, eq. (34) parameters, bound (35) and mean speed (F.7)"
   CHECK(mean == Approx(pe.phi - p.a).epsilon(1e-9));  // (1/T) integral = phi_PE - a
 }
 
-TEST_CASE("design_psmp's amplitude is the 8-step fixed-point iteration, bit for bit (seeded property)", "[planner][psmp]") {
+TEST_CASE("design_psmp's amplitude is the 8-step fixed-point iteration, bit for bit, with or without the planner constant (seeded property)", "[planner][psmp]") {
   // Source: the definition written out independently of psmp.cpp with the public functions
   // (eq. (34) a_req, bound (35) psmp_amplitude_bound at phi_PE - a, r_PE by pe_yaw_rate, psi_dot
   // = r / cos): a_0 = min(a_req, phi_PE / 2), a_(i+1) = min(a_req, frac a_max(phi_PE - a_i)),
@@ -184,7 +184,7 @@ TEST_CASE("design_psmp's amplitude is the 8-step fixed-point iteration, bit for 
   const QuadFaultModel base = test::table1_model();
   std::mt19937_64 rng(20261217);
   std::uniform_real_distribution<double> U(0, 1);
-  int checked = 0, capped = 0;
+  int checked = 0, capped = 0, free_usable = 0;
   for (int c = 0; c < 3000; ++c) {
     QuadFaultModel q = base;
     q.Fmax = base.Fmax * (0.7 + 0.6 * U(rng));
@@ -197,10 +197,25 @@ TEST_CASE("design_psmp's amplitude is the 8-step fixed-point iteration, bit for 
       CHECK_FALSE(p);
       continue;
     }
+    // With the planner's constant (psmp_free_amplitude of this q, PE and fraction) the plan is
+    // the same, bit for bit, whether or not the leg's a_req lets it skip the passes.
+    const PsmpFreeAmplitude fa = psmp_free_amplitude(q, pe, frac);
+    const PsmpPlan pf = design_psmp(q, pe, 0, x, y, 0.3, xd, yd, 1.0, duration, frac, cap, &fa);
+    CHECK(pf.status == p.status);
+    CHECK(pf.a == p.a);
+    CHECK(pf.a_max == p.a_max);
+    CHECK(pf.a_max_printed == p.a_max_printed);
+    CHECK(pf.phi_psmp == p.phi_psmp);
+    CHECK(pf.r_psmp == p.r_psmp);
+    CHECK(pf.psi_dot_psmp == p.psi_dot_psmp);
+    CHECK(pf.omega == p.omega);
+    CHECK(pf.mean_speed == p.mean_speed);
+    CHECK(pf.t_p == p.t_p);
     const double cpe = std::cos(pe.phi);
     double a_req = duration > 0 ? 2 * q.kt * cpe * cpe * std::hypot(xd - x, yd - y) / (q.m * q.g * duration)
                                 : std::numeric_limits<double>::infinity();
     a_req = std::min(a_req, cap);
+    if (fa.valid && a_req >= fa.a_used_max) ++free_usable;  // pf came from the shortcut
     double a = std::min(a_req, 0.5 * pe.phi), a_max = 0, phi = 0, r = 0, w = 0;
     for (int it = 0; it < 8; ++it) {
       phi = pe.phi - a;
@@ -236,6 +251,7 @@ TEST_CASE("design_psmp's amplitude is the 8-step fixed-point iteration, bit for 
   CHECK(checked > 2000);
   CHECK(capped > 300);              // the early-stopping branch is exercised ...
   CHECK(checked - capped > 300);    // ... and so is the 8-step branch
+  CHECK(free_usable > 300);         // and the planner constant's shortcut
 }
 
 TEST_CASE("Minimal certified horizon: default (coarse) search equals a fine grid search", "[planner][asmp]") {
