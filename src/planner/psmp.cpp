@@ -117,7 +117,7 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x, double y,
                      double psi, double x_d, double y_d, double t_earliest, double duration,
-                     double frac, double a_cap, const PsmpFreeAmplitude* free) noexcept {
+                     double frac, double a_cap, const PsmpFreeAmplitude* free_amplitude) noexcept {
   PsmpPlan p;
   p.phi_pe = pe.phi;
   if (!pe) {
@@ -146,14 +146,15 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
                               : std::numeric_limits<double>::infinity();
   a_req = std::min(a_req, a_cap);
   bool feasible = false;
-  if (free && free->valid && free->phi_pe == pe.phi && free->frac == frac && a_req >= free->a_used_max) {
+  const PsmpFreeAmplitude* fa = free_amplitude;
+  if (fa && fa->valid && fa->phi_pe == pe.phi && fa->frac == frac && a_req >= fa->a_used_max) {
     // The leg's a_req limits no step of the iteration: its result is the free one (bit for bit).
-    p.a = free->a;
-    p.phi_psmp = free->phi_psmp;
-    p.r_psmp = free->r_psmp;
-    p.psi_dot_psmp = free->psi_dot_psmp;
-    p.a_max = free->a_max;
-    p.a_max_printed = free->a_max_printed;
+    p.a = fa->a;
+    p.phi_psmp = fa->phi_psmp;
+    p.r_psmp = fa->r_psmp;
+    p.psi_dot_psmp = fa->psi_dot_psmp;
+    p.a_max = fa->a_max;
+    p.a_max_printed = fa->a_max_printed;
     feasible = true;
   } else {
     double used = 0;

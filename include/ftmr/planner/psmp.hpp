@@ -56,7 +56,7 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 ///         max_amplitude (rad, > 0, +inf = none) is an extra cap (PlannerOptions::max_amplitude).
 /// duration <= 0 means "as fast as allowed": a = amplitude_fraction * a_max.
 /// kInfeasible if the bound is <= 0 or the PSMP mean state is infeasible.
-/// `free` (optional, from psmp_free_amplitude for the same q, pe and amplitude_fraction) skips
+/// `free_amplitude` (optional, from psmp_free_amplitude for the same q, pe and amplitude_fraction) skips
 /// the fixed-point passes when the leg's a (34, with max_amplitude) limits none of them: the
 /// plan is the same, bit for bit.
 struct PsmpFreeAmplitude;
@@ -64,7 +64,7 @@ PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, dou
                      double y, double psi, double x_d, double y_d, double t_earliest, double duration,
                      double amplitude_fraction,
                      double max_amplitude = std::numeric_limits<double>::infinity(),
-                     const PsmpFreeAmplitude* free = nullptr) noexcept;
+                     const PsmpFreeAmplitude* free_amplitude = nullptr) noexcept;
 
 /// The fixed-point passes of design_psmp without the leg's limit (34) (a_req = +inf): the
 /// amplitude the bound (35) alone sets at this PE and fraction, and the largest a the passes
