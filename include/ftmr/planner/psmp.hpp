@@ -60,10 +60,29 @@ double psmp_mean_speed(const QuadFaultModel& q, double phi_pe, double a) noexcep
 /// amplitude_fraction and max_amplitude say; a_max is still evaluated at that a but not enforced
 /// (the authors' code, docs/authors-code.md A1: a = 0.02 rad, omega_p = 1.0004 psi_dot_PSMP).
 /// kInfeasible if the bound is <= 0 (designed amplitude only) or the PSMP mean state is infeasible.
+/// `free_amplitude` (optional, from psmp_free_amplitude for the same q, pe and amplitude_fraction) skips
+/// the fixed-point passes when the leg's a (34, with max_amplitude) limits none of them: the
+/// plan is the same, bit for bit.
+struct PsmpFreeAmplitude;
 PsmpPlan design_psmp(const QuadFaultModel& q, const PeriodicEquilibrium& pe, double t0, double x,
                      double y, double psi, double x_d, double y_d, double t_earliest, double duration,
                      double amplitude_fraction,
                      double max_amplitude = std::numeric_limits<double>::infinity(),
-                     double fixed_amplitude = 0.0, double frequency_factor = 1.0) noexcept;
+                     double fixed_amplitude = 0.0, double frequency_factor = 1.0,
+                     const PsmpFreeAmplitude* free_amplitude = nullptr) noexcept;
+
+/// The fixed-point passes of design_psmp without the leg's limit (34) (a_req = +inf): the
+/// amplitude the bound (35) alone sets at this PE and fraction, and the largest a the passes
+/// used. A leg whose a_req is >= a_used_max takes exactly this result (min(a_req, x) = x at
+/// every pass), so a planner computes it once (Planner, at construction) instead of per leg.
+struct PsmpFreeAmplitude {
+  bool valid = false;        ///< the passes ended with an amplitude (else design_psmp iterates)
+  double phi_pe = 0;         ///< rad, the PE it was computed for
+  double frac = 0;           ///< the amplitude_fraction it was computed for
+  double a_used_max = 0;     ///< rad, largest a of the passes
+  double a = 0, phi_psmp = 0, r_psmp = 0, psi_dot_psmp = 0, a_max = 0, a_max_printed = 0;  ///< as PsmpPlan
+};
+PsmpFreeAmplitude psmp_free_amplitude(const QuadFaultModel& q, const PeriodicEquilibrium& pe,
+                                      double amplitude_fraction) noexcept;
 
 }  // namespace ftmr
