@@ -35,8 +35,10 @@ GovernorStatus worst(GovernorStatus a, GovernorStatus b) noexcept {
 }
 
 /// D of reference_governor.hpp: response at h of d_ddot = -c d_dot + g (sin psi, -cos psi),
-/// psi(tau) = psi0 + r tau, d(0) = d_dot(0) = 0; RK4 with 8 substeps.
-void forced_response(double c, double g, double psi0, double r, double h, double* Dx, double* Dy) noexcept {
+/// psi(tau) = psi0 + r tau, d(0) = d_dot(0) = 0; RK4 with 8 substeps. swap: the authors' defect,
+/// g (cos psi, sin psi) (A17).
+void forced_response(double c, double g, double psi0, double r, double h, bool swap, double* Dx,
+                     double* Dy) noexcept {
   constexpr int kSub = 8;
   const double dt = h / kSub;
   double s[4] = {0, 0, 0, 0};  // dx, dy, vx, vy
@@ -44,8 +46,8 @@ void forced_response(double c, double g, double psi0, double r, double h, double
     const double psi = psi0 + r * tau;
     out[0] = y[2];
     out[1] = y[3];
-    out[2] = -c * y[2] + g * std::sin(psi);
-    out[3] = -c * y[3] - g * std::cos(psi);
+    out[2] = -c * y[2] + (swap ? g * std::cos(psi) : g * std::sin(psi));
+    out[3] = -c * y[3] + (swap ? g * std::sin(psi) : -g * std::cos(psi));
   };
   for (int k = 0; k < kSub; ++k) {
     const double t = k * dt;
@@ -64,13 +66,13 @@ void forced_response(double c, double g, double psi0, double r, double h, double
 }
 
 /// e0 = p_free(h) - w and D (reference_governor.hpp, solve (1)).
-void roll_terms(const QuadFaultModel& m, const State& xp, const Waypoint& w, double h, double* e0,
+void roll_terms(const QuadFaultModel& m, const State& xp, const Waypoint& w, double h, bool swap, double* e0,
                 double* D) noexcept {
   const double c = m.kt / m.m;
   const double gain = c > 0 ? (1.0 - std::exp(-c * h)) / c : h;
   e0[0] = xp(kX) + xp(kVx) * gain - w.x;
   e0[1] = xp(kY) + xp(kVy) * gain - w.y;
-  forced_response(c, m.g, xp(kPsi), xp(kR), h, &D[0], &D[1]);
+  forced_response(c, m.g, xp(kPsi), xp(kR), h, swap, &D[0], &D[1]);
 }
 
 }  // namespace
@@ -120,9 +122,9 @@ GovernorOneStep governor_one_step(const QuadFaultModel& m, const State& xp, doub
 }
 
 double governor_predicted_distance_sq(const QuadFaultModel& m, const State& xp, const Waypoint& w, double phi,
-                                      double h) noexcept {
+                                      double h, bool swap) noexcept {
   double e0[2], D[2];
-  roll_terms(m, xp, w, h, e0, D);
+  roll_terms(m, xp, w, h, swap, e0, D);
   const double t = std::tan(phi);
   const double ex = e0[0] + t * D[0], ey = e0[1] + t * D[1];
   return ex * ex + ey * ey;
@@ -259,7 +261,7 @@ const ReferenceGovernorOptions& ReferenceGovernor::options() const noexcept { re
 
 RollChoice ReferenceGovernor::choose_roll(const State& xp, const Waypoint& w) noexcept {
   Impl& s = *impl_;
-  roll_terms(s.model, xp, w, s.opt.horizon, s.e0, s.D);
+  roll_terms(s.model, xp, w, s.opt.horizon, s.opt.authors_axis_swap, s.e0, s.D);
   const double nd = std::hypot(s.D[0], s.D[1]), ne = std::hypot(s.e0[0], s.e0[1]);
   s.scale1 = std::max(nd * (ne + nd), 1e-300);
   // Start in the middle of the interval (no preference for either bound).
@@ -267,7 +269,7 @@ RollChoice ReferenceGovernor::choose_roll(const State& xp, const Waypoint& w) no
   RollChoice c;
   c.report = s.run(*s.roll, &x, &f);
   c.phi_star = std::clamp(x, s.opt.roll_min, s.opt.roll_max);
-  c.distance_sq = governor_predicted_distance_sq(s.model, xp, w, c.phi_star, s.opt.horizon);
+  c.distance_sq = governor_predicted_distance_sq(s.model, xp, w, c.phi_star, s.opt.horizon, s.opt.authors_axis_swap);
   return c;
 }
 

@@ -120,6 +120,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
       ->delimiter(',');
   app.add_option("--governor-set", s.governor_set,
                  "--compare-governor: exact (0 <= F_i <= Fmax; shipped) | code (u_f in [mg, 2mg], u_p in [0, l mg])");
+  app.add_option("--governor-model", s.governor_model,
+                 "--compare-governor, one_step: the roll prediction corrected (shipped) | authors_swap (the authors' "
+                 "phi/theta swap, docs/authors-code.md A17, for reproducing Table 4's governor)");
 }
 
 ResolvedScenario resolve_scenario_cli(ScenarioCli c, const std::string& data_dir) {

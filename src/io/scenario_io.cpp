@@ -423,7 +423,8 @@ std::string governor_label(const GovernorBaseline& b) {
     o << "predictive (N = " << p.horizon_steps << " x " << p.period * 1e3 << " ms = " << p.horizon_steps * p.period
       << " s, " << p.blocks << " blocks)";
   } else {
-    o << "one_step (horizon " << b.options.horizon * 1e3 << " ms, set " << to_string(b.options.input_set) << ")";
+    o << "one_step (horizon " << b.options.horizon * 1e3 << " ms, set " << to_string(b.options.input_set)
+      << (b.options.authors_axis_swap ? ", the authors' phi/theta swap (A17)" : "") << ")";
   }
   return o.str();
 }
@@ -452,6 +453,7 @@ json comparison_settings_json(const ScenarioSpec& s) {
     j["governor_period_s"] = go.period;
     j["governor_horizon_s"] = go.horizon;
     j["governor_input_set"] = to_string(go.input_set);
+    j["governor_authors_axis_swap"] = go.authors_axis_swap;
     j["governor_method"] = to_string(go.method);
   }
   return j;
@@ -789,6 +791,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
       {o.noise_seed.has_value(), "--noise-seed", gov, "a scenario with a [governor_comparison] table (III)"},
       {o.noise_sd.has_value(), "--noise-sd", gov, "a scenario with a [governor_comparison] table (III)"},
       {o.governor_set.has_value(), "--governor-set", gov, "a scenario with a [governor_comparison] table (III)"},
+      {o.governor_model.has_value(), "--governor-model", gov, "a scenario with a [governor_comparison] table (III)"},
   };
   for (const auto& k : kind_flags)
     if (k.given && !k.used) bad_flag(k.flag, k.where, "scenario " + s.name + " (it has no use for the flag)");
@@ -1063,6 +1066,13 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     else if (*o.governor_set == "code") set = GovernorInputSet::kCodeBox;
     else bad_flag("--governor-set", "exact or code", "'" + *o.governor_set + "'");
     if (s.governor_comparison) s.governor_comparison->governor.options.input_set = set;
+  }
+  if (o.governor_model) {
+    bool swap = false;
+    if (*o.governor_model == "corrected") swap = false;
+    else if (*o.governor_model == "authors_swap") swap = true;
+    else bad_flag("--governor-model", "corrected or authors_swap", "'" + *o.governor_model + "'");
+    if (s.governor_comparison) s.governor_comparison->governor.options.authors_axis_swap = swap;
   }
   if (s.governor_comparison) {
     if (o.noise_seed) s.governor_comparison->noise.seed = *o.noise_seed;

@@ -132,6 +132,34 @@ TEST_CASE("governor: the roll choice minimises the predicted distance (grid sear
   CHECK(governor_predicted_distance_sq(q, x, {3.0, 4.0}, 0.0, 0.01) == Approx(25.0).epsilon(1e-12));
 }
 
+TEST_CASE("governor: the authors' phi/theta swap turns the predicted thrust direction by +90 deg", "[baselines][governor]") {
+  // Hand derivation at rest, psi = 0, r = 0 (so psi(tau) = 0), roll phi, horizon h: the forced
+  // response of d'' = -c d' + g u (c = k_t / m, unit direction u) is s u with
+  // s = g (h / c - (1 - exp(-c h)) / c^2), and p(t + h) = p + tan(phi) s u. Correct model (eq. (3),
+  // theta = 0): u = (sin psi, -cos psi) = (0, -1); the authors' swap (A17): u = (cos psi, sin psi)
+  // = (1, 0). Target w = (1, 0) from the origin: |p - w|^2 = 1 + t^2 s^2 (correct), (t s - 1)^2 (swap).
+  const QuadFaultModel q = paper_model();
+  State x = State::Zero();
+  x(kZ) = 3;
+  const double h = 0.5, phi = 20 * kDeg, c = q.kt / q.m, t = std::tan(phi);
+  const double s = q.g * (h / c - (1 - std::exp(-c * h)) / (c * c));
+  // RK4 with 8 substeps over 0.5 s: s to ~1e-8 relative, so both to 1e-7 m^2 (s = 1.15 m here).
+  CHECK(governor_predicted_distance_sq(q, x, {1.0, 0.0}, phi, h) == Approx(1 + t * t * s * s).margin(1e-7));
+  CHECK(governor_predicted_distance_sq(q, x, {1.0, 0.0}, phi, h, true) == Approx((t * s - 1) * (t * s - 1)).margin(1e-7));
+  // and the two models differ by far more than that (the direction matters): 1.18 vs 0.34 m^2.
+  CHECK(std::abs(governor_predicted_distance_sq(q, x, {1.0, 0.0}, phi, h) -
+                 governor_predicted_distance_sq(q, x, {1.0, 0.0}, phi, h, true)) > 0.5);
+  // The option reaches the governor's own choice: toward (10, 0) only the swapped model sees progress.
+  ReferenceGovernorOptions o;
+  o.authors_axis_swap = true;
+  ReferenceGovernor g(q, o, {{10.0, 0.0}}, 1.5);
+  const RollChoice swapped = g.choose_roll(x, {10.0, 0.0});
+  REQUIRE(swapped.report.status == GovernorStatus::kOk);
+  CHECK(swapped.phi_star == Approx(o.roll_max));  // moving along +x only helps: the upper bound
+  ReferenceGovernor plain(q, ReferenceGovernorOptions{}, {{10.0, 0.0}}, 1.5);
+  CHECK(plain.choose_roll(x, {10.0, 0.0}).phi_star == Approx(o.roll_min).margin(1e-6));  // thrust along -y only adds distance
+}
+
 TEST_CASE("governor: invalid options name the key", "[baselines][governor]") {
   ReferenceGovernorOptions o;
   o.roll_max = 2.0;

@@ -1,7 +1,8 @@
 #pragma once
 // Reference-governor baseline of Nam et al. Section 5.3 (Table 4/5, their ref. [26]), implemented
 // as the authors coded it (docs/authors-code.md A16), with
-// the authors' phi/theta swap in the prediction model corrected (docs/authors-code.md A17). Offline/baseline component.
+// the authors' phi/theta swap in the prediction model corrected (docs/authors-code.md A17; the
+// defect on request: ReferenceGovernorOptions::authors_axis_swap). Offline/baseline component.
 //
 // Every governor period (default 10 ms) two small NLopt solves with a one-step horizon h
 // (default 10 ms) on the faulty-quadrotor model (QuadFaultModel, paper frame P, state xp in P):
@@ -63,6 +64,11 @@ struct ReferenceGovernorOptions {
   double roll_min = 0.0;                   ///< rad, >= 0 (code: 0)
   double roll_max = 0.6981317007977318;    ///< rad, > roll_min, < pi/2 (code: 40 deg)
   GovernorInputSet input_set = GovernorInputSet::kExactRotorLimits;
+  /// Reproduce the authors' defect (docs/authors-code.md A17): phi and theta swapped in the roll
+  /// prediction, so the thrust's horizontal direction is g tan(phi) (cos psi, sin psi), the
+  /// correct g tan(phi) (sin psi, -cos psi) of eq. (3) at theta = 0 turned by +90 deg. Default
+  /// false (the corrected model); for reproducing Table 4's governor only.
+  bool authors_axis_swap = false;
   GovernorMethod method = GovernorMethod::kSlsqp;
   double weight_roll = 1.0;                ///< 1/rad^2, > 0
   double weight_pitch = 1.0;               ///< 1/rad^2, >= 0
@@ -105,9 +111,10 @@ struct GovernorOneStep {
 GovernorOneStep governor_one_step(const QuadFaultModel& m, const State& xp, double u_f, double u_p,
                                   double u_q, double horizon) noexcept;
 
-/// Predicted |p_xy(t + h) - w|^2 (m^2) of solve (1) for roll phi (rad).
+/// Predicted |p_xy(t + h) - w|^2 (m^2) of solve (1) for roll phi (rad); authors_axis_swap as in
+/// ReferenceGovernorOptions.
 double governor_predicted_distance_sq(const QuadFaultModel& m, const State& xp, const Waypoint& w,
-                                      double phi, double horizon) noexcept;
+                                      double phi, double horizon, bool authors_axis_swap = false) noexcept;
 
 /// True if u lies in `set` within `tol` (N; N m divided by l): the constraint set of solve (2).
 bool governor_input_admissible(const QuadFaultModel& m, GovernorInputSet set, double u_f, double u_p,

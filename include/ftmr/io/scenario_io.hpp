@@ -54,6 +54,7 @@ struct ScenarioOverrides {
   std::optional<std::uint64_t> noise_seed;     ///< --noise-seed
   std::optional<double> noise_sd;              ///< --noise-sd (m)
   std::optional<std::string> governor_set;     ///< --governor-set exact | code
+  std::optional<std::string> governor_model;   ///< --governor-model corrected | authors_swap
   std::optional<std::string> governor;         ///< --governor one_step | predictive
   std::optional<int> governor_horizon_steps;   ///< --governor-horizon-steps (predictive: N)
   std::vector<double> governor_horizon_sweep;  ///< --governor-horizon-sweep (s; empty = none)
