@@ -256,6 +256,29 @@ void envelope_section(std::ostringstream& h, const json& e, const std::string& p
     h << "<p class=\"note\">No cells in this file.</p>\n";
     return;
   }
+  // The set-up the sweep flew (settings.vehicle_values of verify-envelope, docs/envelope.md).
+  const json& st = at(e, {"settings"});
+  if (at(st, {"phi_pe_deg"}).is_array()) {
+    h << "<p class=\"note\">Set-up: &#966;<sub>PE</sub>";
+    char buf[64];
+    for (const json& p : at(st, {"phi_pe_deg"}))
+      if (p.is_number()) {
+        std::snprintf(buf, sizeof buf, " %.2f&deg;", p.get<double>());
+        h << buf;
+      }
+    const json& src = at(st, {"vehicle_values", "phi_pe_source"});
+    if (src.is_string()) h << " (" << esc(src.get<std::string>()) << ")";
+    for (const auto& [key, label] : {std::pair<const char*, const char*>{"thrust_allocation", "allocation"},
+                                     {"gains", "SMC gains"}}) {
+      const json& v = at(st, {key});
+      if (v.is_string()) h << ", " << label << " " << esc(v.get<std::string>());
+    }
+    if (const json& b = at(st, {"bsc_filter_rad_s"}); b.is_number()) {
+      std::snprintf(buf, sizeof buf, ", BSC filter %.1f rad/s", b.get<double>());
+      h << buf;
+    }
+    h << ".</p>\n";
+  }
   std::map<std::string, std::vector<const json*>> by_law;
   for (const json& c : cells)
     if (at(c, {"phi0_deg"}).is_number() && at(c, {"theta0_deg"}).is_number())

@@ -67,6 +67,19 @@ TEST_CASE("html report: envelope shares counted per controller", "[io][html]") {
   CHECK(html.find("<b>SMC</b>: 2 cells, 2 recovered in simulation, 2 certified; the certificate covers <b>100.0 %</b>"
                   " of the simulated-safe envelope; certified but not recovered: <b>0</b>") != std::string::npos);
   CHECK(count(html, "data:image/svg+xml;base64,") == 2);  // one heat map per controller
+  CHECK(html.find("Set-up:") == std::string::npos);  // no settings in this file: no set-up line
+}
+
+TEST_CASE("html report: the envelope's set-up is stated from its settings", "[io][html]") {
+  // The values as verify-envelope writes them (settings.*, io/envelope_io.cpp), printed as given.
+  HtmlReportInputs in;
+  in.envelopes.push_back(ReportFile{"out/envelope.json", R"({"cells":[
+    {"phi0_deg":0,"theta0_deg":0,"controller":"PD","certified":true,"simulated_recovered":true}],
+    "settings":{"phi_pe_deg":[56.724717704],"thrust_allocation":"limit_aware","gains":"code",
+                "bsc_filter_rad_s":110.97,"vehicle_values":{"phi_pe_source":"derived"}}})"});
+  const std::string html = render_html_report(in);
+  CHECK(html.find("Set-up: &#966;<sub>PE</sub> 56.72&deg; (derived), allocation limit_aware, SMC gains code, "
+                  "BSC filter 111.0 rad/s.") != std::string::npos);
 }
 
 TEST_CASE("html report: a JSON file that does not parse is bad input naming the file", "[io][html]") {
