@@ -20,18 +20,11 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-class DenseTnlp final : public Ipopt::TNLP {
+/// What both TNLPs share: the bounds and start of `Nlp` (x_lo/x_hi, g_lo/g_hi), and the final x.
+template <class Nlp>
+class BoxedTnlp : public Ipopt::TNLP {
  public:
-  DenseTnlp(const HoverNlp& nlp, const Eigen::VectorXd& x0) : nlp_(nlp), x0_(x0), x_final_(x0) {}
-
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
-    n = nlp_.num_variables();
-    m = nlp_.num_constraints();
-    nnz_jac_g = n * m;
-    nnz_h_lag = n * (n + 1) / 2;
-    style = C_STYLE;
-    return true;
-  }
+  BoxedTnlp(const Nlp& nlp, const Eigen::VectorXd& x0) : nlp_(nlp), x0_(x0), x_final_(x0) {}
 
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
@@ -49,6 +42,32 @@ class DenseTnlp final : public Ipopt::TNLP {
                           Number*) override {
     if (!init_x || init_z || init_lambda) return false;
     for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+  }
+
+  const Eigen::VectorXd& x_final() const { return x_final_; }
+
+ protected:
+  const Nlp& nlp_;
+  Eigen::VectorXd x0_, x_final_;
+};
+
+class DenseTnlp final : public BoxedTnlp<HoverNlp> {
+ public:
+  using BoxedTnlp::BoxedTnlp;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = nlp_.num_variables();
+    m = nlp_.num_constraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = n * (n + 1) / 2;
+    style = C_STYLE;
     return true;
   }
 
@@ -104,24 +123,15 @@ class DenseTnlp final : public Ipopt::TNLP {
     return H_.allFinite();
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
-    x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-  }
-
-  const Eigen::VectorXd& x_final() const { return x_final_; }
-
  private:
-  const HoverNlp& nlp_;
-  Eigen::VectorXd x0_, x_final_, g_;
+  Eigen::VectorXd g_;
   Eigen::MatrixXd J_, H_;
 };
 
 /// Sparse TNLP over a SparseNlp (equilibrium/recovery.hpp's transcription).
-class SparseTnlp final : public Ipopt::TNLP {
+class SparseTnlp final : public BoxedTnlp<SparseNlp> {
  public:
-  SparseTnlp(const SparseNlp& nlp, const Eigen::VectorXd& x0) : nlp_(nlp), x0_(x0), x_final_(x0) {}
+  using BoxedTnlp::BoxedTnlp;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
     n = nlp_.num_variables();
@@ -129,25 +139,6 @@ class SparseTnlp final : public Ipopt::TNLP {
     nnz_jac_g = static_cast<Index>(nlp_.jacobian_rows().size());
     nnz_h_lag = static_cast<Index>(nlp_.hessian_rows().size());
     style = C_STYLE;
-    return true;
-  }
-
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
-    for (Index i = 0; i < n; ++i) {
-      x_l[i] = nlp_.x_lo()[i];
-      x_u[i] = nlp_.x_hi()[i];
-    }
-    for (Index j = 0; j < m; ++j) {
-      g_l[j] = nlp_.g_lo()[j];
-      g_u[j] = nlp_.g_hi()[j];
-    }
-    return true;
-  }
-
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index, bool init_lambda,
-                          Number*) override {
-    if (!init_x || init_z || init_lambda) return false;
-    for (Index i = 0; i < n; ++i) x[i] = x0_[i];
     return true;
   }
 
@@ -197,17 +188,8 @@ class SparseTnlp final : public Ipopt::TNLP {
     return v_.allFinite();
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
-                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
-    x_final_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-  }
-
-  const Eigen::VectorXd& x_final() const { return x_final_; }
-
  private:
-  const SparseNlp& nlp_;
-  Eigen::VectorXd x0_, x_final_, v_;
+  Eigen::VectorXd v_;
 };
 
 const char* status_name(Ipopt::ApplicationReturnStatus s) {
