@@ -1,6 +1,7 @@
 // Tests of the predictive reference governor (baselines/predictive_governor.hpp). Every expected
 // value names its source. Airframe: data/airframes/quadrotor_paper.toml (Table 1), rotor R4 lost.
 #include <catch2/catch.hpp>
+#include "paper_vehicle.hpp"
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -17,16 +18,12 @@ using namespace ftmr;
 
 namespace {
 
-const Airframe& paper_airframe() {
-  static const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
-  return a;
-}
+using ftmr::test::paper_airframe;
 
 QuadFaultModel paper_model() {
-  const QuadFaultModelResult r = quad_fault_model(paper_airframe(), 3);
-  REQUIRE(r);
-  REQUIRE(r.model.yaw_offset == 0.0);  // P = B for this airframe and rotor: states compare directly
-  return r.model;
+  QuadFaultModel m = ftmr::test::paper_model();
+  REQUIRE(m.yaw_offset == 0.0);  // P = B for this airframe and rotor: states compare directly
+  return m;
 }
 
 /// A spinning, tilted fault state (paper frame), yaw rate near the PE value 4.9 rad/s

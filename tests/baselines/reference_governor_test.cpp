@@ -1,6 +1,7 @@
 // Tests of the baselines module: the reference governor (Nam et al. Section 5.3, their ref. [26]).
 // Every expected value names its source. Airframe: data/airframes/quadrotor_paper.toml (Table 1).
 #include <catch2/catch.hpp>
+#include "paper_vehicle.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,12 +18,7 @@ namespace {
 
 constexpr double kDeg = kRadPerDeg;
 
-QuadFaultModel paper_model() {
-  static const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
-  const QuadFaultModelResult r = quad_fault_model(a, 3);
-  REQUIRE(r);
-  return r.model;
-}
+using ftmr::test::paper_model;
 
 State governor_test_state() {
   // A spinning, slightly tilted fault state (paper frame): yaw rate near the PE value 4.9 rad/s

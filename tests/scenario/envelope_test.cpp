@@ -5,6 +5,7 @@
 // hand (eq. (2)), and re-checked with asmp_feasibility; sharding and threads are checked against
 // the unsharded single-thread run (the claim under test is that they change nothing).
 #include <catch2/catch.hpp>
+#include "paper_vehicle.hpp"
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,16 +21,8 @@ namespace {
 
 constexpr double kDeg = kScenarioDeg;
 
-const Airframe& paper_airframe() {
-  static const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
-  return a;
-}
-
-QuadFaultModel paper_model() {
-  const QuadFaultModelResult r = quad_fault_model(paper_airframe(), 3);
-  REQUIRE(r);
-  return r.model;
-}
+using ftmr::test::paper_airframe;
+using ftmr::test::paper_model;
 
 /// A small sweep: phi0 in {-30, -10, 10, 30} deg x theta0 in {-20, 0, 20} deg, PD, 6 s runs.
 EnvelopeOptions small() {

@@ -1,6 +1,7 @@
 // Tests of the scenario module (Nam et al. Section 5 scenarios on top of control + planner + sim).
 // Every expected value names its source. Airframe: data/airframes/quadrotor_paper.toml (Table 1).
 #include <catch2/catch.hpp>
+#include "paper_vehicle.hpp"
 #include <cmath>
 #include <memory>
 #include <random>
@@ -18,16 +19,8 @@ namespace {
 
 constexpr double kDeg = kScenarioDeg;
 
-const Airframe& paper_airframe() {
-  static const Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper.toml");
-  return a;
-}
-
-QuadFaultModel paper_model() {
-  const QuadFaultModelResult r = quad_fault_model(paper_airframe(), 3);
-  REQUIRE(r);
-  return r.model;
-}
+using ftmr::test::paper_airframe;
+using ftmr::test::paper_model;
 
 /// A shipped scenario file (data/scenarios/<name>.toml).
 ScenarioSpec shipped(const std::string& name) {
