@@ -150,13 +150,13 @@ class Parser {
       if (tilt != std::floor(tilt) || tilt < 0)
         fail(line[8], prefix + "TILT", "expected 0 (no tilt) or a tilt servo number k >= 1, got " + format_number(tilt));
       if (tilt > 0) {
-        const int k = static_cast<int>(tilt);
-        if (!tilt_count || tilt_count->value < k)
+        // tilt stays a double: a huge integral value (1e101) does not fit an int (fuzz regression).
+        if (!tilt_count || tilt_count->value < tilt)
           fail(line[8], prefix + "TILT",
-               "refers to tilt servo " + std::to_string(k) + ", which the file does not define (CA_SV_TL_COUNT = " +
+               "refers to tilt servo " + format_number(tilt) + ", which the file does not define (CA_SV_TL_COUNT = " +
                    (tilt_count ? format_number(tilt_count->value) : std::string("not set")) + ")");
         fail(line[8], prefix + "TILT",
-             "tilt servo " + std::to_string(k) +
+             "tilt servo " + format_number(tilt) +
                  ": tilting rotors are not supported (ftmr imports fixed rotor axes only; set TILT = 0 to import the "
                  "axis CA_ROTORi_AX/AY/AZ as fixed)");
       }

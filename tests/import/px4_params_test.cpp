@@ -97,6 +97,8 @@ TEST_CASE("px4: bad input names the file, line, parameter and condition", "[impo
       {head + "CA_ROTOR1_CT,0\n", "t.params:3: CA_ROTOR1_CT: must be > 0"},
       {head + "CA_ROTOR1_TILT,1\n", "t.params:3: CA_ROTOR1_TILT: refers to tilt servo 1, which the file does not define (CA_SV_TL_COUNT = not set)"},
       {head + "CA_SV_TL_COUNT,1\nCA_ROTOR1_TILT,2\n", "t.params:4: CA_ROTOR1_TILT: refers to tilt servo 2, which the file does not define (CA_SV_TL_COUNT = 1)"},
+      // Fuzz regression: an integral tilt beyond INT_MAX (was UB in the int conversion; the fuzzer's input had 1e101).
+      {head + "CA_ROTOR1_TILT,1e10\n", "t.params:3: CA_ROTOR1_TILT: refers to tilt servo 10000000000, which the file does not define (CA_SV_TL_COUNT = not set)"},
       {head + "CA_SV_TL_COUNT,2\nCA_ROTOR1_TILT,2\n", "t.params:4: CA_ROTOR1_TILT: tilt servo 2: tilting rotors are not supported"},
       {head + "CA_ROTOR1_TILT,-1\n", "t.params:3: CA_ROTOR1_TILT: expected 0 (no tilt)"},
       {head + "CA_ROTOR1_PX\n", "t.params:3: row: expected NAME,VALUE"},
