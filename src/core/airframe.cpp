@@ -56,6 +56,15 @@ bool IsValid(const Airframe& a, std::string* why) {
       return fail(why, at + "moment_ratio: must be finite and >= 0" + got(r.moment_ratio));
     if (!std::isfinite(r.command_min) || !std::isfinite(r.command_max))
       return fail(why, at + "command_min/command_max: must be finite");
+    if (!std::isfinite(r.drag_coefficient) || r.drag_coefficient < 0)
+      return fail(why, at + "drag_coefficient: must be finite and >= 0" + got(r.drag_coefficient));
+    if (!std::isfinite(r.rolling_moment_coefficient) || r.rolling_moment_coefficient < 0)
+      return fail(why, at + "rolling_moment_coefficient: must be finite and >= 0" + got(r.rolling_moment_coefficient));
+    if (!std::isfinite(r.motor_constant) || r.motor_constant < 0)
+      return fail(why, at + "motor_constant: must be finite and >= 0" + got(r.motor_constant));
+    if (r.has_drag() && !(r.motor_constant > 0))
+      return fail(why, at + "motor_constant: must be > 0 when drag_coefficient or rolling_moment_coefficient is set "
+                            "(the rotor speed omega = sqrt(F / motor_constant) scales the drag)" + got(r.motor_constant));
     if (!(r.command_min < r.command_max)) {
       std::ostringstream s;
       s << at << "command_min < command_max required, got " << r.command_min << " >= " << r.command_max;
@@ -97,6 +106,17 @@ Plausibility check_plausibility(const Airframe& a) {
     const double fmax = r.thrust_coefficient * r.command_max;
     range(at + "thrust_coefficient * command_max", fmax, 1e-5, 1e6, "N");
     range(at + "moment_ratio", r.moment_ratio, 0.0, 10.0, "m");
+    range(at + "drag_coefficient", r.drag_coefficient, 0.0, 1.0, "N s/m per rad/s");
+    range(at + "rolling_moment_coefficient", r.rolling_moment_coefficient, 0.0, 1.0, "N s per rad/s");
+    if (r.has_drag()) {
+      // omega at the thrust limit: a speed above 1e5 rad/s (or below 1 rad/s) means motor_constant
+      // is in other units (e.g. per rpm^2 or per krpm^2).
+      const double omega_max = std::sqrt(std::max(std::abs(fmax), std::abs(r.thrust_coefficient * r.command_min)) /
+                                         r.motor_constant);
+      if (!(omega_max >= 1.0 && omega_max <= 1e5))
+        p.errors.push_back(at + "motor_constant: " + num(r.motor_constant) + " N s^2/rad^2 gives a rotor speed of " +
+                           num(omega_max) + " rad/s at the thrust limit, outside [1, 1e5] rad/s (F = k_w omega^2, omega in rad/s)");
+    }
     if (r.moment_ratio > 1.0)
       p.warnings.push_back(at + "moment_ratio: " + num(r.moment_ratio) + " m is unusually large (propellers: 0.005-0.07 m)");
     if (r.axis_B.z() < 0)

@@ -78,6 +78,11 @@ std::string format_airframe(const Airframe& a) {
     s << "moment_ratio = " << number(r.moment_ratio) << "\n";
     s << "command_min = " << number(r.command_min) << "\n";
     s << "command_max = " << number(r.command_max) << "\n";
+    // Rotor drag keys only where set: a drag-free airframe is written as before.
+    if (r.drag_coefficient != 0) s << "drag_coefficient = " << number(r.drag_coefficient) << "\n";
+    if (r.rolling_moment_coefficient != 0)
+      s << "rolling_moment_coefficient = " << number(r.rolling_moment_coefficient) << "\n";
+    if (r.motor_constant != 0) s << "motor_constant = " << number(r.motor_constant) << "\n";
   }
   return s.str();
 }

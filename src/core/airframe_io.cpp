@@ -146,6 +146,7 @@ Mat3 read_inertia(const Reader& r, const toml::node& n, const std::string& key) 
 /// Rotor properties that may come from [rotor_default] or be overridden per rotor.
 struct RotorParams {
   std::optional<double> thrust_coefficient, moment_ratio, command_min, command_max;
+  std::optional<double> drag_coefficient, rolling_moment_coefficient, motor_constant;
   const toml::node* where_min = nullptr;  ///< where command_min was set (for error lines)
 };
 
@@ -164,10 +165,20 @@ void read_rotor_params(const Reader& r, const toml::table& t, const std::string&
     p.where_min = n;
   }
   if (const toml::node* n = t.get("command_max")) p.command_max = r.number(*n, prefix + "command_max");
+  const auto non_negative = [&](const char* key, std::optional<double>& out) {
+    if (const toml::node* n = t.get(key)) {
+      out = r.number(*n, prefix + key);
+      if (!(*out >= 0)) r.fail(n, prefix + key, "must be >= 0, got " + fmt(*out));
+    }
+  };
+  non_negative("drag_coefficient", p.drag_coefficient);
+  non_negative("rolling_moment_coefficient", p.rolling_moment_coefficient);
+  non_negative("motor_constant", p.motor_constant);
 }
 
-constexpr std::initializer_list<const char*> kRotorParamKeys = {"thrust_coefficient", "moment_ratio", "command_min",
-                                                                "command_max"};
+constexpr std::initializer_list<const char*> kRotorParamKeys = {
+    "thrust_coefficient", "moment_ratio", "command_min", "command_max",
+    "drag_coefficient", "rolling_moment_coefficient", "motor_constant"};
 
 Airframe read_airframe(const Reader& r, const toml::table& root) {
   Airframe a;
@@ -222,7 +233,8 @@ Airframe read_airframe(const Reader& r, const toml::table& root) {
     const toml::node& node = *rotors.get(i);
     const toml::table& t = r.table(node, "rotors[" + std::to_string(i) + "]");
     r.check_keys(t, prefix,
-                 {"position", "axis", "spin", "thrust_coefficient", "moment_ratio", "command_min", "command_max"});
+                 {"position", "axis", "spin", "thrust_coefficient", "moment_ratio", "command_min", "command_max",
+                  "drag_coefficient", "rolling_moment_coefficient", "motor_constant"});
     Rotor rot;
     rot.position_B = r.vec3(*r.require(t, prefix, "position"), prefix + "position");
     if (const toml::node* an = t.get("axis")) {
@@ -252,6 +264,13 @@ Airframe read_airframe(const Reader& r, const toml::table& root) {
     rot.moment_ratio = need(p.moment_ratio, "moment_ratio");
     rot.command_min = need(p.command_min, "command_min");
     rot.command_max = need(p.command_max, "command_max");
+    rot.drag_coefficient = p.drag_coefficient.value_or(0.0);
+    rot.rolling_moment_coefficient = p.rolling_moment_coefficient.value_or(0.0);
+    rot.motor_constant = p.motor_constant.value_or(0.0);
+    if (rot.has_drag() && !(rot.motor_constant > 0))
+      r.fail(&t, prefix + "motor_constant",
+             "required (> 0, N s^2/rad^2) when drag_coefficient or rolling_moment_coefficient is set: the drag scales "
+             "with the rotor speed sqrt(F / motor_constant)");
     if (!(rot.command_min < rot.command_max))
       r.fail(p.where_min ? p.where_min : &t, prefix + "command_min",
              "command_min < command_max required, got " + fmt(rot.command_min) + " >= " + fmt(rot.command_max));

@@ -3,5 +3,6 @@ ftmr_add_module(NAME sim
   SOURCES
     dynamics.cpp
     simulator.cpp
+    rotor_drag.cpp
     recorder.cpp
   DEPS ftmr::core)

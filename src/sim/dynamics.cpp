@@ -101,6 +101,24 @@ State derivative(const PlantParams& plant, const State& x, const Vec6& wrench_B)
   return dx;
 }
 
+State derivative(const PlantParams& plant, const State& x, const Vec6& wrench_B, const RotorDragModel& drag,
+                 const RotorSpeeds& omega) noexcept {
+  if (!drag.any) return derivative(plant, x, wrench_B);
+  const Mat3 R = rotation_WB(x(kPhi), x(kTheta), x(kPsi));
+  const Vec3 v_B = R.transpose() * x.segment<3>(kVx);
+  return derivative(plant, x, wrench_B + rotor_drag_wrench(drag, omega, v_B, x.segment<3>(kP)));
+}
+
+State rk4_step(const PlantParams& plant, const State& x, const Vec6& wrench_B, const RotorDragModel& drag,
+               const RotorSpeeds& omega, double dt) noexcept {
+  if (!drag.any) return rk4_step(plant, x, wrench_B, dt);
+  const State k1 = derivative(plant, x, wrench_B, drag, omega);
+  const State k2 = derivative(plant, x + (0.5 * dt) * k1, wrench_B, drag, omega);
+  const State k3 = derivative(plant, x + (0.5 * dt) * k2, wrench_B, drag, omega);
+  const State k4 = derivative(plant, x + dt * k3, wrench_B, drag, omega);
+  return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 State rk4_step(const PlantParams& plant, const State& x, const Vec6& wrench_B, double dt) noexcept {
   const State k1 = derivative(plant, x, wrench_B);
   const State k2 = derivative(plant, x + (0.5 * dt) * k1, wrench_B);

@@ -38,7 +38,8 @@ const Airframe& checked(const Airframe& airframe, const SimOptions& options) {
 }  // namespace
 
 Simulator::Simulator(const Airframe& airframe, const SimOptions& options)
-    : plant_(checked(airframe, options).body), options_(options), effectiveness_(ftmr::effectiveness(airframe)) {
+    : plant_(checked(airframe, options).body), options_(options), effectiveness_(ftmr::effectiveness(airframe)),
+      drag_(make_rotor_drag_model(airframe)) {
   const int n = airframe.num_rotors();
   command_min_.resize(n);
   command_max_.resize(n);
@@ -108,7 +109,8 @@ bool Simulator::step(const RotorVec& command) noexcept {
   }
   Vec6 wrench;
   wrench.noalias() = effectiveness_ * applied;
-  const State next = rk4_step(plant_, state_, wrench, options_.dt);
+  const State next = drag_.any ? rk4_step(plant_, state_, wrench, drag_, rotor_speeds_from_commands(drag_, applied), options_.dt)
+                               : rk4_step(plant_, state_, wrench, options_.dt);
   if (!next.allFinite()) return false;  // e.g. gimbal lock, cos(theta) = 0 in eq. (2)
 
   last_commanded_ = command;

@@ -21,6 +21,17 @@ struct Rotor {
   double moment_ratio = 0.0;        ///< m: |reaction torque| = moment_ratio * thrust
   double command_min = 0.0;         ///< command units
   double command_max = 1.0;         ///< command units
+  // Rotor drag (Martin & Salauen 2010, as Gazebo's MulticopterMotorModel applies it; docs/rotor-drag.md).
+  // With omega = sqrt(|F| / motor_constant) the rotor speed (rad/s) at thrust F = k u and v_perp the
+  // hub's air velocity perpendicular to axis_B (m/s), the hub receives the force
+  //   D = -drag_coefficient * omega * v_perp                  (N, at position_B)
+  // and the body the moment
+  //   M = -rolling_moment_coefficient * omega * v_perp         (N m).
+  // All 0 (the default) is the rotor of Nam et al.: no drag.
+  double drag_coefficient = 0.0;            ///< c_d, N s/m per rad/s (SDF rotorDragCoefficient)
+  double rolling_moment_coefficient = 0.0;  ///< c_roll, N s per rad/s (SDF rollingMomentCoefficient)
+  double motor_constant = 0.0;              ///< k_w, N s^2/rad^2: F = k_w omega^2 (SDF motorConstant); > 0 when a drag term is
+  bool has_drag() const { return drag_coefficient > 0 || rolling_moment_coefficient > 0; }
 };
 
 /// Rigid-body parameters (eq. (3) of Nam et al.).
@@ -40,12 +51,20 @@ struct Airframe {
   std::vector<Rotor> rotors;
 
   int num_rotors() const { return static_cast<int>(rotors.size()); }
+  /// True if any rotor has a drag term (Rotor::has_drag).
+  bool has_rotor_drag() const {
+    for (const Rotor& r : rotors)
+      if (r.has_drag()) return true;
+    return false;
+  }
   /// Hover weight m*g in N.
   double weight() const { return body.mass * body.gravity; }
 };
 
 /// Checks every physical condition (mass > 0, inertia SPD, finite numbers, unit axes,
-/// command_min < command_max, thrust_coefficient > 0, moment_ratio >= 0, 4 <= rotors <= kMaxRotors).
+/// command_min < command_max, thrust_coefficient > 0, moment_ratio >= 0, drag_coefficient,
+/// rolling_moment_coefficient, motor_constant >= 0 and motor_constant > 0 where a drag term is,
+/// 4 <= rotors <= kMaxRotors).
 /// Returns true if valid; otherwise false and a message naming the field in *why ("body.mass: ...").
 /// A free function, as every non-options object of the validation convention (core/validation.hpp):
 /// ValidateOrThrow(airframe, "airframe") throws it.

@@ -6,7 +6,10 @@
 //                    gravity [m/s^2] (default 9.81), drag_translational [N s/m] (default 0),
 //                    drag_yaw [N m s/rad] (default 0)
 //   [rotor_default]  thrust_coefficient [N/command unit], moment_ratio [m],
-//                    command_min, command_max [command units]
+//                    command_min, command_max [command units]; optional rotor drag (default 0,
+//                    core/airframe.hpp Rotor): drag_coefficient [N s/m per rad/s],
+//                    rolling_moment_coefficient [N s per rad/s], motor_constant [N s^2/rad^2]
+//                    (required > 0 when a drag term is)
 //   [[rotors]]       position = [x, y, z] [m, body FLU], axis = [ax, ay, az] (normalised on load),
 //                    spin = "cw" | "ccw", and any rotor_default key overridden per rotor
 //

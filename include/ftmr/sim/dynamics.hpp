@@ -15,6 +15,8 @@
 //   m d/dt v_WB_W = R_WB f_B - m g e_z - k_t v_WB_W                      (eq. (3), left column)
 //   d/dt [phi theta psi] = E(phi, theta) w_WB_B                          (eq. (2))
 //   I d/dt w_WB_B = tau_B - w_WB_B x (I w_WB_B) - [0 0 k_r r]            (Euler's equation)
+// With rotor drag (the overloads taking a RotorDragModel) [tau_B; f_B] gains the drag wrench of
+// sim/rotor_drag.hpp, evaluated at the state's velocities.
 // With f_B = [0 0 u_f], tau_B = [u_p u_q u_r] and I = diag(I_x, I_y, I_z), I_x = I_y, the last
 // line is exactly the right column of eq. (3). For I_x != I_y Euler's equation has the extra
 // term -(I_y - I_x) p q / I_z in r-dot, which eq. (3) omits (it assumes I_x = I_y).
@@ -22,6 +24,7 @@
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/core/eigen_types.hpp"
 #include "ftmr/core/state.hpp"
+#include "ftmr/sim/rotor_drag.hpp"
 
 namespace ftmr {
 
@@ -60,7 +63,15 @@ Mat3 euler_rate_matrix(double phi, double theta) noexcept;
 /// dx/dt of the 12-state model above for a body wrench [tau_B; f_B] held at `wrench_B`.
 State derivative(const PlantParams& plant, const State& x, const Vec6& wrench_B) noexcept;
 
+/// The same with rotor drag (sim/rotor_drag.hpp) added to the wrench: the drag wrench of the
+/// state's own hub velocities at the rotor speeds `omega` (held over the step like the wrench).
+State derivative(const PlantParams& plant, const State& x, const Vec6& wrench_B, const RotorDragModel& drag,
+                 const RotorSpeeds& omega) noexcept;
+
 /// One classical fourth-order Runge-Kutta step of length dt (s) with the wrench held constant.
 State rk4_step(const PlantParams& plant, const State& x, const Vec6& wrench_B, double dt) noexcept;
+/// The same with rotor drag (rotor speeds held over the step, the drag re-evaluated per stage).
+State rk4_step(const PlantParams& plant, const State& x, const Vec6& wrench_B, const RotorDragModel& drag,
+               const RotorSpeeds& omega, double dt) noexcept;
 
 }  // namespace ftmr

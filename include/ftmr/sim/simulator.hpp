@@ -6,6 +6,8 @@
 //             = clamp(u_i, command_min_i, command_max_i) otherwise
 //   wrench_B  = W applied          (W = effectiveness(airframe), 6 x n, core/effectiveness.hpp)
 //   x(t + dt) = rk4_step(plant, x(t), wrench_B, dt)   (sim/dynamics.hpp)
+// plus, for an airframe with rotor drag (core/airframe.hpp Rotor::has_drag), the drag wrench of
+// sim/rotor_drag.hpp at the rotor speeds of the applied thrusts (held over the step).
 // Saturation bookkeeping (as the authors' code, docs/authors-code.md A3: the largest excess of a
 // commanded rotor value outside [min, max], before clipping):
 //   excess = max over healthy rotors i of max(0, u_i - command_max_i, command_min_i - u_i)
@@ -79,11 +81,14 @@ class Simulator {
   const WrenchMap& effectiveness() const noexcept { return effectiveness_; }
   const RotorVec& command_min() const noexcept { return command_min_; }
   const RotorVec& command_max() const noexcept { return command_max_; }
+  /// Rotor drag constants of the airframe (drag().any false: no rotor drag).
+  const RotorDragModel& drag() const noexcept { return drag_; }
 
  private:
   PlantParams plant_;
   SimOptions options_;
   WrenchMap effectiveness_;
+  RotorDragModel drag_;
   RotorVec command_min_, command_max_;
   std::array<double, kMaxRotors> fail_time_{};
   State state_ = State::Zero();
