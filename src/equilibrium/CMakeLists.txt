@@ -9,6 +9,7 @@ ftmr_add_module(NAME equilibrium
     hover_nlp_ipopt.cpp
     hover_nlp_nlopt.cpp
     hover_after_failure.cpp
+    drag_hover.cpp
     airframe_summary.cpp
     recovery.cpp
   DEPS ftmr::analysis ftmr::optim

@@ -11,6 +11,7 @@
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/format.hpp"
+#include "ftmr/equilibrium/drag_hover.hpp"
 #include "ftmr/equilibrium/hover_nlp.hpp"
 #include "ftmr/optim/phi_pe_optimiser.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
@@ -511,7 +512,9 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
   c.controllable.kernel_margin = k.margin;
   // 2.-3.
   c.still = solve_still(m, o);
-  c.spinning = solve_spinning(m, o);
+  // Rotor drag changes only the spinning hover (a still hover does not move through the air).
+  const HoverDrag drag = make_hover_drag(a, m);
+  c.spinning = drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o);
   if (o.compare_theta_pe_zero && a.num_rotors() == 4 && failed.size() == 1) {
     c.spinning.theta_pe_zero = theta_pe_zero(a, failed[0]);
     const ThetaPeZero& t = c.spinning.theta_pe_zero;
@@ -521,7 +524,7 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
   const double tol = 1e-9 * m.F_hi.cwiseAbs().maxCoeff();
   if (c.still.exists && c.spinning.exists && *c.spinning.margin <= *c.still.margin + o.agreement_tolerance) {
     const std::string note = "spinning does not add margin over the still hover" +
-                             std::string(c.spinning.tilt < 1e-6 && m.k_r == 0
+                             std::string(c.spinning.tilt < 1e-6 && m.k_r == 0 && !drag.any
                                              ? " (upright without yaw drag: any yaw rate gives the same hover; the one reported is arbitrary)"
                                              : "");
     c.spinning.reason = c.spinning.reason.empty() ? note : c.spinning.reason + "; " + note;

@@ -110,6 +110,14 @@ json spinning_json(const eq::SpinningHover& s) {
   j["sense"] = !e ? "none" : (s.sense > 0 ? "ccw" : (s.sense < 0 ? "cw" : "none"));
   j["rate_at_cap"] = e && s.rate_at_cap;
   j["radius_at_cap"] = e && s.radius_at_cap;
+  // Rotor drag in the balances (equilibrium/drag_hover.hpp): the CoM offset from the spin axis and
+  // the rotor speeds of the reported point.
+  j["rotor_drag"] = s.rotor_drag;
+  if (s.rotor_drag) {
+    put(j, "orbit_offset_m", json{num(s.orbit_offset.x()), num(s.orbit_offset.y()), num(s.orbit_offset.z())}, e,
+        s.reason);
+    put(j, "rotor_speeds_rad_s", e ? vec(s.rotor_speeds) : json(nullptr), e, s.reason);
+  }
   json by;
   put(by, "ccw", opt(s.margin_ccw), s.margin_ccw.has_value(), "no counter-clockwise relaxed hover point found");
   put(by, "cw", opt(s.margin_cw), s.margin_cw.has_value(), "no clockwise relaxed hover point found");

@@ -113,6 +113,30 @@ QuadFaultModelResult quad_fault_model(const Airframe& a, int failed_rotor) {
   m.Iz = Ip(2, 2);
   m.kt = a.body.drag_translational;
   m.kr = a.body.drag_yaw;
+  if (a.has_rotor_drag()) {
+    // Rotor drag linearised at the periodic equilibrium (docs/rotor-drag.md): the hubs of the three
+    // healthy rotors, at distance l from the yaw axis, move at r l tangentially and with the body's
+    // horizontal velocity v; each gives -c_d omega (v + r e_z x p_h). Rotor speeds at the equal
+    // share of the weight, omega_h = sqrt(m g / (3 k_w)) (the PE thrusts differ by a few tens of %,
+    // the speeds by their square roots). The roll/pitch parts (rolling moments, tilted v_perp) are
+    // not in the paper's model; hover-after-failure solves the full balances.
+    double kt_drag = 0, kr_drag = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (i == failed_rotor) continue;
+      const Rotor& r = R[static_cast<size_t>(i)];
+      if (!r.has_drag()) continue;
+      const double omega = std::sqrt(a.weight() / 3.0 / r.motor_constant);
+      kt_drag += r.drag_coefficient * omega;
+      kr_drag += r.drag_coefficient * omega * arm * arm;
+    }
+    m.kt += kt_drag;
+    m.kr += kr_drag;
+    std::ostringstream s;
+    s.precision(4);
+    s << "rotor drag linearised at the PE: k_t = " << a.body.drag_translational << " + " << kt_drag
+      << " N s/m, k_r = " << a.body.drag_yaw << " + " << kr_drag << " N m s/rad (three healthy rotors at m g / 3 each)";
+    out.drag_note = s.str();
+  }
   m.Fmax = r0.thrust_coefficient * r0.command_max;
   m.airframe_rotor = idx;
   m.yaw_offset = yaw_offset;

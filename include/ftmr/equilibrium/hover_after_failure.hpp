@@ -126,6 +126,12 @@ struct SpinningHover {
   int sense = 0;                    ///< +1 counter-clockwise, -1 clockwise (seen from above), 0 none
   bool rate_at_cap = false;         ///< |Omega| = max_rate at the optimum
   bool radius_at_cap = false;       ///< orbit radius = max_orbit_radius at the optimum
+  /// Rotor drag in the balances (equilibrium/drag_hover.hpp): then the CoM offset from the spin
+  /// axis (m, B, perpendicular to up; |orbit_offset| = orbit_radius) and the rotor speeds
+  /// omega_i = sqrt(F_i / k_w,i) (rad/s, all rotors, failed ones 0) are filled.
+  bool rotor_drag = false;
+  Vec3 orbit_offset = Vec3::Zero();
+  Eigen::VectorXd rotor_speeds;
   std::optional<double> margin_ccw, margin_cw;  ///< N, best margin per sense (may be < 0)
   std::string reason;               ///< why not (or a note)
   SolverSummary ipopt, nlopt;

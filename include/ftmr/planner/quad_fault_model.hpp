@@ -21,8 +21,12 @@ struct QuadFaultModel {
   /// (the paper's case), b < 0 when the lost rotor spins CW (mirror image: r_PE < 0).
   double b = 0;
   double Ix = 0, Iy = 0, Iz = 0;  ///< kg m^2 (principal, paper frame)
-  double kt = 0;     ///< N s/m, translational drag
-  double kr = 0;     ///< N m s/rad, yaw drag
+  /// N s/m, translational drag; N m s/rad, yaw drag. The body's k_t, k_r plus, for rotors with
+  /// rotor drag (core/airframe.hpp Rotor), their linearisation at the periodic equilibrium
+  /// (docs/rotor-drag.md, "The quadrotor fault model"): k_t += sum_h c_d,h omega_h,
+  /// k_r += sum_h c_d,h omega_h l^2 over the three healthy rotors, omega_h = sqrt(m g / (3 k_w,h)).
+  double kt = 0;
+  double kr = 0;
   double Fmax = 0;   ///< N, per-rotor thrust limit F̄ (min is 0)
   /// airframe rotor index of paper rotor R1..R4 (R4 = the failed rotor)
   std::array<int, 4> airframe_rotor{{0, 1, 2, 3}};
@@ -34,6 +38,8 @@ enum class QuadFaultModelStatus { kOk, kNotSymmetricQuadrotor, kNoSuchRotor, kCa
 struct [[nodiscard]] QuadFaultModelResult {
   QuadFaultModelStatus status = QuadFaultModelStatus::kOk;
   std::string message;  ///< why, when status != kOk
+  /// How kt and kr were obtained when rotor drag contributes ("" without rotor drag).
+  std::string drag_note;
   QuadFaultModel model;
   explicit operator bool() const { return status == QuadFaultModelStatus::kOk; }
 };
