@@ -1,5 +1,7 @@
 #include "ftmr/sim/rotor_drag.hpp"
 
+#include <Eigen/Geometry>
+
 namespace ftmr {
 
 RotorDragModel make_rotor_drag_model(const Airframe& airframe) {
