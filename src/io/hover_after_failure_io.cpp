@@ -185,6 +185,8 @@ std::string hover_after_failure_text(const eq::HoverAfterFailureReport& r, const
      single_line(airframe_file).c_str(), r.num_rotors, r.weight);
   pf(out, "Margins in N of rotor thrust; spinning hover with |yaw rate| <= %g rad/s, orbit radius <= %g m.\n\n",
      r.options.max_rate, r.options.max_orbit_radius);
+  if (!r.cases.empty() && r.cases.front().spinning.rotor_drag)
+    out += "Rotor drag of the airframe is in the spinning-hover balances (docs/rotor-drag.md).\n\n";
   pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s\n", "failed", "verdict", "kernel t*", "still N",
      "tilt", "spin N", "yaw r/s", "tilt", "R m", "agree");
   for (const auto& c : r.cases) {

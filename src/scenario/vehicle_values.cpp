@@ -294,6 +294,7 @@ VehicleValuesReport resolve_vehicle_values(ScenarioSpec& spec, const Airframe& a
   rep.lines.push_back(std::string("SMC gains ") + to_string(spec.gains) + " [" + to_string(rep.gains_source) +
                       "]: " + rep.gains_reason);
   if (rep.progress) rep.lines.push_back("progress: " + rep.progress->note);
+  if (!qm.drag_note.empty()) rep.lines.push_back("drag of the planner/controller model: " + qm.drag_note);
   return rep;
 }
 
