@@ -103,64 +103,140 @@ Vec6 drag_hover_residual(const HoverModel& m, const HoverDrag& dr, const Vec3& n
 //   (R_tau) A_tau F + B_t d = Omega^2 n x I n + k_r Omega n_z e_z + Omega sum_i omega_i K_i P_i N p_i,
 //           B_t = -Omega sum_i omega_i K_i P_i N,  K_i = c_d,i [p_i]_x + c_roll,i I
 //   n . d = 0.
-// Seven rows [A; B] [F; d] = b. With Q the left null space of B (7 x 3, rank 3 for Omega != 0),
+// Seven rows [A B] [F; d] = b. With Q the left null space of B (7 x 3, rank 3 for Omega != 0),
 // Q^T A F = Q^T b is the LP's equality and d = B^+ (b - A F).
-DragLp drag_hover_lp(const HoverModel& m, const HoverDrag& dr, const Vec3& n_in, double Omega, int max_iterations,
-                     long max_candidates) {
-  DragLp out;
+namespace {
+
+struct LinearForm {
+  Eigen::MatrixXd A;                     // 7 x m
+  Eigen::Matrix<double, 7, 3> B;
+  Eigen::Matrix<double, 7, 1> b;
+};
+
+LinearForm linear_form(const HoverModel& m, const HoverDrag& dr, const Vec3& n, double Omega,
+                       const Eigen::VectorXd& omega) {
   const int h = m.m();
-  const Vec3 n = n_in.normalized();
   const Mat3 N = cross_matrix(n);
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(7, h);
-  A.topRows<3>() = m.A_f;
-  A.middleRows<3>(3) = m.A_tau;
-  // First pass: rotor speeds at the equal share of the weight.
-  Eigen::VectorXd omega(h);
-  for (int i = 0; i < h; ++i) omega[i] = dr.speed(i, m.weight() / h);
+  LinearForm L;
+  L.A = Eigen::MatrixXd::Zero(7, h);
+  L.A.topRows<3>() = m.A_f;
+  L.A.middleRows<3>(3) = m.A_tau;
+  Mat3 S = m.k_t * Mat3::Identity();
+  Mat3 Bt = Mat3::Zero();
+  Vec3 bf = m.weight() * n, bt = Omega * Omega * n.cross(m.inertia * n);
+  bt.z() += m.k_r * Omega * n.z();
+  for (int i = 0; i < h; ++i) {
+    if (omega[i] == 0) continue;
+    const Mat3 P = Mat3::Identity() - dr.a.col(i) * dr.a.col(i).transpose();
+    const Mat3 K = dr.c_d[i] * cross_matrix(dr.p.col(i)) + dr.c_roll[i] * Mat3::Identity();
+    S += dr.c_d[i] * omega[i] * P;
+    Bt -= Omega * omega[i] * K * P * N;
+    bf += Omega * dr.c_d[i] * omega[i] * P * N * dr.p.col(i);
+    bt += Omega * omega[i] * K * P * N * dr.p.col(i);
+  }
+  L.B.topRows<3>() = m.mass * Omega * Omega * Mat3::Identity() - Omega * S * N;
+  L.B.middleRows<3>(3) = Bt;
+  L.B.row(6) = n.transpose();
+  L.b.head<3>() = bf;
+  L.b.segment<3>(3) = bt;
+  L.b[6] = 0;
+  return L;
+}
+
+/// Three healthy rotors: [A B] is 7 x 6 and the balances are consistent only where
+/// det [A B b] = 0 (a scalar condition on Omega at fixed n and rotor speeds).
+double consistency(const HoverModel& m, const HoverDrag& dr, const Vec3& n, double Omega, const Eigen::VectorXd& omega) {
+  const LinearForm L = linear_form(m, dr, n, Omega, omega);
+  Eigen::Matrix<double, 7, 7> M;
+  M << L.A, L.B, L.b;
+  // Row scaling (forces by m g, torques by m g arm) keeps the determinant's magnitude O(1).
+  M.topRows<3>() /= m.weight();
+  M.middleRows<3>(3) /= m.weight() * m.arm;
+  return M.partialPivLu().determinant();
+}
+
+/// Roots of consistency() in the open interval between lo and hi (same sign, |lo| < |hi|),
+/// from sign changes on `samples` points and bisection.
+std::vector<double> consistent_drag_rates(const HoverModel& m, const HoverDrag& dr, const Vec3& n,
+                                          const Eigen::VectorXd& omega, double lo, double hi, int samples) {
+  std::vector<double> roots;
+  double a = lo, fa = consistency(m, dr, n, a, omega);
+  for (int k = 1; k <= samples; ++k) {
+    const double b = lo + (hi - lo) * k / samples;
+    const double fb = consistency(m, dr, n, b, omega);
+    if (std::isfinite(fa) && std::isfinite(fb) && ((fa < 0) != (fb < 0))) {
+      double x0 = a, x1 = b, f0 = fa;
+      for (int it = 0; it < 200 && x1 != x0; ++it) {
+        const double mid = 0.5 * (x0 + x1);
+        if (mid == x0 || mid == x1) break;
+        const double fm = consistency(m, dr, n, mid, omega);
+        if ((fm < 0) == (f0 < 0)) {
+          x0 = mid;
+          f0 = fm;
+        } else {
+          x1 = mid;
+        }
+      }
+      roots.push_back(0.5 * (x0 + x1));
+    }
+    a = b;
+    fa = fb;
+  }
+  return roots;
+}
+
+}  // namespace
+
+namespace {
+
+/// The fixed-point passes from the rotor speeds `omega`. A pass whose balances are not consistent
+/// (three rotors: the speeds are not yet those of this (n, Omega)) updates the speeds from the
+/// least-squares thrusts.
+DragLp lp_with_speeds(const HoverModel& m, const HoverDrag& dr, const Vec3& n_in, double Omega, Eigen::VectorXd omega,
+                      int max_iterations, long max_candidates) {
+  DragLp out;
+  const Vec3 n = n_in.normalized();
   const double omega_scale = std::max(1e-300, omega.cwiseAbs().maxCoeff());
   for (int it = 0; it < std::max(1, max_iterations); ++it) {
-    Eigen::Matrix<double, 7, 3> B = Eigen::Matrix<double, 7, 3>::Zero();
-    Eigen::Matrix<double, 7, 1> b = Eigen::Matrix<double, 7, 1>::Zero();
-    Mat3 S = m.k_t * Mat3::Identity();
-    Mat3 Bt = Mat3::Zero();
-    Vec3 bf = m.weight() * n, bt = Omega * Omega * n.cross(m.inertia * n);
-    bt.z() += m.k_r * Omega * n.z();
-    for (int i = 0; i < h; ++i) {
-      if (omega[i] == 0) continue;
-      const Mat3 P = Mat3::Identity() - dr.a.col(i) * dr.a.col(i).transpose();
-      const Mat3 K = dr.c_d[i] * cross_matrix(dr.p.col(i)) + dr.c_roll[i] * Mat3::Identity();
-      S += dr.c_d[i] * omega[i] * P;
-      Bt -= Omega * omega[i] * K * P * N;
-      bf += Omega * dr.c_d[i] * omega[i] * P * N * dr.p.col(i);
-      bt += Omega * omega[i] * K * P * N * dr.p.col(i);
-    }
-    B.topRows<3>() = m.mass * Omega * Omega * Mat3::Identity() - Omega * S * N;
-    B.middleRows<3>(3) = Bt;
-    B.row(6) = n.transpose();
-    b.head<3>() = bf;
-    b.segment<3>(3) = bt;
+    const LinearForm L = linear_form(m, dr, n, Omega, omega);
     // Left null space of B from a full QR: the last 7 - rank columns of Q.
-    const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 7, 3>> qr(B);
+    const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 7, 3>> qr(L.B);
     const int rank = static_cast<int>(qr.rank());
     const Eigen::Matrix<double, 7, 7> Q = qr.householderQ();
     const Eigen::MatrixXd Qn = Q.rightCols(7 - rank);
-    const MarginLp lp = max_margin_lp(Qn.transpose() * A, Qn.transpose() * b, m.F_lo, m.F_hi, max_candidates);
+    const Eigen::MatrixXd E = Qn.transpose() * L.A;
+    const Eigen::VectorXd e = Qn.transpose() * L.b;
+    const MarginLp lp = max_margin_lp(E, e, m.F_lo, m.F_hi, max_candidates);
     out.iterations = it + 1;
     out.status = lp.status;
-    if (lp.status != LpStatus::kOk) return out;
-    out.margin = lp.margin;
-    out.F = lp.F;
-    const Eigen::Matrix<double, 7, 1> rest = b - A * lp.F;
-    out.d = B.completeOrthogonalDecomposition().solve(rest);
-    const Eigen::VectorXd next = speeds(dr, lp.F);
+    if (lp.status == LpStatus::kTooLarge) return out;
+    const Eigen::VectorXd F =
+        lp.status == LpStatus::kOk ? lp.F : Eigen::VectorXd(E.jacobiSvd(Eigen::ComputeThinU | Eigen::ComputeThinV).solve(e));
+    if (lp.status == LpStatus::kOk) {
+      out.margin = lp.margin;
+      out.F = lp.F;
+      const Eigen::Matrix<double, 7, 1> rest = L.b - L.A * lp.F;
+      out.d = L.B.completeOrthogonalDecomposition().solve(rest);
+    }
+    const Eigen::VectorXd next = speeds(dr, F);
     const double change = (next - omega).cwiseAbs().maxCoeff();
     omega = next;
-    if (change <= 1e-9 * omega_scale) {
+    if (lp.status == LpStatus::kOk && change <= 1e-9 * omega_scale) {
       out.converged = true;
       break;
     }
   }
   return out;
+}
+
+}  // namespace
+
+DragLp drag_hover_lp(const HoverModel& m, const HoverDrag& dr, const Vec3& n, double Omega, int max_iterations,
+                     long max_candidates) {
+  // First pass: rotor speeds at the equal share of the weight.
+  Eigen::VectorXd omega(m.m());
+  for (int i = 0; i < m.m(); ++i) omega[i] = dr.speed(i, m.weight() / m.m());
+  return lp_with_speeds(m, dr, n, Omega, omega, max_iterations, max_candidates);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -421,16 +497,50 @@ SpinningHover solve_spinning_with_drag(const HoverModel& m, const HoverDrag& dr,
   }
   const double cap = o.max_rate, T = m.F_hi.cwiseAbs().maxCoeff();
   std::vector<DragSeed> pos, neg;
-  for (const Vec3& n : directions(o))
-    for (int j = 1; j <= o.scan_rates; ++j)
-      for (int sense : {+1, -1}) {
-        const double Om = sense * cap * j / o.scan_rates;
-        const DragLp lp = drag_hover_lp(m, dr, n, Om, 6, kScanCandidates);
-        if (lp.status != LpStatus::kOk) continue;
-        // Seeds beyond the radius cap are kept with a penalised score (the NLP may pull them in).
-        const double over = std::max(0.0, lp.d.norm() - o.max_orbit_radius);
-        (sense > 0 ? pos : neg).push_back({n, Om, lp.F, lp.d, lp.margin - T * over / o.max_orbit_radius});
+  auto add_seed = [&](const Vec3& n, double Om, const DragLp& lp) {
+    if (lp.status != LpStatus::kOk) return;
+    // Seeds beyond the radius cap are kept with a penalised score (the NLP may pull them in).
+    const double over = std::max(0.0, lp.d.norm() - o.max_orbit_radius);
+    (Om > 0 ? pos : neg).push_back({n, Om, lp.F, lp.d, lp.margin - T * over / o.max_orbit_radius});
+  };
+  const bool three = m.m() == 3;
+  Eigen::VectorXd omega0(m.m());
+  for (int i = 0; i < m.m(); ++i) omega0[i] = dr.speed(i, m.weight() / m.m());
+  for (const Vec3& n : directions(o)) {
+    if (!three) {
+      for (int j = 1; j <= o.scan_rates; ++j)
+        for (int sense : {+1, -1}) {
+          const double Om = sense * cap * j / o.scan_rates;
+          add_seed(n, Om, drag_hover_lp(m, dr, n, Om, 6, kScanCandidates));
+        }
+      continue;
+    }
+    // Three healthy rotors: the yaw rates where the balances are consistent, refined with the
+    // rotor speeds (root at fixed speeds, LP, speeds from its thrusts, root again nearby).
+    for (int sense : {+1, -1}) {
+      const double lo = sense * 1e-3 * cap, hi = sense * cap;
+      for (double Om : consistent_drag_rates(m, dr, n, omega0, lo, hi, 8 * o.scan_rates)) {
+        Eigen::VectorXd omega = omega0;
+        DragLp lp;
+        for (int it = 0; it < 8; ++it) {
+          lp = lp_with_speeds(m, dr, n, Om, omega, 1, kScanCandidates);
+          if (lp.status != LpStatus::kOk) break;
+          const Eigen::VectorXd next = speeds(dr, lp.F);
+          const bool settled = (next - omega).cwiseAbs().maxCoeff() <= 1e-9 * std::max(1.0, omega.maxCoeff());
+          omega = next;
+          if (settled) break;
+          const std::vector<double> near =
+              consistent_drag_rates(m, dr, n, omega, Om * 0.8, Om * 1.25, 16);
+          if (near.empty()) break;
+          double best = near.front();
+          for (double r : near)
+            if (std::abs(r - Om) < std::abs(best - Om)) best = r;
+          Om = best;
+        }
+        add_seed(n, Om, lp);
       }
+    }
+  }
   const NlpSettings settings{o.solver_tolerance, o.max_iterations};
   const DragHoverNlp nlp_ccw(m, dr, 0.0, cap, o.max_orbit_radius), nlp_cw(m, dr, -cap, 0.0, o.max_orbit_radius);
   DragPoint best_i, best_n, best_sense[2];

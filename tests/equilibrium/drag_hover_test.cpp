@@ -167,39 +167,44 @@ TEST_CASE("rotor drag: the fixed-point LP at the reported (n, Omega) reaches the
   }
 }
 
-TEST_CASE("rotor drag about a near-vertical spin equals body yaw damping sum c_d omega rho^2", "[drag_hover]") {
-  const HoverAfterFailureOptions o = options();
-  const Airframe a = drag_quad();
-  const FailureCase c = classify_failure(a, {3}, o);
-  const SpinningHover& s = c.spinning;
-  REQUIRE(s.exists);
-  // Equivalent body damping at the reported point: rho_i = distance of hub i from the spin axis.
-  double kr = 0, kt = 0;
-  for (int i = 0; i < 4; ++i) {
-    if (i == 3) continue;
-    const Rotor& r = a.rotors[static_cast<size_t>(i)];
-    const Vec3 rel = s.orbit_offset + r.position_B;
-    const Vec3 radial = rel - s.up * s.up.dot(rel);
-    kr += r.drag_coefficient * s.rotor_speeds[i] * radial.squaredNorm();
-    kt += r.drag_coefficient * s.rotor_speeds[i];
+TEST_CASE("rotor drag about an upright spin equals body yaw damping sum c_d omega rho^2", "[drag_hover]") {
+  // The hexacopter of Giribet et al. (vertical rotors, hubs in the CoM plane) with rotor drag and
+  // no body drag, rotor 1 lost, held upright (n = e_z) at fixed yaw rates. Every hub velocity
+  // Omega e_z x (d + p_i) is then horizontal (v_perp = v) and the yaw torque of the drag is
+  //   e_z . p_i x D_i = -c_d omega_i Omega p_i . (p_i + d) = -c_d omega_i Omega (rho_i^2 - d . (p_i + d)),
+  // i.e. the body damping k_r = sum c_d omega_i rho_i^2 up to terms of relative order |d| / l.
+  // The drag forces sum to -Omega e_z x sum c_d omega_i (d + p_i): a lateral force that only moves
+  // the orbit (horizontal balance), not the thrusts. So the exact LPs at (e_z, Omega) agree to
+  // O(|d| / l) of the yaw torque.
+  Airframe a = eq_test::preset("hexacopter_paper");
+  for (Rotor& r : a.rotors) {
+    r.drag_coefficient = 2e-4;
+    r.motor_constant = 1e-5;
   }
-  Airframe b = a;
-  for (Rotor& r : b.rotors) r.drag_coefficient = r.rolling_moment_coefficient = r.motor_constant = 0;
-  b.body.drag_yaw = kr;
-  b.body.drag_translational += kt;
-  const FailureCase cb = classify_failure(b, {3}, o);
-  REQUIRE(cb.spinning.exists);
-  INFO("rotor drag: margin " << *s.margin << " N, Omega " << s.yaw_rate << " rad/s, tilt " << s.tilt << " rad, radius "
-                             << s.orbit_radius << " m; body damping k_r = " << kr << ": margin "
-                             << *cb.spinning.margin << " N, Omega " << cb.spinning.yaw_rate);
-  // Neglected by the body damping: the axial part of the hub velocity (relative size sin(tilt)),
-  // the drag of the orbit velocity on the torque (|d| / l), the roll/pitch torques of unequal
-  // rotor drags. At the reported tilt and radius these are below 10 % of the yaw damping, so the
-  // margins and yaw rates agree to that order.
-  const double order = std::sin(s.tilt) + s.orbit_radius / 0.1;
-  CHECK(order < 0.1);
-  CHECK(std::abs(*s.margin - *cb.spinning.margin) <= order * *s.margin);
-  CHECK(std::abs(s.yaw_rate - cb.spinning.yaw_rate) <= order * std::abs(s.yaw_rate));
+  const HoverModel m = make_hover_model(a, {0});
+  const HoverDrag dr = make_hover_drag(a, m);
+  for (double Om : {-8.0, -4.0, -2.0, 2.0, 4.0, 8.0}) {
+    const DragLp lp = drag_hover_lp(m, dr, Vec3::UnitZ(), Om, 60);
+    REQUIRE(lp.status == LpStatus::kOk);
+    REQUIRE(lp.converged);
+    double kr = 0, torque_bound = 0;
+    for (int i = 0; i < m.m(); ++i) {
+      const double omega = dr.speed(i, lp.F[i]);
+      const Vec3 rho = (lp.d + dr.p.col(i)) - Vec3::UnitZ() * (lp.d + dr.p.col(i)).z();
+      kr += dr.c_d[i] * omega * rho.squaredNorm();
+      torque_bound += dr.c_d[i] * omega * std::abs(Om) * std::abs(lp.d.dot(dr.p.col(i) + lp.d));
+    }
+    HoverModel mb = m;
+    mb.k_r = kr;
+    const MarginLp body = relaxed_hover_lp(mb, Vec3::UnitZ(), Om);
+    REQUIRE(body.status == LpStatus::kOk);
+    INFO("Omega " << Om << ": rotor drag margin " << lp.margin << " N, |d| = " << lp.d.norm() << " m; body k_r = " << kr
+                  << " N m s/rad: margin " << body.margin << " N; neglected yaw torque <= " << torque_bound << " N m");
+    CHECK(lp.d.norm() < 0.01 * m.arm);
+    // A yaw torque error delta moves the optimal thrusts by at most delta / min |yaw column| of the
+    // five rotors (each gives c k_f = 0.5187 N m per N): the margin by at most that.
+    CHECK(std::abs(lp.margin - body.margin) <= torque_bound / 0.5187406296851574 + 1e-9);
+  }
 }
 
 TEST_CASE("DragHoverNlp: the Hessian of the Lagrangian matches differences of its Jacobian", "[drag_hover]") {
