@@ -41,6 +41,9 @@ void add_envelope_flags(CLI::App& app, EnvelopeCli& c) {
                  "recovered if |phi - phi_PE| + |theta| <= this at the end (deg, > 0; default 5.73 = 0.1 rad)");
   app.add_option("--rates", c.a.rates_deg_s, "P Q R: initial body rates of every cell (deg/s, paper frame)")->expected(3);
   app.add_option("--vz0", c.a.vz0, "initial vertical speed of every cell (m/s, up)");
+  app.add_option("--z0", c.a.z0,
+                 "initial altitude of every cell (m above the ground, > 0; default 3 as scenario I-2): a vehicle "
+                 "with 2 F_max < m g falls while its spin builds and may need more");
   app.add_option("--uncertainty-mass", c.a.uncertainty_mass,
                  "fraction f: the true mass of each draw is m (1 + d), d ~ U[-f, f] (0..0.5; needs --draws)");
   app.add_option("--uncertainty-inertia", c.a.uncertainty_inertia, "fraction: the same for the inertia matrix");

@@ -166,6 +166,10 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, const Airframe
     if (!std::isfinite(*a.vz0)) bad_flag("--vz0", "a finite value (m/s)", format_number(*a.vz0));
     o.vz0 = *a.vz0;
   }
+  if (a.z0) {
+    if (!(std::isfinite(*a.z0) && *a.z0 > 0)) bad_flag("--z0", "a finite value > 0 (m above the ground)", format_number(*a.z0));
+    o.z0 = *a.z0;
+  }
   o.attitude_replanning = a.replan;
   const std::pair<const char*, const std::optional<double>*> fr[] = {{"--uncertainty-mass", &a.uncertainty_mass},
                                                                     {"--uncertainty-inertia", &a.uncertainty_inertia},

@@ -43,6 +43,7 @@ struct EnvelopeArgs {
   std::optional<double> pe_tolerance_deg;  ///< --pe-tolerance
   std::vector<double> rates_deg_s;         ///< --rates P Q R (deg/s, frame P)
   std::optional<double> vz0;               ///< --vz0 (m/s)
+  std::optional<double> z0;                ///< --z0 (m)
   bool replan = false;                     ///< --replan
   std::optional<double> uncertainty_mass;     ///< --uncertainty-mass (fraction)
   std::optional<double> uncertainty_inertia;  ///< --uncertainty-inertia (fraction)
