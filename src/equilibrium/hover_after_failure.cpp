@@ -436,6 +436,10 @@ ThetaPeZero theta_pe_zero(const Airframe& a, int failed) {
   t.margin = opt.margin;
   t.phi_pe = opt.phi_opt;
   if (opt.status != PhiPeStatus::kOk) t.reason = std::string(to_string(opt.status)) + ": " + opt.message;
+  // With rotor drag the theta_PE = 0 family is the paper's model with the linearised drag
+  // (docs/papers.md Q14), not the full balances of the spinning search.
+  if (!qm.drag_note.empty())
+    t.reason += std::string(t.reason.empty() ? "" : "; ") + "paper model with " + qm.drag_note;
   return t;
 }
 

@@ -211,6 +211,9 @@ std::string hover_after_failure_text(const eq::HoverAfterFailureReport& r, const
       pf(out, "  theta_PE = 0 (optimise-phiPE): margin %.6f N at phi_PE = %.4f deg; the wider family %s (%.6f N)\n",
          *t.margin, rad_to_deg(t.phi_pe.value_or(0.0)), c.spinning.beats_theta_pe_zero ? "beats it" : "does not beat it",
          *c.spinning.margin);
+    if (t.applies && c.spinning.rotor_drag && !t.reason.empty())
+      pf(out, "  (the theta_PE = 0 figure is the %s; the spinning search solves the full rotor-drag balances)\n",
+         single_line(t.reason).c_str());
     if (!c.spinning.reason.empty() && c.spinning.exists)
       pf(out, "  spinning hover note: %s\n", single_line(c.spinning.reason).c_str());
   }
