@@ -28,7 +28,8 @@ bool ConsistencyOptions::IsValid(std::string* why) const {
     return false;
   };
   return check(position_tolerance_m, "position_tolerance_m") && check(axis_tolerance_rad, "axis_tolerance_rad") &&
-         check(thrust_tolerance, "thrust_tolerance") && check(moment_ratio_tolerance_m, "moment_ratio_tolerance_m");
+         check(thrust_tolerance, "thrust_tolerance") && check(moment_ratio_tolerance_m, "moment_ratio_tolerance_m") &&
+         check(drag_tolerance, "drag_tolerance");
 }
 
 ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std::vector<ImportedRotor>& b,
@@ -109,6 +110,21 @@ ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std:
     if (std::abs(c.moment_ratio_a - c.moment_ratio_b) > o.moment_ratio_tolerance_m)
       c.differences.push_back("moment ratio: " + num(c.moment_ratio_a) + " m vs " + num(c.moment_ratio_b) +
                               " m (tolerance " + num(o.moment_ratio_tolerance_m) + " m)");
+    c.drag_a = ra.drag;
+    c.drag_b = rb.drag;
+    if (c.drag_a && c.drag_b) {
+      ++rep.drag_compared;
+      const auto compare = [&](double x, double y, const char* name, const char* unit) {
+        const double scale = std::max(std::abs(x), std::abs(y));
+        if (scale > 0 && std::abs(x - y) > o.drag_tolerance * scale)
+          c.differences.push_back(std::string(name) + ": " + num(x) + " vs " + num(y) + " " + unit + " (relative difference " +
+                                  num(std::abs(x - y) / scale) + " > " + num(o.drag_tolerance) + ")");
+      };
+      compare(c.drag_a->drag_coefficient, c.drag_b->drag_coefficient, "drag coefficient", "N s/m per rad/s");
+      compare(c.drag_a->rolling_moment_coefficient, c.drag_b->rolling_moment_coefficient, "rolling moment coefficient",
+              "N s per rad/s");
+      compare(c.drag_a->motor_constant, c.drag_b->motor_constant, "motor constant", "N s^2/rad^2");
+    }
     if (!c.differences.empty()) ++rep.rotors_differing;
     rep.rotors.push_back(c);
   }

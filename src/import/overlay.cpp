@@ -1,5 +1,6 @@
 // Overlay files (include/ftmr/import/overlay.hpp). toml++ stays private to this file.
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <toml++/toml.h>
@@ -41,6 +42,40 @@ class Reader {
     return v;
   }
 
+  double non_negative(const toml::node& n, const std::string& key, const char* unit) const {
+    const double v = number(n, key);
+    if (!(v >= 0)) fail(&n, key, std::string("must be >= 0 ") + unit + ", got " + format_shortest(v));
+    return v;
+  }
+
+  /// The rotor drag keys of a [rotor_default] or [[rotors]] table named `name` ("rotor_default", "rotors[0]").
+  OverlayRotorDrag rotor_drag(const toml::node& n, const std::string& name) const {
+    const auto* t = n.as_table();
+    if (!t) fail(&n, name, "expected a table of drag_coefficient, rolling_moment_coefficient, motor_constant");
+    OverlayRotorDrag d;
+    for (const auto& [k, v] : *t) {
+      const std::string key = name + "." + std::string(k.str());
+      if (k.str() == "drag_coefficient") {
+        d.drag_coefficient = non_negative(v, key, "N s/m per rad/s");
+      } else if (k.str() == "rolling_moment_coefficient") {
+        d.rolling_moment_coefficient = non_negative(v, key, "N s per rad/s");
+      } else if (k.str() == "motor_constant") {
+        d.motor_constant = positive(v, key, "N s^2/rad^2 (F = motor_constant * omega^2)");
+      } else {
+        fail(&v, key, "unknown key (allowed: drag_coefficient, rolling_moment_coefficient, motor_constant)");
+      }
+    }
+    return d;
+  }
+
+  std::string where(const toml::node& n, const std::string& key) const {
+    std::ostringstream s;
+    s << file_;
+    if (n.source().begin.line > 0) s << ':' << n.source().begin.line;
+    s << ": " << key;
+    return s.str();
+  }
+
  private:
   std::string file_;
 };
@@ -78,6 +113,7 @@ VehicleOverlay parse_overlay(std::string_view toml_text, std::string_view source
     throw ImportError(s.str());
   }
   VehicleOverlay o;
+  o.file = std::string(source_name);
   for (const auto& [k, node] : root) {
     const std::string key(k.str());
     if (key == "source") {
@@ -110,11 +146,34 @@ VehicleOverlay parse_overlay(std::string_view toml_text, std::string_view source
       } catch (const ImportError& e) {
         r.fail(&node, key, std::string(e.what()).substr(key.size() + 2));
       }
+    } else if (key == "rotor_default") {
+      o.rotor_default = r.rotor_drag(node, key);
+    } else if (key == "rotors") {
+      const auto* a = node.as_array();
+      if (!a) r.fail(&node, key, "expected [[rotors]] tables, one per PX4 rotor in CA_ROTOR order");
+      for (size_t i = 0; i < a->size(); ++i) o.rotors.push_back(r.rotor_drag(*a->get(i), key + "[" + std::to_string(i) + "]"));
+      o.rotors_where = r.where(node, key);
     } else {
-      r.fail(&node, key, "unknown key (allowed: source, mass, inertia, max_thrust_per_rotor, gravity)");
+      r.fail(&node, key,
+             "unknown key (allowed: source, mass, inertia, max_thrust_per_rotor, gravity, [rotor_default], [[rotors]])");
     }
   }
   return o;
+}
+
+bool VehicleOverlay::has_rotor_drag() const {
+  return rotor_default.any() || std::any_of(rotors.begin(), rotors.end(), [](const OverlayRotorDrag& r) { return r.any(); });
+}
+
+OverlayRotorDrag VehicleOverlay::rotor_drag(size_t i) const {
+  OverlayRotorDrag d = rotor_default;
+  if (i < rotors.size()) {
+    const OverlayRotorDrag& r = rotors[i];
+    if (r.drag_coefficient) d.drag_coefficient = r.drag_coefficient;
+    if (r.rolling_moment_coefficient) d.rolling_moment_coefficient = r.rolling_moment_coefficient;
+    if (r.motor_constant) d.motor_constant = r.motor_constant;
+  }
+  return d;
 }
 
 VehicleOverlay load_overlay(const std::string& path) { return parse_overlay(read_import_file(path), path); }
@@ -125,6 +184,19 @@ VehicleOverlay merged(const VehicleOverlay& base, const VehicleOverlay& over) {
   if (over.inertia) m.inertia = over.inertia;
   if (over.max_thrust_per_rotor) m.max_thrust_per_rotor = over.max_thrust_per_rotor;
   if (over.gravity) m.gravity = over.gravity;
+  const auto take = [&](std::optional<double> OverlayRotorDrag::*key) {
+    if (!(over.rotor_default.*key)) return;
+    m.rotor_default.*key = over.rotor_default.*key;
+    for (OverlayRotorDrag& r : m.rotors) r.*key = std::nullopt;
+  };
+  take(&OverlayRotorDrag::drag_coefficient);
+  take(&OverlayRotorDrag::rolling_moment_coefficient);
+  take(&OverlayRotorDrag::motor_constant);
+  if (!over.rotors.empty()) {
+    m.rotors = over.rotors;
+    m.rotors_where = over.rotors_where;
+  }
+  if (m.file.empty()) m.file = over.file;
   if (!over.source.empty()) m.source = base.source.empty() ? over.source : base.source + "; " + over.source;
   return m;
 }

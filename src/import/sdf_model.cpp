@@ -357,6 +357,7 @@ struct PluginValues {
   int line = 0;         ///< <plugin>
   int link_line = 0;    ///< <linkName>
   int number_line = 0;  ///< <motorNumber>
+  std::vector<std::string> defaulted;  ///< drag elements left out (SdfModel::defaulted)
 };
 
 PluginValues read_plugin(const Plugin& p) {
@@ -403,6 +404,30 @@ PluginValues read_plugin(const Plugin& p) {
   if (!(v.rotor.max_rot_velocity > 0))
     fail(p.file, child("maxRotVelocity")->GetLineNum(), "plugin/maxRotVelocity",
          "must be > 0 rad/s, got " + format_number(v.rotor.max_rot_velocity));
+  if (const XMLElement* j = p.element->FirstChildElement("jointName")) v.rotor.joint = trim(j->GetText());
+  // Rotor drag: optional, as in both Gazebo plugins, which then apply their defaults
+  // (kGazeboDefault*, sdf_model.hpp); a given value must be a finite number >= 0.
+  const std::string who = " (motor plugin of link " + v.rotor.link + (v.rotor.joint.empty() ? "" : ", joint " + v.rotor.joint) + ")";
+  const auto drag_term = [&](const char* n, double gazebo_default, const char* unit) {
+    const std::string key = std::string("plugin/") + n;
+    const XMLElement* e = p.element->FirstChildElement(n);
+    if (!e) {
+      v.defaulted.push_back("motorNumber " + std::to_string(v.rotor.motor_number) + " (" + v.rotor.link + ") " + n +
+                            " = " + format_shortest(gazebo_default));
+      return gazebo_default;
+    }
+    double x = 0;
+    try {
+      x = parse_number(trim(e->GetText()), p.file, e->GetLineNum(), key);
+    } catch (const ImportError& err) {
+      throw ImportError(err.what() + who);
+    }
+    if (!(x >= 0)) fail(p.file, e->GetLineNum(), key, "must be >= 0 " + std::string(unit) + ", got " + format_shortest(x) + who);
+    return x;
+  };
+  v.rotor.rotor_drag_coefficient = drag_term("rotorDragCoefficient", kGazeboDefaultRotorDragCoefficient, "N s/m per rad/s");
+  v.rotor.rolling_moment_coefficient =
+      drag_term("rollingMomentCoefficient", kGazeboDefaultRollingMomentCoefficient, "N s per rad/s");
   return v;
 }
 
@@ -487,7 +512,11 @@ SdfModel parse_sdf_model(std::string_view text, const std::string& path, const S
       fail(path, 0, "plugin/motorNumber",
            "motor numbers must be 0.." + std::to_string(count - 1) + " for " + std::to_string(count) +
                " motor plugins; " + std::to_string(k) + " is missing");
-  for (int k = 0; k < count; ++k) m.rotors.push_back(by_number[static_cast<size_t>(k)]->rotor);
+  for (int k = 0; k < count; ++k) {
+    const PluginValues& v = *by_number[static_cast<size_t>(k)];
+    m.rotors.push_back(v.rotor);
+    m.defaulted.insert(m.defaulted.end(), v.defaulted.begin(), v.defaulted.end());
+  }
   return m;
 }
 

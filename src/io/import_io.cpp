@@ -26,6 +26,19 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+json drag(const std::optional<im::RotorDragConstants>& d) {
+  if (!d) return nullptr;
+  return {{"drag_coefficient", num(d->drag_coefficient)},
+          {"rolling_moment_coefficient", num(d->rolling_moment_coefficient)},
+          {"motor_constant", num(d->motor_constant)}};
+}
+
+std::string drag_text(const std::optional<im::RotorDragConstants>& d) {
+  if (!d) return "-";
+  return fmt("%.4g", d->drag_coefficient) + " " + fmt("%.4g", d->rolling_moment_coefficient) + " " +
+         fmt("%.6g", d->motor_constant);
+}
+
 std::string pos(const Vec3& p) { return "(" + fmt("%.3f", p.x()) + ", " + fmt("%.3f", p.y()) + ", " + fmt("%.3f", p.z()) + ")"; }
 
 }  // namespace
@@ -38,9 +51,11 @@ std::string consistency_json(const im::ConsistencyReport& r, const ComparedSide&
   j["tolerances"] = {{"position_m", num(r.options.position_tolerance_m)},
                      {"axis_deg", num(rad_to_deg(r.options.axis_tolerance_rad))},
                      {"relative_thrust", num(r.options.thrust_tolerance)},
-                     {"moment_ratio_m", num(r.options.moment_ratio_tolerance_m)}};
+                     {"moment_ratio_m", num(r.options.moment_ratio_tolerance_m)},
+                     {"drag_relative", num(r.options.drag_tolerance)}};
   j["consistent"] = r.consistent();
   j["rotors_differing"] = r.rotors_differing;
+  j["drag_compared"] = r.drag_compared;
   j["differences"] = r.differences;
   json rows = json::array();
   for (const im::RotorComparison& c : r.rotors) {
@@ -58,6 +73,8 @@ std::string consistency_json(const im::ConsistencyReport& r, const ComparedSide&
                     {"relative_thrust_b", num(c.relative_thrust_b)},
                     {"moment_ratio_a_m", num(c.moment_ratio_a)},
                     {"moment_ratio_b_m", num(c.moment_ratio_b)},
+                    {"drag_a", drag(c.drag_a)},
+                    {"drag_b", drag(c.drag_b)},
                     {"nearest_rotor_b", c.nearest_b + 1},
                     {"differences", c.differences}});
   }
@@ -74,7 +91,8 @@ std::string consistency_text(const im::ConsistencyReport& r, const ComparedSide&
     << "; body frame FLU (x forward, y left, z up), m\n";
   s << "tolerances: position " << r.options.position_tolerance_m << " m, axis "
     << fmt("%.3g", rad_to_deg(r.options.axis_tolerance_rad)) << " deg, relative thrust " << r.options.thrust_tolerance
-    << ", moment ratio " << r.options.moment_ratio_tolerance_m << " m\n\n";
+    << ", moment ratio " << r.options.moment_ratio_tolerance_m << " m, rotor drag " << r.options.drag_tolerance
+    << " (relative)\n\n";
   s << "A  B  position A               position B               |dp| m   axis deg  spin A/B  thrust A/B   c A/B m\n";
   for (const im::RotorComparison& c : r.rotors) {
     char line[256];
@@ -85,6 +103,15 @@ std::string consistency_text(const im::ConsistencyReport& r, const ComparedSide&
     s << line;
   }
   s << "\n";
+  bool any_drag = false;
+  for (const im::RotorComparison& c : r.rotors) any_drag = any_drag || c.drag_a || c.drag_b;
+  if (any_drag) {
+    s << "rotor drag (c_d N s/m per rad/s, c_roll N s per rad/s, k_w N s^2/rad^2; - = none):\n";
+    for (const im::RotorComparison& c : r.rotors)
+      s << c.index_a + 1 << "  " << c.index_b + 1 << "  A: " << drag_text(c.drag_a) << "  B: " << drag_text(c.drag_b) << "\n";
+    s << "rotor drag compared for " << r.drag_compared << " of " << r.rotors.size()
+      << " rotor pairs (only where both descriptions have it)\n\n";
+  }
   for (const std::string& d : r.differences) s << "difference: " << d << "\n";
   for (const im::RotorComparison& c : r.rotors)
     for (const std::string& d : c.differences)
@@ -107,7 +134,11 @@ std::string imported_airframe_text(const Airframe& a, const std::string& out_fil
     const Rotor& r = a.rotors[static_cast<size_t>(i)];
     s << "  rotor " << i + 1 << ": position " << pos(r.position_B) << " axis " << pos(r.axis_B) << " " << spin(r.spin)
       << " moment ratio " << r.moment_ratio << " m, max thrust " << fmt("%.4f", r.thrust_coefficient * r.command_max)
-      << " N\n";
+      << " N";
+    if (r.has_drag() || r.motor_constant > 0)
+      s << ", drag c_d " << r.drag_coefficient << " N s/m per rad/s, c_roll " << r.rolling_moment_coefficient
+        << " N s per rad/s, k_w " << r.motor_constant << " N s^2/rad^2";
+    s << "\n";
   }
   s << "wrote " << out_file << "\n";
   return s.str();

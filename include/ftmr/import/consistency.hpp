@@ -1,6 +1,8 @@
 #pragma once
 // Do two descriptions of one vehicle agree? Rotor-by-rotor comparison of imported rotor sets
-// (docs/importers.md "Consistency check"): position, axis, spin, relative thrust, moment ratio.
+// (docs/importers.md "Consistency check"): position, axis, spin, relative thrust, moment ratio,
+// and the rotor drag constants where both descriptions have them.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +21,9 @@ struct ConsistencyOptions {
   double axis_tolerance_rad = 0.0174533;  ///< angle between the axes allowed, rad (1 deg; > 0)
   double thrust_tolerance = 0.02;         ///< |relative thrust A - B| allowed (> 0, fraction of the largest)
   double moment_ratio_tolerance_m = 0.002;  ///< |c_A - c_B| allowed, m (> 0)
+  /// Rotor drag constants (drag_coefficient, rolling_moment_coefficient, motor_constant), each:
+  /// |x_A - x_B| / max(|x_A|, |x_B|) allowed (> 0; fraction). Compared only where both rotors have drag.
+  double drag_tolerance = 0.01;
 
   /// False and "<field>: expected a finite value > 0, got <v>" in *why if invalid.
   bool IsValid(std::string* why) const;
@@ -33,6 +38,7 @@ struct RotorComparison {
   Spin spin_a = Spin::kCW, spin_b = Spin::kCW;
   double relative_thrust_a = 0, relative_thrust_b = 0;
   double moment_ratio_a = 0, moment_ratio_b = 0;
+  std::optional<RotorDragConstants> drag_a, drag_b;  ///< nullopt: that description has no rotor drag
   int nearest_b = -1;                     ///< index of B's rotor nearest to position_a
   std::vector<std::string> differences;   ///< beyond tolerance, e.g. "position: 0.0495 m > 0.01 m"
 };
@@ -44,6 +50,7 @@ struct ConsistencyReport {
   std::vector<RotorComparison> rotors;      ///< one per matched pair, in A's order
   std::vector<std::string> differences;     ///< vehicle-level (rotor counts differ)
   int rotors_differing = 0;                 ///< pairs with at least one difference
+  int drag_compared = 0;                    ///< pairs whose rotor drag was compared (both have it)
   bool consistent() const { return differences.empty() && rotors_differing == 0; }
 };
 

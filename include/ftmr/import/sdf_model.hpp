@@ -10,7 +10,10 @@
 //     "gazebo_motor_model" file): <linkName>, <motorNumber> (0..n-1, each once),
 //     <turningDirection> cw|ccw, <motorConstant> (N/(rad/s)^2, > 0), <momentConstant> (m, >= 0),
 //     <maxRotVelocity> (rad/s, > 0). Max thrust = motorConstant * maxRotVelocity^2 N, moment ratio
-//     = momentConstant;
+//     = momentConstant; rotor drag (docs/rotor-drag.md): <rotorDragCoefficient> (N s/m per rad/s,
+//     >= 0) and <rollingMomentCoefficient> (N s per rad/s, >= 0), each optional: where absent, the
+//     value both Gazebo plugins then apply (kGazeboDefault* below) is used and listed in
+//     SdfModel::defaulted;
 //   * the rotor link's <pose> "x y z roll pitch yaw" (model frame, R = Rz(yaw) Ry(pitch) Rx(roll),
 //     degrees="true" honoured): position = its origin, axis = its +z, both expressed in B.
 //   * <include merge="true"><uri>model://NAME</uri>[<pose>]</include>: NAME/model.sdf found in the
@@ -35,6 +38,13 @@
 
 namespace ftmr::import {
 
+/// What gz-sim's MulticopterMotorModel (src/systems/multicopter_motor_model/MulticopterMotorModel.cc,
+/// members rotorDragCoefficient, rollingMomentCoefficient) and Gazebo classic's gazebo_motor_model
+/// (PX4-SITL_gazebo-classic include/gazebo_motor_model.h, kDefaultRotorDragCoefficient,
+/// kDefaultRollingMomentCoefficient) apply when the plugin leaves the element out.
+inline constexpr double kGazeboDefaultRotorDragCoefficient = 1.0e-4;      ///< N s/m per rad/s
+inline constexpr double kGazeboDefaultRollingMomentCoefficient = 1.0e-6;  ///< N s per rad/s
+
 struct SdfOptions {
   std::vector<std::string> model_path;  ///< directories searched for model://NAME (in order); default none
   int max_include_depth = 8;            ///< nesting levels of <include> (>= 0; 0 = no include allowed)
@@ -47,12 +57,15 @@ struct SdfOptions {
 struct SdfRotor {
   int motor_number = 0;
   std::string link;
+  std::string joint;               ///< <jointName> ("" if absent; messages only)
   Vec3 position_B = Vec3::Zero();  ///< m
   Vec3 axis_B = Vec3::UnitZ();     ///< unit, the link's +z
   Spin spin = Spin::kCW;           ///< turningDirection
   double motor_constant = 0;       ///< N/(rad/s)^2
   double max_rot_velocity = 0;     ///< rad/s
   double moment_ratio = 0;         ///< m (momentConstant)
+  double rotor_drag_coefficient = 0;      ///< N s/m per rad/s (rotorDragCoefficient): D = -c_d |omega| v_perp
+  double rolling_moment_coefficient = 0;  ///< N s per rad/s (rollingMomentCoefficient): M = -c_roll |omega| v_perp
   double max_thrust() const { return motor_constant * max_rot_velocity * max_rot_velocity; }  ///< N
 };
 
@@ -64,6 +77,9 @@ struct SdfModel {
   Mat3 inertia = Mat3::Identity();     ///< kg m^2 about the centre of mass, axes of B
   std::vector<SdfRotor> rotors;        ///< ordered by motor number (rotors[k].motor_number == k)
   std::vector<std::string> files;      ///< every file read, the top one first
+  /// Drag elements a motor plugin leaves out, in motor order, e.g. "motorNumber 0 (rotor_0)
+  /// rotorDragCoefficient = 0.0001" (Gazebo's default, which the rotor then gets).
+  std::vector<std::string> defaulted;
 };
 
 /// Reads the model file at `path` (regular, at most kMaxImportFileBytes each) and its includes.

@@ -5,12 +5,15 @@
 // degrees.
 //
 // JSON: {"a": {"name", "file", "rotors"}, "b": {...}, "matching": "number" | "position",
-//        "tolerances": {"position_m", "axis_deg", "relative_thrust", "moment_ratio_m"},
-//        "consistent": bool, "rotors_differing": int, "differences": [vehicle-level strings],
+//        "tolerances": {"position_m", "axis_deg", "relative_thrust", "moment_ratio_m", "drag_relative"},
+//        "consistent": bool, "rotors_differing": int, "drag_compared": int (pairs whose rotor drag
+//        was compared), "differences": [vehicle-level strings],
 //        "rotors": [{"rotor_a", "rotor_b" (1-based), "label_a", "label_b", "position_a_m" [3],
 //                    "position_b_m" [3], "position_difference_m", "axis_angle_deg", "spin_a",
 //                    "spin_b", "relative_thrust_a", "relative_thrust_b", "moment_ratio_a_m",
-//                    "moment_ratio_b_m", "nearest_rotor_b" (1-based), "differences": [...]}]}
+//                    "moment_ratio_b_m", "drag_a", "drag_b" (null: no rotor drag, else
+//                    {"drag_coefficient", "rolling_moment_coefficient", "motor_constant"}),
+//                    "nearest_rotor_b" (1-based), "differences": [...]}]}
 #include <string>
 
 #include "ftmr/core/airframe.hpp"
@@ -31,7 +34,7 @@ std::string consistency_json(const import::ConsistencyReport& report, const Comp
 std::string consistency_text(const import::ConsistencyReport& report, const ComparedSide& a, const ComparedSide& b);
 
 /// A few lines: name, mass, inertia diagonal, one row per rotor (position, axis, spin, moment
-/// ratio, max thrust), and the output file.
+/// ratio, max thrust, rotor drag where set), and the output file.
 std::string imported_airframe_text(const Airframe& airframe, const std::string& out_file);
 
 }  // namespace ftmr::io
