@@ -52,6 +52,10 @@ TEST_CASE("import-airframe: bad input exits 2 naming file, line, key and conditi
   const std::string zero_axis = file("axis.params", "CA_ROTOR_COUNT,1\nCA_ROTOR0_AZ,0\n");
   const std::string tilt = file("tilt.params", "CA_ROTOR_COUNT,1\nCA_ROTOR0_TILT,1\n");
   const std::string bad_overlay = file("overlay.toml", "mass = 2.0\nmas = 1\n");
+  const std::string drag_only = file("drag_only.toml",
+                                     "mass = 2.0\ninertia = [0.02, 0.02, 0.04]\nmax_thrust_per_rotor = 8.54858\n"
+                                     "[rotor_default]\ndrag_coefficient = 8.06428e-05\n");
+  const std::string negative_drag = file("negative_drag.toml", "[rotor_default]\n\nrolling_moment_coefficient = -1e-06\n");
   struct Case {
     std::vector<std::string> args;
     std::string message;
@@ -85,6 +89,24 @@ TEST_CASE("import-airframe: bad input exits 2 naming file, line, key and conditi
       {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--position-tolerance", "0"}, "--position-tolerance: expected"},
       {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--axis-tolerance", "nan"}, "--axis-tolerance"},
       {{"--px4", kScript, "--overlay", kOverlay, "--out", "/dev/full"}, "/dev/full: exists and is not a regular file"},
+      // Rotor drag (docs/importers.md "Rotor drag"): a drag term needs a motor constant; values checked.
+      {{"--px4", kScript, "--overlay", drag_only, "--out", o},
+       "CA_ROTOR0: motor_constant: required (> 0 N s^2/rad^2) with a drag term (drag_coefficient = 8.06428e-05)"},
+      {{"--px4", kScript, "--overlay", drag_only, "--out", o}, "of the --overlay file (" + drag_only + ")"},
+      {{"--px4", kScript, "--mass", "2", "--inertia", "0.02,0.02,0.04", "--max-thrust-per-rotor", "8", "--rotor-drag-coefficient",
+        "1e-4", "--out", o},
+       "CA_ROTOR0: motor_constant: required"},
+      {{"--px4", kScript, "--overlay", kOverlay, "--rotor-drag-coefficient", "-1e-4", "--out", o},
+       "--rotor-drag-coefficient: expected a finite number >= 0 N s/m per rad/s, got -0.0001"},
+      {{"--px4", kScript, "--overlay", kOverlay, "--rolling-moment-coefficient", "nan", "--out", o},
+       "--rolling-moment-coefficient: expected a finite number >= 0 N s per rad/s, got nan"},
+      {{"--px4", kScript, "--overlay", kOverlay, "--motor-constant", "0", "--out", o},
+       "--motor-constant: expected a finite number > 0 N s^2/rad^2, got 0"},
+      {{"--px4", kScript, "--overlay", negative_drag, "--out", o},
+       "--overlay: " + negative_drag + ":3: rotor_default.rolling_moment_coefficient: must be >= 0 N s per rad/s, got -1e-06"},
+      {{"--sdf", kSdfFile, "--model-path", kModels, "--motor-constant", "8.54858e-06", "--out", o}, "apply to --px4 only"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--mass", "2"}, "--check compares rotor geometry and drag only"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--drag-tolerance", "0"}, "--drag-tolerance: expected"},
   };
   for (const Case& c : cases) {
     std::string line = "import-airframe";
@@ -135,6 +157,40 @@ TEST_CASE("import-airframe: PX4 and SDF imports load, pass the gate, and name th
   const ftmr::Airframe s = ftmr::load_airframe((d / "px4_script.toml").string());
   const ftmr::Airframe q = ftmr::load_airframe((d / "px4_qgc.toml").string());
   for (size_t i = 0; i < 4; ++i) CHECK((s.rotors[i].position_B - q.rotors[i].position_B).norm() < 1e-7);
+  // The drag flags give every rotor of a PX4 import the values the flags name (here the x500 SDF's,
+  // data/vehicles/x500/README.md); the notes say so.
+  const RunResult flagged = run({"--px4", kParams, "--mass", "2.0", "--inertia", "0.02,0.02,0.04", "--max-thrust-per-rotor",
+                                 "8.54858", "--rotor-drag-coefficient", "8.06428e-05", "--rolling-moment-coefficient", "1e-06",
+                                 "--motor-constant", "8.54858e-06", "--out", (d / "px4_drag.toml").string()});
+  INFO(flagged.err);
+  REQUIRE(flagged.code == 0);
+  CHECK(flagged.out.find("drag c_d 8.06428e-05 N s/m per rad/s, c_roll 1e-06 N s per rad/s, k_w 8.54858e-06 N s^2/rad^2") !=
+        std::string::npos);
+  const ftmr::Airframe fa = ftmr::load_airframe((d / "px4_drag.toml").string());
+  for (const ftmr::Rotor& r : fa.rotors) {
+    CHECK(r.drag_coefficient == 8.06428e-05);
+    CHECK(r.rolling_moment_coefficient == 1e-06);
+    CHECK(r.motor_constant == 8.54858e-06);
+  }
+  CHECK(fa.notes.find("Rotor drag given by flags (every rotor): --rotor-drag-coefficient 8.06428e-05; "
+                      "--rolling-moment-coefficient 1e-06; --motor-constant 8.54858e-06.") != std::string::npos);
+  // A flag over the overlay's [rotor_default].
+  REQUIRE(run({"--px4", kScript, "--overlay", kOverlay, "--rotor-drag-coefficient", "1e-4", "--out",
+               (d / "px4_flag_over_file.toml").string()})
+              .code == 0);
+  const ftmr::Airframe over = ftmr::load_airframe((d / "px4_flag_over_file.toml").string());
+  CHECK(over.rotors[0].drag_coefficient == 1e-4);
+  CHECK(over.rotors[0].motor_constant == 8.54858e-06);  // from px4_overlay.toml
+  // An SDF whose plugins leave the drag out gets Gazebo's defaults, with a note on stderr and in the notes.
+  const RunResult tilted = run({"--sdf", kBadSdf + "tilted.sdf", "--out", (d / "tilted.toml").string()});
+  INFO(tilted.err);
+  REQUIRE(tilted.code == 0);
+  CHECK(tilted.err.find("not in the motor plugins, Gazebo's default used: motorNumber 0 (r0) rotorDragCoefficient = 0.0001,") !=
+        std::string::npos);
+  const ftmr::Airframe ta = ftmr::load_airframe((d / "tilted.toml").string());
+  CHECK(ta.rotors[0].drag_coefficient == 1e-4);  // gz-sim MulticopterMotorModel.cc default
+  CHECK(ta.notes.find("Gazebo's default used (as Gazebo does): motorNumber 0 (r0) rotorDragCoefficient = 0.0001;") !=
+        std::string::npos);
   // --name, and an existing target is replaced.
   const RunResult named = run({"--sdf", kSdfFile, "--model-path", kModels, "--name", "my_x500", "--out", (d / "gz.toml").string()});
   REQUIRE(named.code == 0);
@@ -160,6 +216,27 @@ TEST_CASE("import-airframe: the x500 presets are what the importer makes of the 
       CHECK(p.spin == f.spin);
       CHECK(p.moment_ratio == f.moment_ratio);
       CHECK(p.command_max == f.command_max);
+      CHECK(p.drag_coefficient == f.drag_coefficient);
+      CHECK(p.rolling_moment_coefficient == f.rolling_moment_coefficient);
+      CHECK(p.motor_constant == f.motor_constant);
+    }
+    // source and notes as the importer writes them (the presets were written from the repository
+    // root with relative paths: data/vehicles/...).
+    std::string source = fresh.source;
+    for (size_t at; (at = source.find(FTMR_DATA_DIR)) != std::string::npos;) source.replace(at, std::string(FTMR_DATA_DIR).size(), "data");
+    CHECK(preset.source == source);
+    CHECK(preset.notes == fresh.notes);
+  }
+  // Both carry the Gazebo x500's rotor drag (data/vehicles/x500/README.md: rotorDragCoefficient
+  // 8.06428e-05, rollingMomentCoefficient 1e-06, motorConstant 8.54858e-06): x500_gz from the SDF,
+  // x500_px4 from px4_overlay.toml's [rotor_default].
+  for (const char* name : {"x500_px4.toml", "x500_gz.toml"}) {
+    INFO(name);
+    const ftmr::Airframe preset = ftmr::load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/" + name);
+    for (const ftmr::Rotor& r : preset.rotors) {
+      CHECK(r.drag_coefficient == 8.06428e-05);
+      CHECK(r.rolling_moment_coefficient == 1e-06);
+      CHECK(r.motor_constant == 8.54858e-06);
     }
   }
 }
@@ -190,6 +267,30 @@ TEST_CASE("import-airframe --check: the published x500 pair is inconsistent (exi
   CHECK(ok.code == 0);
   CHECK(ok.out.find("verdict: consistent") != std::string::npos);
   CHECK(ok.out.find("rotors matched by position") != std::string::npos);
+  // Rotor drag: compared only where both sides have it. Without an overlay PX4 has none.
+  CHECK(j.at("drag_compared") == 0);
+  CHECK(j["rotors"][0].at("drag_a").is_null());
+  CHECK(j["rotors"][0].at("drag_b").at("drag_coefficient").get<double>() == 8.06428e-05);  // the SDF (README)
+  std::vector<std::string> with_overlay = json_args;
+  with_overlay.push_back("--overlay");
+  with_overlay.push_back(kOverlay);
+  const RunResult jd = run(with_overlay);
+  INFO(jd.err);
+  CHECK(jd.code == 3);  // the geometric differences remain
+  CHECK(jd.err.find("note: --check: only the rotor drag of " + kOverlay + " is compared") != std::string::npos);
+  const auto k = nlohmann::json::parse(jd.out);
+  CHECK(k.at("drag_compared") == 4);
+  CHECK(k["rotors"][0].at("drag_a").at("motor_constant").get<double>() == 8.54858e-06);  // px4_overlay.toml
+  CHECK(k["rotors"][0].at("differences").size() == 2);  // the overlay has the SDF's drag: position, moment ratio only
+  CHECK(k.at("tolerances").at("drag_relative").get<double>() == 0.01);
+  // A different c_d by flag: reported per rotor (relative difference (1e-4 - 8.06428e-5) / 1e-4 = 0.1936).
+  std::vector<std::string> other = base;
+  for (const char* a : {"--overlay", kOverlay.c_str(), "--rotor-drag-coefficient", "1e-4"}) other.push_back(a);
+  const RunResult td = run(other);
+  CHECK(td.code == 3);
+  CHECK(td.out.find("rotor drag compared for 4 of 4 rotor pairs") != std::string::npos);
+  CHECK(td.out.find("rotor 1 (CA_ROTOR0) vs 1 (motorNumber 0 (rotor_0)): drag coefficient: 0.0001 vs 8.064e-05 N s/m per "
+                    "rad/s (relative difference 0.1936 > 0.01)") != std::string::npos);
   // Lost standard output is a run-time failure (exit 1), whatever the verdict.
   for (int mode : {1, 2}) {
     const RunResult lost = run(base, mode);

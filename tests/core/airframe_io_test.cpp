@@ -425,6 +425,9 @@ TEST_CASE("format_airframe: every preset reads back to the same airframe", "[air
       CHECK(rb.moment_ratio == ra.moment_ratio);
       CHECK(rb.command_min == ra.command_min);
       CHECK(rb.command_max == ra.command_max);
+      CHECK(rb.drag_coefficient == ra.drag_coefficient);
+      CHECK(rb.rolling_moment_coefficient == ra.rolling_moment_coefficient);
+      CHECK(rb.motor_constant == ra.motor_constant);
     }
     ++n;
   }
@@ -438,4 +441,89 @@ TEST_CASE("format_airframe: every preset reads back to the same airframe", "[air
   CHECK(b.name == a.name);
   CHECK(b.notes == a.notes);
   CHECK(b.body.inertia == a.body.inertia);
+}
+
+TEST_CASE("rotor drag keys: default 0, [rotor_default] inheritance, per-rotor override, round trip", "[airframe_io][drag]") {
+  // Defaults (core/airframe_io.hpp): no key, no drag.
+  const Airframe plain = parse_airframe(kMinimal, "minimal.toml");
+  for (const Rotor& r : plain.rotors) {
+    CHECK(r.drag_coefficient == 0.0);
+    CHECK(r.rolling_moment_coefficient == 0.0);
+    CHECK(r.motor_constant == 0.0);
+  }
+  CHECK(!plain.has_rotor_drag());
+  CHECK(format_airframe(plain).find("drag_coefficient") == std::string::npos);  // not written when 0
+  CHECK(format_airframe(plain).find("motor_constant") == std::string::npos);
+  // [rotor_default] gives every rotor the Gazebo x500's constants (data/vehicles/x500/models/x500/model.sdf);
+  // rotors[1] overrides drag_coefficient, rotors[3] motor_constant and rolling_moment_coefficient.
+  std::string text = kMinimal;
+  const auto insert_after = [&](const std::string& marker, const std::string& lines) {
+    const auto pos = text.find(marker);
+    REQUIRE(pos != std::string::npos);
+    text.insert(pos + marker.size(), lines);
+  };
+  insert_after("command_max = 10\n",
+               "drag_coefficient = 8.06428e-05\nrolling_moment_coefficient = 1e-06\nmotor_constant = 8.54858e-06\n");
+  insert_after("command_max = 4.0\n", "drag_coefficient = 2e-4\n");
+  insert_after("command_min = -1\n", "motor_constant = 1e-5\nrolling_moment_coefficient = 0\n");
+  const Airframe a = parse_airframe(text, "drag.toml");
+  CHECK(a.rotors[0].drag_coefficient == 8.06428e-05);
+  CHECK(a.rotors[0].rolling_moment_coefficient == 1e-06);
+  CHECK(a.rotors[0].motor_constant == 8.54858e-06);
+  CHECK(a.rotors[1].drag_coefficient == 2e-4);
+  CHECK(a.rotors[1].motor_constant == 8.54858e-06);
+  CHECK(a.rotors[2].drag_coefficient == 8.06428e-05);
+  CHECK(a.rotors[3].motor_constant == 1e-5);
+  CHECK(a.rotors[3].rolling_moment_coefficient == 0.0);
+  CHECK(a.rotors[3].drag_coefficient == 8.06428e-05);
+  CHECK(a.has_rotor_drag());
+  // format then parse: the same constants, bit for bit.
+  const Airframe b = parse_airframe(format_airframe(a), "formatted.toml");
+  for (size_t i = 0; i < 4; ++i) {
+    INFO("rotor " << i);
+    CHECK(b.rotors[i].drag_coefficient == a.rotors[i].drag_coefficient);
+    CHECK(b.rotors[i].rolling_moment_coefficient == a.rotors[i].rolling_moment_coefficient);
+    CHECK(b.rotors[i].motor_constant == a.rotors[i].motor_constant);
+  }
+}
+
+TEST_CASE("rotor drag keys: a drag term without motor_constant, or a negative value, is refused", "[airframe_io][drag][bad]") {
+  const auto error = [](const std::string& text) {
+    try {
+      (void)parse_airframe(text, "drag.toml");
+    } catch (const AirframeError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto with = [](const std::string& marker, const std::string& lines) {
+    std::string text = kMinimal;
+    const auto pos = text.find(marker);
+    REQUIRE(pos != std::string::npos);
+    text.insert(pos + marker.size(), lines);
+    return text;
+  };
+  // drag_coefficient in [rotor_default], no motor_constant anywhere: the first rotor's table is named.
+  std::string t = with("command_max = 10\n", "drag_coefficient = 8.06428e-05\n");
+  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "[[rotors]]")) +
+                                         ": rotors[0].motor_constant: required (> 0, N s^2/rad^2) when drag_coefficient "
+                                         "or rolling_moment_coefficient is set"));
+  // Only rotors[1] has a rolling moment: that rotor is named.
+  t = with("command_max = 4.0\n", "rolling_moment_coefficient = 1e-06\n");
+  CHECK_THAT(error(t), Catch::Contains(": rotors[1].motor_constant: required (> 0, N s^2/rad^2)"));
+  // motor_constant alone, or a zero drag term without it, is accepted (no drag).
+  CHECK(error(with("command_max = 10\n", "motor_constant = 8.54858e-06\n")) == "no error");
+  CHECK(error(with("command_max = 10\n", "drag_coefficient = 0\n")) == "no error");
+  // Negative values: file, line, key, condition.
+  t = with("command_max = 10\n", "drag_coefficient = -1e-4\nmotor_constant = 8.54858e-06\n");
+  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "drag_coefficient = -1e-4")) +
+                                         ": rotor_default.drag_coefficient: must be >= 0, got -0.0001"));
+  t = with("command_max = 4.0\n", "rolling_moment_coefficient = -1e-6\n");
+  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "rolling_moment_coefficient = -1e-6")) +
+                                         ": rotors[1].rolling_moment_coefficient: must be >= 0, got -1e-06"));
+  t = with("command_min = -1\n", "motor_constant = -8.54858e-06\n");
+  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "motor_constant = -8.54858e-06")) +
+                                         ": rotors[3].motor_constant: must be >= 0, got -8.54858e-06"));
+  t = with("command_max = 10\n", "drag_coefficient = nan\nmotor_constant = 8.54858e-06\n");
+  CHECK_THAT(error(t), Catch::Contains(": rotor_default.drag_coefficient: expected a finite number"));
 }
