@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # Command 1 of the README: set up (install packages, build) and run the main job on the shipped
 # presets. Writes the reports into ./out (each file written atomically) and prints a summary.
+# Builds only the CLIs and the libraries they link (target ftmr_apps) in the release tree build/:
+# no tests, no benchmarks (those are command 2's, scripts/test.sh). The tree stays configured as
+# usual, so building the rest there later (e.g. FTMR_RELEASE_TESTS=1 scripts/test.sh, or
+# `cmake --build build --target bm_planner`) reuses what this script compiled.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+FTMR_BUILD_TARGET=ftmr_apps scripts/setup.sh
 B=${FTMR_BUILD_DIR:-build}
 OUT=${FTMR_OUT_DIR:-out}
 mkdir -p "$OUT"

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages ftmr needs (only the missing ones), then configures and builds
-# with Ninja into ./build (or $FTMR_BUILD_DIR). Idempotent.
+# with Ninja into ./build (or $FTMR_BUILD_DIR) and builds everything (or only $FTMR_BUILD_TARGET).
+# Idempotent.
 # Usage: scripts/setup.sh [extra cmake args...]
 #        scripts/setup.sh --packages-only          (install only; no configure/build)
 #   FTMR_EXTRA_PACKAGES="a b"  also install these Debian packages (the sanitizer tree: clang)
+#   FTMR_BUILD_TARGET=T        build only target T and what it links (scripts/run.sh: ftmr_apps)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,4 +34,4 @@ fi
 [ "${1:-}" = --packages-only ] && exit 0
 BUILD_DIR=${FTMR_BUILD_DIR:-build}
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >&2
-cmake --build "$BUILD_DIR" -j "$(nproc)" >&2
+cmake --build "$BUILD_DIR" -j "$(nproc)" ${FTMR_BUILD_TARGET:+--target "$FTMR_BUILD_TARGET"} >&2
