@@ -1,7 +1,7 @@
 // verify-envelope: recovery envelope of a quadrotor after the complete loss of one rotor - per
 // cell (phi0, theta0) and controller (PD / SMC / BSC): certified by the planner's eq. (29) (minimal
 // certified ASMP horizon) and/or recovered in closed-loop simulation, with the max attitude error
-// and the saturation time and excess (issue 10; docs/envelope.md).
+// and the saturation time and excess (docs/envelope.md).
 // Library call: ftmr::run_envelope (scenario/envelope.hpp); output: io/envelope_io.hpp.
 //
 // stdout: a text summary, or ONE JSON object with --json (never NaN: null + reason; no

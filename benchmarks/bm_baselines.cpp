@@ -1,6 +1,6 @@
 // Benchmarks of the comparison baselines (figures are machine specific; 2-core dev machine here).
 //
-// Like for like (issue 9): BM_PlannerPeriod and BM_PredictiveGovernorPeriod replay the SAME
+// Like for like: BM_PlannerPeriod and BM_PredictiveGovernorPeriod replay the SAME
 // recorded closed-loop flight (planner + PD along scenario III's route, 20 s at 5 ms, flown once
 // before timing) and time only one call of each source's step() per control period of its own
 // (planner: every 5 ms sample; governor: every 0.1 s, the shipped III period), as

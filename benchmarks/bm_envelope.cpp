@@ -1,4 +1,4 @@
-// Recovery-envelope throughput (scenario/envelope.hpp, issue 10): one cell = the eq. (29)
+// Recovery-envelope throughput (scenario/envelope.hpp, docs/envelope.md): one cell = the eq. (29)
 // certificate (minimal certified horizon) + one 15 s closed-loop run at 10 ms per controller,
 // from a post-failure attitude of the paper quadrotor (data/airframes/quadrotor_paper.toml,
 // rotor R4 lost), phi_PE = 40 deg. The cells cycle over the default 17 x 17 grid

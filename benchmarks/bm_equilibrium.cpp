@@ -1,5 +1,5 @@
 // Benchmarks of the hover-after-failure classification (figures are machine specific).
-// Target (issue): all single failures of a hexacopter in well under a second.
+// Target: all single failures of a hexacopter in well under a second.
 #include <benchmark/benchmark.h>
 
 #include <string>

@@ -16,7 +16,7 @@ B=$(realpath -m "$SAN_BUILD_DIR")
 cmake -S . -B "$B" -G Ninja "${SAN_CMAKE_ARGS[@]}" >&2
 cmake --build "$B" -j "$(nproc)" --target fuzz_airframe fuzz_rotor_list fuzz_px4 fuzz_sdf fuzz_scenario fuzz_scenario_cli >&2
 B=$B/tests/fuzz
-# One target per core at a time (CI time, issue 11: 6 targets x 20 s in 60 s on 2 cores); each
+# One target per core at a time (CI's time budget: 6 targets x 20 s in 60 s on 2 cores); each
 # target's summary and findings are printed when it ends.
 PAR=${FUZZ_PARALLEL:-$(nproc)}
 fuzz_one() {

@@ -17,7 +17,7 @@ function(ftmr_add_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} Catch2::Catch2WithMain ftmr_warnings)
   if(FTMR_TEST_PCH)
     # Catch2's single header and Eigen are parsed once per executable instead of once per TU
-    # (clang -O1 + ASan: 6.6 s -> 3.7 s for tests/planner/planner_test.cpp; CI time, issue 11).
+    # (clang -O1 + ASan: 6.6 s -> 3.7 s for tests/planner/planner_test.cpp; CI's time budget).
     # Eigen3::Eigen is linked for the PCH's sake (test_solvers' library has no Eigen of its own).
     target_link_libraries(${T_NAME} PRIVATE Eigen3::Eigen)
     target_precompile_headers(${T_NAME} PRIVATE <catch2/catch.hpp> <Eigen/Dense> <string> <vector>)

@@ -1,5 +1,5 @@
-// End-to-end tests of the sharded scenario sweeps and the --timings files (issue 10 part 2;
-// apps/simulate-scenario.cpp, apps/ftmr-merge.cpp, docs/sharding.md), and of the parameter
+// End-to-end tests of the sharded scenario sweeps and the --timings files (docs/sharding.md;
+// apps/simulate-scenario.cpp, apps/ftmr-merge.cpp), and of the parameter
 // uncertainty of verify-envelope (docs/envelope.md). The claim under test: a shard's cases do not
 // depend on the shard, so the unsharded run is the reference every merge must reproduce byte for
 // byte; and a draw of the uncertainty is seeded from the cell index, so sharding changes nothing

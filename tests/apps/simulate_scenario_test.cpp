@@ -143,7 +143,7 @@ TEST_CASE("simulate-scenario III --compare-governor: the predictive governor, sa
   // 4 s at 5 ms: the planner is called at every sample (801), the governor every 0.1 s (41).
   CHECK(j.at("comparison").at("planner").at("compute_calls") == 801);
   CHECK(j.at("comparison").at("governor").at("compute_calls") == 41);
-  // No measured figure in the result: the same flags print the same bytes (issue 10).
+  // No measured figure in the result: the same flags print the same bytes (times: stderr, --timings).
   for (const char* k : {"timing", "compute_mean_s", "compute_worst_s", "compute_max_s"}) {
     INFO(k);
     CHECK_FALSE(has_key(j, k));

@@ -1,4 +1,4 @@
-// End-to-end tests of the vehicle-derived defaults (issue 13, docs/vehicle-defaults.md) on three
+// End-to-end tests of the vehicle-derived defaults (docs/vehicle-defaults.md) on three
 // quadrotors of our own spanning 30 g to 3 kg (tests/scenario/data/vehicles/*.toml, sources in
 // their notes; heavy_3kg has 2 F_max < m g): with default flags, scenario II on one's own airframe
 // flies this vehicle's optimal phi_PE and margin-keeping amplitude and arrives with PD, SMC and

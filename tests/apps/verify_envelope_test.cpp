@@ -1,5 +1,5 @@
 // End-to-end tests of verify-envelope and ftmr-merge (apps/verify-envelope.cpp, apps/ftmr-merge.cpp,
-// issue 10): the JSON contract, byte-identical output across threads and across shards merged by
+// docs/envelope.md): the JSON contract, byte-identical output across threads and across shards merged by
 // ftmr-merge (the claim under test: sharding and threads change nothing, so the unsharded run is
 // the reference), a 2-shard sweep driven by GNU parallel (docs/sharding.md; FAILS if `parallel` is
 // missing - scripts/setup.sh installs it), and bad input (exit 2, the flag named, nothing written).

@@ -88,7 +88,7 @@ TEST_CASE("predictive governor: the optimum is no worse than constant or one-ste
   // Hand-set case: spinning state, waypoint 8 m away. Candidates: the one-step governor's own
   // command from this state (reference_governor.hpp, ReferenceGovernor::step) held over the
   // horizon; every constant sequence on a 5-point grid of [roll_min, roll_max]; and the bang-bang
-  // pair (0, 40 deg) alternating per block (the one-step governor's observed flipping, issue 9).
+  // pair (0, 40 deg) alternating per block (the one-step governor's observed flipping, docs/results.md).
   // The constants at roll_min, the middle and roll_max are also the optimiser's start screen
   // (predictive_governor.hpp), so those three checks only confirm the screen; the others do not.
   PredictiveGovernorOptions o;

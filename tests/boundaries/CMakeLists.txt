@@ -4,7 +4,7 @@
 
 # ftmr_boundary_test(<module> PASS|FAIL <header>): the probe includes <header>. A PASS header is
 # added to the module's own-headers probe (ftmr_boundary_headers, called last): one parse of the
-# common headers (Eigen) per module instead of one per header (CI time, issue 11).
+# common headers (Eigen) per module instead of one per header (CI's time budget).
 function(ftmr_boundary_test mod expect header)
   if(expect STREQUAL "PASS")
     set_property(GLOBAL APPEND PROPERTY FTMR_BOUNDARY_ACCEPTS_${mod} ${header})

@@ -1,5 +1,5 @@
 // ThrustAllocation::kLimitAware of the NDI FTC (control/ndi_ftc.hpp), on the 30 g test vehicle of
-// issue 13 (tests/scenario/data/vehicles/micro_30g.toml, 2 F_max / m g = 1.125) at the start of the
+// docs/vehicle-defaults.md (tests/scenario/data/vehicles/micro_30g.toml, 2 F_max / m g = 1.125) at the start of the
 // scenario-I draw phi0 = 39.4 deg, where the NDI command leaves the rotor limits
 // (m g / cos(39.4 deg) = 0.381 N > 2 F_max = 0.331 N). Checked against an independent brute-force
 // minimisation of the same weighted residual |W (J f + J h u(F) - nu)| over a 61^3 grid of the

@@ -1,5 +1,5 @@
 // Recoverability after the loss of rotor R4 (equilibrium/recovery.hpp) on the test vehicles of
-// issue 13 (tests/scenario/data/vehicles), from the phi0 = 39.38 deg draw of scenario I, seed 1.
+// the vehicle-derived defaults (tests/scenario/data/vehicles, docs/vehicle-defaults.md), from the phi0 = 39.38 deg draw of scenario I, seed 1.
 // Cross-checks, independent of the module:
 //   - its reduced dynamics equal the 12-state model of sim/dynamics.hpp (derivative()) driven by
 //     the airframe's effectiveness matrix (core/effectiveness.hpp) with the failed rotor at 0;

@@ -1,4 +1,4 @@
-// Numerical safety (issue 11): over seeded random physical parameters and states, the PE
+// Numerical safety: over seeded random physical parameters and states, the PE
 // solver, the ASMP/PSMP design, the planner and the NDI controllers never hand back NaN/Inf as
 // a result. Either the status is ok and every figure is finite (and inside its own stated
 // bounds), or the status says why (with a non-empty message). The parameter ranges span

@@ -659,8 +659,9 @@ TEST_CASE("governor comparison: short scenario III, deterministic for a fixed no
 
 TEST_CASE("governor comparison: the predictive governor makes progress where the one-step governor does not", "[scenario][governor]") {
   // Scenario III's route and start (level at rest, R4 lost at t = 0), no noise, 6 s. Reference:
-  // issue 9 / docs/results.md: the one-step governor moves about 5 m in 200 s. The predictive one
-  // (III.toml settings) must leave the start by more than the first waypoint's switching radius.
+  // the one-step governor barely moves (about 5 m in 200 s; 0 / 25 arrivals, docs/results.md).
+  // The predictive one (III.toml settings) must leave the start by more than the first
+  // waypoint's switching radius.
   ScenarioSpec o = shipped("III");
   REQUIRE(o.governor_comparison);
   o.governor_comparison->runs = 1;

@@ -24,7 +24,7 @@
 // Why these choices. The faulty quadrotor spins about its thrust axis (r ~ 5 rad/s), so a constant
 // roll only orbits; progress needs a roll modulated in phase with the yaw, which a horizon
 // shorter than about half a revolution cannot see (the one-step governor's failure mode,
-// issue 9). A piecewise-constant sequence with few blocks keeps the problem small (K <= 16).
+// docs/results.md). A piecewise-constant sequence with few blocks keeps the problem small (K <= 16).
 // The distance (not its square) gives the same pull at 40 m and at 2 m. Without the attitude
 // term the optimum tilts the spinning vehicle to 60-70 deg of roll (more horizontal thrust), next
 // to the crash; and a model step coarser than the simulator's (10 ms vs 5 ms) mispredicts the

@@ -1,6 +1,6 @@
 #pragma once
 // The shard files of the scenario sweeps (I hover Monte Carlo, I-2 grid, III governor comparison;
-// issue 10 part 2, docs/sharding.md).
+// docs/sharding.md).
 //
 // A scenario shard (io/shard_io.hpp layer, prefix "scenario") records the INVOCATION, not the
 // set-up: the header holds the scenario-defining flags as typed (scenario_flag_args), the digests of the files they read

@@ -1,5 +1,5 @@
 #pragma once
-// The one shard-file layer of every sharded sweep (issue 10 part 2, docs/sharding.md):
+// The one shard-file layer of every sharded sweep (docs/sharding.md):
 // verify-envelope and simulate-scenario (I, I-2, III --compare-governor) write, ftmr-merge reads and checks, the kinds
 // (io/envelope_io.hpp, io/scenario_shard_io.hpp) only add what their header and case lines hold.
 //

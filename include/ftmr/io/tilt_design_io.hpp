@@ -35,7 +35,7 @@ std::vector<NamedPlot> write_tilt_design_plots(const std::filesystem::path& dir,
                                                const Airframe& airframe);
 
 // ------------------------------------------------------------------------- a list of airframes
-// design-tilt-angle --airframes F... (issue 10 part 2, docs/sharding.md): case i is airframe i of
+// design-tilt-angle --airframes F... (docs/sharding.md): case i is airframe i of
 // the list, studied alone with the same options; its result is kept as its rendered single-airframe
 // outputs (tilt_design_json, tilt_design_table), so a shard line carries exactly what the
 // unsharded run prints for it. Shard file "tilt_shard_K_of_N.jsonl" (io/shard_io.hpp layer):

@@ -1,5 +1,5 @@
 #pragma once
-// Wall-clock figures of a CLI run (issue 10 part 2): never in stdout or --json (so two runs of one
+// Wall-clock figures of a CLI run: never in stdout or --json (so two runs of one
 // sweep are byte-identical), only on stderr and in the separate --timings FILE, one JSON object:
 //   {"tool":..., "wall_s":..., "threads":..., "shard":{"index":K,"count":N}, "cases":n | null,
 //    "cases_per_s":... | null, "cases_per_s_per_thread":... | null, "null_reasons":{...},

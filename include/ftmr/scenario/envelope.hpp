@@ -1,5 +1,5 @@
 #pragma once
-// Recovery envelopes (issue 10 part 1): from which post-failure attitudes does the quadrotor that
+// Recovery envelopes: from which post-failure attitudes does the quadrotor that
 // lost one rotor recover, certified by the planner or only in simulation? docs/envelope.md.
 //
 // The sweep is a grid of initial attitudes (phi0, theta0) in the paper frame P (Nam et al.
@@ -24,7 +24,7 @@
 // modelling gap (e.g. the initial pitch, which the roll-only ASMP ignores) or a bug; it is counted
 // and listed, never hidden.
 //
-// Sharding (issue 10 part 2): options.shard_index K of shard_count N runs the cases with
+// Sharding (docs/sharding.md): options.shard_index K of shard_count N runs the cases with
 // index % N == K; nothing depends on the shard or the thread (no random draws at all), so the
 // union of the shards' cases is the unsharded run's, and assemble_envelope() of it gives the
 // same report. All functions are offline tools (they allocate).
@@ -43,7 +43,7 @@
 
 namespace ftmr {
 
-/// Parameter uncertainty of an envelope (issue 10 part 1): per cell, `draws` TRUE vehicles, each
+/// Parameter uncertainty of an envelope (docs/envelope.md): per cell, `draws` TRUE vehicles, each
 /// the airframe with its mass m (1 + d_m), its whole inertia matrix I (1 + d_I) and every rotor's
 /// thrust limit F_max = k command_max scaled by (1 + d_F) (command_max scaled; the thrust
 /// coefficient and so the command -> thrust map unchanged), d_x ~ U[-fraction_x, +fraction_x].

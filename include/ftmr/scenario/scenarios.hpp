@@ -78,7 +78,7 @@ RunFigures figures_of(const ScenarioRunReport& r);
 
 struct ComparisonRun;  // scenario III, below
 
-/// The raw results of one case of a sweep (issue 10 part 2, docs/sharding.md): scenario I run k,
+/// The raw results of one case of a sweep (docs/sharding.md): scenario I run k,
 /// scenario I-2 cell k or run k of the scenario III governor comparison. Layout per controller c
 /// (spec.controllers order):
 ///   I:   runs = [standalone_c, planner_c] for every c, flags = [first ASMP uncertified_c];
