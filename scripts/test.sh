@@ -5,7 +5,7 @@
 # leaks included, fails its test), then runs the libFuzzer targets built in the same tree for a
 # bounded time (a crash input becomes a regression file replayed by ctest).
 # The sanitizer tree is the one test tree of CI: a second (release) tree doubled the build time
-# and did not fit the 40-minute budget of the 2-core CI machine (README "Two commands").
+# and did not fit the 40-minute budget of the 2-core CI machine (docs/commands.md).
 #   FTMR_RELEASE_TESTS=1  first build the release tree (gcc, -Werror, build/) and run ctest there
 #   FTMR_SANITIZERS=0     skip the sanitizer tree (then the release tree is tested instead)
 #   FTMR_FUZZ_SECONDS=N   seconds per fuzz target (default 20; 0 skips fuzzing)

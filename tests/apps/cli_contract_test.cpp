@@ -1,4 +1,4 @@
-// The contract every CLI keeps (README "The CLIs"): bad input -> exit 2 with a message naming the
+// The contract every CLI keeps (docs/cli.md): bad input -> exit 2 with a message naming the
 // flag or file/key/condition; run-time failure (lost stdout, unwritable target) -> exit 1; no
 // output file left behind; JSON parses. The CLIs are started without a shell (tests/support/
 // run_process.hpp: posix_spawn with an argument vector), stdout/stderr captured, or stdout sent to
@@ -141,7 +141,7 @@ TEST_CASE("ftmr-report JSON parses and carries every preset", "[apps][contract]"
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j.at("airframes").is_array());
-  // data/airframes/ ships 10 presets (README "Layout"; x500_px4 and x500_gz from import-airframe);
+  // data/airframes/ ships 10 presets (docs/layout.md; x500_px4 and x500_gz from import-airframe);
   // each has a 6-row effectiveness matrix.
   CHECK(j["airframes"].size() == 10);
   for (const auto& a : j["airframes"]) {
@@ -217,7 +217,7 @@ TEST_CASE("plots with a hostile airframe name and --out path run nothing and wri
 
 namespace {
 
-/// Every null in the object has a sibling "<key>_reason" string (README: null with a reason).
+/// Every null in the object has a sibling "<key>_reason" string (docs/cli.md: null with a reason).
 void check_nulls_have_reasons(const nlohmann::json& j, const std::string& where) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {

@@ -259,7 +259,7 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       {"--scenario II --asmp-horizon -1", "error: --asmp-horizon: expected a horizon > 0 s"},
       {"--scenario II --heading-tol -1", "error: --heading-tol: expected 0 <= tolerance < 180"},
       {"--scenario II --threads 0", "error: --threads: expected 1..256, got 0"},
-      // Resource bounds (README "Limits on work", include/ftmr/scenario/work.hpp), refused before
+      // Resource bounds (docs/limits.md, include/ftmr/scenario/work.hpp), refused before
       // anything runs; the figures are hand counts (II-rest: 120 s): 120 s / 1e-9 s = 1.2e11 steps per run.
       {"--scenario II --threads 100000", "error: --threads: expected 1..256, got 100000"},
       {"--scenario II-rest --dt 1e-9", "error: loop.duration 120 s at --dt 1e-09 s gives 1.2e+11 steps per run; the limit is 1e+08"},

@@ -79,7 +79,7 @@ TEST_CASE("fuzz corpus and regressions: the scenario command line gives a spec o
     } catch (const std::invalid_argument&) {  // BadInput is one
     }
   }
-  // The corpus holds 10 command lines of the README's kind, every one valid.
+  // The corpus holds 10 command lines of docs/cli.md's kind, every one valid.
   CHECK(inputs.size() >= 10);
   CHECK(resolved >= 10);
 }

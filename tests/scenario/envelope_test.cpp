@@ -331,7 +331,7 @@ TEST_CASE("envelope: a vehicle the planner cannot fly is refused", "[scenario][e
   o.failed_rotor = 7;  // the quadrotor has rotors 0..3
   CHECK_THROWS_AS(envelope_layout(paper_airframe(), o), std::invalid_argument);
   o = small();
-  o.phi_pe = {85 * kDeg};  // beyond the PE-feasible range [0, 64.46] deg (README, optimise-phiPE)
+  o.phi_pe = {85 * kDeg};  // beyond the PE-feasible range [0, 64.46] deg (docs/results.md, optimise-phiPE)
   CHECK_THROWS_WITH(envelope_layout(paper_airframe(), o), Catch::Contains("PE-feasible"));
 }
 

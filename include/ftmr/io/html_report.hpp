@@ -6,7 +6,7 @@
 // which single failures it survives and how; the tilt design; the optimal phi_PE and its margin;
 // scenario figures beside the paper's; recovery envelopes), then the details.
 //
-// Inputs are the files the CLIs write (README "What command 1 does"); each is optional and a
+// Inputs are the files the CLIs write (docs/commands.md, command 1); each is optional and a
 // missing one is listed as "not in this folder" instead of being guessed.
 #include <optional>
 #include <string>

@@ -43,7 +43,7 @@ struct ScenarioWork {
   double grid_cells = 0;     ///< grid: n^2 (the whole grid)
 };
 
-/// The documented limits (README "Limits"). Shipped scenarios use at most: 1.5e4 steps per run
+/// The documented limits (docs/limits.md). Shipped scenarios use at most: 1.5e4 steps per run
 /// (II at 1 ms over 120 s: 1.2e5), 1.5e8 steps in all (I-2), 6561 cells.
 struct WorkLimits {
   double max_steps_per_run = 1e8;      ///< one run (about a minute of CPU at ~1 us per step)
