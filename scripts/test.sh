@@ -14,6 +14,7 @@ cd "$(dirname "$0")/.."
 J=$(nproc)
 t0=$SECONDS
 source scripts/sanitizer-flags.sh
+unset FTMR_BUILD_TARGET  # command 2 builds every target (command 1 builds only ftmr_apps)
 
 if [ "${FTMR_RELEASE_TESTS:-0}" = 1 ] || [ "${FTMR_SANITIZERS:-1}" = 0 ]; then
   echo "== test: release build (gcc, build/), warnings as errors" >&2
