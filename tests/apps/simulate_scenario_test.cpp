@@ -143,7 +143,7 @@ TEST_CASE("simulate-scenario III --compare-governor: the predictive governor, sa
   // 4 s at 5 ms: the planner is called at every sample (801), the governor every 0.1 s (41).
   CHECK(j.at("comparison").at("planner").at("compute_calls") == 801);
   CHECK(j.at("comparison").at("governor").at("compute_calls") == 41);
-  // No measured figure in the result: the same flags print the same bytes (issue 10).
+  // No measured figure in the result: the same flags print the same bytes (times: stderr, --timings).
   for (const char* k : {"timing", "compute_mean_s", "compute_worst_s", "compute_max_s"}) {
     INFO(k);
     CHECK_FALSE(has_key(j, k));
@@ -259,7 +259,7 @@ TEST_CASE("simulate-scenario: bad flags exit 2, name the flag, leave no output",
       {"--scenario II --asmp-horizon -1", "error: --asmp-horizon: expected a horizon > 0 s"},
       {"--scenario II --heading-tol -1", "error: --heading-tol: expected 0 <= tolerance < 180"},
       {"--scenario II --threads 0", "error: --threads: expected 1..256, got 0"},
-      // Resource bounds (README "Limits on work", include/ftmr/scenario/work.hpp), refused before
+      // Resource bounds (docs/limits.md, include/ftmr/scenario/work.hpp), refused before
       // anything runs; the figures are hand counts (II-rest: 120 s): 120 s / 1e-9 s = 1.2e11 steps per run.
       {"--scenario II --threads 100000", "error: --threads: expected 1..256, got 100000"},
       {"--scenario II-rest --dt 1e-9", "error: loop.duration 120 s at --dt 1e-09 s gives 1.2e+11 steps per run; the limit is 1e+08"},
