@@ -113,7 +113,11 @@ void add_run(SolverSummary& s, const NlpRun& r) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Relaxed hover: re-check and polish one NLP outcome.
+// Relaxed hover: re-check and polish one NLP outcome. The polished point must stay in the NLP's
+// own rate interval [rate_lo, rate_hi] (one sense of rotation): the min-norm Newton steps are
+// unconstrained and can carry a solve that stopped at the bound Omega = 0 (E1 cannot hold there
+// for 3 healthy rotors) across it, onto an equilibrium of the other sense that no solver optimised
+// (issue 20: quadrotor_paper, R4 lost, reported 0.381 N "clockwise" for a point at +5.56 rad/s).
 Point recheck_relaxed(const HoverModel& m, const RelaxedHoverNlp& nlp, const NlpRun& run, double max_rate,
                       double R_max) {
   Point p;
@@ -136,6 +140,9 @@ Point recheck_relaxed(const HoverModel& m, const RelaxedHoverNlp& nlp, const Nlp
   nlp.unpack(x, &p.n, &p.Omega, &p.F, nullptr);
   if (!(eq <= 1e-9) || !p.F.allFinite()) return p;
   if (std::abs(p.Omega) > max_rate * (1 + 1e-9)) return p;
+  const double rate_tol = 1e-9 * max_rate;
+  if (p.Omega < nlp.x_lo()[3] * nlp.rate_scale() - rate_tol || p.Omega > nlp.x_hi()[3] * nlp.rate_scale() + rate_tol)
+    return p;  // left the NLP's sense of rotation
   const double R = orbit_radius(m, p.n, p.Omega, p.F);
   // E4 re-check: radius within its cap (or a vanishing lateral force at Omega = 0).
   const double fh = horizontal_force(m, p.n, p.F);
@@ -334,6 +341,7 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
       sum.message = r.message;
     }
     if (sum.message.empty()) sum.message = r.message;
+    // The solver's sense is the point's: recheck_relaxed keeps Omega in the NLP's interval.
     Point& bs = best_sense[sense > 0 ? 0 : 1];
     if (p.ok && p.margin > bs.margin) bs = p;
   };
@@ -370,6 +378,15 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
   if (best_n.ok) out.nlopt.margin = best_n.margin;
   if (best_sense[0].ok) out.margin_ccw = best_sense[0].margin;
   if (best_sense[1].ok) out.margin_cw = best_sense[1].margin;
+  for (int k = 0; k < 2; ++k)
+    if (!best_sense[k].ok)
+      (k == 0 ? out.reason_ccw : out.reason_cw) =
+          std::string("no ") + (k == 0 ? "counter-clockwise" : "clockwise") + " start converged to a re-checked equilibrium with " +
+          (k == 0 ? "0 <= Omega <= " : "-") + num(cap) + (k == 0 ? "" : " <= Omega <= 0") + " rad/s" +
+          ((k == 0 ? pos : neg).empty() ? " (the LP scan of tilts up to " + deg(o.scan_max_tilt) +
+                                              " deg found no (n, Omega) of this sense whose balances have a solution; "
+                                              "one upright fallback start was tried)"
+                                        : "");
   if (best_i.ok && best_n.ok) {
     out.disagreement = std::abs(best_i.margin - best_n.margin);
     out.solvers_agree = out.disagreement <= o.agreement_tolerance;

@@ -119,8 +119,10 @@ json spinning_json(const eq::SpinningHover& s) {
     put(j, "rotor_speeds_rad_s", e ? vec(s.rotor_speeds) : json(nullptr), e, s.reason);
   }
   json by;
-  put(by, "ccw", opt(s.margin_ccw), s.margin_ccw.has_value(), "no counter-clockwise relaxed hover point found");
-  put(by, "cw", opt(s.margin_cw), s.margin_cw.has_value(), "no clockwise relaxed hover point found");
+  put(by, "ccw", opt(s.margin_ccw), s.margin_ccw.has_value(),
+      s.reason_ccw.empty() ? "no counter-clockwise relaxed hover point found" : s.reason_ccw);
+  put(by, "cw", opt(s.margin_cw), s.margin_cw.has_value(),
+      s.reason_cw.empty() ? "no clockwise relaxed hover point found" : s.reason_cw);
   j["margin_by_sense_N"] = by;
   std::optional<double> best = s.ipopt.margin;
   if (s.nlopt.margin && (!best || *s.nlopt.margin > *best)) best = s.nlopt.margin;

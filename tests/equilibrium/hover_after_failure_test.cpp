@@ -79,9 +79,72 @@ TEST_CASE("Nam et al.'s quadrotor: the spinning optimum is optimise-phiPE's, the
   CHECK(c.spinning.orbit_radius == Approx(ref.pe.radius_drag).epsilon(1e-3));
   CHECK_FALSE(c.spinning.rate_at_cap);
   CHECK_FALSE(c.spinning.radius_at_cap);
-  // The other sense exists too, with far less margin (the reverse yaw torque needs F2 > F1 + F3).
-  REQUIRE(c.spinning.margin_cw);
-  CHECK(*c.spinning.margin_cw < 0.6);
+  // The reverse (clockwise) sense has no hover within the rate cap: the next test case proves it;
+  // the best sense is the optimum's.
+  REQUIRE(c.spinning.margin_ccw);
+  CHECK(*c.spinning.margin_ccw == Approx(*c.spinning.margin).margin(1e-12));
+  if (c.spinning.margin_cw) CHECK(*c.spinning.margin_cw < 0);
+}
+
+TEST_CASE("Nam et al.'s quadrotor, R4 lost: no reverse-sense (clockwise) hover within 50 rad/s (hand proof)",
+          "[equilibrium][quad]") {
+  // Hand proof (docs/results.md, "Reverse spin sense of Nam et al.'s quadrotor"). Healthy rotors
+  // R1 (l, 0, 0) cw, R2 (0, l, 0) ccw, R3 (-l, 0, 0) cw, axes e_z, hubs in the plane of the CoM;
+  // per N of thrust A_tau has the columns p_i x e_z + s_i b e_z: R1 (0, -l, b), R2 (l, 0, -b),
+  // R3 (0, l, b). I = diag(I_x, I_x, I_z), dI = I_z - I_x > 0, so n x (I n) = dI n_z (n_y, -n_x, 0),
+  // and (E1), (E2) of hover_model.hpp read
+  //   x:  l F2 = dI Omega^2 n_y n_z          y:  l (F3 - F1) = -dI Omega^2 n_x n_z
+  //   z:  b (F1 - F2 + F3) = k_r Omega n_z   (E2):  n_z (F1 + F2 + F3) = m g.
+  // A margin >= 0 needs every F_i >= 0, hence F1 + F2 + F3 > 0 and n_z > 0 by (E2). Clockwise,
+  // Omega = -w with w > 0: z and (E2) give 2 F2 = m g / n_z + (k_r w / b) n_z, and x gives
+  // F2 = dI w^2 n_y n_z / l <= dI w^2 n_z s / l with s = sqrt(1 - n_z^2). Both, times 2 n_z:
+  //   m g <= (1 - s^2) (A s - B),   A = 2 dI w^2 / l,   B = k_r w / b,
+  // so a clockwise hover with margin >= 0 at rate w needs m g <= h(w) = max_{0<=s<=1} (1 - s^2)(A s - B).
+  // (1 - s^2)(A s - B) has its stationary point in s > 0 at s* = (B + sqrt(B^2 + 3 A^2)) / (3 A)
+  // (A - 3 A s^2 + 2 B s = 0), the maximum on [0, 1] (it is 0 at s = 1 and -B <= 0 at s = 0). A and B
+  // both grow with w, so on an interval [w_a, w_b], h(w) <= max_s (1 - s^2)(A(w_b) s - B(w_a)):
+  // a rigorous bound per interval. Below it is < m g on 2000 intervals covering (0, 50] rad/s:
+  // no clockwise hover exists within the cap (the root of h(w) = m g is at 57.02 rad/s; with the
+  // lower limits of F1 and F3 as well it moves to ~79 rad/s).
+  const Airframe a = eq_test::preset("quadrotor_paper");
+  const double l = 0.1, b = a.rotors[0].moment_ratio, kr = a.body.drag_yaw, mg = a.weight();
+  const double dI = a.body.inertia(2, 2) - a.body.inertia(0, 0);
+  REQUIRE(dI > 0);
+  auto bound = [&](double w_a, double w_b) {
+    const double A = 2 * dI * w_b * w_b / l, B = kr * w_a / b;
+    const double s = std::min(1.0, (B + std::sqrt(B * B + 3 * A * A)) / (3 * A));
+    return (1 - s * s) * (A * s - B);
+  };
+  const double cap = HoverAfterFailureOptions{}.max_rate;
+  REQUIRE(cap == 50.0);
+  double worst = -1e300;
+  const int intervals = 2000;
+  for (int k = 0; k < intervals; ++k) worst = std::max(worst, bound(cap * k / intervals, cap * (k + 1) / intervals));
+  INFO("largest bound on h(w) over (0, 50] rad/s: " << worst << " N, m g = " << mg << " N");
+  CHECK(worst < mg);
+  // Exact h at the cap (w_a = w_b = 50): about 5.0 N, far below m g = 12.58 N.
+  CHECK(bound(cap, cap) < 0.5 * mg);
+  // The classifier agrees: no clockwise point with margin >= 0 (a point is reported only if it
+  // passes the re-check, so either none, with a reason, or a negative margin).
+  const FailureCase c = classify_failure(a, {3});
+  INFO(c.spinning.reason_cw);
+  if (c.spinning.margin_cw) {
+    CHECK(*c.spinning.margin_cw < 0);
+  } else {
+    CHECK_FALSE(c.spinning.reason_cw.empty());
+  }
+  // R1 lost (a cw rotor): the same geometry turned by 90 deg (I_x = I_y) with every healthy
+  // rotor's spin reversed, i.e. b -> -b: the z row becomes b (F_nb + F_nb' - F_opp) = k_r (-Omega) n_z
+  // while x and y depend on Omega^2 only. So the senses swap: counter-clockwise is the reverse
+  // one, with no hover within the cap by the same bound.
+  const FailureCase c2 = classify_failure(a, {0});
+  REQUIRE(c2.spinning.margin_cw);
+  CHECK(*c2.spinning.margin_cw == Approx(*c.spinning.margin).margin(1e-6));
+  if (c2.spinning.margin_ccw) {
+    CHECK(*c2.spinning.margin_ccw < 0);
+  } else {
+    CHECK_FALSE(c2.spinning.reason_ccw.empty());
+  }
 }
 
 TEST_CASE("Vertical hexagon losing two opposite rotors: a rectangle, still hover with equal thrusts", "[equilibrium][hexa]") {

@@ -133,6 +133,7 @@ struct SpinningHover {
   Vec3 orbit_offset = Vec3::Zero();
   Eigen::VectorXd rotor_speeds;
   std::optional<double> margin_ccw, margin_cw;  ///< N, best margin per sense (may be < 0)
+  std::string reason_ccw, reason_cw;            ///< why margin_ccw / margin_cw is empty
   std::string reason;               ///< why not (or a note)
   SolverSummary ipopt, nlopt;
   bool solvers_agree = false;
