@@ -456,6 +456,161 @@ ThetaPeZero theta_pe_zero(const Airframe& a, int failed) {
   return t;
 }
 
+// ---------------------------------------------------------------------------------------------
+// What decides a spinning result, and the yaw-damping study.
+
+/// Best re-checked margin of either solver (the reported hover's, or the best point's when none
+/// exists); empty if no solver converged.
+std::optional<double> best_found(const SpinningHover& s) {
+  std::optional<double> b = s.ipopt.margin;
+  if (s.nlopt.margin && (!b || *s.nlopt.margin > *b)) b = s.nlopt.margin;
+  return b;
+}
+
+/// SpinningHover::decided_by. `yaw_damped`: the balances have a yaw-rate term besides the
+/// gyroscopic one (k_r > 0 or rotor drag). Without it, a rate on the cap decides only if the
+/// gyroscopic torque Omega^2 n x (I n) is nonzero there: else (E1)-(E3) do not depend on Omega
+/// and (E4) only relaxes as |Omega| grows, so any rate gives the same margin.
+SpinLimit spin_limit(const HoverModel& m, bool yaw_damped, const SpinningHover& s) {
+  if (!best_found(s)) return SpinLimit::kNotFound;
+  bool rate = s.rate_at_cap;
+  if (rate && !yaw_damped && s.up.cross(m.inertia * s.up).norm() <= 1e-9 * m.inertia.norm()) rate = false;
+  if (rate && s.radius_at_cap) return SpinLimit::kRateAndRadiusCaps;
+  if (rate) return SpinLimit::kRateCap;
+  if (s.radius_at_cap) return SpinLimit::kRadiusCap;
+  return SpinLimit::kVehicle;
+}
+
+/// "" for the vehicle; else a clause saying which cap the figure is the value of.
+std::string cap_clause(const SpinningHover& s, const HoverAfterFailureOptions& o, bool yaw_damped) {
+  std::string caps;
+  if (s.decided_by == SpinLimit::kRateCap || s.decided_by == SpinLimit::kRateAndRadiusCaps)
+    caps = "the yaw rate sits on the cap max_rate = " + num(o.max_rate) + " rad/s (--max-rate)";
+  if (s.decided_by == SpinLimit::kRadiusCap || s.decided_by == SpinLimit::kRateAndRadiusCaps)
+    caps += (caps.empty() ? "" : " and ") + std::string("the orbit radius sits on the cap max_orbit_radius = ") +
+            num(o.max_orbit_radius) + " m (--max-orbit-radius)";
+  if (caps.empty()) return "";
+  return "decided by " + std::string(s.decided_by == SpinLimit::kRadiusCap ? "the radius cap" :
+                                     s.decided_by == SpinLimit::kRateCap ? "the rate cap" : "both caps") +
+         ": " + caps + ", so the margin is the value at the cap, not of the vehicle; a higher cap may change it" +
+         (!yaw_damped && s.decided_by != SpinLimit::kRadiusCap
+              ? " (no yaw damping in the airframe: nothing else bounds the spin)"
+              : "");
+}
+
+/// The spinning search of `a` minus `failed` with the body yaw damping set to k_r (rotor drag kept).
+SpinningHover spinning_with_yaw_damping(const Airframe& a, const std::vector<int>& failed, double k_r,
+                                        const HoverAfterFailureOptions& o) {
+  Airframe b = a;
+  b.body.drag_yaw = k_r;
+  const HoverModel m = make_hover_model(b, failed);
+  const HoverDrag drag = make_hover_drag(b, m);
+  return drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o);
+}
+
+YawDampingPoint damping_point(double k_r, const SpinningHover& s, double cap) {
+  YawDampingPoint p;
+  p.yaw_damping = k_r;
+  p.margin = best_found(s);
+  if (p.margin) {
+    p.yaw_rate = s.yaw_rate;
+    p.rate_at_cap = std::abs(s.yaw_rate) >= cap * (1 - 1e-6);
+  }
+  p.exists = s.exists;
+  return p;
+}
+
+/// The study; `at_zero`, if given, is the spinning result of the same failure set at k_r = 0
+/// (reused for the first sweep point).
+YawDampingStudy run_yaw_damping_study(const Airframe& a, const std::vector<int>& failed, const HoverModel& m,
+                                      const HoverAfterFailureOptions& o, const SpinningHover* at_zero) {
+  YawDampingStudy st;
+  if (o.yaw_damping_points == 0) {
+    st.reason = "not computed: yaw_damping_points = 0";
+    return st;
+  }
+  double yaw_per_newton = 0;
+  for (int i = 0; i < m.m(); ++i) yaw_per_newton = std::max(yaw_per_newton, std::abs(m.A_tau(2, i)));
+  st.reference = m.weight() * yaw_per_newton / o.max_rate;
+  if (!(st.reference > 0)) {
+    st.reason = "not computed: no healthy rotor makes yaw torque (k_ref = 0)";
+    return st;
+  }
+  st.computed = true;
+  st.range_max = o.yaw_damping_range * st.reference;
+  const int p = o.yaw_damping_points;
+  // The study's searches: the classification's options with the study's (smaller) multi-start.
+  HoverAfterFailureOptions so = o;
+  so.starts = o.yaw_damping_starts;
+  so.ipopt_starts = o.yaw_damping_ipopt_starts;
+  const double margin_tolerance = kYawDampingMarginTolerance * m.F_hi.cwiseAbs().maxCoeff();
+  auto point = [&](double k_r) { return damping_point(k_r, spinning_with_yaw_damping(a, failed, k_r, so), o.max_rate); };
+  for (int j = 0; j < p; ++j) {
+    const double k_r = st.range_max * j / (p - 1);
+    st.sweep.push_back(j == 0 && at_zero ? damping_point(0.0, *at_zero, o.max_rate) : point(k_r));
+  }
+  st.margin_tolerance = margin_tolerance;
+  int first = -1, count = 0;
+  for (int j = 0; j < p; ++j)
+    if (st.sweep[static_cast<size_t>(j)].exists) {
+      if (first < 0) first = j;
+      ++count;
+    }
+  const std::string range = "k_r in [0, " + num(st.range_max) + "] N m s/rad (" + num(o.yaw_damping_range) +
+                            " x k_ref = " + num(st.reference) + ")";
+  if (first < 0) {
+    double best = -1e300, at = 0;
+    for (const YawDampingPoint& q : st.sweep)
+      if (q.margin && *q.margin > best) {
+        best = *q.margin;
+        at = q.yaw_damping;
+      }
+    st.min_reason = "no spinning hover with margin >= 0 at any of the " + std::to_string(p) + " sweep points, " + range +
+                    (best > -1e300 ? "; the best margin is " + num(best) + " N at k_r = " + num(at) + " N m s/rad" : "");
+    return st;
+  }
+  if (first == 0) {
+    st.min_yaw_damping = 0.0;
+    st.margin_at_min = st.sweep[0].margin;
+  } else {
+    // Bracket [lo, hi] = [k_{first-1}, k_first]: no hover at lo (margin f_lo < 0, or no point), a
+    // hover at hi (f_hi >= 0). Safeguarded false position (Illinois: a retained end's value is
+    // halved when the same end is kept twice; the new point stays in the middle 90 % of the
+    // bracket; bisection when f_lo is unknown) until f_hi <= margin_tolerance or the bracket is
+    // narrower than yaw_damping_tolerance * K.
+    const YawDampingPoint& below = st.sweep[static_cast<size_t>(first - 1)];
+    const YawDampingPoint& above = st.sweep[static_cast<size_t>(first)];
+    double lo = below.yaw_damping, hi = above.yaw_damping;
+    std::optional<double> f_lo = below.margin;
+    double f_hi = *above.margin;
+    const double tol = o.yaw_damping_tolerance * st.range_max;
+    int kept = 0;  // > 0: lo kept that many times in a row, < 0: hi
+    for (int it = 0; it < 100 && hi - lo > tol && f_hi > margin_tolerance; ++it) {
+      double x = 0.5 * (lo + hi);
+      if (f_lo && *f_lo < 0) {
+        const double fl = kept >= 2 ? 0.5 * *f_lo : *f_lo, fh = kept <= -2 ? 0.5 * f_hi : f_hi;
+        x = std::clamp(hi - fh * (hi - lo) / (fh - fl), lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo));
+      }
+      const YawDampingPoint q = point(x);
+      if (q.exists) {
+        hi = x;
+        f_hi = *q.margin;
+        kept = kept > 0 ? kept + 1 : 1;
+      } else {
+        lo = x;
+        f_lo = q.margin;
+        kept = kept < 0 ? kept - 1 : -1;
+      }
+    }
+    st.min_yaw_damping = hi;
+    st.margin_at_min = f_hi;
+    st.bracket_below = lo;
+  }
+  st.reason = "margin >= 0 at " + std::to_string(count) + " of " + std::to_string(p) + " sweep points, " + range;
+  if (st.sweep.back().exists) st.reason += "; a hover exists at the top of the range too";
+  return st;
+}
+
 }  // namespace
 
 bool HoverAfterFailureOptions::IsValid(std::string* why) const {
@@ -475,9 +630,37 @@ bool HoverAfterFailureOptions::IsValid(std::string* why) const {
   if (!(scan_max_tilt > 0 && scan_max_tilt < kHalfPi)) return bad("scan_max_tilt", "in (0, pi/2) rad", scan_max_tilt);
   if (scan_azimuths < 1 || scan_azimuths > 360) return bad("scan_azimuths", "in [1, 360]", scan_azimuths);
   if (scan_rates < 1 || scan_rates > 1000) return bad("scan_rates", "in [1, 1000]", scan_rates);
+  if (yaw_damping_starts < 1 || yaw_damping_starts > 100) return bad("yaw_damping_starts", "in [1, 100]", yaw_damping_starts);
+  if (yaw_damping_ipopt_starts < 0 || yaw_damping_ipopt_starts > yaw_damping_starts)
+    return bad("yaw_damping_ipopt_starts", "in [0, yaw_damping_starts]", yaw_damping_ipopt_starts);
+  if (yaw_damping_points != 0 && (yaw_damping_points < 3 || yaw_damping_points > 50))
+    return bad("yaw_damping_points", "0 (off) or in [3, 50]", yaw_damping_points);
+  if (!(yaw_damping_range > 0 && yaw_damping_range <= 1000))
+    return bad("yaw_damping_range", "in (0, 1000] (times k_ref)", yaw_damping_range);
+  if (!(yaw_damping_tolerance >= 1e-6 && yaw_damping_tolerance <= 0.1))
+    return bad("yaw_damping_tolerance", "in [1e-6, 0.1] (times the range)", yaw_damping_tolerance);
   std::string w;
   if (!kernel.IsValid(&w)) return InvalidBecause(why, "kernel." + w);
   return true;
+}
+
+const char* to_string(SpinLimit l) {
+  switch (l) {
+    case SpinLimit::kNotFound: return "not_found";
+    case SpinLimit::kVehicle: return "vehicle";
+    case SpinLimit::kRateCap: return "rate_cap";
+    case SpinLimit::kRadiusCap: return "radius_cap";
+    case SpinLimit::kRateAndRadiusCaps: return "rate_and_radius_caps";
+  }
+  return "not_found";
+}
+
+YawDampingStudy yaw_damping_study(const Airframe& a, const std::vector<int>& failed_in, const HoverAfterFailureOptions& o) {
+  ValidateOrThrow(o, "HoverAfterFailureOptions");
+  std::vector<int> failed = failed_in;
+  std::sort(failed.begin(), failed.end());
+  const HoverModel m = make_hover_model(a, failed);  // validates airframe and indices
+  return run_yaw_damping_study(a, failed, m, o, nullptr);
 }
 
 const char* to_string(Verdict v) {
@@ -532,6 +715,9 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
   // Rotor drag changes only the spinning hover (a still hover does not move through the air).
   const HoverDrag drag = make_hover_drag(a, m);
   c.spinning = drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o);
+  const bool yaw_damped = m.k_r > 0 || drag.any;
+  c.spinning.decided_by = spin_limit(m, yaw_damped, c.spinning);
+  const std::string cap_note = cap_clause(c.spinning, o, yaw_damped);
   if (o.compare_theta_pe_zero && a.num_rotors() == 4 && failed.size() == 1) {
     c.spinning.theta_pe_zero = theta_pe_zero(a, failed[0]);
     const ThetaPeZero& t = c.spinning.theta_pe_zero;
@@ -568,14 +754,33 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
         << deg(*c.still.tilt) << " deg";
     if (c.spinning.exists && *c.spinning.margin > *c.still.margin + o.agreement_tolerance)
       why << " (a spinning hover has more margin: " << num(*c.spinning.margin) << " N at yaw rate "
-          << num(c.spinning.yaw_rate) << " rad/s)";
+          << num(c.spinning.yaw_rate) << " rad/s" << (cap_note.empty() ? "" : "; " + cap_note) << ")";
   } else if (c.spinning.exists) {
     c.verdict = Verdict::kSpinning;
     why << "no still hover (" << c.still.reason << "); spinning hover with margin " << num(*c.spinning.margin)
-        << " N at yaw rate " << num(c.spinning.yaw_rate) << " rad/s, tilt " << deg(c.spinning.tilt) << " deg";
+        << " N at yaw rate " << num(c.spinning.yaw_rate) << " rad/s, tilt " << deg(c.spinning.tilt) << " deg"
+        << (cap_note.empty() ? "" : "; " + cap_note);
   } else {
     c.verdict = Verdict::kNone;
-    why << "no still hover (" << c.still.reason << "); no spinning hover (" << c.spinning.reason << ")";
+    why << "no still hover (" << c.still.reason << "); no spinning hover (" << c.spinning.reason << ")"
+        << (cap_note.empty() ? "" : "; the best margin found is " + cap_note);
+  }
+  // Yaw-damping study: only without any yaw damping, and only where the spinning hover decides.
+  YawDampingStudy& yd = c.spinning.yaw_damping;
+  if (a.body.drag_yaw != 0 || a.has_rotor_drag()) {
+    yd.reason = "not computed: the airframe has yaw damping (" +
+                (a.has_rotor_drag() ? std::string("rotor drag") : "body drag_yaw = " + num(a.body.drag_yaw) + " N m s/rad") + ")";
+  } else if (c.verdict != Verdict::kSpinning && c.verdict != Verdict::kNone) {
+    yd.reason = std::string("not computed: the verdict is ") + to_string(c.verdict) +
+                " (a still hover does not move, so yaw damping does not change it)";
+  } else {
+    yd = run_yaw_damping_study(a, failed, m, o, &c.spinning);
+    if (yd.min_yaw_damping && *yd.min_yaw_damping > 0)
+      why << "; the airframe has no yaw damping: with body yaw damping k_r >= " << num(*yd.min_yaw_damping)
+          << " N m s/rad a spinning hover exists (yaw-damping study)";
+    else if (yd.computed && !yd.min_yaw_damping)
+      why << "; the airframe has no yaw damping, and no body yaw damping k_r in [0, " << num(yd.range_max)
+          << "] N m s/rad gives a spinning hover (yaw-damping study)";
   }
   c.verdict_reason = why.str();
   return c;

@@ -96,6 +96,37 @@ json theta_json(const eq::ThetaPeZero& t) {
   return j;
 }
 
+/// spinning_hover.min_yaw_damping_N_m_s, .yaw_damping_sweep and .yaw_damping_study
+/// (equilibrium::YawDampingStudy); null with a reason when not computed.
+void yaw_damping_json(json& j, const eq::YawDampingStudy& y) {
+  put(j, "min_yaw_damping_N_m_s", opt(y.min_yaw_damping), y.computed && y.min_yaw_damping.has_value(),
+      y.computed ? y.min_reason : y.reason);
+  if (!y.computed) {
+    put(j, "yaw_damping_sweep", json(nullptr), false, y.reason);
+    return;
+  }
+  json sweep = json::array();
+  for (const eq::YawDampingPoint& p : y.sweep) {
+    json q;
+    q["yaw_damping_N_m_s"] = num(p.yaw_damping);
+    put(q, "margin_N", opt(p.margin), p.margin.has_value(), "no solver converged to a re-checked point");
+    put(q, "yaw_rate_rad_s", num(p.yaw_rate), p.margin.has_value(), "no solver converged to a re-checked point");
+    q["rate_at_cap"] = p.rate_at_cap;
+    q["hover"] = p.exists;
+    sweep.push_back(q);
+  }
+  j["yaw_damping_sweep"] = sweep;
+  json st;
+  st["reference_N_m_s"] = num(y.reference);
+  st["range_max_N_m_s"] = num(y.range_max);
+  put(st, "margin_at_min_N", opt(y.margin_at_min), y.margin_at_min.has_value(), y.min_reason);
+  put(st, "bracket_below_N_m_s", opt(y.bracket_below), y.bracket_below.has_value(),
+      y.min_yaw_damping ? "a spinning hover exists without yaw damping (k_r = 0)" : y.min_reason);
+  st["margin_tolerance_N"] = num(y.margin_tolerance);
+  st["note"] = y.reason;
+  j["yaw_damping_study"] = st;
+}
+
 json spinning_json(const eq::SpinningHover& s) {
   json j;
   const bool e = s.exists;
@@ -108,8 +139,15 @@ json spinning_json(const eq::SpinningHover& s) {
   put(j, "orbit_radius_m", num(s.orbit_radius), e, s.reason);
   put(j, "orbit_speed_m_s", num(s.orbit_speed), e, s.reason);
   j["sense"] = !e ? "none" : (s.sense > 0 ? "ccw" : (s.sense < 0 ? "cw" : "none"));
-  j["rate_at_cap"] = e && s.rate_at_cap;
-  j["radius_at_cap"] = e && s.radius_at_cap;
+  // Caps and what decides the margin: of the reported hover, or when none exists of the best
+  // point found (the same point as the reason's "best found"); false / null if no point was found.
+  std::optional<double> found = s.ipopt.margin;
+  if (s.nlopt.margin && (!found || *s.nlopt.margin > *found)) found = s.nlopt.margin;
+  j["rate_at_cap"] = found && s.rate_at_cap;
+  j["radius_at_cap"] = found && s.radius_at_cap;
+  put(j, "decided_by", json(eq::to_string(s.decided_by)), s.decided_by != eq::SpinLimit::kNotFound,
+      "no solver converged to a re-checked point");
+  yaw_damping_json(j, s.yaw_damping);
   // Rotor drag in the balances (equilibrium/drag_hover.hpp): the CoM offset from the spin axis and
   // the rotor speeds of the reported point.
   j["rotor_drag"] = s.rotor_drag;
@@ -175,6 +213,9 @@ std::string hover_after_failure_json(const eq::HoverAfterFailureReport& r, const
                     {"starts", o.starts},
                     {"ipopt_starts", o.ipopt_starts},
                     {"agreement_tolerance_N", num(o.agreement_tolerance)},
+                    {"yaw_damping_points", o.yaw_damping_points},
+                    {"yaw_damping_range_x_k_ref", num(o.yaw_damping_range)},
+                    {"yaw_damping_tolerance", num(o.yaw_damping_tolerance)},
                     {"margins", "N of rotor thrust: min_i min(F_i - F_min,i, F_max,i - F_i), F = k u"}};
   doc["cases"] = json::array();
   for (const auto& c : r.cases) doc["cases"].push_back(case_json(c));
@@ -189,21 +230,29 @@ std::string hover_after_failure_text(const eq::HoverAfterFailureReport& r, const
      r.options.max_rate, r.options.max_orbit_radius);
   if (!r.cases.empty() && r.cases.front().spinning.rotor_drag)
     out += "Rotor drag of the airframe is in the spinning-hover balances (docs/rotor-drag.md).\n\n";
-  pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s\n", "failed", "verdict", "kernel t*", "still N",
-     "tilt", "spin N", "yaw r/s", "tilt", "R m", "agree");
+  pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s %-10s\n", "failed", "verdict", "kernel t*", "still N",
+     "tilt", "spin N", "yaw r/s", "tilt", "R m", "agree", "spin set by");
   for (const auto& c : r.cases) {
     std::string f;
     for (size_t i = 0; i < c.failed.size(); ++i) f += (i ? "," : "") + std::to_string(c.failed[i] + 1);
     const eq::SpinningHover& s = c.spinning;
     const bool se = s.exists;
-    pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s\n", f.c_str(), eq::to_string(c.verdict),
+    const char* limit = s.decided_by == eq::SpinLimit::kVehicle              ? "vehicle"
+                        : s.decided_by == eq::SpinLimit::kRateCap            ? "rate cap"
+                        : s.decided_by == eq::SpinLimit::kRadiusCap          ? "radius cap"
+                        : s.decided_by == eq::SpinLimit::kRateAndRadiusCaps ? "both caps"
+                                                                              : "-";
+    pf(out, "%-8s %-12s %-9s %-9s %-7s %-9s %-9s %-7s %-8s %-6s %-10s\n", f.c_str(), eq::to_string(c.verdict),
        cell(c.controllable.kernel_margin, "%.3g").c_str(), cell(c.still.margin).c_str(),
        cell(c.still.tilt ? std::optional<double>(rad_to_deg(*c.still.tilt)) : std::nullopt, "%.2f").c_str(),
        cell(s.margin).c_str(), se ? cell(s.yaw_rate, "%.3f").c_str() : "-",
        se ? cell(rad_to_deg(s.tilt), "%.2f").c_str() : "-", se ? cell(s.orbit_radius, "%.4f").c_str() : "-",
-       se ? (s.solvers_agree ? "yes" : "NO") : "-");
+       se ? (s.solvers_agree ? "yes" : "NO") : "-", limit);
   }
   out += "\n";
+  pf(out, "spin set by: what decides the spinning margin (of the best point found when there is no hover): the "
+          "vehicle, or the cap --max-rate = %g rad/s / --max-orbit-radius = %g m (then the figure is the cap's).\n\n",
+     r.options.max_rate, r.options.max_orbit_radius);
   for (const auto& c : r.cases) {
     std::string f;
     for (size_t i = 0; i < c.failed.size(); ++i) f += (i ? "," : "") + std::to_string(c.failed[i] + 1);
@@ -215,6 +264,21 @@ std::string hover_after_failure_text(const eq::HoverAfterFailureReport& r, const
          *c.spinning.margin);
     if (!c.spinning.reason.empty() && c.spinning.exists)
       pf(out, "  spinning hover note: %s\n", single_line(c.spinning.reason).c_str());
+    const eq::YawDampingStudy& y = c.spinning.yaw_damping;
+    if (y.computed) {
+      if (y.min_yaw_damping)
+        pf(out, "  yaw damping (none in the airframe): least body yaw damping k_r with a spinning hover %.6g N m s/rad "
+                "(margin there %.4g N)\n",
+           *y.min_yaw_damping, y.margin_at_min.value_or(0.0));
+      else
+        pf(out, "  yaw damping (none in the airframe): %s\n", single_line(y.min_reason).c_str());
+      out += "  margin vs k_r [N m s/rad: N]:";
+      for (const eq::YawDampingPoint& p : y.sweep) {
+        pf(out, " %.4g: %s", p.yaw_damping, cell(p.margin, "%.4f").c_str());
+        if (p.rate_at_cap) out += " (rate cap)";
+      }
+      out += "\n";
+    }
   }
   return out;
 }

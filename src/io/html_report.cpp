@@ -128,6 +128,73 @@ void airframe_section(std::ostringstream& h, const json& rep) {
   h << "</table>\n";
 }
 
+/// Inline SVG line plot of one case's spinning margin vs body yaw damping
+/// (spinning_hover.yaw_damping_sweep), with the zero line and min_yaw_damping marked. "" if the
+/// sweep has fewer than two numeric points.
+std::string yaw_damping_svg(const json& sp) {
+  std::vector<std::pair<double, double>> pts;
+  for (const json& q : at(sp, {"yaw_damping_sweep"}).is_array() ? at(sp, {"yaw_damping_sweep"}) : json::array())
+    if (at(q, {"yaw_damping_N_m_s"}).is_number() && at(q, {"margin_N"}).is_number()) {
+      const double k = at(q, {"yaw_damping_N_m_s"}).get<double>(), m = at(q, {"margin_N"}).get<double>();
+      if (std::isfinite(k) && std::isfinite(m)) pts.emplace_back(k, m);
+    }
+  if (pts.size() < 2) return "";
+  double x0 = pts.front().first, x1 = x0, y0 = 0, y1 = 0;
+  for (const auto& [k, m] : pts) {
+    x0 = std::min(x0, k);
+    x1 = std::max(x1, k);
+    y0 = std::min(y0, m);
+    y1 = std::max(y1, m);
+  }
+  if (!(x1 > x0)) return "";
+  if (!(y1 > y0)) y1 = y0 + 1;
+  const double W = 340, H = 190, L = 55, R = 10, T = 10, B = 35;
+  auto X = [&](double k) { return L + (W - L - R) * (k - x0) / (x1 - x0); };
+  auto Y = [&](double m) { return T + (H - T - B) * (y1 - m) / (y1 - y0); };
+  char buf[160];
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"yaw-damping\" width=\"" << W << "\" height=\"" << H
+    << "\" role=\"img\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
+    << "\" fill=\"none\" stroke=\"#999\"/>";
+  std::snprintf(buf, sizeof buf, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#b2182b\" stroke-dasharray=\"4 3\"/>",
+                L, Y(0), W - R, Y(0));
+  s << buf;
+  const json& kmin = at(sp, {"min_yaw_damping_N_m_s"});
+  if (kmin.is_number() && kmin.get<double>() > x0 && kmin.get<double>() <= x1) {
+    std::snprintf(buf, sizeof buf, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#1b7837\"/>",
+                  X(kmin.get<double>()), T, X(kmin.get<double>()), H - B);
+    s << buf;
+  }
+  s << "<polyline fill=\"none\" stroke=\"#2166ac\" stroke-width=\"2\" points=\"";
+  for (const auto& [k, m] : pts) {
+    std::snprintf(buf, sizeof buf, "%.1f,%.1f ", X(k), Y(m));
+    s << buf;
+  }
+  s << "\"/>";
+  for (const auto& [k, m] : pts) {
+    std::snprintf(buf, sizeof buf, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.5\" fill=\"%s\"/>", X(k), Y(m),
+                  m >= 0 ? "#2166ac" : "#b2182b");
+    s << buf;
+  }
+  auto label = [&](double x, double y, const char* anchor, const std::string& t) {
+    std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" text-anchor=\"%s\">", x, y, anchor);
+    s << buf << esc(t) << "</text>";
+  };
+  std::snprintf(buf, sizeof buf, "%.3g", y1);
+  label(L - 4, T + 8, "end", buf);
+  std::snprintf(buf, sizeof buf, "%.3g", y0);
+  label(L - 4, H - B, "end", buf);
+  label(L - 4, Y(0) + 3, "end", "0");
+  std::snprintf(buf, sizeof buf, "%.3g", x0);
+  label(L, H - B + 12, "start", buf);
+  std::snprintf(buf, sizeof buf, "%.3g", x1);
+  label(W - R, H - B + 12, "end", buf);
+  label(L + (W - L - R) / 2, H - 6, "middle", "body yaw damping k_r (N m s/rad)");
+  label(12, T + (H - T - B) / 2, "middle", "margin N");
+  s << "</svg>";
+  return s.str();
+}
+
 void hover_section(std::ostringstream& h, const json& hv, const std::string& path) {
   h << "<h3>hover-after-failure: " << text(at(hv, {"airframe", "name"})) << " <span class=\"src\">("
     << esc(file_name(path)) << ")</span></h3>\n";
@@ -140,16 +207,36 @@ void hover_section(std::ostringstream& h, const json& hv, const std::string& pat
   for (const json& s : sets) count[at(s, {"verdict"}).is_string() ? at(s, {"verdict"}).get<std::string>() : "?"]++;
   h << "<p>" << sets.size() << " failure sets:";
   for (const auto& [v, c] : count) h << " <span class=\"v-" << esc(v) << "\">" << esc(v) << " " << c << "</span>";
-  h << "</p>\n<table><tr><th>failed rotors</th><th>verdict</th><th>why</th></tr>\n";
+  h << "</p>\n<table><tr><th>failed rotors</th><th>verdict</th><th>spinning margin set by</th><th>why</th></tr>\n";
   for (const json& s : sets) {
     std::string failed;
     for (const json& r : at(s, {"failed"}).is_array() ? at(s, {"failed"}) : json::array())
       failed += (failed.empty() ? "" : ", ") + text(r);
     const std::string v = at(s, {"verdict"}).is_string() ? at(s, {"verdict"}).get<std::string>() : "?";
-    h << "<tr><td>" << failed << "</td><td class=\"v-" << esc(v) << "\">" << esc(v) << "</td><td class=\"note\">"
-      << text(at(s, {"verdict_reason"})) << "</td></tr>\n";
+    h << "<tr><td>" << failed << "</td><td class=\"v-" << esc(v) << "\">" << esc(v) << "</td><td>"
+      << text(at(s, {"spinning_hover", "decided_by"})) << "</td><td class=\"note\">" << text(at(s, {"verdict_reason"}))
+      << "</td></tr>\n";
   }
   h << "</table>\n";
+  // Margin vs yaw damping, for the cases where the airframe has none (spinning_hover.yaw_damping_sweep).
+  std::ostringstream plots;
+  for (const json& s : sets) {
+    const json& sp = at(s, {"spinning_hover"});
+    const std::string svg = yaw_damping_svg(sp);
+    if (svg.empty()) continue;
+    std::string failed;
+    for (const json& r : at(s, {"failed"}).is_array() ? at(s, {"failed"}) : json::array())
+      failed += (failed.empty() ? "" : ", ") + text(r);
+    const json& kmin = at(sp, {"min_yaw_damping_N_m_s"});
+    plots << "<figure><figcaption>rotors " << failed << " lost: least k_r with a spinning hover "
+          << (kmin.is_number() ? num(kmin) + " N m s/rad" : std::string("none in the range")) << "</figcaption>" << svg
+          << "</figure>";
+  }
+  if (!plots.str().empty())
+    h << "<h4>Spinning margin vs body yaw damping (the airframe has none)</h4>\n<p class=\"note\">The spinning search "
+         "repeated with body yaw damping k_r (drag_yaw) set to each value, under the same caps; blue: margin (N), "
+         "red dashed: 0 (below it no hover), green: the least k_r with a hover.</p>\n<div class=\"maps\">"
+      << plots.str() << "</div>\n";
 }
 
 void tilt_section(std::ostringstream& h, const json& t) {

@@ -31,6 +31,10 @@
 
 namespace ftmr::equilibrium {
 
+/// Margin (fraction of the largest rotor limit max_i F_hi,i) at which the search for the least
+/// yaw damping stops (HoverAfterFailureOptions::yaw_damping_*).
+inline constexpr double kYawDampingMarginTolerance = 1e-3;
+
 struct HoverAfterFailureOptions {
   /// rad/s, cap on the yaw rate |Omega| of a spinning hover (> 0). A vehicle without yaw drag
   /// (k_r = 0) often gains margin the faster it spins; its optimum then sits on this cap
@@ -62,6 +66,27 @@ struct HoverAfterFailureOptions {
   analysis::PositiveKernelOptions kernel;
   /// Compare with optimise_phi_pe where quad_fault_model applies.
   bool compare_theta_pe_zero = true;
+  /// Yaw-damping study (SpinningHover::yaw_damping, yaw_damping_study below). classify_failure
+  /// runs it only for an airframe with no yaw damping at all (body drag_yaw = 0 and no rotor drag,
+  /// Airframe::has_rotor_drag() false) and a verdict of spinning or none (a still hover does not
+  /// move, so no damping changes it): the spinning search is repeated with the body yaw damping
+  /// k_r (N m s/rad) set to yaw_damping_points values 0, K / (p - 1), ..., K on
+  ///   K = yaw_damping_range * k_ref,   k_ref = m g max_i |A_tau[z, i]| / max_rate,
+  /// (A_tau[z, i]: yaw torque per N of healthy rotor i, N m/N; k_ref is the damping whose torque
+  /// at the rate cap equals the weight carried by the most yaw-effective rotor), and the least
+  /// k_r with a spinning hover of margin >= 0 is searched (safeguarded false position) until its
+  /// margin is <= kYawDampingMarginTolerance * max_i F_hi,i or the bracket is narrower than
+  /// yaw_damping_tolerance * K. Each search is the classification's spinning search with
+  /// `yaw_damping_starts` NLopt and `yaw_damping_ipopt_starts` Ipopt starts per sense (plus the
+  /// exchange start; fewer than starts / ipopt_starts: the study runs ~20 searches per case).
+  /// yaw_damping_points = 0 turns the study off, else in [3, 50]; yaw_damping_range in (0, 1000];
+  /// yaw_damping_tolerance in [1e-6, 0.1]; 1 <= yaw_damping_starts <= 100,
+  /// 0 <= yaw_damping_ipopt_starts <= yaw_damping_starts.
+  int yaw_damping_points = 11;
+  double yaw_damping_range = 4.0;
+  double yaw_damping_tolerance = 1e-4;
+  int yaw_damping_starts = 3;
+  int yaw_damping_ipopt_starts = 0;
 
   /// true if the conditions above hold, else false and "<field>: expected ..., got ..." in *why
   /// (core/validation.hpp).
@@ -113,6 +138,44 @@ struct ThetaPeZero {
   std::string reason;
 };
 
+/// What sets a spinning result's margin (the reported hover's, or when none exists the best
+/// point found): the vehicle (no cap of the search active), or the cap max_rate and/or
+/// max_orbit_radius of HoverAfterFailureOptions (--max-rate, --max-orbit-radius): then the figure
+/// is the cap's, not the vehicle's, and a higher cap may change it. kNotFound: no solver converged.
+/// A yaw rate on its cap does not decide when the balances do not depend on the rate there
+/// (upright, no yaw damping, no gyroscopic torque: any rate gives the same hover).
+enum class SpinLimit { kNotFound, kVehicle, kRateCap, kRadiusCap, kRateAndRadiusCaps };
+/// "not_found", "vehicle", "rate_cap", "radius_cap", "rate_and_radius_caps".
+const char* to_string(SpinLimit l);
+
+/// One point of the yaw-damping sweep: the spinning search with body drag_yaw = yaw_damping.
+struct YawDampingPoint {
+  double yaw_damping = 0;          ///< N m s/rad, k_r
+  std::optional<double> margin;    ///< N, best margin found (< 0: no hover); empty if no solver converged
+  double yaw_rate = 0;             ///< rad/s, of that point (0 if none)
+  bool rate_at_cap = false;        ///< |yaw_rate| = max_rate
+  bool exists = false;             ///< a spinning hover with margin >= 0 (within 1e-9 max F_hi)
+};
+
+/// The spinning verdict as a function of the body yaw damping k_r (options: yaw_damping_*).
+struct YawDampingStudy {
+  bool computed = false;
+  std::string reason;                     ///< why not computed, or a note on the result
+  double range_max = 0;                   ///< N m s/rad, K (upper end of the sweep)
+  double reference = 0;                   ///< N m s/rad, k_ref
+  std::vector<YawDampingPoint> sweep;     ///< k_r = 0, K / (p - 1), ..., K
+  /// N m s/rad, the least k_r in [0, K] with a spinning hover of margin >= 0 (0 if one exists
+  /// without damping): the upper end of a bracket whose lower end (bracket_below) has none, with
+  /// margin_at_min <= margin_tolerance or a bracket narrower than yaw_damping_tolerance * K. Searched below the first sweep point that has one, so a window of hover
+  /// narrower than the sweep step K / (p - 1) below it could be missed. Empty with min_reason if
+  /// no sweep point has a hover.
+  std::optional<double> min_yaw_damping;
+  std::optional<double> margin_at_min;    ///< N, margin at min_yaw_damping (>= 0)
+  std::optional<double> bracket_below;    ///< N m s/rad, lower end of the final bracket (no hover there)
+  double margin_tolerance = 0;            ///< N, kYawDampingMarginTolerance * max_i F_hi,i
+  std::string min_reason;
+};
+
 struct SpinningHover {
   bool exists = false;
   std::optional<double> margin;     ///< N, best saturation margin over the family
@@ -124,8 +187,8 @@ struct SpinningHover {
   double orbit_radius = 0;          ///< m, |f_h| / (|Omega| sqrt(k_t^2 + m^2 Omega^2))
   double orbit_speed = 0;           ///< m/s
   int sense = 0;                    ///< +1 counter-clockwise, -1 clockwise (seen from above), 0 none
-  bool rate_at_cap = false;         ///< |Omega| = max_rate at the optimum
-  bool radius_at_cap = false;       ///< orbit radius = max_orbit_radius at the optimum
+  bool rate_at_cap = false;         ///< |Omega| = max_rate at the optimum (or the best point found)
+  bool radius_at_cap = false;       ///< orbit radius = max_orbit_radius there
   /// Rotor drag in the balances (equilibrium/drag_hover.hpp): then the CoM offset from the spin
   /// axis (m, B, perpendicular to up; |orbit_offset| = orbit_radius) and the rotor speeds
   /// omega_i = sqrt(F_i / k_w,i) (rad/s, all rotors, failed ones 0) are filled.
@@ -134,6 +197,10 @@ struct SpinningHover {
   Eigen::VectorXd rotor_speeds;
   std::optional<double> margin_ccw, margin_cw;  ///< N, best margin per sense (may be < 0)
   std::string reason_ccw, reason_cw;            ///< why margin_ccw / margin_cw is empty
+  /// What sets the margin (the hover's, or the best point's when none exists; kNotFound if no
+  /// solver converged). rate_at_cap and radius_at_cap above refer to the same point.
+  SpinLimit decided_by = SpinLimit::kNotFound;
+  YawDampingStudy yaw_damping;      ///< the verdict as a function of k_r (see the options)
   std::string reason;               ///< why not (or a note)
   SolverSummary ipopt, nlopt;
   bool solvers_agree = false;
@@ -167,6 +234,13 @@ std::vector<std::vector<int>> failure_sets(int num_rotors, int max_failures);
 /// options, airframe or indices.
 FailureCase classify_failure(const Airframe& airframe, const std::vector<int>& failed,
                              const HoverAfterFailureOptions& options = {});
+
+/// The yaw-damping study of one failure set (see HoverAfterFailureOptions::yaw_damping_*),
+/// whatever the airframe's own damping: its body drag_yaw is replaced by each swept value (rotor
+/// drag, if any, is kept). computed = false with a reason if options.yaw_damping_points = 0 or no
+/// healthy rotor makes yaw torque (k_ref = 0). Throws std::invalid_argument as classify_failure.
+YawDampingStudy yaw_damping_study(const Airframe& airframe, const std::vector<int>& failed,
+                                  const HoverAfterFailureOptions& options = {});
 
 /// Classifies each failure set in turn.
 HoverAfterFailureReport hover_after_failure(const Airframe& airframe, const std::vector<std::vector<int>>& sets,

@@ -10,7 +10,15 @@
 //                    "solvers": {...}, "reason"},
 //    "spinning_hover": {"exists", "margin_N", "body_rate_rad_s" [3], "yaw_rate_rad_s", "tilt_deg",
 //                       "thrusts_N", "orbit_radius_m", "orbit_speed_m_s", "sense", "rate_at_cap",
-//                       "radius_at_cap", "margin_by_sense_N" {"ccw", "cw"}, "best_margin_found_N",
+//                       "radius_at_cap", "decided_by" ("vehicle" | "rate_cap" | "radius_cap" |
+//                       "rate_and_radius_caps": what sets the margin, of the best point found when
+//                       there is no hover; rate_at_cap / radius_at_cap refer to that point too),
+//                       "min_yaw_damping_N_m_s", "yaw_damping_sweep" [{"yaw_damping_N_m_s",
+//                       "margin_N", "yaw_rate_rad_s", "rate_at_cap", "hover"}] (both null with a
+//                       reason unless the airframe has no yaw damping and the verdict is spinning
+//                       or none), "yaw_damping_study" {"reference_N_m_s", "range_max_N_m_s",
+//                       "margin_at_min_N", "bracket_below_N_m_s", "margin_tolerance_N", "note"}
+//                       (when computed), "margin_by_sense_N" {"ccw", "cw"}, "best_margin_found_N",
 //                       "solvers": {"ipopt": {...}, "nlopt": {...}, "agree", "disagreement_N"},
 //                       "theta_pe_zero": {...}, "beats_theta_pe_zero", "reason"}}.
 // thrusts_N lists every rotor (a failed one at 0 N).
