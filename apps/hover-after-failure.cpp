@@ -5,7 +5,8 @@
 // (equilibrium/hover_after_failure.hpp); output: ftmr::io (hover_after_failure_io.hpp).
 //
 //   hover-after-failure --airframe FILE [--failed 2,5] [--max-failures K] [--max-rate r/s]
-//                       [--max-orbit-radius m] [--json] [--out DIR]
+//                       [--max-orbit-radius m] [--position-error-mm MM] [--axis-error-deg DEG]
+//                       [--json] [--out DIR]
 //
 // Rotors are 1-based. Default: every single failure; --max-failures 2 adds every pair; --failed
 // classifies that one set only. stdout: a text table (or ONE JSON object with --json); with --out
@@ -14,6 +15,7 @@
 #include <iostream>
 #include <string>
 
+#include "ftmr/core/constants.hpp"
 #include "ftmr/equilibrium/hover_after_failure.hpp"
 #include "ftmr/io/cli.hpp"
 #include "ftmr/io/hover_after_failure_io.hpp"
@@ -31,6 +33,8 @@ struct Cli {
   int max_failures = 1;
   double max_rate = 50.0;
   double max_orbit_radius = 1.0;
+  double position_error_mm = 5.0;  // mm at this edge only; the library takes m
+  double axis_error_deg = 1.0;     // deg at this edge only; the library takes rad
   bool json_out = false;
   std::string out_dir;
 };
@@ -41,6 +45,12 @@ int run(const Cli& c) {
     throw BadInput("--max-rate: expected a finite number > 0 rad/s, got " + std::to_string(c.max_rate));
   if (!(std::isfinite(c.max_orbit_radius) && c.max_orbit_radius > 0))
     throw BadInput("--max-orbit-radius: expected a finite number > 0 m, got " + std::to_string(c.max_orbit_radius));
+  // Geometry-error box of the robustness analysis (docs/verdict-robustness.md); the ranges are
+  // those of VerdictRobustnessOptions::IsValid in the CLI's units.
+  if (!(std::isfinite(c.position_error_mm) && c.position_error_mm >= 0 && c.position_error_mm <= 100))
+    throw BadInput("--position-error-mm: expected a number in [0, 100] mm, got " + std::to_string(c.position_error_mm));
+  if (!(std::isfinite(c.axis_error_deg) && c.axis_error_deg >= 0 && c.axis_error_deg <= 10))
+    throw BadInput("--axis-error-deg: expected a number in [0, 10] deg, got " + std::to_string(c.axis_error_deg));
   const ftmr::Airframe airframe = ftmr::io::load_airframe_arg(c.airframe, "--airframe");
   const int n = airframe.num_rotors();
   std::vector<std::vector<int>> sets;
@@ -63,6 +73,8 @@ int run(const Cli& c) {
   ftmr::equilibrium::HoverAfterFailureOptions o;
   o.max_rate = c.max_rate;
   o.max_orbit_radius = c.max_orbit_radius;
+  o.robustness.position_error = c.position_error_mm * 1e-3;
+  o.robustness.axis_error = ftmr::deg_to_rad(c.axis_error_deg);
 
   std::cerr << kProg << ": " << sets.size() << " failure set(s) of " << airframe.name << "...\n";
   const auto report = ftmr::equilibrium::hover_after_failure(airframe, sets, o);
@@ -93,6 +105,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-rate", c.max_rate, "cap on the spin (yaw) rate of a spinning hover [rad/s]")->capture_default_str();
   app.add_option("--max-orbit-radius", c.max_orbit_radius, "cap on the orbit radius of a spinning hover [m]")
+      ->capture_default_str();
+  app.add_option("--position-error-mm", c.position_error_mm,
+                 "robustness of controllable / still verdicts: each coordinate of each rotor position may be off by "
+                 "+- this [mm]; the worst-case still margin over the box is certified (lower bound) and a verdict not "
+                 "guaranteed in it is labelled fragile (docs/verdict-robustness.md)")
+      ->capture_default_str();
+  app.add_option("--axis-error-deg", c.axis_error_deg,
+                 "robustness: each rotor axis may tilt by +- this in each of two perpendicular planes [deg]")
       ->capture_default_str();
   app.add_flag("--json", c.json_out, "print one JSON object on stdout");
   app.add_option("--out", c.out_dir, "also write the JSON to DIR/hover.json (atomically)");

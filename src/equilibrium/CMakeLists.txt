@@ -10,6 +10,7 @@ ftmr_add_module(NAME equilibrium
     hover_nlp_nlopt.cpp
     hover_after_failure.cpp
     drag_hover.cpp
+    verdict_robustness.cpp
     airframe_summary.cpp
     recovery.cpp
   DEPS ftmr::analysis ftmr::optim

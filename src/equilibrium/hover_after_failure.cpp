@@ -460,6 +460,7 @@ bool HoverAfterFailureOptions::IsValid(std::string* why) const {
   if (scan_rates < 1 || scan_rates > 1000) return bad("scan_rates", "in [1, 1000]", scan_rates);
   std::string w;
   if (!kernel.IsValid(&w)) return InvalidBecause(why, "kernel." + w);
+  if (!robustness.IsValid(&w)) return InvalidBecause(why, "robustness." + w);
   return true;
 }
 
@@ -561,6 +562,7 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
     why << "no still hover (" << c.still.reason << "); no spinning hover (" << c.spinning.reason << ")";
   }
   c.verdict_reason = why.str();
+  c.robustness = case_robustness(a, c, o.robustness);
   return c;
 }
 

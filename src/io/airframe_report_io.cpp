@@ -1,6 +1,7 @@
 #include "ftmr/io/airframe_report_io.hpp"
 
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 
 namespace ftmr::io {
@@ -67,6 +68,29 @@ json report_json(const ftmr::AirframeReport& r) {
   return j;
 }
 
+/// The robustness figures the report page shows (the full object is hover-after-failure's).
+json robustness_summary_json(const equilibrium::VerdictRobustness& r) {
+  json j;
+  j["analysed"] = r.analysed;
+  j["fragile"] = r.fragile;
+  j["lost_at_found"] = r.lost_at_found;
+  j["position_error_m"] = number_or_null(r.position_error);
+  j["axis_error_rad"] = number_or_null(r.axis_error);
+  const std::string why = r.reason.empty() ? "not computed" : r.reason;
+  auto put = [&](const char* key, const std::optional<double>& v) {
+    if (v && std::isfinite(*v)) {
+      j[key] = *v;
+    } else {
+      j[key] = nullptr;
+      j[std::string(key) + "_reason"] = why;
+    }
+  };
+  put("worst_case_margin_N", r.worst_case_margin);
+  put("found_margin_N", r.found_margin);
+  j["reason"] = r.reason;
+  return j;
+}
+
 }  // namespace
 
 std::string airframe_summaries_json(const std::string& dir, const std::vector<equilibrium::AirframeSummary>& summaries) {
@@ -75,6 +99,8 @@ std::string airframe_summaries_json(const std::string& dir, const std::vector<eq
   doc["airframes"] = json::array();
   for (const auto& s : summaries) {
     json a = report_json(s.report);
+    // Survival headline (docs/verdict-robustness.md §7): each single failure in one class.
+    std::map<std::string, int> classes{{"survived", 0}, {"boundary", 0}, {"fragile", 0}, {"lost", 0}};
     for (auto& f : a["single_failures"]) {
       const int rotor = f["failed_rotor"].get<int>() - 1;
       for (const auto& c : s.hover.cases) {
@@ -93,8 +119,26 @@ std::string airframe_summaries_json(const std::string& dir, const std::vector<eq
           f["spinning_hover_margin_N"] = nullptr;
           f["spinning_hover_margin_N_reason"] = c.spinning.reason;
         }
+        const std::string cls = equilibrium::to_string(equilibrium::survival_class(c, s.survival_threshold_N));
+        f["survival"] = cls;
+        ++classes[cls];
+        f["robustness"] = robustness_summary_json(c.robustness);
       }
     }
+    const auto& ro = s.hover.options.robustness;
+    a["single_failure_survival"] = {{"survived", classes["survived"]},
+                                    {"boundary", classes["boundary"]},
+                                    {"fragile", classes["fragile"]},
+                                    {"lost", classes["lost"]},
+                                    {"of", static_cast<int>(a["single_failures"].size())},
+                                    {"threshold_N", number_or_null(s.survival_threshold_N)},
+                                    {"threshold_fraction_of_max_rotor_thrust", number_or_null(ro.survival_margin_fraction)},
+                                    {"position_error_m", number_or_null(ro.position_error)},
+                                    {"axis_error_rad", number_or_null(ro.axis_error)},
+                                    {"rule",
+                                     "survived: margin > threshold and not fragile; boundary: margin <= threshold; "
+                                     "fragile: margin > threshold but the verdict is not guaranteed under the "
+                                     "geometry error (controllable / still only); lost: none"}};
     doc["airframes"].push_back(a);
   }
   return doc.dump(2) + "\n";

@@ -132,6 +132,39 @@ json spinning_json(const eq::SpinningHover& s) {
   return j;
 }
 
+/// Geometry-error robustness of a controllable / still verdict (docs/verdict-robustness.md).
+json robustness_json(const eq::VerdictRobustness& r) {
+  json j;
+  j["analysed"] = r.analysed;
+  j["position_error_m"] = num(r.position_error);
+  j["position_error_box"] = "each body coordinate of each healthy rotor position within +-position_error_m";
+  j["axis_error_rad"] = num(r.axis_error);
+  j["axis_error_box"] = "each healthy rotor axis tilted by at most axis_error_rad in each of two perpendicular planes";
+  const std::string why = r.reason.empty() ? "not computed" : r.reason;
+  put(j, "nominal_margin_N", opt(r.nominal_margin), r.nominal_margin.has_value(), why);
+  put(j, "worst_case_margin_N", opt(r.worst_case_margin), r.worst_case_margin.has_value(), why);
+  put(j, "first_order_margin_N", opt(r.first_order_margin), r.first_order_margin.has_value(), why);
+  put(j, "remainder_N", opt(r.remainder), r.remainder.has_value(), why);
+  put(j, "found_margin_N", opt(r.found_margin), r.found_margin.has_value(),
+      r.analysed ? "at the worst geometry found no still hover exists at all (no thrusts satisfy the relaxation)" : why);
+  j["vertices_tried"] = r.vertices_tried;
+  if (r.found_offsets.rows() > 0) {
+    json f = json::array();
+    for (Eigen::Index i = 0; i < r.found_offsets.rows(); ++i)
+      f.push_back({{"rotor", r.healthy[static_cast<size_t>(i)] + 1},
+                   {"position_offset_m", {num(r.found_offsets(i, 0)), num(r.found_offsets(i, 1)), num(r.found_offsets(i, 2))}},
+                   {"axis_tilt_rad", {num(std::atan(r.found_offsets(i, 3))), num(std::atan(r.found_offsets(i, 4)))}}});
+    j["found_geometry"] = f;
+  } else {
+    j["found_geometry"] = nullptr;
+  }
+  j["lost_at_found"] = r.lost_at_found;
+  j["fragile"] = r.fragile;
+  j["method"] = r.method;
+  j["reason"] = r.reason;
+  return j;
+}
+
 json case_json(const eq::FailureCase& c) {
   json j;
   j["failed"] = rotors_1based(c.failed);
@@ -140,6 +173,7 @@ json case_json(const eq::FailureCase& c) {
   j["controllable"] = controllable_json(c.controllable);
   j["still_hover"] = still_json(c.still);
   j["spinning_hover"] = spinning_json(c.spinning);
+  j["robustness"] = robustness_json(c.robustness);
   return j;
 }
 
@@ -159,6 +193,19 @@ std::string cell(const std::optional<double>& v, const char* fmt = "%.4f") {
   return buf;
 }
 
+/// One line per analysed verdict: "robust" or "FRAGILE" with the certified and found margins.
+void robustness_text(std::string& out, const eq::VerdictRobustness& r) {
+  if (!r.analysed) return;
+  const double mm = r.position_error * 1e3, dg = rad_to_deg(r.axis_error);
+  pf(out, "  geometry error +-%g mm per coordinate, +-%g deg axis tilt: %s; worst-case still margin >= %s N (first order %s N, remainder %s N), "
+          "worst found <= %s N%s\n",
+     mm, dg, r.fragile ? "FRAGILE" : "robust", cell(r.worst_case_margin, "%.4g").c_str(),
+     cell(r.first_order_margin, "%.4g").c_str(), cell(r.remainder, "%.3g").c_str(),
+     r.found_margin ? cell(r.found_margin, "%.4g").c_str() : "(no still hover)",
+     r.lost_at_found ? " (the verdict is lost there)" : "");
+  if (!r.reason.empty()) pf(out, "  robustness note: %s\n", single_line(r.reason).c_str());
+}
+
 }  // namespace
 
 std::string hover_after_failure_json(const eq::HoverAfterFailureReport& r, const std::string& airframe_file) {
@@ -173,6 +220,8 @@ std::string hover_after_failure_json(const eq::HoverAfterFailureReport& r, const
                     {"starts", o.starts},
                     {"ipopt_starts", o.ipopt_starts},
                     {"agreement_tolerance_N", num(o.agreement_tolerance)},
+                    {"position_error_m", num(o.robustness.position_error)},
+                    {"axis_error_rad", num(o.robustness.axis_error)},
                     {"margins", "N of rotor thrust: min_i min(F_i - F_min,i, F_max,i - F_i), F = k u"}};
   doc["cases"] = json::array();
   for (const auto& c : r.cases) doc["cases"].push_back(case_json(c));
@@ -213,6 +262,7 @@ std::string hover_after_failure_text(const eq::HoverAfterFailureReport& r, const
          *c.spinning.margin);
     if (!c.spinning.reason.empty() && c.spinning.exists)
       pf(out, "  spinning hover note: %s\n", single_line(c.spinning.reason).c_str());
+    robustness_text(out, c.robustness);
   }
   return out;
 }

@@ -109,23 +109,65 @@ void airframe_section(std::ostringstream& h, const json& rep) {
        "Margin: the smallest distance of a rotor thrust to its limits at the best equilibrium.</p>\n"
        "<table class=\"verdicts\"><tr><th>vehicle</th><th>rotors</th><th>nominal hover</th><th>single failures survived</th>"
        "<th>per failed rotor (verdict, margin N)</th></tr>\n";
+  std::string rule;  // the survival rule of the first airframe that states one (docs/verdict-robustness.md §7)
   for (const json& a : at(rep, {"airframes"}).is_array() ? at(rep, {"airframes"}) : json::array()) {
-    int survived = 0, n = 0;
+    int survived = 0, boundary = 0, fragile = 0, n = 0;
     std::ostringstream per;
     for (const json& f : at(a, {"single_failures"}).is_array() ? at(a, {"single_failures"}) : json::array()) {
       ++n;
       const std::string v = at(f, {"verdict"}).is_string() ? at(f, {"verdict"}).get<std::string>() : "unknown";
-      if (v == "controllable" || v == "still" || v == "spinning") ++survived;
+      // The survival class of ftmr-report; an older report.json without it counts every verdict
+      // but none as survived, as before.
+      const json& cls_j = at(f, {"survival"});
+      const std::string cls = cls_j.is_string() ? cls_j.get<std::string>()
+                                                : (v == "controllable" || v == "still" || v == "spinning" ? "survived" : "lost");
+      survived += cls == "survived";
+      boundary += cls == "boundary";
+      fragile += cls == "fragile";
       const json& margin = v == "spinning" ? at(f, {"spinning_hover_margin_N"}) : at(f, {"still_hover_margin_N"});
       per << "<span class=\"v-" << esc(v) << "\">R" << text(at(f, {"failed_rotor"})) << ": " << esc(v);
-      if (v == "still" || v == "spinning") per << " " << num(margin);
+      if (v == "controllable" || v == "still" || v == "spinning") per << " " << num(margin);
+      if (cls == "boundary" || cls == "fragile") per << " <b>" << esc(cls) << "</b>";
+      const json& fr = at(f, {"robustness", "fragile"});
+      if (cls == "boundary" && fr.is_boolean() && fr.get<bool>()) per << " <b>fragile</b>";
+      const json& wc = at(f, {"robustness", "worst_case_margin_N"});
+      if (at(f, {"robustness", "analysed"}).is_boolean() && at(f, {"robustness", "analysed"}).get<bool>())
+        per << " (worst case &ge; " << num(wc) << ")";
       per << "</span> ";
     }
+    const json& sv = at(a, {"single_failure_survival"});
+    if (rule.empty() && sv.is_object()) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "Survived: a verdict with margin above %s %% of the vehicle's largest rotor thrust limit that stays "
+                    "guaranteed when every rotor position is off by up to &plusmn;%s mm per coordinate and every axis by "
+                    "&plusmn;%s&deg;. ",
+                    num(at(sv, {"threshold_fraction_of_max_rotor_thrust"}).is_number()
+                            ? json(100.0 * at(sv, {"threshold_fraction_of_max_rotor_thrust"}).get<double>())
+                            : json(nullptr)).c_str(),
+                    num(at(sv, {"position_error_m"}).is_number() ? json(1e3 * at(sv, {"position_error_m"}).get<double>())
+                                                                 : json(nullptr)).c_str(),
+                    num(at(sv, {"axis_error_rad"}).is_number()
+                            ? json(at(sv, {"axis_error_rad"}).get<double>() * 57.29577951308232)
+                            : json(nullptr)).c_str());
+      rule = std::string(buf) +
+             "<b>boundary</b>: margin at or below that threshold; <b>fragile</b>: above it, but the verdict is not "
+             "guaranteed inside that geometry-error box (certified worst-case still margin; controllable and still "
+             "verdicts only, spinning verdicts are classed by their margin alone; docs/verdict-robustness.md).";
+    }
+    std::ostringstream head;
+    if (sv.is_object())
+      head << survived << " survived, " << boundary << " boundary, " << fragile << " fragile of " << n;
+    else  // an older report.json: no survival classes
+      head << survived << " of " << n;
+    std::string thr;
+    if (at(sv, {"threshold_N"}).is_number()) thr = "<br><span class=\"note\">threshold " + num(at(sv, {"threshold_N"})) + " N</span>";
     h << "<tr><td>" << text(at(a, {"name"})) << "</td><td>" << text(at(a, {"num_rotors"})) << "</td><td>"
-      << text(at(a, {"nominal_hover", "status"})) << "</td><td class=\"big\">" << survived << " of " << n
+      << text(at(a, {"nominal_hover", "status"})) << "</td><td class=\"big survival\">" << head.str() << thr
       << "</td><td>" << per.str() << "</td></tr>\n";
   }
   h << "</table>\n";
+  if (!rule.empty()) h << "<p class=\"note\" id=\"survival-rule\">" << rule << "</p>\n";
 }
 
 void hover_section(std::ostringstream& h, const json& hv, const std::string& path) {

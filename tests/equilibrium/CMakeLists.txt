@@ -7,6 +7,7 @@ ftmr_add_test(NAME test_equilibrium
     hover_after_failure_test.cpp
     recheck_test.cpp
     drag_hover_test.cpp
+    verdict_robustness_test.cpp
   LIBS ftmr::equilibrium ftmr::sim ftmr::optim)
 
 # Recoverability after the failure (equilibrium/recovery.hpp), cross-checked by simulation.

@@ -15,6 +15,9 @@ struct AirframeSummary {
   std::string file;                ///< path of the airframe file
   AirframeReport report;           ///< core report
   HoverAfterFailureReport hover;   ///< one case per single failure, rotor order
+  /// N, the survival headline's margin threshold (survival_threshold: the options' fraction of the
+  /// largest rotor thrust limit; docs/verdict-robustness.md §7).
+  double survival_threshold_N = 0;
 };
 
 /// Loads every `*.toml` in `directory` (sorted by file name), analyses it and classifies every

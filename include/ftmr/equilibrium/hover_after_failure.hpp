@@ -28,6 +28,7 @@
 #include "ftmr/analysis/fault_tolerance.hpp"
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/equilibrium/hover_model.hpp"
+#include "ftmr/equilibrium/verdict_robustness.hpp"
 
 namespace ftmr::equilibrium {
 
@@ -62,6 +63,9 @@ struct HoverAfterFailureOptions {
   analysis::PositiveKernelOptions kernel;
   /// Compare with optimise_phi_pe where quad_fault_model applies.
   bool compare_theta_pe_zero = true;
+  /// Geometry-error robustness of controllable / still verdicts and the survival threshold
+  /// (verdict_robustness.hpp, docs/verdict-robustness.md).
+  VerdictRobustnessOptions robustness;
 
   /// true if the conditions above hold, else false and "<field>: expected ..., got ..." in *why
   /// (core/validation.hpp).
@@ -148,6 +152,7 @@ struct FailureCase {
   ControllableHover controllable;
   StillHover still;
   SpinningHover spinning;
+  VerdictRobustness robustness;     ///< controllable / still verdicts only (verdict_robustness.hpp)
 };
 
 struct HoverAfterFailureReport {
@@ -157,6 +162,26 @@ struct HoverAfterFailureReport {
   HoverAfterFailureOptions options;
   std::vector<FailureCase> cases;
 };
+
+/// How a case counts in a survival headline (docs/verdict-robustness.md §7), with threshold_N =
+/// survival_margin_fraction x the largest rotor thrust limit (survival_threshold):
+///   kSurvived  a verdict other than none with margin > threshold_N, not fragile;
+///   kBoundary  a verdict other than none with margin <= threshold_N (fragile or not);
+///   kFragile   margin > threshold_N but fragile (controllable / still only: spinning verdicts are
+///              not analysed for geometry error);
+///   kLost      verdict none.
+enum class Survival { kSurvived, kBoundary, kFragile, kLost };
+/// "survived", "boundary", "fragile", "lost".
+const char* to_string(Survival s);
+/// N, options.survival_margin_fraction x max_i k_i command_max,i.
+double survival_threshold(const Airframe& airframe, const VerdictRobustnessOptions& options);
+/// The margin of the verdict (controllable / still: the still margin; spinning: the spinning
+/// margin); empty for none.
+std::optional<double> verdict_margin(const FailureCase& c);
+Survival survival_class(const FailureCase& c, double threshold_N);
+/// The robustness of c's verdict (controllable / still: verdict_robustness on c.still; else not
+/// analysed, with the reason).
+VerdictRobustness case_robustness(const Airframe& airframe, const FailureCase& c, const VerdictRobustnessOptions& options);
 
 /// Every failure set of 1..max_failures rotors of an n-rotor airframe (0-based, sorted, by size then
 /// lexicographically). Throws std::invalid_argument unless 1 <= max_failures < n.

@@ -1,0 +1,429 @@
+// Robustness of a controllable / still verdict to geometry error (verdict_robustness.hpp).
+// Every step cites docs/verdict-robustness.md ("doc §n").
+#include "ftmr/equilibrium/verdict_robustness.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+#include "ftmr/core/format.hpp"
+#include "ftmr/core/numerics.hpp"
+#include "ftmr/core/validation.hpp"
+#include "ftmr/equilibrium/hover_after_failure.hpp"
+
+namespace ftmr::equilibrium {
+namespace {
+
+constexpr double kRankTol = 1e-10;
+constexpr double kMaxAxisError = 0.17453292519943295;  // 10 deg
+
+bool next_combination(std::vector<int>& idx, int n) {
+  const int k = static_cast<int>(idx.size());
+  int i = k - 1;
+  while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
+  if (i < 0) return false;
+  ++idx[static_cast<size_t>(i)];
+  for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
+  return true;
+}
+
+/// max s subject to E F = d and C F + gamma s <= b (every row), by vertex enumeration in the
+/// kernel coordinates F = F0 + N z (as max_margin_lp, hover_model.hpp). Empty if infeasible or the
+/// enumeration is too large. The rows must bound s above (the box rows do).
+std::optional<double> max_s_lp(const Eigen::MatrixXd& E, const Eigen::VectorXd& d, const Eigen::MatrixXd& C,
+                               const Eigen::VectorXd& gamma, const Eigen::VectorXd& b) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  svd.setThreshold(kRankTol);
+  const Eigen::VectorXd F0 = svd.solve(d);
+  const double dscale = 1.0 + d.cwiseAbs().maxCoeff();
+  if ((E * F0 - d).cwiseAbs().maxCoeff() > 1e-10 * dscale) return std::nullopt;
+  const int m = static_cast<int>(E.cols());
+  const int k = m - static_cast<int>(svd.rank());
+  const Eigen::MatrixXd N = svd.matrixV().rightCols(k);
+  const int rows = static_cast<int>(C.rows());
+  // Row j: A_j . x <= r_j with x = (z, s).
+  Eigen::MatrixXd A(rows, k + 1);
+  A.leftCols(k) = C * N;
+  A.col(k) = gamma;
+  const Eigen::VectorXd r = b - C * F0;
+  const double feas = 1e-11 * (1.0 + r.cwiseAbs().maxCoeff());
+  double combos = 1;
+  for (int i = 1; i <= k + 1; ++i) combos = combos * (rows - (k + 1) + i) / i;
+  if (combos > 2e6) return std::nullopt;
+  std::vector<int> idx(static_cast<size_t>(k + 1));
+  for (int i = 0; i <= k; ++i) idx[static_cast<size_t>(i)] = i;
+  std::optional<double> best;
+  Eigen::MatrixXd S(k + 1, k + 1);
+  Eigen::VectorXd rhs(k + 1);
+  do {
+    for (int i = 0; i <= k; ++i) {
+      S.row(i) = A.row(idx[static_cast<size_t>(i)]);
+      rhs[i] = r[idx[static_cast<size_t>(i)]];
+    }
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(S);
+    if (!lu.isInvertible()) continue;
+    const Eigen::VectorXd x = lu.solve(rhs);
+    if (best && !(x[k] > *best)) continue;
+    if (((A * x - r).array() <= feas).all()) best = x[k];
+  } while (next_combination(idx, rows));
+  return best;
+}
+
+/// The still-hover equality of doc §2 at up direction n: E = [A_tau; n^T A_f] (4 x m).
+Eigen::MatrixXd still_rows(const HoverModel& m, const Vec3& n) {
+  Eigen::MatrixXd E(4, m.m());
+  E.topRows<3>() = m.A_tau;
+  E.row(3) = n.transpose() * m.A_f;
+  return E;
+}
+
+std::string num(double v) { return format_number(v); }
+
+}  // namespace
+
+bool VerdictRobustnessOptions::IsValid(std::string* why) const {
+  auto bad = [why](const std::string& key, const std::string& cond, double got) {
+    return InvalidBecause(why, key + ": expected " + cond + ", got " + format_number(got));
+  };
+  if (!(position_error >= 0 && position_error <= 0.1))
+    return bad("position_error", "a value in [0, 0.1] m", position_error);
+  if (!(axis_error >= 0 && axis_error <= kMaxAxisError))
+    return bad("axis_error", "a value in [0, 0.1745] rad (10 deg)", axis_error);
+  if (!(survival_margin_fraction >= 0 && survival_margin_fraction <= 0.5))
+    return bad("survival_margin_fraction", "a value in [0, 0.5]", survival_margin_fraction);
+  if (random_vertices < 0 || random_vertices > 10000) return bad("random_vertices", "in [0, 10000]", random_vertices);
+  return true;
+}
+
+std::pair<Vec3, Vec3> axis_tangent_basis(const Vec3& axis) {
+  const Vec3 a = axis.normalized();
+  int e = 0;
+  for (int i = 1; i < 3; ++i)
+    if (std::abs(a[i]) < std::abs(a[e])) e = i;
+  const Vec3 u1 = a.cross(Vec3::Unit(e)).normalized();
+  return {u1, a.cross(u1)};
+}
+
+Airframe perturbed_airframe(const Airframe& airframe, const std::vector<int>& healthy, const Eigen::MatrixXd& off) {
+  if (off.rows() != static_cast<Eigen::Index>(healthy.size()) || off.cols() != 5)
+    throw std::invalid_argument("perturbed_airframe: offsets must be (healthy rotors) x 5");
+  Airframe out = airframe;
+  for (size_t r = 0; r < healthy.size(); ++r) {
+    const int i = healthy[r];
+    if (i < 0 || i >= airframe.num_rotors()) throw std::invalid_argument("perturbed_airframe: rotor index out of range");
+    Rotor& rot = out.rotors[static_cast<size_t>(i)];
+    const auto [u1, u2] = axis_tangent_basis(rot.axis_B);
+    const Eigen::Index ri = static_cast<Eigen::Index>(r);
+    rot.position_B += Vec3(off(ri, 0), off(ri, 1), off(ri, 2));
+    rot.axis_B = (rot.axis_B.normalized() + off(ri, 3) * u1 + off(ri, 4) * u2).normalized();
+  }
+  return out;
+}
+
+std::optional<double> still_margin_upper_bound(const HoverModel& m, const Vec3& n_ref_in) {
+  const int h = m.m();
+  const Vec3 n_ref = n_ref_in.normalized();
+  const double mg = m.weight();
+  const Eigen::MatrixXd E = m.A_tau;
+  const Eigen::VectorXd d = Eigen::VectorXd::Zero(3);
+  // Rows: box (2h), -sum F (+ gamma s) <= -m g, n_ref . A_f F <= m g, and for the second LP s <= 0.
+  auto solve = [&](bool negative_branch) {
+    const int rows = 2 * h + 2 + (negative_branch ? 1 : 0);
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(rows, h);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(rows), b(rows);
+    for (int i = 0; i < h; ++i) {
+      C(i, i) = -1;  // -F_i + s <= -F_lo,i
+      g[i] = 1;
+      b[i] = -m.F_lo[i];
+      C(h + i, i) = 1;  // F_i + s <= F_hi,i
+      g[h + i] = 1;
+      b[h + i] = m.F_hi[i];
+    }
+    C.row(2 * h).setConstant(-1.0);  // sum F >= m g   (negative branch: sum F - 2 h s >= m g)
+    g[2 * h] = negative_branch ? 2.0 * h : 0.0;
+    b[2 * h] = -mg;
+    C.row(2 * h + 1) = n_ref.transpose() * m.A_f;  // n_ref . f <= m g
+    b[2 * h + 1] = mg;
+    if (negative_branch) {
+      g[2 * h + 2] = 1;  // s <= 0
+      b[2 * h + 2] = 0;
+    }
+    return max_s_lp(E, d, C, g, b);
+  };
+  const std::optional<double> first = solve(false);
+  if (first && *first >= 0) return first;
+  const std::optional<double> second = solve(true);
+  if (!second) return first ? std::optional<double>(std::min(*first, 0.0)) : std::nullopt;
+  return std::min(*second, 0.0);
+}
+
+VerdictRobustness robustness_not_analysed(const VerdictRobustnessOptions& o, std::string reason) {
+  VerdictRobustness r;
+  r.position_error = o.position_error;
+  r.axis_error = o.axis_error;
+  r.reason = std::move(reason);
+  return r;
+}
+
+VerdictRobustness verdict_robustness(const Airframe& af, const std::vector<int>& failed, bool controllable,
+                                     const Eigen::VectorXd& thrusts_all, const Vec3& up,
+                                     const VerdictRobustnessOptions& o) {
+  ValidateOrThrow(o, "VerdictRobustnessOptions");
+  const HoverModel m = make_hover_model(af, failed);
+  if (thrusts_all.size() != m.num_rotors || !thrusts_all.allFinite() || !up.allFinite() || !(up.norm() > 0))
+    throw std::invalid_argument("verdict_robustness: the still hover must give every rotor's thrust and a direction");
+  VerdictRobustness out = robustness_not_analysed(o, "");
+  out.healthy = m.healthy;
+  out.method =
+      "first-order affinely adjusted thrusts + rigorous second-order remainder (certified lower bound); "
+      "vertex search with a relaxation LP (upper bound); docs/verdict-robustness.md";
+  const int h = m.m();
+  if ((m.F_lo.array() < 0).any()) {
+    out.reason = "a rotor's lower thrust limit is negative: the relaxation and the positive-kernel argument of "
+                 "docs/verdict-robustness.md need F_min >= 0";
+    return out;
+  }
+  out.analysed = true;
+  const double mg = m.weight();
+  const Vec3 n = up.normalized();
+  Eigen::VectorXd Fs(h);
+  for (int c = 0; c < h; ++c) Fs[c] = thrusts_all[m.healthy[static_cast<size_t>(c)]];
+  out.nominal_margin = saturation_margin(m, Fs);
+
+  // Geometry of the healthy rotors (doc §1): p_i, a_i, sigma_i = s_i c_i, tangent basis.
+  const double dp = o.position_error, T = std::tan(o.axis_error), tau = std::sqrt(2.0) * T;
+  std::vector<Vec3> p(static_cast<size_t>(h)), a(static_cast<size_t>(h)), u1(static_cast<size_t>(h)),
+      u2(static_cast<size_t>(h));
+  std::vector<double> sigma(static_cast<size_t>(h));
+  for (int c = 0; c < h; ++c) {
+    const Rotor& r = af.rotors[static_cast<size_t>(m.healthy[static_cast<size_t>(c)])];
+    const size_t cc = static_cast<size_t>(c);
+    p[cc] = r.position_B;
+    a[cc] = r.axis_B.normalized();
+    sigma[cc] = spin_sign(r.spin) * r.moment_ratio;
+    std::tie(u1[cc], u2[cc]) = axis_tangent_basis(a[cc]);
+  }
+
+  // Search first needs nothing but the first-order sensitivities; both use E (doc §2).
+  const Eigen::MatrixXd E = still_rows(m, n);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(4);
+  d[3] = mg;
+  // Generators g_k (doc §2): 5 per healthy rotor, column c, per unit xi_k.
+  const int K = 5 * h;
+  Eigen::MatrixXd G(4, K);
+  for (int c = 0; c < h; ++c) {
+    const size_t cc = static_cast<size_t>(c);
+    for (int e = 0; e < 3; ++e) {
+      G.col(5 * c + e).head<3>() = dp * Vec3::Unit(e).cross(a[cc]);
+      G(3, 5 * c + e) = 0;
+    }
+    const Vec3 uj[2] = {u1[cc], u2[cc]};
+    for (int j = 0; j < 2; ++j) {
+      G.col(5 * c + 3 + j).head<3>() = T * (p[cc].cross(uj[j]) + sigma[cc] * uj[j]);
+      G(3, 5 * c + 3 + j) = T * n.dot(uj[j]);
+    }
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svdE(E, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svdE.singularValues();
+  const bool full_row_rank = h >= 4 && sv.size() == 4 && sv[3] > kRankTol * std::max(1.0, sv[0]);
+  Eigen::MatrixXd Hk;  // m x K: H_k = -E^+ g_k (doc §3)
+  if (full_row_rank) {
+    const Eigen::MatrixXd Epinv =
+        svdE.matrixV() * sv.cwiseInverse().asDiagonal() * svdE.matrixU().transpose();  // m x 4
+    Hk = -Epinv * G;
+  }
+  // F0 along the kernel of the 6-row nominal still hover (doc §3), maximising the robust margin.
+  Eigen::MatrixXd E6(6, h);
+  E6.topRows<3>() = m.A_tau;
+  E6.bottomRows<3>() = m.A_f;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd6(E6, Eigen::ComputeFullV);
+  svd6.setThreshold(kRankTol);
+  const int k6 = h - static_cast<int>(svd6.rank());
+  auto spread = [&](const Eigen::VectorXd& F0) {  // S_j = sum_k |F0_c(k)| |H_kj|
+    Eigen::VectorXd S = Eigen::VectorXd::Zero(h);
+    for (int k = 0; k < K; ++k) S += std::abs(F0[k / 5]) * Hk.col(k).cwiseAbs();
+    return S;
+  };
+  auto robust_margin = [&](const Eigen::VectorXd& F0) {
+    const Eigen::VectorXd S = spread(F0);
+    return std::min((F0 - m.F_lo - S).minCoeff(), (m.F_hi - F0 - S).minCoeff());
+  };
+  Eigen::VectorXd F0 = Fs;
+  if (full_row_rank && k6 == 1) {
+    const Eigen::VectorXd N = svd6.matrixV().rightCols(1);
+    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < h; ++i) {
+      if (std::abs(N[i]) < 1e-14) continue;
+      const double t1 = (m.F_lo[i] - Fs[i]) / N[i], t2 = (m.F_hi[i] - Fs[i]) / N[i];
+      lo = std::max(lo, std::min(t1, t2));
+      hi = std::min(hi, std::max(t1, t2));
+    }
+    if (std::isfinite(lo) && std::isfinite(hi) && hi > lo) {
+      // robust_margin is concave in t (affine minus convex): golden section is exact up to tol.
+      const auto best = numerics::golden_section_max([&](double t) { return robust_margin(Fs + N * t); }, lo, hi,
+                                                     1e-12 * std::max(1.0, hi - lo));
+      if (best.value > robust_margin(Fs)) F0 = Fs + N * best.x;
+    }
+  }
+
+  // ---- certified lower bound (doc §3-§4)
+  double s_aff = 0;
+  if (!full_row_rank) {
+    out.reason = "no certificate: the still-hover equality [A_tau; n^T A_f] of the " + std::to_string(h) +
+                 " healthy rotors does not have full row rank 4";
+  } else {
+    s_aff = robust_margin(F0);
+    const Eigen::VectorXd S = spread(F0);
+    Eigen::MatrixXd D(h, K);
+    for (int k = 0; k < K; ++k) D.col(k) = F0[k / 5] * Hk.col(k);
+    // Round-off of the nominal equalities, counted in the residual.
+    double res0 = (E * F0 - d).norm();
+    for (int k = 0; k < K; ++k) res0 += (E * D.col(k) + F0[k / 5] * G.col(k)).norm();
+    double R_rho = res0, CF2 = 0, tq2 = 0;
+    for (int c = 0; c < h; ++c) {
+      const size_t cc = static_cast<size_t>(c);
+      const double arm = p[cc].norm() + std::abs(sigma[cc]);
+      const double ct = std::sqrt(3.0) * dp + arm * tau;            // |torque column change|
+      const double ci = std::hypot(ct, tau);                         // |column change| (doc §4, (B1))
+      const double ri = std::hypot(std::sqrt(3.0) * dp * tau + arm * tau * tau / 2, tau * tau / 2);  // (B2)
+      R_rho += std::abs(F0[c]) * ri + ci * S[c];
+      CF2 += ci * ci;
+      tq2 += ct * ct;
+    }
+    const double gap = sv[3] - std::sqrt(CF2);
+    // Rank 3 of the perturbed torque map (controllable, doc §6): sigma_3(A_tau) > |dA_tau|_F.
+    Eigen::JacobiSVD<Eigen::MatrixXd> svdT(Eigen::MatrixXd(m.A_tau));
+    const Eigen::VectorXd st = svdT.singularValues();
+    const bool rank_robust = st.size() == 3 && st[2] > std::sqrt(tq2);
+    if (!(gap > 0)) {
+      out.reason = "no certificate: the box is too large for the bound (sigma_min(E) = " + num(sv[3]) +
+                   " <= the bound on |dE| = " + num(std::sqrt(CF2)) + ")";
+    } else {
+      const double R_eta = R_rho / gap;  // |eta|_2, the exact-equality correction (doc §4, (B3))
+      Eigen::VectorXd Fbar = F0.cwiseAbs() + S;
+      Fbar.array() += R_eta;
+      // Horizontal force at the corrected point (doc §4, (B4)); P = I - n n^T.
+      const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+      const Eigen::MatrixXd PAf = P * m.A_f;
+      Eigen::JacobiSVD<Eigen::MatrixXd> svdA(Eigen::MatrixXd(m.A_f));
+      double H = (PAf * F0).norm() + svdA.singularValues()[0] * R_eta + tau * Fbar.sum();
+      for (int k = 0; k < K; ++k) H += (PAf * D.col(k)).norm();
+      const double one_minus_lambda = 1.0 - mg / std::hypot(mg, H);
+      const double rem = R_eta + one_minus_lambda * Fbar.maxCoeff();
+      out.first_order_margin = s_aff;
+      out.remainder = rem;
+      out.worst_case_margin = s_aff - rem;
+      if (controllable && !rank_robust)
+        out.reason = "the rank 3 of the torque map is not guaranteed in the box (sigma_3 = " + num(st.size() == 3 ? st[2] : 0.0) +
+                     " <= " + num(std::sqrt(tq2)) + ")";
+      if (controllable && !rank_robust) out.fragile = true;
+    }
+  }
+
+  // ---- search for the worst geometry (doc §5): sign patterns, then pseudo-random vertices.
+  std::vector<Eigen::VectorXd> patterns;
+  if (full_row_rank) {
+    Eigen::MatrixXd D(h, K);
+    for (int k = 0; k < K; ++k) D.col(k) = F0[k / 5] * Hk.col(k);
+    const Eigen::VectorXd S = spread(F0);
+    std::vector<std::pair<double, int>> sides;  // (robust slack, j or h + j)
+    for (int j = 0; j < h; ++j) {
+      sides.push_back({F0[j] - m.F_lo[j] - S[j], j});
+      sides.push_back({m.F_hi[j] - F0[j] - S[j], h + j});
+    }
+    std::sort(sides.begin(), sides.end());
+    for (size_t q = 0; q < std::min<size_t>(4, sides.size()); ++q) {
+      const int j = sides[q].second % h;
+      const double sgn = sides[q].second < h ? -1.0 : 1.0;  // lower side: push F_j down
+      Eigen::VectorXd xi(K);
+      for (int k = 0; k < K; ++k) xi[k] = D(j, k) >= 0 ? sgn : -sgn;
+      patterns.push_back(xi);
+    }
+  }
+  std::mt19937_64 rng(20261221);
+  for (int v = 0; v < o.random_vertices; ++v) {
+    Eigen::VectorXd xi(K);
+    for (int k = 0; k < K; ++k) xi[k] = (rng() >> 63) ? 1.0 : -1.0;
+    patterns.push_back(xi);
+  }
+  std::optional<double> found;
+  for (const Eigen::VectorXd& xi : patterns) {
+    Eigen::MatrixXd off(h, 5);
+    for (int c = 0; c < h; ++c) {
+      for (int e = 0; e < 3; ++e) off(c, e) = dp * xi[5 * c + e];
+      for (int j = 0; j < 2; ++j) off(c, 3 + j) = T * xi[5 * c + 3 + j];
+    }
+    ++out.vertices_tried;
+    const HoverModel mp = make_hover_model(perturbed_airframe(af, m.healthy, off), failed);
+    const std::optional<double> u = still_margin_upper_bound(mp, n);
+    // No F satisfies the relaxation at any margin: no still hover exists at that geometry (-inf).
+    const double val = u ? *u : -std::numeric_limits<double>::infinity();
+    if (!found || val < *found) {
+      found = val;
+      out.found_offsets = off;
+    }
+  }
+  if (found && std::isfinite(*found)) out.found_margin = found;
+  const double tol = 1e-9 * std::max(1.0, m.F_hi.cwiseAbs().maxCoeff());
+  if (found) out.lost_at_found = controllable ? *found <= tol : *found < -tol;
+  if (found && !std::isfinite(*found) && out.reason.empty())
+    out.reason = "at the found geometry no thrusts satisfy even the relaxation: no still hover exists there";
+  const bool guaranteed =
+      out.worst_case_margin && (controllable ? *out.worst_case_margin > tol : *out.worst_case_margin >= 0);
+  out.fragile = out.fragile || !guaranteed;
+  return out;
+}
+
+}  // namespace ftmr::equilibrium
+
+// ---- survival headline (hover_after_failure.hpp; doc §7)
+
+namespace ftmr::equilibrium {
+
+const char* to_string(Survival s) {
+  switch (s) {
+    case Survival::kSurvived: return "survived";
+    case Survival::kBoundary: return "boundary";
+    case Survival::kFragile: return "fragile";
+    case Survival::kLost: return "lost";
+  }
+  return "lost";
+}
+
+double survival_threshold(const Airframe& a, const VerdictRobustnessOptions& o) {
+  double limit = 0;
+  for (const Rotor& r : a.rotors) limit = std::max(limit, r.thrust_coefficient * r.command_max);
+  return o.survival_margin_fraction * limit;
+}
+
+std::optional<double> verdict_margin(const FailureCase& c) {
+  switch (c.verdict) {
+    case Verdict::kControllable:
+    case Verdict::kStill: return c.still.margin;
+    case Verdict::kSpinning: return c.spinning.margin;
+    case Verdict::kNone: return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+Survival survival_class(const FailureCase& c, double threshold) {
+  const std::optional<double> margin = verdict_margin(c);
+  if (c.verdict == Verdict::kNone || !margin) return Survival::kLost;
+  if (!(*margin > threshold)) return Survival::kBoundary;
+  if (c.robustness.analysed && c.robustness.fragile) return Survival::kFragile;
+  return Survival::kSurvived;
+}
+
+VerdictRobustness case_robustness(const Airframe& a, const FailureCase& c, const VerdictRobustnessOptions& o) {
+  if (!o.enabled) return robustness_not_analysed(o, "robustness analysis disabled");
+  if (c.verdict != Verdict::kControllable && c.verdict != Verdict::kStill)
+    return robustness_not_analysed(o, std::string("not analysed for a ") + to_string(c.verdict) +
+                                          " verdict (controllable and still verdicts only)");
+  return verdict_robustness(a, c.failed, c.verdict == Verdict::kControllable, c.still.thrusts, c.still.up, o);
+}
+
+}  // namespace ftmr::equilibrium
