@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <tuple>
+#include <utility>
 
 #include "ftmr/core/format.hpp"
 #include "ftmr/core/numerics.hpp"

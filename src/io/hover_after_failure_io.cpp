@@ -157,6 +157,7 @@ json robustness_json(const eq::VerdictRobustness& r) {
     j["found_geometry"] = f;
   } else {
     j["found_geometry"] = nullptr;
+    j["found_geometry_reason"] = r.analysed ? "no geometry was searched" : why;
   }
   j["lost_at_found"] = r.lost_at_found;
   j["fragile"] = r.fragile;

@@ -84,6 +84,11 @@ TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in
       {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-failures", "0", "--out", o}, 2, "--max-failures"},
       {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-rate", "-1", "--out", o}, 2, "--max-rate: expected"},
       {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-orbit-radius", "nan", "--out", o}, 2, "--max-orbit-radius"},
+      {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--position-error-mm", "-1", "--out", o}, 2,
+       "--position-error-mm: expected a number in [0, 100] mm"},
+      {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--axis-error-deg", "20", "--out", o}, 2,
+       "--axis-error-deg: expected a number in [0, 10] deg"},
+      {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--axis-error-deg", "nan", "--out", o}, 2, "--axis-error-deg"},
   };
   for (const Case& c : cases) {
     std::string line = fs::path(c.exe).filename().string();
@@ -295,4 +300,42 @@ TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes 
   REQUIRE(t.code == 0);
   CHECK(t.out.find("verdict") != std::string::npos);
   CHECK(t.out.find("still") != std::string::npos);
+  // Robustness (docs/verdict-robustness.md): the single failure's still hover with margin 0 is
+  // fragile (moving rotor 2 by 1 mm backward loses it, tests/equilibrium/verdict_robustness_test.cpp);
+  // the opposite pair (margin 3.24 N) is not. The box of the options is echoed in SI.
+  const auto& single = j["cases"][0].at("robustness");
+  CHECK(single.at("analysed") == true);
+  CHECK(single.at("fragile") == true);
+  CHECK(single.at("position_error_m").get<double>() == Approx(0.005));
+  CHECK(single.at("axis_error_rad").get<double>() == Approx(3.14159265358979 / 180));
+  CHECK(rect.at("robustness").at("fragile") == false);
+  CHECK(rect.at("robustness").at("worst_case_margin_N").get<double>() > 0);
+  CHECK(t.out.find("robust;") != std::string::npos);
+}
+
+TEST_CASE("hover-after-failure: the Typhoon-like vehicle is labelled fragile in text and JSON; flags in mm and deg",
+          "[apps][hover]") {
+  // tests/equilibrium/data/typhoon_like.toml (README.md there): controllable with 0.04-0.13 N only
+  // because of <= 2.9 mm CAD offsets (issue 20); inside the default box (5 mm, 1 deg) the verdict
+  // is not guaranteed and a geometry that loses it is found.
+  const std::string ty = std::string(FTMR_TEST_DIR) + "/../equilibrium/data/typhoon_like.toml";
+  const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", ty, "--failed", "1", "--json"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& c = j.at("cases").at(0);
+  CHECK(c.at("verdict") == "controllable");
+  CHECK(c.at("robustness").at("fragile") == true);
+  CHECK(c.at("robustness").at("lost_at_found") == true);
+  check_nulls_have_reasons(j, "");
+  const Result t = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", ty, "--failed", "1"});
+  REQUIRE(t.code == 0);
+  CHECK(t.out.find("FRAGILE") != std::string::npos);
+  // A zero box: the worst case is the nominal margin, so the verdict is guaranteed (robust).
+  const Result z = run(FTMR_HOVER_AFTER_FAILURE_EXE,
+                       {"--airframe", ty, "--failed", "1", "--position-error-mm", "0", "--axis-error-deg", "0", "--json"});
+  REQUIRE(z.code == 0);
+  const auto zj = nlohmann::json::parse(z.out).at("cases").at(0).at("robustness");
+  CHECK(zj.at("fragile") == false);
+  CHECK(zj.at("position_error_m").get<double>() == 0.0);
 }

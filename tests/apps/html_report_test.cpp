@@ -72,13 +72,16 @@ TEST_CASE("ftmr-html-report: a report of real CLI output renders in headless chr
   const auto pj = nlohmann::json::parse(phipe.out);
   const std::string phi_opt = g4(pj.at("phi_pe_opt_deg").get<double>());
   const auto rj = nlohmann::json::parse(slurp(dir / "report.json"));
-  int survived = 0, n = 0;
+  // The headline counts ftmr-report's survival classes (docs/verdict-robustness.md §7).
+  int survived = 0, boundary = 0, fragile = 0, n = 0;
   for (const auto& a : rj.at("airframes"))
     if (a.at("name") == "quadrotor_paper")
       for (const auto& f : a.at("single_failures")) {
         ++n;
-        const std::string v = f.at("verdict");
-        survived += v == "controllable" || v == "still" || v == "spinning";
+        const std::string cls = f.at("survival");
+        survived += cls == "survived";
+        boundary += cls == "boundary";
+        fragile += cls == "fragile";
       }
   REQUIRE(n == 4);
 
@@ -89,7 +92,9 @@ TEST_CASE("ftmr-html-report: a report of real CLI output renders in headless chr
   CHECK(dom.out.find("embedded JSON blocks parsed: 2, failed: 0") != std::string::npos);
   CHECK(dom.out.find("id=\"phi-pe-opt\">" + phi_opt + "<") != std::string::npos);
   CHECK(dom.out.find("<td>quadrotor_paper</td>") != std::string::npos);
-  CHECK(dom.out.find(std::to_string(survived) + " of " + std::to_string(n)) != std::string::npos);
+  CHECK(dom.out.find(std::to_string(survived) + " survived, " + std::to_string(boundary) + " boundary, " +
+                     std::to_string(fragile) + " fragile of " + std::to_string(n)) != std::string::npos);
+  CHECK(dom.out.find("id=\"survival-rule\"") != std::string::npos);  // the threshold is stated
 
   // A screenshot is a PNG of real size (the page was laid out and painted).
   const fs::path png = dir / "report.png";

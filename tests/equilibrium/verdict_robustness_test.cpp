@@ -17,7 +17,7 @@ using namespace ftmr::equilibrium;
 
 namespace {
 
-Airframe typhoon_like() { return load_airframe(std::string(FTMR_TEST_DIR) + "/equilibrium/data/typhoon_like.toml"); }
+Airframe typhoon_like() { return load_airframe(std::string(FTMR_TEST_DIR) + "/data/typhoon_like.toml"); }
 
 /// Independent still-hover margin of an airframe with `failed` lost when 5 rotors stay healthy
 /// (not the library's LP or NLP): the zero-torque thrusts form the 2-D kernel of the 3 x 5 torque
@@ -263,8 +263,9 @@ TEST_CASE("typhoon_like: controllable after every single failure with 0.04-0.13 
 
 TEST_CASE("a robust verdict: the regular hexagon's opposite pair keeps its still hover in the box",
           "[equilibrium][robustness]") {
-  // Expected: rotors 1 and 4 lost, still hover with margin 3.24 N (README, "What the shipped data
-  // gives": opposite pairs still 3.24 N). Four healthy rotors, four equations: the thrusts are
+  // Expected: rotors 1 and 4 lost, the four others form a rectangle symmetric about the CoM, each
+  // carries m g / 4 at the still hover: margin F_hi - m g / 4 = 6.67 - 13.72 / 4 = 3.24 N (the
+  // rectangle of hover_after_failure_test.cpp; README: opposite pairs 3.24 N). Four healthy rotors, four equations: the thrusts are
   // unique, so the affine decision rule is forced and first_order_margin is the exact first-order
   // worst case; 5 mm and 1 deg move thrusts of ~3.4 N by a few percent, far less than 3.24 N:
   // not fragile, survived (3.24 N > 0.0667 N).
@@ -272,7 +273,7 @@ TEST_CASE("a robust verdict: the regular hexagon's opposite pair keeps its still
   const FailureCase c = classify_failure(a, {0, 3});
   INFO(c.verdict_reason << " / " << c.robustness.reason);
   REQUIRE(c.still.margin);
-  CHECK(*c.still.margin == Approx(3.24).margin(0.005));
+  CHECK(*c.still.margin == Approx(kFhi - 1.4 * 9.8 / 4).margin(1e-9));
   REQUIRE(c.robustness.worst_case_margin);
   CHECK(*c.robustness.worst_case_margin > 0);
   CHECK(*c.robustness.worst_case_margin < *c.still.margin);

@@ -49,6 +49,34 @@ TEST_CASE("html report: headline figures are the JSON's and hostile names stay t
   CHECK(html.find("http") == html.find("http://www.w3.org"));  // no network reference (only SVG's namespace, if any)
 }
 
+TEST_CASE("html report: the survival headline counts survived, boundary and fragile apart and states the rule",
+          "[io][html]") {
+  // Hand-written report.json in ftmr-report's form (docs/verdict-robustness.md §7): of four single
+  // failures one survived, one is boundary (and fragile), one fragile, one lost -> "1 survived,
+  // 1 boundary, 1 fragile of 4"; the rule names 1 % of the largest rotor thrust, 5 mm and 1 deg.
+  HtmlReportInputs in;
+  in.airframes = ReportFile{"out/report.json", R"({"airframes":[{"name":"hexa","num_rotors":6,"nominal_hover":{"status":"attainable"},
+      "single_failure_survival":{"survived":1,"boundary":1,"fragile":1,"lost":1,"of":4,"threshold_N":0.0667,
+        "threshold_fraction_of_max_rotor_thrust":0.01,"position_error_m":0.005,"axis_error_rad":0.017453292519943295},
+      "single_failures":[
+        {"failed_rotor":1,"verdict":"still","still_hover_margin_N":3.24,"survival":"survived",
+         "robustness":{"analysed":true,"fragile":false,"worst_case_margin_N":3.1}},
+        {"failed_rotor":2,"verdict":"still","still_hover_margin_N":0,"survival":"boundary",
+         "robustness":{"analysed":true,"fragile":true,"worst_case_margin_N":-0.05}},
+        {"failed_rotor":3,"verdict":"controllable","still_hover_margin_N":0.5,"survival":"fragile",
+         "robustness":{"analysed":true,"fragile":true,"worst_case_margin_N":-0.2}},
+        {"failed_rotor":4,"verdict":"none","survival":"lost"}]}]})"};
+  const std::string html = render_html_report(in);
+  CHECK(html.find("1 survived, 1 boundary, 1 fragile of 4") != std::string::npos);
+  CHECK(html.find("threshold 0.0667 N") != std::string::npos);
+  CHECK(html.find("margin above 1 % of the vehicle's largest rotor thrust limit") != std::string::npos);
+  CHECK(html.find("&plusmn;5 mm per coordinate") != std::string::npos);
+  CHECK(html.find("&plusmn;1&deg;") != std::string::npos);
+  // Per rotor: the boundary case is also flagged fragile; the worst case is shown.
+  CHECK(html.find("R2: still 0 <b>boundary</b> <b>fragile</b> (worst case &ge; -0.05)") != std::string::npos);
+  CHECK(html.find("R3: controllable 0.5 <b>fragile</b>") != std::string::npos);
+}
+
 TEST_CASE("html report: envelope shares counted per controller", "[io][html]") {
   // Hand count, PD: cells (certified, recovered) = (1,1), (0,1), (0,0), (1,0): 2 recovered, 1 of
   // them certified -> the certificate covers 50.0 % of the simulated-safe envelope; one cell is

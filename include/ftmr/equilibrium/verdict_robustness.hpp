@@ -34,6 +34,7 @@
 // <= 0 for controllable).
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ftmr/core/airframe.hpp"
