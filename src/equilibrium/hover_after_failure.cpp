@@ -645,6 +645,7 @@ bool HoverAfterFailureOptions::IsValid(std::string* why) const {
     return bad("yaw_damping_tolerance", "in [1e-6, 0.1] (times the range)", yaw_damping_tolerance);
   std::string w;
   if (!kernel.IsValid(&w)) return InvalidBecause(why, "kernel." + w);
+  if (!robustness.IsValid(&w)) return InvalidBecause(why, "robustness." + w);
   return true;
 }
 
@@ -787,6 +788,7 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
           << "] N m s/rad gives a spinning hover (yaw-damping study)";
   }
   c.verdict_reason = why.str();
+  c.robustness = case_robustness(a, c, o.robustness);
   return c;
 }
 

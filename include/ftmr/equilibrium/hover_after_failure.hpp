@@ -28,6 +28,7 @@
 #include "ftmr/analysis/fault_tolerance.hpp"
 #include "ftmr/core/airframe.hpp"
 #include "ftmr/equilibrium/hover_model.hpp"
+#include "ftmr/equilibrium/verdict_robustness.hpp"
 
 namespace ftmr::equilibrium {
 
@@ -87,6 +88,9 @@ struct HoverAfterFailureOptions {
   double yaw_damping_tolerance = 1e-4;
   int yaw_damping_starts = 3;
   int yaw_damping_ipopt_starts = 0;
+  /// Geometry-error robustness of controllable / still verdicts and the survival threshold
+  /// (verdict_robustness.hpp, docs/verdict-robustness.md).
+  VerdictRobustnessOptions robustness;
 
   /// true if the conditions above hold, else false and "<field>: expected ..., got ..." in *why
   /// (core/validation.hpp).
@@ -216,6 +220,7 @@ struct FailureCase {
   ControllableHover controllable;
   StillHover still;
   SpinningHover spinning;
+  VerdictRobustness robustness;     ///< controllable / still verdicts only (verdict_robustness.hpp)
 };
 
 struct HoverAfterFailureReport {
@@ -225,6 +230,26 @@ struct HoverAfterFailureReport {
   HoverAfterFailureOptions options;
   std::vector<FailureCase> cases;
 };
+
+/// How a case counts in a survival headline (docs/verdict-robustness.md §7), with threshold_N =
+/// survival_margin_fraction x the largest rotor thrust limit (survival_threshold):
+///   kSurvived  a verdict other than none with margin > threshold_N, not fragile;
+///   kBoundary  a verdict other than none with margin <= threshold_N (fragile or not);
+///   kFragile   margin > threshold_N but fragile (controllable / still only: spinning verdicts are
+///              not analysed for geometry error);
+///   kLost      verdict none.
+enum class Survival { kSurvived, kBoundary, kFragile, kLost };
+/// "survived", "boundary", "fragile", "lost".
+const char* to_string(Survival s);
+/// N, options.survival_margin_fraction x max_i k_i command_max,i.
+double survival_threshold(const Airframe& airframe, const VerdictRobustnessOptions& options);
+/// The margin of the verdict (controllable / still: the still margin; spinning: the spinning
+/// margin); empty for none.
+std::optional<double> verdict_margin(const FailureCase& c);
+Survival survival_class(const FailureCase& c, double threshold_N);
+/// The robustness of c's verdict (controllable / still: verdict_robustness on c.still; else not
+/// analysed, with the reason).
+VerdictRobustness case_robustness(const Airframe& airframe, const FailureCase& c, const VerdictRobustnessOptions& options);
 
 /// Every failure set of 1..max_failures rotors of an n-rotor airframe (0-based, sorted, by size then
 /// lexicographically). Throws std::invalid_argument unless 1 <= max_failures < n.
