@@ -117,7 +117,7 @@ void add_run(SolverSummary& s, const NlpRun& r) {
 // own rate interval [rate_lo, rate_hi] (one sense of rotation): the min-norm Newton steps are
 // unconstrained and can carry a solve that stopped at the bound Omega = 0 (E1 cannot hold there
 // for 3 healthy rotors) across it, onto an equilibrium of the other sense that no solver optimised
-// (issue 20: quadrotor_paper, R4 lost, reported 0.381 N "clockwise" for a point at +5.56 rad/s).
+// (seen on quadrotor_paper, R4 lost: 0.381 N reported "clockwise" for a point at +5.56 rad/s).
 Point recheck_relaxed(const HoverModel& m, const RelaxedHoverNlp& nlp, const NlpRun& run, double max_rate,
                       double R_max) {
   Point p;

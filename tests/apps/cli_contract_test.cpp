@@ -316,7 +316,7 @@ TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes 
 TEST_CASE("hover-after-failure: the Typhoon-like vehicle is labelled fragile in text and JSON; flags in mm and deg",
           "[apps][hover]") {
   // tests/equilibrium/data/typhoon_like.toml (README.md there): controllable with 0.04-0.13 N only
-  // because of <= 2.9 mm CAD offsets (issue 20); inside the default box (5 mm, 1 deg) the verdict
+  // because of <= 2.9 mm CAD offsets of the Typhoon H480 model; inside the default box (5 mm, 1 deg) the verdict
   // is not guaranteed and a geometry that loses it is found.
   const std::string ty = std::string(FTMR_TEST_DIR) + "/../equilibrium/data/typhoon_like.toml";
   const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", ty, "--failed", "1", "--json"});

@@ -235,7 +235,7 @@ TEST_CASE("the certified worst case is never undercut by sampled geometries, and
 
 TEST_CASE("typhoon_like: controllable after every single failure with 0.04-0.13 N, every verdict fragile",
           "[equilibrium][robustness]") {
-  // Expected (issue 20, the Typhoon H480 imported from its Gazebo model): controllable after every
+  // Expected (the Typhoon H480 imported from its Gazebo model): controllable after every
   // single failure with 0.04-0.13 N of margin (0.2-0.7 % of F_hi = 19.234305 N), only because the
   // CAD rotor positions are <= 2.9 mm off a regular hexagon; tests/equilibrium/data/typhoon_like.toml
   // is that model (README.md beside it). With the default box (5 mm, 1 deg) the regular-hexagon
@@ -265,7 +265,7 @@ TEST_CASE("a robust verdict: the regular hexagon's opposite pair keeps its still
           "[equilibrium][robustness]") {
   // Expected: rotors 1 and 4 lost, the four others form a rectangle symmetric about the CoM, each
   // carries m g / 4 at the still hover: margin F_hi - m g / 4 = 6.67 - 13.72 / 4 = 3.24 N (the
-  // rectangle of hover_after_failure_test.cpp; README: opposite pairs 3.24 N). Four healthy rotors, four equations: the thrusts are
+  // rectangle of hover_after_failure_test.cpp; docs/results.md: opposite pairs 3.24 N). Four healthy rotors, four equations: the thrusts are
   // unique, so the affine decision rule is forced and first_order_margin is the exact first-order
   // worst case; 5 mm and 1 deg move thrusts of ~3.4 N by a few percent, far less than 3.24 N:
   // not fragile, survived (3.24 N > 0.0667 N).
