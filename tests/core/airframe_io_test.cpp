@@ -518,12 +518,12 @@ TEST_CASE("rotor drag keys: a drag term without motor_constant, or a negative va
   t = with("command_max = 10\n", "drag_coefficient = -1e-4\nmotor_constant = 8.54858e-06\n");
   CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "drag_coefficient = -1e-4")) +
                                          ": rotor_default.drag_coefficient: must be >= 0, got -0.0001"));
-  t = with("command_max = 4.0\n", "rolling_moment_coefficient = -1e-6\n");
-  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "rolling_moment_coefficient = -1e-6")) +
-                                         ": rotors[1].rolling_moment_coefficient: must be >= 0, got -1e-06"));
-  t = with("command_min = -1\n", "motor_constant = -8.54858e-06\n");
-  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "motor_constant = -8.54858e-06")) +
-                                         ": rotors[3].motor_constant: must be >= 0, got -8.54858e-06"));
+  t = with("command_max = 4.0\n", "rolling_moment_coefficient = -0.125\n");  // binary-exact: the message prints 17 digits
+  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "rolling_moment_coefficient = -0.125")) +
+                                         ": rotors[1].rolling_moment_coefficient: must be >= 0, got -0.125"));
+  t = with("command_min = -1\n", "motor_constant = -0.5\n");
+  CHECK_THAT(error(t), Catch::StartsWith("drag.toml:" + std::to_string(line_of(t, "motor_constant = -0.5")) +
+                                         ": rotors[3].motor_constant: must be >= 0, got -0.5"));
   t = with("command_max = 10\n", "drag_coefficient = nan\nmotor_constant = 8.54858e-06\n");
   CHECK_THAT(error(t), Catch::Contains(": rotor_default.drag_coefficient: expected a finite number"));
 }
