@@ -33,7 +33,7 @@ Airframe drag_quad() {
   return load_airframe(std::string(FTMR_TEST_DIR) + "/data/quadrotor_rotor_drag.toml");
 }
 
-/// The shipped Gazebo x500 with the rotor drag of its SDF (data/vehicles/x500/models/x500_base/model.sdf:
+/// The shipped Gazebo x500 with the rotor drag of its SDF (data/vehicles/x500/models/x500/model.sdf motor plugins:
 /// rotorDragCoefficient 8.06428e-05, rollingMomentCoefficient 1e-06, motorConstant 8.54858e-06).
 Airframe x500_with_sdf_drag() {
   Airframe a = eq_test::preset("x500_gz");
