@@ -6,6 +6,7 @@
 //
 //   hover-after-failure --airframe FILE [--failed 2,5] [--max-failures K] [--max-rate r/s]
 //                       [--max-orbit-radius m] [--position-error-mm MM] [--axis-error-deg DEG]
+//                       [--yaw-damping-points N] [--yaw-damping-range x]
 //                       [--json] [--out DIR]
 //
 // Rotors are 1-based. Default: every single failure; --max-failures 2 adds every pair; --failed
@@ -35,6 +36,8 @@ struct Cli {
   double max_orbit_radius = 1.0;
   double position_error_mm = 5.0;  // mm at this edge only; the library takes m
   double axis_error_deg = 1.0;     // deg at this edge only; the library takes rad
+  int yaw_damping_points = ftmr::equilibrium::HoverAfterFailureOptions{}.yaw_damping_points;
+  double yaw_damping_range = ftmr::equilibrium::HoverAfterFailureOptions{}.yaw_damping_range;
   bool json_out = false;
   std::string out_dir;
 };
@@ -51,6 +54,11 @@ int run(const Cli& c) {
     throw BadInput("--position-error-mm: expected a number in [0, 100] mm, got " + std::to_string(c.position_error_mm));
   if (!(std::isfinite(c.axis_error_deg) && c.axis_error_deg >= 0 && c.axis_error_deg <= 10))
     throw BadInput("--axis-error-deg: expected a number in [0, 10] deg, got " + std::to_string(c.axis_error_deg));
+  if (c.yaw_damping_points != 0 && (c.yaw_damping_points < 3 || c.yaw_damping_points > 50))
+    throw BadInput("--yaw-damping-points: expected 0 (off) or 3..50, got " + std::to_string(c.yaw_damping_points));
+  if (!(std::isfinite(c.yaw_damping_range) && c.yaw_damping_range > 0 && c.yaw_damping_range <= 1000))
+    throw BadInput("--yaw-damping-range: expected a number in (0, 1000] (times k_ref), got " +
+                   std::to_string(c.yaw_damping_range));
   const ftmr::Airframe airframe = ftmr::io::load_airframe_arg(c.airframe, "--airframe");
   const int n = airframe.num_rotors();
   std::vector<std::vector<int>> sets;
@@ -75,6 +83,8 @@ int run(const Cli& c) {
   o.max_orbit_radius = c.max_orbit_radius;
   o.robustness.position_error = c.position_error_mm * 1e-3;
   o.robustness.axis_error = ftmr::deg_to_rad(c.axis_error_deg);
+  o.yaw_damping_points = c.yaw_damping_points;
+  o.yaw_damping_range = c.yaw_damping_range;
 
   std::cerr << kProg << ": " << sets.size() << " failure set(s) of " << airframe.name << "...\n";
   const auto report = ftmr::equilibrium::hover_after_failure(airframe, sets, o);
@@ -97,7 +107,9 @@ int main(int argc, char** argv) {
       "(positive-kernel LP), still hover (constant attitude, zero torque, |f| = m g), spinning hover "
       "(steady spin about a world-vertical axis; margin maximised over the whole family by Ipopt and "
       "NLopt, cross-checked) or none, with the saturation margin min_i min(F_i - F_min, F_max - F_i) in N "
-      "of rotor thrust."};
+      "of rotor thrust. Every spinning result says what sets its margin (\"spin set by\", JSON decided_by): "
+      "the vehicle, or the cap --max-rate / --max-orbit-radius, in which case the figure is the cap's value "
+      "(typical without yaw damping: the margin grows with the spin rate). Details: docs/hover-verdicts.md."};
   Cli c;
   app.add_option("--airframe", c.airframe, "airframe TOML file (e.g. data/airframes/hexacopter_paper.toml)")->required();
   app.add_option("--failed", c.failed, "one failure set, 1-based comma-separated rotors (e.g. 2,5)");
@@ -113,6 +125,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--axis-error-deg", c.axis_error_deg,
                  "robustness: each rotor axis may tilt by +- this in each of two perpendicular planes [deg]")
+  app.add_option("--yaw-damping-points", c.yaw_damping_points,
+                 "airframes without any yaw damping (drag_yaw = 0, no rotor drag), verdict spinning or none: "
+                 "repeat the spinning search at this many body yaw dampings k_r on [0, range x k_ref] and find "
+                 "the least k_r with a spinning hover (min_yaw_damping_N_m_s, yaw_damping_sweep); 0 = off")
+      ->capture_default_str();
+  app.add_option("--yaw-damping-range", c.yaw_damping_range,
+                 "upper end of that sweep in units of k_ref = m g max_i |yaw torque per N of rotor i| / max-rate "
+                 "[N m s/rad]")
       ->capture_default_str();
   app.add_flag("--json", c.json_out, "print one JSON object on stdout");
   app.add_option("--out", c.out_dir, "also write the JSON to DIR/hover.json (atomically)");

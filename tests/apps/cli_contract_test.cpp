@@ -89,6 +89,8 @@ TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in
       {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--axis-error-deg", "20", "--out", o}, 2,
        "--axis-error-deg: expected a number in [0, 10] deg"},
       {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--axis-error-deg", "nan", "--out", o}, 2, "--axis-error-deg"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--yaw-damping-points", "2", "--out", o}, 2, "--yaw-damping-points: expected"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--yaw-damping-range", "0", "--out", o}, 2, "--yaw-damping-range: expected"},
   };
   for (const Case& c : cases) {
     std::string line = fs::path(c.exe).filename().string();
@@ -268,6 +270,52 @@ TEST_CASE("hover-after-failure JSON: Nam et al.'s quadrotor reproduces optimise-
   CHECK(c.at("still_hover").contains("margin_N_reason"));
   CHECK(c.at("controllable").at("fault_tolerant") == false);
   check_nulls_have_reasons(j, "");
+}
+
+TEST_CASE("hover-after-failure: text and JSON agree on what decides a spinning margin; yaw-damping study", "[apps][hover]") {
+  // px4_iris, rotor 1 lost (docs/results.md): no hover, the best point on the rate cap (its margin
+  // tends to F_max - m g / 2 < 0 as the rate grows, tests/equilibrium). No yaw damping in the
+  // airframe: the study runs and, by the JSON's own sweep, the least damping lies above the last
+  // sweep point without a hover below it and at or below the first with one.
+  const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "px4_iris.toml", "--failed", "1", "--json"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& s = j.at("cases").at(0).at("spinning_hover");
+  CHECK(j["cases"][0].at("verdict") == "none");
+  CHECK(s.at("rate_at_cap").get<bool>());
+  CHECK(s.at("decided_by") == "rate_cap");
+  REQUIRE(s.at("yaw_damping_sweep").is_array());
+  CHECK(s.at("yaw_damping_sweep").size() == static_cast<size_t>(j.at("options").at("yaw_damping_points").get<int>()));
+  REQUIRE(s.at("min_yaw_damping_N_m_s").is_number());
+  const double kmin = s["min_yaw_damping_N_m_s"].get<double>();
+  double first_hover = -1;
+  for (const auto& p : s["yaw_damping_sweep"])
+    if (p.at("hover").get<bool>() && first_hover < 0) first_hover = p.at("yaw_damping_N_m_s").get<double>();
+  REQUIRE(first_hover > 0);
+  CHECK(kmin <= first_hover);
+  CHECK(kmin > 0);
+  CHECK(s.at("yaw_damping_study").at("bracket_below_N_m_s").get<double>() < kmin);
+  check_nulls_have_reasons(j, "");
+  // The text table says the same in its "spin set by" column, and the reason names the flag.
+  const Result t = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "px4_iris.toml", "--failed", "1"});
+  REQUIRE(t.code == 0);
+  CHECK(t.out.find("spin set by") != std::string::npos);
+  CHECK(t.out.find("rate cap") != std::string::npos);
+  CHECK(t.out.find("--max-rate") != std::string::npos);
+  CHECK(t.out.find("least body yaw damping k_r with a spinning hover") != std::string::npos);
+  // Nam et al.'s quadrotor has yaw damping: decided by the vehicle, no study (null with the reason).
+  const Result q = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "4", "--json"});
+  REQUIRE(q.code == 0);
+  const auto& qs = nlohmann::json::parse(q.out).at("cases").at(0).at("spinning_hover");
+  CHECK(qs.at("decided_by") == "vehicle");
+  CHECK_FALSE(qs.at("rate_at_cap").get<bool>());
+  CHECK(qs.at("min_yaw_damping_N_m_s").is_null());
+  CHECK(qs.at("min_yaw_damping_N_m_s_reason").get<std::string>().find("drag_yaw") != std::string::npos);
+  // The reverse sense has no hover (tests/equilibrium: hand proof): null with a reason, or < 0.
+  const auto& cw = qs.at("margin_by_sense_N").at("cw");
+  if (cw.is_number()) CHECK(cw.get<double>() < 0);
+  else CHECK(qs.at("margin_by_sense_N").contains("cw_reason"));
 }
 
 TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes hover.json only", "[apps][hover]") {

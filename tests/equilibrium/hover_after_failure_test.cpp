@@ -38,6 +38,21 @@ TEST_CASE("options are validated naming the field", "[equilibrium]") {
   o = {};
   o.kernel.rank_tolerance = 2;  // a nested member: its path
   CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("HoverAfterFailureOptions.kernel.rank_tolerance"));
+  o = {};
+  o.yaw_damping_points = 2;  // 0 (off) or >= 3
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("HoverAfterFailureOptions.yaw_damping_points"));
+  o = {};
+  o.yaw_damping_points = 0;
+  CHECK(o.IsValid(nullptr));
+  o = {};
+  o.yaw_damping_range = 0;
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("yaw_damping_range"));
+  o = {};
+  o.yaw_damping_tolerance = 0.5;
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("yaw_damping_tolerance"));
+  o = {};
+  o.yaw_damping_ipopt_starts = o.yaw_damping_starts + 1;
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("yaw_damping_ipopt_starts"));
   CHECK(HoverAfterFailureOptions{}.IsValid(nullptr));
 }
 
@@ -291,4 +306,168 @@ TEST_CASE("No yaw drag, F_max < m g / 2 (px4_iris): no hover at any spin rate", 
     CHECK(*c.spinning.ipopt.margin < 0);
     CHECK(*c.spinning.ipopt.margin < 7.0664 - 1.5 * 9.81 / 2 + 0.01);
   }
+}
+
+TEST_CASE("What decides a spinning margin: a figure labelled as a cap's changes with the cap, a vehicle's does not",
+          "[equilibrium][caps]") {
+  // Independent check of decided_by: re-classify with the cap doubled. A margin decided by the
+  // rate cap must change (the optimum sits on an active constraint that was moved); one decided by
+  // the vehicle must not (the optimum is interior to the caps, so widening them keeps it).
+  // crazyflie2x (no yaw drag): margin grows with the spin rate toward F_max - m g / 2 (docs/results.md);
+  // quadrotor_paper: the PE at 11.10 rad/s (k_r = 0.02), far inside the caps.
+  HoverAfterFailureOptions wide;
+  wide.max_rate = 100;
+  wide.yaw_damping_points = 0;
+  {
+    const Airframe a = eq_test::preset("crazyflie2x");
+    const FailureCase c = classify_failure(a, {0});
+    INFO(c.verdict_reason);
+    REQUIRE(c.spinning.exists);
+    CHECK(c.spinning.rate_at_cap);
+    CHECK(c.spinning.decided_by == SpinLimit::kRateCap);
+    CHECK(c.verdict_reason.find("decided by the rate cap") != std::string::npos);
+    CHECK(c.verdict_reason.find("--max-rate") != std::string::npos);
+    const FailureCase w = classify_failure(a, {0}, wide);
+    REQUIRE(w.spinning.margin);
+    CHECK(*w.spinning.margin > *c.spinning.margin + 1e-6);
+  }
+  {
+    const Airframe a = eq_test::preset("quadrotor_paper");
+    const FailureCase c = classify_failure(a, {3});
+    CHECK(c.spinning.decided_by == SpinLimit::kVehicle);
+    CHECK(c.verdict_reason.find("decided by") == std::string::npos);
+    const FailureCase w = classify_failure(a, {3}, wide);
+    REQUIRE(w.spinning.margin);
+    CHECK(*w.spinning.margin == Approx(*c.spinning.margin).margin(1e-6));
+    // It has yaw damping: no study, and the reason says why.
+    CHECK_FALSE(c.spinning.yaw_damping.computed);
+    CHECK(c.spinning.yaw_damping.reason.find("drag_yaw") != std::string::npos);
+  }
+  {
+    // px4_iris: no hover; its best point is on the rate cap, and both flags say so.
+    const FailureCase c = classify_failure(eq_test::preset("px4_iris"), {0}, [] {
+      HoverAfterFailureOptions o;
+      o.yaw_damping_points = 0;
+      return o;
+    }());
+    CHECK(c.verdict == Verdict::kNone);
+    CHECK(c.spinning.rate_at_cap);
+    CHECK(c.spinning.decided_by == SpinLimit::kRateCap);
+    CHECK(c.verdict_reason.find("--max-rate") != std::string::npos);
+    CHECK(c.spinning.yaw_damping.reason.find("yaw_damping_points = 0") != std::string::npos);
+  }
+  {
+    // hexacopter_paper, rotors 1 and 4 lost: the rectangle (test above), upright with equal thrusts;
+    // n = e_z and I diagonal give n x (I n) = 0 and k_r = 0, so (E1)-(E3) do not depend on Omega:
+    // any rate gives the same hover and no cap decides, wherever the solver left Omega.
+    const FailureCase c = classify_failure(eq_test::preset("hexacopter_paper"), {0, 3});
+    CHECK(c.spinning.decided_by == SpinLimit::kVehicle);
+    // The verdict is still: the yaw-damping study does not apply.
+    CHECK(c.verdict == Verdict::kStill);
+    CHECK_FALSE(c.spinning.yaw_damping.computed);
+    CHECK(c.spinning.yaw_damping.reason.find("still") != std::string::npos);
+  }
+}
+
+TEST_CASE("Yaw-damping study, x500_gz (no yaw damping): the least k_r checked by independent classifications",
+          "[equilibrium][yaw_damping]") {
+  // x500_gz has drag_yaw = 0 and no rotor drag: after any single failure no spinning hover
+  // (docs/results.md, best -1.275 N on the rate cap), while with the rotor-drag damping of the
+  // Gazebo model, k_r ~ 0.0128 N m s/rad (issue 20), one exists. So the least damping is in
+  // (0, 0.0128). Independent check of the reported value k*: classify_failure (the full
+  // classification: default starts, Ipopt) with body drag_yaw set to 1.05 k* finds a spinning
+  // hover with margin > 0, with 0.95 k* none (margin < 0); and the margin at k* is within the
+  // study's stop tolerance of 0 (kYawDampingMarginTolerance * F_max) or its bracket is narrower
+  // than yaw_damping_tolerance * K. By the symmetry of the airframe (rotors at (+-0.174, +-0.174,
+  // 0.06) m, equal limits, spins ccw ccw cw cw on the two diagonals, I_x = I_y), a 90 deg turn
+  // about z_B combined with the mirror y -> -y maps each single failure onto another, so all four
+  // least dampings are the same number r: each case's final bracket (bracket_below, k*] contains
+  // r, so the four brackets must overlap.
+  const Airframe a = eq_test::preset("x500_gz");
+  REQUIRE(a.body.drag_yaw == 0);
+  REQUIRE_FALSE(a.has_rotor_drag());
+  const HoverAfterFailureOptions o;
+  std::vector<double> mins, belows;
+  for (int j = 0; j < 4; ++j) {
+    const FailureCase c = classify_failure(a, {j});
+    const YawDampingStudy& y = c.spinning.yaw_damping;
+    INFO("rotor " << j + 1 << ": " << c.verdict_reason << " | " << y.reason << " | " << y.min_reason);
+    CHECK(c.verdict == Verdict::kNone);
+    REQUIRE(y.computed);
+    REQUIRE(y.sweep.size() == static_cast<size_t>(o.yaw_damping_points));
+    CHECK(y.sweep.front().yaw_damping == 0);
+    CHECK(y.sweep.back().yaw_damping == Approx(y.range_max).epsilon(1e-12));
+    // K = 4 k_ref, k_ref = m g max|A_tau[z, i]| / max_rate = 19.62 * 0.016 / 50 (vertical rotors: the
+    // yaw torque per N is the moment ratio).
+    CHECK(y.reference == Approx(19.62 * 0.016 / 50).epsilon(1e-12));
+    CHECK(y.range_max == Approx(4 * y.reference).epsilon(1e-12));
+    // The first sweep point is the classification itself (k_r = 0).
+    REQUIRE(y.sweep.front().margin);
+    CHECK_FALSE(y.sweep.front().exists);
+    REQUIRE(y.min_yaw_damping);
+    REQUIRE(y.margin_at_min);
+    REQUIRE(y.bracket_below);
+    const double k = *y.min_yaw_damping;
+    CHECK(k > 0);
+    CHECK(k < 0.0128);
+    CHECK(*y.bracket_below < k);
+    CHECK(*y.margin_at_min >= 0);
+    CHECK((*y.margin_at_min <= y.margin_tolerance || k - *y.bracket_below <= o.yaw_damping_tolerance * y.range_max));
+    CHECK(y.margin_tolerance == Approx(1e-3 * 8.54858).epsilon(1e-12));
+    CHECK(c.verdict_reason.find("k_r >= ") != std::string::npos);
+    mins.push_back(k);
+    belows.push_back(*y.bracket_below);
+    if (j == 0) {
+      Airframe above = a, below = a;
+      above.body.drag_yaw = 1.05 * k;
+      below.body.drag_yaw = 0.95 * k;
+      const FailureCase ca = classify_failure(above, {0}), cb = classify_failure(below, {0});
+      INFO(ca.verdict_reason << " | " << cb.verdict_reason);
+      CHECK(ca.verdict == Verdict::kSpinning);
+      REQUIRE(ca.spinning.margin);
+      CHECK(*ca.spinning.margin > 0);
+      CHECK(cb.verdict == Verdict::kNone);
+      REQUIRE(cb.spinning.ipopt.margin);
+      CHECK(*cb.spinning.ipopt.margin < 0);
+      // With drag_yaw set the airframe has damping: no study.
+      CHECK_FALSE(ca.spinning.yaw_damping.computed);
+      // At the Gazebo model's rotor-drag damping, 0.0128 N m s/rad (issue 20), a hover off the caps.
+      Airframe gz = a;
+      gz.body.drag_yaw = 0.0128;
+      const FailureCase cg = classify_failure(gz, {0});
+      CHECK(cg.verdict == Verdict::kSpinning);
+      CHECK_FALSE(cg.spinning.rate_at_cap);
+      CHECK(cg.spinning.decided_by == SpinLimit::kVehicle);
+    }
+  }
+  REQUIRE(mins.size() == 4);
+  CHECK(*std::max_element(belows.begin(), belows.end()) < *std::min_element(mins.begin(), mins.end()));
+}
+
+TEST_CASE("Yaw-damping study: 0 when a hover exists without damping, null with a reason when none does in range",
+          "[equilibrium][yaw_damping]") {
+  // rotors_hummingbird: spinning hover with k_r = 0 in closed form (F_max / 3, test above), so the
+  // least damping is 0 and the first sweep point is that hover.
+  HoverAfterFailureOptions o;
+  o.yaw_damping_points = 3;
+  const YawDampingStudy h = yaw_damping_study(eq_test::preset("rotors_hummingbird"), {0}, o);
+  REQUIRE(h.computed);
+  REQUIRE(h.min_yaw_damping);
+  CHECK(*h.min_yaw_damping == 0);
+  REQUIRE(h.margin_at_min);
+  CHECK(*h.margin_at_min == Approx(6.00318901352 / 3).margin(1e-6));
+  // Table 1 with F_max = 0.3 m g: (E2) n_z (F1 + F2 + F3) = m g with n_z <= 1 needs a total
+  // thrust >= m g > 3 F_max, whatever the yaw balance, i.e. for every k_r: no sweep point has a hover.
+  Airframe a = eq_test::preset("quadrotor_paper");
+  for (Rotor& r : a.rotors) r.command_max = 0.3 * a.weight();
+  const YawDampingStudy n = yaw_damping_study(a, {3}, o);
+  REQUIRE(n.computed);
+  CHECK_FALSE(n.min_yaw_damping);
+  CHECK(n.min_reason.find("no spinning hover with margin >= 0") != std::string::npos);
+  for (const YawDampingPoint& p : n.sweep) CHECK_FALSE(p.exists);
+  // Off: not computed, with the reason.
+  o.yaw_damping_points = 0;
+  const YawDampingStudy off = yaw_damping_study(a, {3}, o);
+  CHECK_FALSE(off.computed);
+  CHECK(off.reason.find("yaw_damping_points = 0") != std::string::npos);
 }

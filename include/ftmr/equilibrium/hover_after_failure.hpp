@@ -83,10 +83,10 @@ struct HoverAfterFailureOptions {
   /// yaw_damping_points = 0 turns the study off, else in [3, 50]; yaw_damping_range in (0, 1000];
   /// yaw_damping_tolerance in [1e-6, 0.1]; 1 <= yaw_damping_starts <= 100,
   /// 0 <= yaw_damping_ipopt_starts <= yaw_damping_starts.
-  int yaw_damping_points = 11;
+  int yaw_damping_points = 9;
   double yaw_damping_range = 4.0;
   double yaw_damping_tolerance = 1e-4;
-  int yaw_damping_starts = 3;
+  int yaw_damping_starts = 2;
   int yaw_damping_ipopt_starts = 0;
   /// Geometry-error robustness of controllable / still verdicts and the survival threshold
   /// (verdict_robustness.hpp, docs/verdict-robustness.md).
