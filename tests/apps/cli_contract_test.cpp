@@ -307,7 +307,8 @@ TEST_CASE("hover-after-failure: text and JSON agree on what decides a spinning m
   // Nam et al.'s quadrotor has yaw damping: decided by the vehicle, no study (null with the reason).
   const Result q = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "4", "--json"});
   REQUIRE(q.code == 0);
-  const auto& qs = nlohmann::json::parse(q.out).at("cases").at(0).at("spinning_hover");
+  const auto qj = nlohmann::json::parse(q.out);
+  const auto& qs = qj.at("cases").at(0).at("spinning_hover");
   CHECK(qs.at("decided_by") == "vehicle");
   CHECK_FALSE(qs.at("rate_at_cap").get<bool>());
   CHECK(qs.at("min_yaw_damping_N_m_s").is_null());

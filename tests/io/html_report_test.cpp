@@ -126,7 +126,8 @@ TEST_CASE("html report: margin vs yaw damping drawn per case, with the zero line
   // A hand-written hover.json with one swept case (two points, one below 0) and one without a
   // sweep. Plot geometry (yaw_damping_svg): plot box x in [55, 330], y in [10, 155]; margins span
   // [y0, y1] = [-1, 2] (0 included), so the zero line is at y = 10 + 145 * (2 - 0) / 3 = 106.7;
-  // k_r spans [0, 0.02], so the least damping 0.005 is at x = 55 + 275 * 0.25 = 123.8.
+  // k_r spans the points with a margin, [0, 0.01], so the least damping 0.005 is at
+  // x = 55 + 275 * 0.5 = 192.5.
   HtmlReportInputs in;
   in.hover = ReportFile{"out/hover.json", R"({"airframe":{"name":"quad"},"cases":[
     {"failed":[1],"verdict":"none","verdict_reason":"r","spinning_hover":{"decided_by":"rate_cap",
@@ -138,9 +139,9 @@ TEST_CASE("html report: margin vs yaw damping drawn per case, with the zero line
   const std::string html = render_html_report(in);
   CHECK(count(html, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"yaw-damping\"") == 1);  // case 1 only
   CHECK(html.find("x1=\"55.0\" y1=\"106.7\" x2=\"330.0\" y2=\"106.7\" stroke=\"#b2182b\"") != std::string::npos);
-  CHECK(html.find("x1=\"123.8\" y1=\"10.0\" x2=\"123.8\"") != std::string::npos);
-  // Points: (0, -1) -> (55.0, 155.0); (0.01, 2) -> (192.5, 10.0); the null margin is left out.
-  CHECK(html.find("points=\"55.0,155.0 192.5,10.0 \"") != std::string::npos);
+  CHECK(html.find("x1=\"192.5\" y1=\"10.0\" x2=\"192.5\"") != std::string::npos);
+  // Points: (0, -1) -> (55.0, 155.0); (0.01, 2) -> (330.0, 10.0); the null margin is left out.
+  CHECK(html.find("points=\"55.0,155.0 330.0,10.0 \"") != std::string::npos);
   CHECK(html.find("least k_r with a spinning hover 0.005 N m s/rad") != std::string::npos);
   // What decides each spinning margin is a column of the table.
   CHECK(html.find("<td>rate_cap</td>") != std::string::npos);
