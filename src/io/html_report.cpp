@@ -226,14 +226,15 @@ std::string yaw_damping_svg(const json& sp) {
   label(L - 4, T + 8, "end", buf);
   std::snprintf(buf, sizeof buf, "%.3g", y0);
   label(L - 4, H - B, "end", buf);
-  label(L - 4, Y(0) + 3, "end", "0");
+  if (Y(0) - Y(y1) > 10 && Y(y0) - Y(0) > 10) label(L - 4, Y(0) + 3, "end", "0");
   std::snprintf(buf, sizeof buf, "%.3g", x0);
   label(L, H - B + 12, "start", buf);
   std::snprintf(buf, sizeof buf, "%.3g", x1);
   label(W - R, H - B + 12, "end", buf);
   label(L + (W - L - R) / 2, H - 6, "middle", "body yaw damping k_r (N m s/rad)");
-  label(12, T + (H - T - B) / 2, "middle", "margin N");
-  s << "</svg>";
+  std::snprintf(buf, sizeof buf, "<text x=\"12\" y=\"%.1f\" font-size=\"10\" text-anchor=\"middle\" transform=\"rotate(-90 12 %.1f)\">",
+                T + (H - T - B) / 2, T + (H - T - B) / 2);
+  s << buf << "margin (N)</text></svg>";
   return s.str();
 }
 
