@@ -369,11 +369,12 @@ TEST_CASE("What decides a spinning margin: a figure labelled as a cap's changes 
   }
 }
 
-TEST_CASE("Yaw-damping study, x500_gz (no yaw damping): the least k_r checked by independent classifications",
+TEST_CASE("Yaw-damping study, x500_gz without its rotor drag: the least k_r checked by independent classifications",
           "[equilibrium][yaw_damping]") {
-  // x500_gz has drag_yaw = 0 and no rotor drag: after any single failure no spinning hover
-  // (docs/results.md, best -1.275 N on the rate cap), while with the rotor-drag damping of the
-  // Gazebo model, k_r ~ 0.0128 N m s/rad (issue 20), one exists. So the least damping is in
+  // x500_gz with its rotor drag removed (the preset as imported before the SDF drag terms were
+  // read): drag_yaw = 0 and no rotor drag, so after any single failure no spinning hover
+  // (docs/results.md, best -1.275 N on the rate cap), while with the yaw damping that the Gazebo
+  // model's rotor drag amounts to, k_r ~ 0.0128 N m s/rad (docs/rotor-drag.md), one exists. So the least damping is in
   // (0, 0.0128). Independent check of the reported value k*: classify_failure (the full
   // classification: default starts, Ipopt) with body drag_yaw set to 1.05 k* finds a spinning
   // hover with margin > 0, with 0.95 k* none (margin < 0); and the margin at k* is within the
@@ -383,7 +384,8 @@ TEST_CASE("Yaw-damping study, x500_gz (no yaw damping): the least k_r checked by
   // about z_B combined with the mirror y -> -y maps each single failure onto another, so all four
   // least dampings are the same number r: each case's final bracket (bracket_below, k*] contains
   // r, so the four brackets must overlap.
-  const Airframe a = eq_test::preset("x500_gz");
+  Airframe a = eq_test::preset("x500_gz");
+  for (Rotor& r : a.rotors) r.drag_coefficient = r.rolling_moment_coefficient = 0;
   REQUIRE(a.body.drag_yaw == 0);
   REQUIRE_FALSE(a.has_rotor_drag());
   const HoverAfterFailureOptions o;
@@ -431,7 +433,7 @@ TEST_CASE("Yaw-damping study, x500_gz (no yaw damping): the least k_r checked by
       CHECK(*cb.spinning.ipopt.margin < 0);
       // With drag_yaw set the airframe has damping: no study.
       CHECK_FALSE(ca.spinning.yaw_damping.computed);
-      // At the Gazebo model's rotor-drag damping, 0.0128 N m s/rad (issue 20), a hover off the caps.
+      // At the Gazebo model's rotor-drag damping, 0.0128 N m s/rad (docs/rotor-drag.md), a hover off the caps.
       Airframe gz = a;
       gz.body.drag_yaw = 0.0128;
       const FailureCase cg = classify_failure(gz, {0});
