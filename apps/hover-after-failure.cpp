@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--axis-error-deg", c.axis_error_deg,
                  "robustness: each rotor axis may tilt by +- this in each of two perpendicular planes [deg]")
+      ->capture_default_str();
   app.add_option("--yaw-damping-points", c.yaw_damping_points,
                  "airframes without any yaw damping (drag_yaw = 0, no rotor drag), verdict spinning or none: "
                  "repeat the spinning search at this many body yaw dampings k_r on [0, range x k_ref] and find "
