@@ -2,6 +2,7 @@
 // Every step cites docs/verdict-robustness.md ("doc §n").
 #include "ftmr/equilibrium/verdict_robustness.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -132,11 +133,14 @@ std::optional<double> still_margin_upper_bound(const HoverModel& m, const Vec3& 
   const double mg = m.weight();
   const Eigen::MatrixXd E = m.A_tau;
   const Eigen::VectorXd d = Eigen::VectorXd::Zero(3);
-  // Rows: box (2h), -sum F (+ gamma s) <= -m g, n_ref . A_f F <= m g, and for the second LP s <= 0.
-  auto solve = [&](bool negative_branch) {
-    const int rows = 2 * h + 2 + (negative_branch ? 1 : 0);
+  // Rows: box (2h); the force row sum_i e_i F_i (+ gamma s) >= m g with e_i = +-1; n_ref . A_f F
+  // <= m g; for the sign-pattern LPs (doc §5) also e_i F_i >= 0 and s <= 0.
+  // mode 0: e = 1, no sign rows (margin >= 0); mode 1: sign pattern `neg` (bit i: F_i <= 0);
+  // mode 2: e = 1 with sum F - 2 h s >= m g (every pattern at once, for many rotors).
+  auto solve = [&](int mode, unsigned neg) {
+    const int rows = 2 * h + 2 + (mode == 0 ? 0 : 1) + (mode == 1 ? h : 0);
     Eigen::MatrixXd C = Eigen::MatrixXd::Zero(rows, h);
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(rows), b(rows);
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(rows), b = Eigen::VectorXd::Zero(rows);
     for (int i = 0; i < h; ++i) {
       C(i, i) = -1;  // -F_i + s <= -F_lo,i
       g[i] = 1;
@@ -145,22 +149,34 @@ std::optional<double> still_margin_upper_bound(const HoverModel& m, const Vec3& 
       g[h + i] = 1;
       b[h + i] = m.F_hi[i];
     }
-    C.row(2 * h).setConstant(-1.0);  // sum F >= m g   (negative branch: sum F - 2 h s >= m g)
-    g[2 * h] = negative_branch ? 2.0 * h : 0.0;
-    b[2 * h] = -mg;
-    C.row(2 * h + 1) = n_ref.transpose() * m.A_f;  // n_ref . f <= m g
-    b[2 * h + 1] = mg;
-    if (negative_branch) {
-      g[2 * h + 2] = 1;  // s <= 0
-      b[2 * h + 2] = 0;
+    int r = 2 * h;
+    for (int i = 0; i < h; ++i) C(r, i) = (mode == 1 && ((neg >> i) & 1u)) ? 1.0 : -1.0;  // -sum e_i F_i <= -m g
+    g[r] = mode == 2 ? 2.0 * h : 0.0;
+    b[r++] = -mg;
+    C.row(r) = n_ref.transpose() * m.A_f;  // n_ref . f <= m g
+    b[r++] = mg;
+    if (mode != 0) {
+      g[r] = 1;  // s <= 0
+      b[r++] = 0;
     }
+    if (mode == 1)
+      for (int i = 0; i < h; ++i) C(r++, i) = ((neg >> i) & 1u) ? 1.0 : -1.0;  // e_i F_i >= 0
     return max_s_lp(E, d, C, g, b);
   };
-  const std::optional<double> first = solve(false);
+  const std::optional<double> first = solve(0, 0u);
   if (first && *first >= 0) return first;
-  const std::optional<double> second = solve(true);
-  if (!second) return first ? std::optional<double>(std::min(*first, 0.0)) : std::nullopt;
-  return std::min(*second, 0.0);
+  // No still hover with margin >= 0 (or none satisfies the relaxation): bound the negative margin.
+  std::optional<double> best;
+  if (h <= 10) {
+    for (unsigned neg = 0; neg < (1u << h); ++neg) {
+      const std::optional<double> v = solve(1, neg);
+      if (v && (!best || *v > *best)) best = v;
+    }
+  } else {
+    best = solve(2, 0u);
+  }
+  if (!best) return std::nullopt;
+  return std::min(*best, 0.0);
 }
 
 VerdictRobustness robustness_not_analysed(const VerdictRobustnessOptions& o, std::string reason) {
@@ -232,10 +248,9 @@ VerdictRobustness verdict_robustness(const Airframe& af, const std::vector<int>&
   Eigen::JacobiSVD<Eigen::MatrixXd> svdE(E, Eigen::ComputeThinU | Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svdE.singularValues();
   const bool full_row_rank = h >= 4 && sv.size() == 4 && sv[3] > kRankTol * std::max(1.0, sv[0]);
-  Eigen::MatrixXd Hk;  // m x K: H_k = -E^+ g_k (doc §3)
+  Eigen::MatrixXd Hk, Epinv;  // m x K: H_k = -E^+ g_k (doc §3); E^+ (m x 4)
   if (full_row_rank) {
-    const Eigen::MatrixXd Epinv =
-        svdE.matrixV() * sv.cwiseInverse().asDiagonal() * svdE.matrixU().transpose();  // m x 4
+    Epinv = svdE.matrixV() * sv.cwiseInverse().asDiagonal() * svdE.matrixU().transpose();
     Hk = -Epinv * G;
   }
   // F0 along the kernel of the 6-row nominal still hover (doc §3), maximising the robust margin.
@@ -272,57 +287,80 @@ VerdictRobustness verdict_robustness(const Airframe& af, const std::vector<int>&
     }
   }
 
-  // ---- certified lower bound (doc §3-§4)
-  double s_aff = 0;
+  // ---- certified lower bound (doc §3-§4), entrywise
   if (!full_row_rank) {
     out.reason = "no certificate: the still-hover equality [A_tau; n^T A_f] of the " + std::to_string(h) +
-                 " healthy rotors does not have full row rank 4";
+                 " healthy rotors does not have full row rank 4 (a rank-deficient nominal still hover: a small "
+                 "geometry error adds an independent equation, doc §6)";
   } else {
-    s_aff = robust_margin(F0);
+    const double s_aff = robust_margin(F0);
     const Eigen::VectorXd S = spread(F0);
     Eigen::MatrixXd D(h, K);
     for (int k = 0; k < K; ++k) D.col(k) = F0[k / 5] * Hk.col(k);
-    // Round-off of the nominal equalities, counted in the residual.
-    double res0 = (E * F0 - d).norm();
-    for (int k = 0; k < K; ++k) res0 += (E * D.col(k) + F0[k / 5] * G.col(k)).norm();
-    double R_rho = res0, CF2 = 0, tq2 = 0;
+    // Entrywise bounds per column (doc §4, (B1)-(B2)); q >= |w|^2.
+    const double q = tau * tau;
+    auto crossb = [](const Vec3& X, const Vec3& Y) {  // |(x cross y)_r| <= this when |x| <= X, |y| <= Y
+      return Vec3(X.y() * Y.z() + X.z() * Y.y(), X.z() * Y.x() + X.x() * Y.z(), X.x() * Y.y() + X.y() * Y.x());
+    };
+    Eigen::MatrixXd Cb(4, h), NL(4, h);
+    double tq2 = 0;
+    const Vec3 DP = Vec3::Constant(dp), an = n.cwiseAbs();
     for (int c = 0; c < h; ++c) {
       const size_t cc = static_cast<size_t>(c);
-      const double arm = p[cc].norm() + std::abs(sigma[cc]);
-      const double ct = std::sqrt(3.0) * dp + arm * tau;            // |torque column change|
-      const double ci = std::hypot(ct, tau);                         // |column change| (doc §4, (B1))
-      const double ri = std::hypot(std::sqrt(3.0) * dp * tau + arm * tau * tau / 2, tau * tau / 2);  // (B2)
-      R_rho += std::abs(F0[c]) * ri + ci * S[c];
-      CF2 += ci * ci;
-      tq2 += ct * ct;
+      const Vec3 A = a[cc].cwiseAbs(), P = p[cc].cwiseAbs();
+      const Vec3 W = T * (u1[cc].cwiseAbs() + u2[cc].cwiseAbs());  // |w_c|
+      const Vec3 dA = W + A * (q / 2);                              // |(a' - a)_c|
+      const Vec3 Ap = A + dA;                                       // |a'_c|
+      const Vec3 nlA = (A + W) * (q / 2);                           // |(a' - a - w)_c|
+      const Vec3 ct = crossb(DP, Ap) + crossb(P, dA) + std::abs(sigma[cc]) * dA;
+      Cb.col(c).head<3>() = ct;
+      Cb(3, c) = std::min(an.dot(dA), tau);
+      NL.col(c).head<3>() = crossb(DP, dA) + crossb(P, nlA) + std::abs(sigma[cc]) * nlA;
+      NL(3, c) = an.dot(nlA);
+      const double ctn = std::min(ct.norm(), std::sqrt(3.0) * dp + (p[cc].norm() + std::abs(sigma[cc])) * tau);
+      tq2 += ctn * ctn;
     }
-    const double gap = sv[3] - std::sqrt(CF2);
+    // (B3) residual of E' F(xi) = d, entrywise, with the round-off of the nominal equalities.
+    Eigen::Vector4d rb = (E * F0 - d).cwiseAbs();
+    for (int k = 0; k < K; ++k) rb += (E * D.col(k) + F0[k / 5] * G.col(k)).cwiseAbs();
+    rb += NL * F0.cwiseAbs() + Cb * S;
+    // Correction eta = -E^+ (I + dE E^+)^{-1} rho: E' eta = -rho. |dE E^+| <= B = Cb |E^+|; with
+    // spectral radius of B < 1, |(I + dE E^+)^{-1} rho| <= (I - B)^{-1} rb (a nonnegative Neumann
+    // series) and |eta| <= |E^+| (I - B)^{-1} rb.
+    const Eigen::MatrixXd Pabs = Epinv.cwiseAbs();  // m x 4
+    const Eigen::Matrix4d B = Cb * Pabs;
+    const double radius = Eigen::EigenSolver<Eigen::Matrix4d>(B, false).eigenvalues().cwiseAbs().maxCoeff();
     // Rank 3 of the perturbed torque map (controllable, doc §6): sigma_3(A_tau) > |dA_tau|_F.
     Eigen::JacobiSVD<Eigen::MatrixXd> svdT(Eigen::MatrixXd(m.A_tau));
     const Eigen::VectorXd st = svdT.singularValues();
     const bool rank_robust = st.size() == 3 && st[2] > std::sqrt(tq2);
-    if (!(gap > 0)) {
-      out.reason = "no certificate: the box is too large for the bound (sigma_min(E) = " + num(sv[3]) +
-                   " <= the bound on |dE| = " + num(std::sqrt(CF2)) + ")";
+    if (!(radius < 1)) {
+      out.reason = "no certificate: the box is too large for the bound (spectral radius of |dE| |E^+| bound = " +
+                   num(radius) + " >= 1)";
     } else {
-      const double R_eta = R_rho / gap;  // |eta|_2, the exact-equality correction (doc §4, (B3))
-      Eigen::VectorXd Fbar = F0.cwiseAbs() + S;
-      Fbar.array() += R_eta;
-      // Horizontal force at the corrected point (doc §4, (B4)); P = I - n n^T.
-      const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
-      const Eigen::MatrixXd PAf = P * m.A_f;
-      Eigen::JacobiSVD<Eigen::MatrixXd> svdA(Eigen::MatrixXd(m.A_f));
-      double H = (PAf * F0).norm() + svdA.singularValues()[0] * R_eta + tau * Fbar.sum();
+      const Eigen::Vector4d yb = (Eigen::Matrix4d::Identity() - B).partialPivLu().solve(rb);
+      const Eigen::VectorXd eta = Pabs * yb.cwiseMax(0.0);  // |eta_j| <= eta_j
+      const Eigen::VectorXd Fbar = F0.cwiseAbs() + S + eta;
+      double lower = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < h; ++j)
+        lower = std::min({lower, F0[j] - m.F_lo[j] - S[j] - eta[j], m.F_hi[j] - F0[j] - S[j] - eta[j]});
+      // (B4) horizontal force at the corrected point; P = I - n n^T.
+      const Eigen::Matrix3d Pn = Eigen::Matrix3d::Identity() - n * n.transpose();
+      const Eigen::MatrixXd PAf = Pn * m.A_f;
+      Eigen::JacobiSVD<Eigen::MatrixXd> svdA(PAf);
+      double H = (PAf * F0).norm() + svdA.singularValues()[0] * eta.norm();
       for (int k = 0; k < K; ++k) H += (PAf * D.col(k)).norm();
+      for (int c = 0; c < h; ++c) H += std::min(tau, 2.0) * Fbar[c];  // |(a' - a)| |F1_i|
       const double one_minus_lambda = 1.0 - mg / std::hypot(mg, H);
-      const double rem = R_eta + one_minus_lambda * Fbar.maxCoeff();
+      const double lb = lower - one_minus_lambda * Fbar.maxCoeff();
       out.first_order_margin = s_aff;
-      out.remainder = rem;
-      out.worst_case_margin = s_aff - rem;
-      if (controllable && !rank_robust)
-        out.reason = "the rank 3 of the torque map is not guaranteed in the box (sigma_3 = " + num(st.size() == 3 ? st[2] : 0.0) +
-                     " <= " + num(std::sqrt(tq2)) + ")";
-      if (controllable && !rank_robust) out.fragile = true;
+      out.remainder = std::max(0.0, s_aff - lb);
+      out.worst_case_margin = lb;
+      if (controllable && !rank_robust) {
+        out.reason = "the rank 3 of the torque map is not guaranteed in the box (sigma_3 = " +
+                     num(st.size() == 3 ? st[2] : 0.0) + " <= " + num(std::sqrt(tq2)) + ")";
+        out.fragile = true;
+      }
     }
   }
 

@@ -301,16 +301,18 @@ TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes 
   CHECK(t.out.find("verdict") != std::string::npos);
   CHECK(t.out.find("still") != std::string::npos);
   // Robustness (docs/verdict-robustness.md): the single failure's still hover with margin 0 is
-  // fragile (moving rotor 2 by 1 mm backward loses it, tests/equilibrium/verdict_robustness_test.cpp);
-  // the opposite pair (margin 3.24 N) is not. The box of the options is echoed in SI.
+  // fragile (moving rotor 2 by 1 mm backward loses it), and so is the opposite pair's 3.24 N: it
+  // exists only on the exact rectangle (any offset of rotor 2 along x forces F3 = F6 = 6.86 N >
+  // 6.67 N; tests/equilibrium/verdict_robustness_test.cpp). The box of the options is echoed in SI.
   const auto& single = j["cases"][0].at("robustness");
   CHECK(single.at("analysed") == true);
   CHECK(single.at("fragile") == true);
   CHECK(single.at("position_error_m").get<double>() == Approx(0.005));
   CHECK(single.at("axis_error_rad").get<double>() == Approx(3.14159265358979 / 180));
-  CHECK(rect.at("robustness").at("fragile") == false);
-  CHECK(rect.at("robustness").at("worst_case_margin_N").get<double>() > 0);
-  CHECK(t.out.find("robust;") != std::string::npos);
+  CHECK(rect.at("robustness").at("fragile") == true);
+  CHECK(rect.at("robustness").at("worst_case_margin_N").is_null());
+  CHECK(rect.at("robustness").contains("worst_case_margin_N_reason"));
+  CHECK(t.out.find("FRAGILE") != std::string::npos);
 }
 
 TEST_CASE("hover-after-failure: the Typhoon-like vehicle is labelled fragile in text and JSON; flags in mm and deg",

@@ -261,27 +261,41 @@ TEST_CASE("typhoon_like: controllable after every single failure with 0.04-0.13 
   }
 }
 
-TEST_CASE("a robust verdict: the regular hexagon's opposite pair keeps its still hover in the box",
+TEST_CASE("the regular hexagon's opposite pair: still with 3.24 N, but only on the exact rectangle (fragile)",
           "[equilibrium][robustness]") {
   // Expected: rotors 1 and 4 lost, the four others form a rectangle symmetric about the CoM, each
   // carries m g / 4 at the still hover: margin F_hi - m g / 4 = 6.67 - 13.72 / 4 = 3.24 N (the
-  // rectangle of hover_after_failure_test.cpp; docs/results.md: opposite pairs 3.24 N). Four healthy rotors, four equations: the thrusts are
-  // unique, so the affine decision rule is forced and first_order_margin is the exact first-order
-  // worst case; 5 mm and 1 deg move thrusts of ~3.4 N by a few percent, far less than 3.24 N:
-  // not fragile, survived (3.24 N > 0.0667 N).
+  // rectangle of hover_after_failure_test.cpp; docs/results.md: opposite pairs 3.24 N).
+  // Hand (docs/verdict-robustness.md §6): with rotors 2, 3, 5, 6 at x = l/2, -l/2, -l/2, l/2 and
+  // spins -, +, +, -, tau_y (x_i F_i) and tau_z are proportional: F2 - F3 - F5 + F6 = 0 both. Move
+  // rotor 2 by eps along x: (1 + 2e) F2 - F3 - F5 + F6 = 0 and -F2 + F3 + F5 - F6 = 0 give F2 = 0;
+  // tau_x (F2 + F3 = F5 + F6) and tau_z then give F5 = 0, F3 = F6 = m g / 2 = 6.86 N > 6.67 N: the
+  // only zero-torque thrusts with |f| = m g have margin min(0, 6.67 - 6.86) = -0.19 N, for any eps.
   const Airframe a = eq_test::preset("hexacopter_paper");
   const FailureCase c = classify_failure(a, {0, 3});
   INFO(c.verdict_reason << " / " << c.robustness.reason);
   REQUIRE(c.still.margin);
   CHECK(*c.still.margin == Approx(kFhi - 1.4 * 9.8 / 4).margin(1e-9));
-  REQUIRE(c.robustness.worst_case_margin);
-  CHECK(*c.robustness.worst_case_margin > 0);
-  CHECK(*c.robustness.worst_case_margin < *c.still.margin);
-  CHECK_FALSE(c.robustness.fragile);
-  CHECK_FALSE(c.robustness.lost_at_found);
+  for (double eps : {0.001, -0.001, 1e-5}) {
+    Airframe b = a;
+    b.rotors[1].position_B.x() += eps;
+    const FailureCase cb = classify_failure(b, {0, 3});
+    INFO("eps = " << eps << ": " << cb.verdict_reason);
+    CHECK_FALSE(cb.still.exists);
+    // The relaxation LP is exact here (vertical axes, positions only; 1-D zero-torque kernel).
+    const std::optional<double> ub = still_margin_upper_bound(make_hover_model(b, {0, 3}), Vec3::UnitZ());
+    REQUIRE(ub);
+    CHECK(*ub == Approx(kFhi - 1.4 * 9.8 / 2).margin(1e-9));  // 6.67 - 6.86 = -0.19 N
+  }
+  // The library cannot certify it (E is rank deficient, doc §6) and finds a geometry that loses it.
+  CHECK(c.robustness.analysed);
+  CHECK_FALSE(c.robustness.worst_case_margin);
+  CHECK(c.robustness.fragile);
+  CHECK(c.robustness.lost_at_found);
   REQUIRE(c.robustness.found_margin);
-  CHECK(*c.robustness.found_margin >= *c.robustness.worst_case_margin);
-  CHECK(survival_class(c, survival_threshold(a, {})) == Survival::kSurvived);
+  CHECK(*c.robustness.found_margin < 0);
+  // Margin 3.24 N > 0.0667 N but fragile: the headline counts it as fragile, not survived.
+  CHECK(survival_class(c, survival_threshold(a, {})) == Survival::kFragile);
 }
 
 TEST_CASE("a zero box: the worst case is the nominal margin", "[equilibrium][robustness]") {

@@ -99,9 +99,10 @@ std::pair<Vec3, Vec3> axis_tangent_basis(const Vec3& axis);
 /// Upper bound on the still-hover margin of `model` (requires every F_lo >= 0): the LP
 ///   max s : A_tau F = 0, sum F >= m g, n_ref . A_f F <= m g, F_lo + s <= F <= F_hi - s
 /// (every still hover with margin >= 0 satisfies these: |A_f F| = m g <= sum F for F >= 0 and
-/// n_ref . A_f F <= |A_f F|); when its value is < 0 no still hover with margin >= 0 exists and the
-/// same LP with sum F - 2 m s >= m g, s <= 0 bounds the (negative) margin (doc §5). Empty when
-/// no F satisfies the relaxation at any margin (then no still hover exists at all).
+/// n_ref . A_f F <= |A_f F|). When its value is < 0 no still hover with margin >= 0 exists and the
+/// negative margin is bounded by the largest of the same LPs over the sign patterns of F
+/// (F_i <= 0 for i in a set N, >= 0 otherwise, sum_i +-F_i = sum |F_i| >= m g, s <= 0; doc §5).
+/// Empty when no F satisfies any of them (then no still hover exists at all).
 std::optional<double> still_margin_upper_bound(const HoverModel& model, const Vec3& n_ref);
 
 }  // namespace ftmr::equilibrium
