@@ -130,6 +130,10 @@ void airframe_section(std::ostringstream& h, const json& rep) {
       if (cls == "boundary" || cls == "fragile") per << " <b>" << esc(cls) << "</b>";
       const json& fr = at(f, {"robustness", "fragile"});
       if (cls == "boundary" && fr.is_boolean() && fr.get<bool>()) per << " <b>fragile</b>";
+      // A still / controllable verdict at the boundary or fragile may have a spinning fallback.
+      const json& spin = at(f, {"spinning_hover_margin_N"});
+      if ((cls == "boundary" || cls == "fragile") && v != "spinning" && spin.is_number())
+        per << " (spinning " << num(spin) << ")";
       const json& wc = at(f, {"robustness", "worst_case_margin_N"});
       if (at(f, {"robustness", "analysed"}).is_boolean() && at(f, {"robustness", "analysed"}).get<bool>())
         per << " (worst case &ge; " << num(wc) << ")";

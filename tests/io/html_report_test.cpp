@@ -61,7 +61,7 @@ TEST_CASE("html report: the survival headline counts survived, boundary and frag
       "single_failures":[
         {"failed_rotor":1,"verdict":"still","still_hover_margin_N":3.24,"survival":"survived",
          "robustness":{"analysed":true,"fragile":false,"worst_case_margin_N":3.1}},
-        {"failed_rotor":2,"verdict":"still","still_hover_margin_N":0,"survival":"boundary",
+        {"failed_rotor":2,"verdict":"still","still_hover_margin_N":0,"spinning_hover_margin_N":2.668,"survival":"boundary",
          "robustness":{"analysed":true,"fragile":true,"worst_case_margin_N":-0.05}},
         {"failed_rotor":3,"verdict":"controllable","still_hover_margin_N":0.5,"survival":"fragile",
          "robustness":{"analysed":true,"fragile":true,"worst_case_margin_N":-0.2}},
@@ -73,7 +73,9 @@ TEST_CASE("html report: the survival headline counts survived, boundary and frag
   CHECK(html.find("&plusmn;5 mm per coordinate") != std::string::npos);
   CHECK(html.find("&plusmn;1&deg;") != std::string::npos);
   // Per rotor: the boundary case is also flagged fragile; the worst case is shown.
-  CHECK(html.find("R2: still 0 <b>boundary</b> <b>fragile</b> (worst case &ge; -0.05)") != std::string::npos);
+  // The spinning fallback of a boundary still hover is shown beside it (2.668 -> %.4g "2.668").
+  CHECK(html.find("R2: still 0 <b>boundary</b> <b>fragile</b> (spinning 2.668) (worst case &ge; -0.05)") !=
+        std::string::npos);
   CHECK(html.find("R3: controllable 0.5 <b>fragile</b>") != std::string::npos);
 }
 
