@@ -413,7 +413,7 @@ VerdictRobustness verdict_robustness(const Airframe& af, const std::vector<int>&
   if (found && !std::isfinite(*found) && out.reason.empty())
     out.reason = "at the found geometry no thrusts satisfy even the relaxation: no still hover exists there";
   const bool guaranteed =
-      out.worst_case_margin && (controllable ? *out.worst_case_margin > tol : *out.worst_case_margin >= 0);
+      out.worst_case_margin && (controllable ? *out.worst_case_margin > tol : *out.worst_case_margin >= -tol);
   out.fragile = out.fragile || !guaranteed;
   return out;
 }

@@ -310,6 +310,12 @@ TEST_CASE("a zero box: the worst case is the nominal margin", "[equilibrium][rob
   REQUIRE(c.robustness.worst_case_margin);
   CHECK(*c.robustness.worst_case_margin == Approx(2 * 0.001 * kFhi / (3 * (kL + 0.001))).margin(1e-9));
   CHECK_FALSE(c.robustness.fragile);
+  // The regular hexagon (margin 0, first test case) in a zero box: worst case 0 up to round-off,
+  // still guaranteed (the box holds only the nominal geometry): not fragile.
+  const FailureCase r = classify_failure(eq_test::preset("hexacopter_paper"), {0}, o);
+  REQUIRE(r.robustness.worst_case_margin);
+  CHECK(*r.robustness.worst_case_margin == Approx(0.0).margin(1e-9));
+  CHECK_FALSE(r.robustness.fragile);
 }
 
 TEST_CASE("robustness options are validated naming the field; disabled means not analysed", "[equilibrium][robustness]") {
