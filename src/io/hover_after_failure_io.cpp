@@ -238,11 +238,13 @@ std::string cell(const std::optional<double>& v, const char* fmt = "%.4f") {
 void robustness_text(std::string& out, const eq::VerdictRobustness& r) {
   if (!r.analysed) return;
   const double mm = r.position_error * 1e3, dg = rad_to_deg(r.axis_error);
-  pf(out, "  geometry error +-%g mm per coordinate, +-%g deg axis tilt: %s; worst-case still margin >= %s N (first order %s N, remainder %s N), "
-          "worst found <= %s N%s\n",
-     mm, dg, r.fragile ? "FRAGILE" : "robust", cell(r.worst_case_margin, "%.4g").c_str(),
-     cell(r.first_order_margin, "%.4g").c_str(), cell(r.remainder, "%.3g").c_str(),
-     r.found_margin ? cell(r.found_margin, "%.4g").c_str() : "(no still hover)",
+  const std::string certified =
+      r.worst_case_margin ? "worst-case still margin >= " + cell(r.worst_case_margin, "%.4g") + " N (first order " +
+                                cell(r.first_order_margin, "%.4g") + " N, remainder " + cell(r.remainder, "%.3g") + " N)"
+                          : std::string("no certified worst case (see the note)");
+  pf(out, "  geometry error +-%g mm per coordinate, +-%g deg axis tilt: %s; %s, worst found <= %s%s\n", mm, dg,
+     r.fragile ? "FRAGILE" : "robust", certified.c_str(),
+     r.found_margin ? (cell(r.found_margin, "%.4g") + " N").c_str() : "(no still hover at all)",
      r.lost_at_found ? " (the verdict is lost there)" : "");
   if (!r.reason.empty()) pf(out, "  robustness note: %s\n", single_line(r.reason).c_str());
 }
