@@ -21,6 +21,7 @@
 #include "ftmr/io/output.hpp"
 #include "ftmr/io/timings.hpp"
 #include "ftmr/scenario/envelope.hpp"
+#include "ftmr/sim/step_cost.hpp"
 
 namespace {
 
@@ -55,6 +56,8 @@ int run(const Cli& c) {
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
 
   const ftmr::io::EnvelopeSource src{c.a.airframe, airframe.name};
+  // The simulator's floor, measured in this process on this airframe (bm_sim's loop).
+  const ftmr::SimulatorStepCost floor = ftmr::simulator_step_cost(airframe, opt.failed_rotor, opt.dt);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   double last_print = -1;
@@ -77,9 +80,19 @@ int run(const Cli& c) {
             << " phi_PE, " << c.threads << " threads\n";
   const ftmr::EnvelopeReport report = ftmr::run_envelope(airframe, opt, hooks);
   const double wall = elapsed();
+  long steps = 0;
+  for (const ftmr::EnvelopeCase& cs : report.cases) steps += cs.steps;
+  // Per thread: simulated steps / (wall x threads); the floor is 1 / (one Simulator::step).
+  const double steps_per_s = wall > 0 ? static_cast<double>(steps) / wall / c.threads : 0.0;
+  const double floor_per_s = floor.seconds_per_step > 0 ? 1.0 / floor.seconds_per_step : 0.0;
+  const double ratio = floor_per_s > 0 ? steps_per_s / floor_per_s : 0.0;
   std::cerr << kProg << ": " << report.cases.size() << " cases in " << wall << " s ("
             << (wall > 0 ? static_cast<double>(report.cases.size()) / wall : 0.0) << " cells/s on " << c.threads
             << " threads)\n";
+  std::cerr << kProg << ": " << steps << " simulated steps, " << steps_per_s
+            << " steps/s per thread; Simulator::step alone (measured at start, best of " << floor.repeats << " x "
+            << floor.steps << "): " << floor.seconds_per_step * 1e9 << " ns = " << floor_per_s
+            << " steps/s; ratio " << ratio << " (>= 0.8: at the simulator's floor)\n";
   if (!c.out.empty()) {
     std::vector<std::string> notes;
     for (const auto& p : ftmr::io::write_envelope_files(c.out, report, src, &notes))
@@ -88,7 +101,8 @@ int run(const Cli& c) {
   }
   if (!c.timings.empty()) {
     ftmr::io::write_timings(c.timings, {kProg, wall, c.threads, opt.shard_index, opt.shard_count,
-                                        static_cast<long>(report.cases.size())});
+                                        static_cast<long>(report.cases.size()),
+                                        ftmr::io::throughput_json(steps, wall, c.threads, floor)});
     std::cerr << "wrote " << c.timings << "\n";
   }
   if (report.status == ftmr::EnvelopeStatus::kCertifiedButFailed) std::cerr << kProg << ": WARNING: " << report.message << "\n";

@@ -58,9 +58,20 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
                                  const State& x0, const ReferenceFn& reference,
                                  const ClosedLoopOptions& options, const ClosedLoopHooks& hooks) {
   ValidateOrThrow(options, "ClosedLoopOptions");
+  return run_closed_loop(airframe, quad_fault_model(airframe, options.failed_rotor), controller, x0, reference,
+                         options, hooks);
+}
+
+ClosedLoopReport run_closed_loop(const Airframe& airframe, const QuadFaultModelResult& qm,
+                                 const NdiFtcOptions& controller, const State& x0, const ReferenceFn& reference,
+                                 const ClosedLoopOptions& options, const ClosedLoopHooks& hooks) {
+  ValidateOrThrow(options, "ClosedLoopOptions");
   if (!reference) throw std::invalid_argument("reference: expected a callable, got an empty function");
   if (!x0.allFinite()) throw std::invalid_argument("x0: expected finite state, got a non-finite entry");
-  const QuadFaultModelResult qm = quad_fault_model(airframe, options.failed_rotor);
+  if (qm.status == QuadFaultModelStatus::kOk && qm.model.airframe_rotor[3] != options.failed_rotor)
+    throw std::invalid_argument("run_closed_loop: plant model: expected R4 = rotor " +
+                                std::to_string(options.failed_rotor) + ", got " +
+                                std::to_string(qm.model.airframe_rotor[3]));
   if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor ||
       qm.status == QuadFaultModelStatus::kNoSuchRotor)
     throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);

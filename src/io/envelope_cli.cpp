@@ -54,6 +54,11 @@ void add_envelope_flags(CLI::App& app, EnvelopeCli& c) {
                  "certified / recovered only if it is for every draw, its figures are the worst draw's");
   app.add_option("--seed", c.a.seed, "seed of the draws (each drawn from seed, cell index and draw index; default 1)")
       ->check(seed_text(64));
+  app.add_flag("--full-duration", c.a.full_duration,
+               "fly every run for --duration (default: end a run once it has held its periodic equilibrium for "
+               "--hold-periods PE periods; docs/envelope.md \"Early end\")");
+  app.add_option("--hold-periods", c.a.hold_periods,
+                 "PE periods a run must hold its periodic equilibrium before it ends early (>= 0; default 2)");
   app.add_flag("--replan", c.a.replan, "Algorithm 1 eps_2 re-planning during the flight (default: fly the first ASMP)");
 }
 

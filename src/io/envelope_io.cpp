@@ -31,7 +31,7 @@ namespace {
 
 constexpr double kDeg = kRadPerDeg;
 constexpr const char* kFormat = "ftmr-envelope-shard";
-constexpr int kVersion = 3;  // 2: parameter uncertainty; 3: allocation, BSC filter, value sources
+constexpr int kVersion = 4;  // 2: parameter uncertainty; 3: allocation, BSC filter, value sources; 4: early end
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -171,6 +171,13 @@ EnvelopeOptions envelope_options_from_args(const EnvelopeArgs& a, const Airframe
     o.z0 = *a.z0;
   }
   o.attitude_replanning = a.replan;
+  o.early_end.enabled = !a.full_duration;
+  if (a.hold_periods) {
+    if (!(std::isfinite(*a.hold_periods) && *a.hold_periods >= 0 && *a.hold_periods <= 1e6))
+      bad_flag("--hold-periods", "a number of PE periods in [0, 1e6]", format_number(*a.hold_periods));
+    if (a.full_duration) bad_flag("--hold-periods", "no --full-duration (it sets the early end)", "both");
+    o.early_end.periods = *a.hold_periods;
+  }
   const std::pair<const char*, const std::optional<double>*> fr[] = {{"--uncertainty-mass", &a.uncertainty_mass},
                                                                     {"--uncertainty-inertia", &a.uncertainty_inertia},
                                                                     {"--uncertainty-thrust", &a.uncertainty_thrust}};
@@ -252,6 +259,8 @@ json cell_record(const EnvelopeReport& r, const EnvelopeCase& cs, size_t c) {
     reasons["crash_time_s"] = "no crash";
   }
   j["final_pe_error_deg"] = num(run.final_pe_error_rad / kDeg);
+  j["t_end_s"] = num(run.t_end_s);
+  j["ended_early"] = run.ended_early;
   if (r.options.uncertainty.draws > 0) {
     j["draws"] = r.options.uncertainty.draws;
     j["draws_certified"] = cert.draws_certified;
@@ -344,6 +353,21 @@ json settings_json(const EnvelopeReport& r) {
                                               "only if so for every draw; figures of the worst draw"
                                             : "none (the nominal vehicle)"}};
   s["recovered"] = "no crash and |phi - phi_PE| + |theta| <= pe_tolerance at the end of the run";
+  const EnvelopeEarlyEnd& ee = o.early_end;
+  if (ee.enabled)
+    s["early_end"] = {{"enabled", true},
+                      {"attitude_tolerance_deg", num(ee.attitude_fraction * o.pe_tolerance / kDeg)},
+                      {"rate_fraction_of_pe_spin", num(ee.rate_fraction)},
+                      {"vz_tolerance_m_s", num(ee.vz_tolerance)},
+                      {"hold_pe_periods", num(ee.periods)},
+                      {"rule", "a run ends (recovered) once, after the ASMP, every sample of hold_pe_periods PE "
+                               "periods has |phi - phi_PE| + |theta| <= attitude_tolerance, |p| + |q - q_PE| + "
+                               "|r - r_PE| <= rate_fraction |psi_dot_PE| and |v_z| <= vz_tolerance; a crash ends "
+                               "it as before"},
+                      {"figures", "max_attitude_error, saturation_time, saturation_excess, final_pe_error: up to "
+                                  "the early end, over [0, t_end_s] (exactly those of a run of duration t_end_s)"}};
+  else
+    s["early_end"] = {{"enabled", false}, {"figures", "over the full duration (or up to the crash)"}};
   return s;
 }
 
@@ -453,6 +477,27 @@ std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src) {
     t << buf;
   }
   t << "\ncertified_share = certified cells / simulated-safe cells (recovered); mean_att in deg\n";
+  {
+    long runs = 0, early = 0;
+    for (const EnvelopeCase& cs : r.cases)
+      for (const auto& per : cs.runs)
+        for (const EnvelopeRun& e : per) {
+          ++runs;
+          early += e.ended_early;
+        }
+    const EnvelopeEarlyEnd& ee = r.options.early_end;
+    char line[512];
+    if (ee.enabled)
+      std::snprintf(line, sizeof line,
+                    "early end: %ld of %ld (cell, controller, phi_PE) runs ended once they held the PE (%g deg, %g x PE spin rate, "
+                    "%g m/s) for %g PE periods; their figures are up to the early end (t_end_s)\n",
+                    early, runs, ee.attitude_fraction * r.options.pe_tolerance / kDeg, ee.rate_fraction,
+                    ee.vz_tolerance, ee.periods);
+    else
+      std::snprintf(line, sizeof line, "early end: off (--full-duration): every run flies %g s unless it crashes\n",
+                    r.options.duration);
+    t << line;
+  }
   t << "status: " << to_string(r.status) << " (" << r.message << ")\n";
   return t.str();
 }
@@ -462,7 +507,7 @@ std::string envelope_csv(const EnvelopeReport& r) {
   s.precision(10);
   s << "case,phi0_deg,theta0_deg,controller,class,certified,simulated_recovered,certified_but_failed,"
        "best_phi_pe_deg,horizon_s,max_attitude_error_deg,saturation_time_s,saturation_excess_N,crash_time_s,"
-       "final_pe_error_deg\n";
+       "final_pe_error_deg,t_end_s,ended_early\n";
   auto f = [&](double v) {
     if (std::isfinite(v)) s << v;
   };
@@ -488,7 +533,9 @@ std::string envelope_csv(const EnvelopeReport& r) {
       if (run.crash_time_s) f(*run.crash_time_s);
       s << ',';
       f(run.final_pe_error_rad / kDeg);
-      s << '\n';
+      s << ',';
+      f(run.t_end_s);
+      s << ',' << run.ended_early << '\n';
     }
   return s.str();
 }
@@ -531,6 +578,11 @@ json options_json(const EnvelopeOptions& o) {
                          {"method", method_name(o.horizon_search.method)}};
   j["asmp_horizon_fallback_s"] = o.asmp_horizon_fallback;
   j["attitude_replanning"] = o.attitude_replanning;
+  j["early_end"] = {{"enabled", o.early_end.enabled},
+                    {"attitude_fraction", o.early_end.attitude_fraction},
+                    {"rate_fraction", o.early_end.rate_fraction},
+                    {"vz_tolerance_m_s", o.early_end.vz_tolerance},
+                    {"periods", o.early_end.periods}};
   j["uncertainty"] = {{"mass", o.uncertainty.mass},
                       {"inertia", o.uncertainty.inertia},
                       {"thrust", o.uncertainty.thrust},
@@ -573,6 +625,8 @@ json case_json(const EnvelopeCase& cs) {
       k["final_pe_error_rad"] = lossless(e.final_pe_error_rad);
       k["worst_draw"] = e.worst_draw;
       k["draws_recovered"] = e.draws_recovered;
+      k["t_end_s"] = lossless(e.t_end_s);
+      k["ended_early"] = e.ended_early;
       a.push_back(k);
     }
     runs.push_back(a);
@@ -694,6 +748,12 @@ EnvelopeOptions options_from_json(const Reader& rd, const json& j) {
   else rd.fail("options.horizon_search.method", "pruned or dense_grid");
   o.asmp_horizon_fallback = rd.finite(j, "asmp_horizon_fallback_s");
   o.attitude_replanning = rd.boolean(j, "attitude_replanning");
+  const json& ee = rd.at(j, "early_end");
+  o.early_end.enabled = rd.boolean(ee, "enabled");
+  o.early_end.attitude_fraction = rd.finite(ee, "attitude_fraction");
+  o.early_end.rate_fraction = rd.finite(ee, "rate_fraction");
+  o.early_end.vz_tolerance = rd.finite(ee, "vz_tolerance_m_s");
+  o.early_end.periods = rd.finite(ee, "periods");
   const json& u = rd.at(j, "uncertainty");
   o.uncertainty.mass = rd.finite(u, "mass");
   o.uncertainty.inertia = rd.finite(u, "inertia");
@@ -737,6 +797,8 @@ EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t n
       e.final_pe_error_rad = rd.number(r, "final_pe_error_rad", std::numeric_limits<double>::infinity());
       e.worst_draw = static_cast<int>(rd.integer(r, "worst_draw"));
       e.draws_recovered = static_cast<int>(rd.integer(r, "draws_recovered"));
+      e.t_end_s = rd.number(r, "t_end_s");
+      e.ended_early = rd.boolean(r, "ended_early");
       v.push_back(e);
     }
     cs.runs.push_back(std::move(v));

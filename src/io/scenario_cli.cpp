@@ -46,6 +46,9 @@ void add_scenario_flags(CLI::App& app, ScenarioCli& c, const std::string& data_d
   app.add_option("--timings", c.timings,
                  "write the wall-clock figures (JSON) to this file (never in --json); III --compare-governor: "
                  "with Table 4's computation per period (\"computation\")");
+  app.add_flag("--full-duration", s.full_duration,
+               "I-2: fly every run for --duration (default: end a run once it has held the periodic equilibrium of "
+               "its target for 2 PE periods, docs/envelope.md \"Early end\"; --setup authors: off)");
   app.add_flag("--replan", s.replan, "I, I-2: Algorithm 1 event re-planning during the ASMP (authors: off)");
   app.add_option("--dt", s.dt,
                  "step (s, > 0; shipped I, II: 1 ms; I-2: 10 ms; III: 5 ms); III --compare-governor: also the "

@@ -255,6 +255,21 @@ void grid_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
                    {"range_lo_deg", s.grid.lo / kDeg}, {"dt_s", s.loop.dt}, {"duration_s", s.loop.duration},
                    {"phi_pe_deg", pe}, {"phi_pe_rejected_deg", rej}, {"replanning", s.attitude_replanning},
                    {"excess_threshold_N", s.loop.excess_threshold}};
+  const PeHoldStop& ee = s.grid.early_end;
+  if (ee.enabled)
+    j["settings"]["early_end"] = {
+        {"enabled", true},
+        {"attitude_tolerance_deg", ee.attitude_tolerance / kDeg},
+        {"rate_fraction_of_pe_spin", ee.rate_fraction},
+        {"vz_tolerance_m_s", ee.vz_tolerance},
+        {"hold_pe_periods", ee.periods},
+        {"rule", "a run ends once every sample of hold_pe_periods PE periods of its target (phi_PE after the ASMP; "
+                 "0 for the stand-alone hover) has |phi - phi_T| + |theta| <= attitude_tolerance, |p| + |q - q_T| "
+                 "+ |r - r_T| <= rate_fraction |psi_dot_T| and |v_z| <= vz_tolerance"},
+        {"figures", "every figure (max attitude and altitude errors, saturation excess and time) is up to the "
+                    "early end of its run; sat_time_percent divides by the full duration"}};
+  else
+    j["settings"]["early_end"] = {{"enabled", false}, {"figures", "over the full duration (or up to the crash)"}};
   horizon_json(j["settings"], s.planner);
   if (rep.upstream) {
     const UpstreamComparison& up = *rep.upstream;
@@ -263,6 +278,11 @@ void grid_out(const ScenarioReport& rep, json& j, std::ostringstream& text) {
   }
   text << "Scenario " << s.name << " (" << r.n << " x " << r.n << ", step " << step_deg << " deg): means, stand-alone -> "
        << "planner best   [authors' 81x81 means, docs/authors-code.md A19]\n";
+  if (ee.enabled)
+    text << "early end: a run ends once it has held the PE of its target for " << ee.periods
+         << " PE periods (figures up to the early end; --full-duration flies " << s.loop.duration << " s)\n";
+  else
+    text << "early end: off (every run flies " << s.loop.duration << " s unless it crashes)\n";
   for (const GridController& g : r.controllers) {
     json cj;
     cj["standalone"] = means_json(g.standalone);
@@ -847,6 +867,7 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
   }
   if (o.upstream) s.grid.upstream_grid = *o.upstream;
   if (o.replan) s.attitude_replanning = true;
+  if (o.full_duration) s.grid.early_end.enabled = false;
   if (o.dt) {
     if (!(std::isfinite(*o.dt) && *o.dt > 0)) bad_flag("--dt", "> 0 s (omit it for the scenario's step)", format_number(*o.dt));
     s.loop.dt = *o.dt;

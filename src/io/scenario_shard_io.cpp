@@ -56,7 +56,7 @@ bool scenario_shards(const ScenarioSpec& spec) {
 namespace {
 
 constexpr const char* kFormat = "ftmr-scenario-shard";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: I-2 early end (a version-1 grid shard flew the full duration)
 
 /// A double exactly: the shortest text that reads back to it (nlohmann), or "nan" / "inf" /
 /// "-inf" for a non-finite value (kept apart: they print differently).

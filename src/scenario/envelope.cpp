@@ -53,11 +53,14 @@ PlannerOptions planner_of(const EnvelopeOptions& o, double phi_pe) {
   return p;
 }
 
-QuadFaultModel fault_model_of(const Airframe& airframe, int failed_rotor) {
-  const QuadFaultModelResult qm = quad_fault_model(airframe, failed_rotor);
+QuadFaultModel fault_model_of(const Airframe& airframe, const QuadFaultModelResult& qm) {
   if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
     throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
   return qm.model;
+}
+
+QuadFaultModel fault_model_of(const Airframe& airframe, int failed_rotor) {
+  return fault_model_of(airframe, quad_fault_model(airframe, failed_rotor));
 }
 
 /// Runs fn(i) for i in [0, n) on `threads` threads (the caller included), results written by
@@ -174,6 +177,15 @@ bool EnvelopeOptions::IsValid(std::string* why) const {
     return bad(why, "uncertainty.draws", "0..1000", uncertainty.draws);
   if (uncertainty.draws == 0 && (uncertainty.mass > 0 || uncertainty.inertia > 0 || uncertainty.thrust > 0))
     return InvalidBecause(why, "uncertainty.draws: expected >= 1 when a fraction is > 0, got 0");
+  if (!(std::isfinite(early_end.attitude_fraction) && early_end.attitude_fraction > 0 &&
+        early_end.attitude_fraction <= 1))
+    return bad(why, "early_end.attitude_fraction", "in (0, 1] (of pe_tolerance)", early_end.attitude_fraction);
+  if (!(std::isfinite(early_end.rate_fraction) && early_end.rate_fraction > 0))
+    return bad(why, "early_end.rate_fraction", "finite and > 0 (of |psi_dot_PE|)", early_end.rate_fraction);
+  if (!(std::isfinite(early_end.vz_tolerance) && early_end.vz_tolerance > 0))
+    return bad(why, "early_end.vz_tolerance", "finite and > 0 (m/s)", early_end.vz_tolerance);
+  if (!(std::isfinite(early_end.periods) && early_end.periods >= 0))
+    return bad(why, "early_end.periods", "finite and >= 0 (PE periods)", early_end.periods);
   if (shard_count < 1) return bad(why, "shard_count", ">= 1", shard_count);
   if (shard_index < 0 || shard_index >= shard_count)
     return bad(why, "shard_index", "0 <= K < shard_count " + std::to_string(shard_count), shard_index);
@@ -325,7 +337,8 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
     throw std::invalid_argument("run_envelope_case: index " + std::to_string(index) + " outside 0.." +
                                 std::to_string(layout.total_cases - 1));
   const EnvelopeOptions& o = layout.options;
-  const QuadFaultModel model = fault_model_of(airframe, o.failed_rotor);
+  const QuadFaultModelResult nominal = quad_fault_model(airframe, o.failed_rotor);  // once per case
+  const QuadFaultModel model = fault_model_of(airframe, nominal);
   const double phi0 = layout.phi0[static_cast<size_t>(index / layout.n_theta)];
   const double theta0 = layout.theta0[static_cast<size_t>(index % layout.n_theta)];
   // Initial state (frame B): attitude of the cell in P, body rates given in P (w_B = R_BP w_P,
@@ -347,11 +360,13 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
   const EnvelopeUncertainty& unc = o.uncertainty;
   std::vector<Airframe> plants;
   std::vector<QuadFaultModel> truths;
+  std::vector<QuadFaultModelResult> plant_models;
   std::vector<EnvelopeDraw> draws;
   for (int d = 0; d < unc.draws; ++d) {
     draws.push_back(envelope_draw(unc, index, d));
     plants.push_back(perturbed_airframe(airframe, draws.back()));
-    truths.push_back(fault_model_of(plants.back(), o.failed_rotor));
+    plant_models.push_back(quad_fault_model(plants.back(), o.failed_rotor));
+    truths.push_back(fault_model_of(plants.back(), plant_models.back()));
   }
 
   EnvelopeCase cs;
@@ -383,9 +398,12 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
     }
     cs.certificates.push_back(std::move(c));
   }
-  auto fly = [&](const Airframe& plant, const ScenarioRunOptions& ro, double p) {
-    const ScenarioRunReport r = simulate_run(plant, x0, ro);
+  auto fly = [&](const Airframe& plant, const QuadFaultModelResult& pm, const ScenarioRunOptions& ro, double p) {
+    const ScenarioRunReport r = simulate_run(plant, pm, x0, ro);
+    cs.steps += r.loop.steps;
     EnvelopeRun e;
+    e.t_end_s = r.loop.t_end_s;
+    e.ended_early = r.pe_hold_stop;
     e.status = r.loop.status;
     e.crash_time_s = r.loop.crash_time_s;
     e.max_attitude_error_rad = r.loop.max_attitude_error_rad;
@@ -411,15 +429,20 @@ EnvelopeCase run_envelope_case(const Airframe& airframe, const EnvelopeReport& l
       ro.loop.duration = o.duration;
       ro.loop.failed_rotor = o.failed_rotor;
       ro.loop.excess_threshold = o.excess_threshold;
+      ro.stop.pe_hold.enabled = o.early_end.enabled;
+      ro.stop.pe_hold.attitude_tolerance = o.early_end.attitude_fraction * o.pe_tolerance;
+      ro.stop.pe_hold.rate_fraction = o.early_end.rate_fraction;
+      ro.stop.pe_hold.vz_tolerance = o.early_end.vz_tolerance;
+      ro.stop.pe_hold.periods = o.early_end.periods;
       if (unc.draws == 0) {
-        per.push_back(fly(airframe, ro, p));
+        per.push_back(fly(airframe, nominal, ro, p));
         continue;
       }
       ro.loop.controller_model = model;  // the onboard software knows the nominal vehicle only
       EnvelopeRun worst;
       int recovered = 0;
       for (int d = 0; d < unc.draws; ++d) {
-        const EnvelopeRun e = fly(plants[static_cast<size_t>(d)], ro, p);
+        const EnvelopeRun e = fly(plants[static_cast<size_t>(d)], plant_models[static_cast<size_t>(d)], ro, p);
         recovered += e.recovered ? 1 : 0;
         const bool worse = d == 0 || (!e.recovered && worst.recovered) ||
                            (e.recovered == worst.recovered && e.max_attitude_error_rad > worst.max_attitude_error_rad);

@@ -74,6 +74,14 @@ bool ScenarioRunOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(field.inflation) && field.inflation >= 0))
     return bad(why, "field.inflation", "finite and >= 0 (m)", field.inflation);
   if (!(stop.after_arrival >= 0)) return bad(why, "stop.after_arrival", ">= 0 (s; +inf = never)", stop.after_arrival);
+  if (!(std::isfinite(stop.pe_hold.attitude_tolerance) && stop.pe_hold.attitude_tolerance > 0))
+    return bad(why, "stop.pe_hold.attitude_tolerance", "finite and > 0 (rad)", stop.pe_hold.attitude_tolerance);
+  if (!(std::isfinite(stop.pe_hold.rate_fraction) && stop.pe_hold.rate_fraction > 0))
+    return bad(why, "stop.pe_hold.rate_fraction", "finite and > 0 (of |psi_dot_PE|)", stop.pe_hold.rate_fraction);
+  if (!(std::isfinite(stop.pe_hold.vz_tolerance) && stop.pe_hold.vz_tolerance > 0))
+    return bad(why, "stop.pe_hold.vz_tolerance", "finite and > 0 (m/s)", stop.pe_hold.vz_tolerance);
+  if (!(std::isfinite(stop.pe_hold.periods) && stop.pe_hold.periods >= 0))
+    return bad(why, "stop.pe_hold.periods", "finite and >= 0 (PE periods)", stop.pe_hold.periods);
   for (size_t i = 0; i < field.obstacles.size(); ++i) {
     const Obstacle& o = field.obstacles[i];
     if (!(std::isfinite(o.x_min) && std::isfinite(o.y_min) && std::isfinite(o.width) &&
@@ -218,6 +226,14 @@ class ReferenceSourceRun {
     return ref;
   }
 
+  /// True if the reference of the last sample is the fixed attitude target of PeHoldStop: the
+  /// planner's final hold at phi_PE (PlannerPhase::kArrived: after the ASMP without a route, or
+  /// in the safe zone; the PE hold before a PSMP leg is not final), or the stand-alone hover.
+  bool at_target() const noexcept {
+    if (o_.reference == ReferenceSource::kStandaloneHover) return true;
+    return o_.reference == ReferenceSource::kPlanner && planner_ && planner_->phase() == PlannerPhase::kArrived;
+  }
+
   /// Planner figures and the mean computation time, at the end of the run.
   void finish() {
     if (planner_) {
@@ -324,13 +340,69 @@ class RunBookkeeping {
   double min_clear_ = std::numeric_limits<double>::infinity();
 };
 
+/// PeHoldStop (run.hpp): the hold of the PE of the run's attitude target, sample by sample.
+class PeHold {
+ public:
+  PeHold(const QuadFaultModel& model, const ScenarioRunOptions& o, ScenarioRunReport& rep)
+      : h_(o.stop.pe_hold), rep_(rep), half_dt_(0.5 * o.loop.dt) {
+    if (!h_.enabled) return;
+    if (o.reference != ReferenceSource::kPlanner && o.reference != ReferenceSource::kStandaloneHover) return;
+    phi_t_ = o.reference == ReferenceSource::kPlanner ? o.planner.phi_pe : 0.0;
+    const PeriodicEquilibrium pe = periodic_equilibrium(model, phi_t_);
+    if (!pe || !(pe.period > 0) || !std::isfinite(pe.period)) return;
+    q_t_ = pe.q;
+    r_t_ = pe.r;
+    rate_tol_ = h_.rate_fraction * std::abs(pe.psi_dot);
+    hold_s_ = h_.periods * pe.period;
+    active_ = true;
+  }
+
+  bool active() const noexcept { return active_; }
+
+  /// Sample t (state in P); at_target: the reference is the target's (ReferenceSourceRun).
+  void observe(double t, const State& xp, bool at_target) noexcept {
+    if (!active_) return;
+    const bool holds = at_target && std::abs(xp(kPhi) - phi_t_) + std::abs(xp(kTheta)) <= h_.attitude_tolerance &&
+                       std::abs(xp(kP)) + std::abs(xp(kQ) - q_t_) + std::abs(xp(kR) - r_t_) <= rate_tol_ &&
+                       std::abs(xp(kVz)) <= h_.vz_tolerance;
+    if (!holds) {
+      since_.reset();
+      done_ = false;
+      return;
+    }
+    if (!since_) since_ = t;
+    done_ = t - *since_ >= hold_s_ - half_dt_;
+  }
+
+  /// True once the hold is long enough (after observe() of the same sample); records it.
+  bool stop() {
+    if (!done_) return false;
+    rep_.pe_hold_stop = true;
+    rep_.pe_hold_since_s = since_;
+    return true;
+  }
+
+ private:
+  const PeHoldStop& h_;
+  ScenarioRunReport& rep_;
+  const double half_dt_;
+  bool active_ = false, done_ = false;
+  double phi_t_ = 0, q_t_ = 0, r_t_ = 0, rate_tol_ = 0, hold_s_ = 0;
+  std::optional<double> since_;
+};
+
 }  // namespace
 
 ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
                                Recorder* recorder) {
   ValidateOrThrow(options, "ScenarioRunOptions");
+  return simulate_run(airframe, quad_fault_model(airframe, options.loop.failed_rotor), x0, options, recorder);
+}
+
+ScenarioRunReport simulate_run(const Airframe& airframe, const QuadFaultModelResult& qm, const State& x0,
+                               const ScenarioRunOptions& options, Recorder* recorder) {
+  ValidateOrThrow(options, "ScenarioRunOptions");
   if (!x0.allFinite()) throw std::invalid_argument("x0: expected a finite state, got a non-finite entry");
-  const QuadFaultModelResult qm = quad_fault_model(airframe, options.loop.failed_rotor);
   if (qm.status == QuadFaultModelStatus::kNotSymmetricQuadrotor || qm.status == QuadFaultModelStatus::kNoSuchRotor)
     throw std::invalid_argument("airframe '" + airframe.name + "': " + qm.message);
   // The onboard software's model: the planner and the FTC use loop.controller_model when set
@@ -342,19 +414,23 @@ ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const 
   const double z_ref = options.z_ref.value_or(x0(kZ));
   ReferenceSourceRun source(model, options, x0, z_ref, rep);
   RunBookkeeping book(options, rep);
-  // Both see every sample t_k (the closed loop calls the reference once per sample).
+  PeHold hold(model, options, rep);
+  // All see every sample t_k (the closed loop calls the reference once per sample).
   const ReferenceFn ref_fn = [&](double t, const State& x) {
     const State xp = state_in_paper_frame(model, x);
     const AttitudeReference ref = source(t, xp);
     book.observe(t, xp, ref);
+    hold.observe(t, xp, source.at_target());
     return ref;
   };
   ClosedLoopHooks hooks;
   hooks.recorder = recorder;
   // Early stop at the sample where the bookkeeping records the first collision, or
-  // stop.after_arrival after the arrival (nearest step).
-  if (book.needs_stop_hook()) hooks.stop = [&](double t, const State&) { return book.stop(t); };
-  rep.loop = run_closed_loop(airframe, options.controller, x0, ref_fn, options.loop, hooks);
+  // stop.after_arrival after the arrival (nearest step), or once the PE of the target is held.
+  const bool book_stops = book.needs_stop_hook();
+  if (book_stops || hold.active())
+    hooks.stop = [&, book_stops](double t, const State&) { return (book_stops && book.stop(t)) || hold.stop(); };
+  rep.loop = run_closed_loop(airframe, qm, options.controller, x0, ref_fn, options.loop, hooks);
   source.finish();
   book.finish();
   return rep;

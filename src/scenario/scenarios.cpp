@@ -383,6 +383,7 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
   const std::vector<long> mine = shard_cases(cells, hooks);
   const size_t per = 1 + np;  // runs per controller in a case
   std::vector<ScenarioCase> cases(mine.size());
+  const QuadFaultModelResult plant = quad_fault_model(airframe, spec.loop.failed_rotor);  // once, not per run
   long last_pct = -1;
   const std::function<void(long, long)> progress = [&](long done, long total) {
     const long pct = done * 100 / std::max(1L, total);
@@ -408,12 +409,13 @@ GridReport run_grid(const Airframe& airframe, const ScenarioSpec& spec, const Sc
           ScenarioRunOptions ro;
           ro.controller = controller_options(spec, spec.controllers[c]);
           ro.loop = spec.loop;
+          ro.stop.pe_hold = o.early_end;
           ro.reference = ReferenceSource::kStandaloneHover;
-          cs.runs[c * per] = figures_of(simulate_run(airframe, x0, ro));
+          cs.runs[c * per] = figures_of(simulate_run(airframe, plant, x0, ro));
           ro.reference = ReferenceSource::kPlanner;
           for (size_t p = 0; p < np; ++p) {
             ro.planner = planners[p];
-            cs.runs[c * per + 1 + p] = figures_of(simulate_run(airframe, x0, ro));
+            cs.runs[c * per + 1 + p] = figures_of(simulate_run(airframe, plant, x0, ro));
           }
         }
       },

@@ -91,6 +91,7 @@ void apply_setup(SetupPreset preset, ScenarioSpec& spec) {
       spec.bsc_filter_bandwidth.reset();
       spec.planner.hold_time = 15.0;
       spec.loop.excess_threshold = 0.0;  // A3: saturated while the excess is > 0 (round-off included)
+      spec.grid.early_end.enabled = false;  // the code flies every run for 15 s (and counts round-off)
       break;
     case SetupPreset::kFtmr:  // docs/vehicle-defaults.md: every vehicle value computed
       spec.gains = GainPreset::kPaper;

@@ -5,4 +5,5 @@ ftmr_add_module(NAME sim
     simulator.cpp
     rotor_drag.cpp
     recorder.cpp
+    step_cost.cpp
   DEPS ftmr::core)

@@ -122,4 +122,13 @@ ClosedLoopReport run_closed_loop(const Airframe& airframe, const NdiFtcOptions& 
                                  const ClosedLoopOptions& options = ClosedLoopOptions{},
                                  const ClosedLoopHooks& hooks = ClosedLoopHooks{});
 
+/// The same with `plant` = quad_fault_model(airframe, options.failed_rotor) already computed by
+/// the caller (a sweep computes it once per vehicle, not per run: its phi_PE range bisection
+/// costs as much as a few hundred steps). Throws std::invalid_argument if plant maps R4 to
+/// another rotor than options.failed_rotor.
+ClosedLoopReport run_closed_loop(const Airframe& airframe, const QuadFaultModelResult& plant,
+                                 const NdiFtcOptions& controller, const State& x0, const ReferenceFn& reference,
+                                 const ClosedLoopOptions& options = ClosedLoopOptions{},
+                                 const ClosedLoopHooks& hooks = ClosedLoopHooks{});
+
 }  // namespace ftmr

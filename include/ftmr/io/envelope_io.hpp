@@ -45,6 +45,8 @@ struct EnvelopeArgs {
   std::optional<double> vz0;               ///< --vz0 (m/s)
   std::optional<double> z0;                ///< --z0 (m)
   bool replan = false;                     ///< --replan
+  bool full_duration = false;              ///< --full-duration (no early end)
+  std::optional<double> hold_periods;      ///< --hold-periods (PE periods of the early end)
   std::optional<double> uncertainty_mass;     ///< --uncertainty-mass (fraction)
   std::optional<double> uncertainty_inertia;  ///< --uncertainty-inertia (fraction)
   std::optional<double> uncertainty_thrust;   ///< --uncertainty-thrust (fraction of F_max)

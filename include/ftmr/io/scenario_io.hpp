@@ -28,6 +28,7 @@ struct ScenarioOverrides {
   std::optional<double> grid_range_deg;        ///< --grid-range (I-2): [-range, range]
   std::optional<std::string> upstream;         ///< --upstream (I-2)
   bool replan = false;                         ///< --replan (I, I-2)
+  bool full_duration = false;                  ///< --full-duration (I-2: no early end)
   std::optional<double> dt;                    ///< --dt (s)
   std::optional<double> duration;              ///< --duration (s)
   std::optional<double> window_start;          ///< --window-start (s from the failure)

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include "ftmr/sim/step_cost.hpp"
+
 namespace ftmr::io {
 
 /// Seconds since construction (steady clock).
@@ -31,6 +33,13 @@ struct Timings {
   /// (e.g. io/scenario_io.hpp scenario_timings_json).
   std::string computation = {};
 };
+
+/// The "computation" object of a simulating sweep (issue 27): {"simulated_steps": n,
+/// "simulated_steps_per_s_per_thread": n / (wall_s threads), "simulator_step_s": the floor's
+/// best per-step time, "simulator_steps_per_s": 1 / that, "floor_ratio": the ratio of the two
+/// rates (>= 0.8: the sweep runs at the simulator's floor), "simulator_step_measurement": how}
+/// (null + reason where a figure is not defined).
+std::string throughput_json(long simulated_steps, double wall_s, int threads, const SimulatorStepCost& floor);
 
 /// The JSON object (pretty-printed, trailing newline; no NaN: null + reason).
 std::string timings_json(const Timings& t);

@@ -70,6 +70,22 @@ EnvelopeDraw envelope_draw(const EnvelopeUncertainty& u, long index, int draw) n
 /// `airframe` with the deviations of `d` applied (EnvelopeUncertainty comment).
 Airframe perturbed_airframe(const Airframe& airframe, const EnvelopeDraw& d);
 
+/// Early end of every run (docs/envelope.md "Early end"; scenario/run.hpp PeHoldStop): a run
+/// ends once it has held the PE of its phi_PE candidate - |phi - phi_PE| + |theta| <=
+/// attitude_fraction * pe_tolerance, |p| + |q - q_PE| + |r - r_PE| <= rate_fraction |psi_dot_PE|,
+/// |v_z| <= vz_tolerance - at every sample of `periods` PE periods after the ASMP; it is then
+/// recovered (its final PE error is <= the hold tolerance <= pe_tolerance). A crash ends a run as
+/// before. The figures of an early-ended run (max attitude error, saturation time and excess,
+/// final PE error) are those of [0, t_end_s], exactly those of a run of duration t_end_s.
+/// enabled = false flies every run for `duration` (verify-envelope --full-duration).
+struct EnvelopeEarlyEnd {
+  bool enabled = true;
+  double attitude_fraction = 0.5;  ///< of pe_tolerance, in (0, 1]
+  double rate_fraction = 0.05;     ///< of |psi_dot_PE|, > 0
+  double vz_tolerance = 0.05;      ///< m/s, > 0
+  double periods = 2.0;            ///< PE periods, >= 0
+};
+
 /// Where the vehicle-dependent values of a sweep came from (reported, and kept in the shard
 /// header; run_envelope flies the numbers in EnvelopeOptions, not these). Set by
 /// resolve_envelope_values (scenario/vehicle_values.hpp); a sweep built in code reports "given".
@@ -114,6 +130,7 @@ struct EnvelopeOptions {
   /// default) flies the first, certified ASMP unchanged, so certificate and run compare directly.
   bool attitude_replanning = false;
   EnvelopeUncertainty uncertainty;        ///< parameter uncertainty (draws = 0: none)
+  EnvelopeEarlyEnd early_end;             ///< end a settled run early (enabled by default)
   int shard_index = 0;                    ///< K, 0 <= K < shard_count
   int shard_count = 1;                    ///< N >= 1
 
@@ -173,6 +190,8 @@ struct EnvelopeRun {
   /// error; first wins ties).
   int worst_draw = -1;                 ///< its draw index (-1 without uncertainty)
   int draws_recovered = 0;             ///< draws that recovered (0 without uncertainty)
+  double t_end_s = 0;                  ///< s, time of the last sample (crash, early end or duration)
+  bool ended_early = false;            ///< the PE hold of EnvelopeEarlyEnd ended the run
 };
 
 /// One case: the cell and its results (candidates in EnvelopeReport::phi_pe order).
@@ -180,6 +199,9 @@ struct EnvelopeCase {
   long index = 0;                                 ///< i_phi * n_theta + i_theta
   std::vector<EnvelopeCertificate> certificates;  ///< per candidate
   std::vector<std::vector<EnvelopeRun>> runs;     ///< [controller][candidate]
+  /// Simulator steps of the case (every controller, candidate and draw; throughput only: not
+  /// in the shard file, 0 after a merge).
+  long steps = 0;
 };
 
 /// The verdict of one (case, controller) (see the file comment).

@@ -97,13 +97,37 @@ struct GovernorBaseline {
   double period() const noexcept { return variant == GovernorVariant::kPredictive ? predictive.period : options.period; }
 };
 
-/// Early ends of a run. Both use ClosedLoopHooks::stop: the run is simulated once.
+/// Early end of a run that has settled on the periodic equilibrium (PE) of its attitude target
+/// (docs/envelope.md "Early end"). The target phi_T is planner.phi_pe with the planner (counted
+/// only once the planner holds phi_PE for good, PlannerPhase::kArrived: after the ASMP of a run
+/// without a route, or inside the safe zone) and 0 for the stand-alone
+/// hover (the position law and the governor have no fixed target: never ended early); its PE
+/// (planner/periodic_equilibrium.hpp, the onboard model) gives q_T, r_T and the period
+/// 2 pi / |psi_dot_T|. A sample t_k (P frame) HOLDS when
+///   |phi - phi_T| + |theta|             <= attitude_tolerance
+///   |p| + |q - q_T| + |r - r_T|         <= rate_fraction |psi_dot_T|
+///   |v_z|                               <= vz_tolerance
+/// and the run ends at the first sample that has held, with every sample in between, for
+/// `periods` PE periods (t_k - t_first >= periods * period - dt / 2). A target without a PE
+/// (periodic_equilibrium not ok) is never ended early. Crashes end a run as before
+/// (ClosedLoopOptions::stop_on_crash).
+struct PeHoldStop {
+  bool enabled = false;
+  double attitude_tolerance = 0.05;  ///< rad, > 0
+  double rate_fraction = 0.05;       ///< of |psi_dot_T|, > 0
+  double vz_tolerance = 0.05;        ///< m/s, > 0
+  double periods = 2.0;              ///< PE periods, >= 0
+};
+
+/// Early ends of a run. All use ClosedLoopHooks::stop: the run is simulated once.
 struct RunStops {
   /// Stop the run at the first collision sample (otherwise the first one is only recorded).
   bool on_collision = false;
   /// s, >= 0 (+inf = never): end the run at the first sample t_k >= arrival + this (nearest
   /// step; needs a route).
   double after_arrival = std::numeric_limits<double>::infinity();
+  /// End the run once it holds the PE of its target (PeHoldStop).
+  PeHoldStop pe_hold;
 };
 
 struct ScenarioRunOptions {
@@ -163,6 +187,9 @@ struct [[nodiscard]] ScenarioRunReport {
   bool collided = false;
   std::optional<double> collision_time_s;  ///< s, first sample inside an inflated obstacle
   int collision_obstacle = -1;             ///< index into options.field.obstacles (-1: none)
+  // PE hold (options.stop.pe_hold):
+  bool pe_hold_stop = false;               ///< the run ended early, holding the PE of its target
+  std::optional<double> pe_hold_since_s;   ///< s, first sample of the hold that ended it
   double min_clearance_m = 0;  ///< m, min over samples of the distance to the nearest raw obstacle
 };
 
@@ -173,6 +200,10 @@ struct [[nodiscard]] ScenarioRunReport {
 /// airframe the simulator / quad_fault_model() / Planner reject.
 ScenarioRunReport simulate_run(const Airframe& airframe, const State& x0, const ScenarioRunOptions& options,
                                Recorder* recorder = nullptr);
+/// The same with `plant` = quad_fault_model(airframe, options.loop.failed_rotor) already computed
+/// (sweeps: once per vehicle; control/closed_loop.hpp run_closed_loop overload).
+ScenarioRunReport simulate_run(const Airframe& airframe, const QuadFaultModelResult& plant, const State& x0,
+                               const ScenarioRunOptions& options, Recorder* recorder = nullptr);
 
 /// The state x (frame B) expressed in the paper frame P of `model` (positions and velocities
 /// unchanged, Euler angles of R_WP, body rates in P). Identity for yaw_offset = 0.

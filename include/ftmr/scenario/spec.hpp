@@ -76,6 +76,16 @@ struct GridSpec {
   std::vector<double> phi_pe{0.0, 20 * kScenarioDeg, 40 * kScenarioDeg, 60 * kScenarioDeg};
   /// The authors' upstream_grid.json to compare with; empty = no comparison.
   std::string upstream_grid;
+  /// Early end of every run of the grid (issue 27, docs/envelope.md "Early end"): a run ends once
+  /// it has held the PE of its target (phi_PE, or 0 for the stand-alone hover) for `periods` PE
+  /// periods within 0.05 rad, 5 % of the PE spin rate and 0.05 m/s; its figures are then those
+  /// up to the early end. enabled = false (simulate-scenario --full-duration, --setup authors)
+  /// flies every run for loop.duration.
+  PeHoldStop early_end = [] {
+    PeHoldStop h;
+    h.enabled = true;
+    return h;
+  }();
 };
 
 /// Scenario II / III: the route is spec.planner (waypoints, safe zone, switching radius).
@@ -102,7 +112,7 @@ struct GovernorComparisonSpec {
   VirtualControl law = VirtualControl::kPD;  ///< Fig. 22: PD
   PositionNoise noise{0.01, 0.01, 1};      ///< paper: 0.01 m every 10 ms
   GovernorBaseline governor;               ///< options + roll-command filter
-  RunStops stop{true, 5.0};                ///< end at the first collision / 5 s after arrival
+  RunStops stop{true, 5.0, {}};              ///< end at the first collision / 5 s after arrival
   /// Horizon sweep (s; empty = none): with compare_governor, fly only the governor, `runs` runs
   /// at each horizon (kPredictive: horizon_steps = round(h / period), a whole multiple; kOneStep:
   /// options.horizon = h). At most 64 values, each > 0.
