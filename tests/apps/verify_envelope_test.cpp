@@ -190,6 +190,8 @@ TEST_CASE("verify-envelope: bad input exits 2, names the flag and writes nothing
       {"--failed-rotor 4 --phi0-range -40 40 --theta0-range -40 40 --step 0.0001", "--step 0.0001 deg"},
       {base + " --dt 1e-7", "steps per run"},
       {base + " --threads 0", "--threads: expected"},
+      {base + " --hold-periods -1", "--hold-periods: expected"},
+      {base + " --hold-periods 2 --full-duration", "--hold-periods: expected no --full-duration"},
   };
   for (const Bad& b : bad) {
     const Args args = concat({{"--airframe", paper()}, words(b.args), {"--out", out.string(), "--json"}});
@@ -241,4 +243,46 @@ TEST_CASE("GNU parallel runs a 2-shard sweep and ftmr-merge combines it byte-ide
   const Run r = ftmr::test::run_process(parallel, again);
   CHECK(r.code == 0);
   CHECK(merge({(dir / "out").string(), "--json"}).out == u.out);
+}
+
+TEST_CASE("verify-envelope: early end by default, --full-duration flies every run to the end; throughput on "
+          "stderr and in --timings only",
+          "[apps][verify-envelope][early_end]") {
+  // The small sweep (4 s runs, phi_PE 20 and 40 deg): issue 27's contract of the two modes.
+  const fs::path dir = scratch("early");
+  fs::create_directories(dir);
+  const fs::path timings = dir / "timings.json";
+  const Run e = envelope(concat({small(), {"--json", "--timings", timings.string()}}));
+  const Run f = envelope(concat({small(), {"--json", "--full-duration"}}));
+  INFO(e.err << f.err);
+  REQUIRE(e.code == 0);
+  REQUIRE(f.code == 0);
+  const json je = json::parse(e.out), jf = json::parse(f.out);
+  CHECK(je.at("settings").at("early_end").at("enabled") == true);
+  CHECK(jf.at("settings").at("early_end").at("enabled") == false);
+  REQUIRE(je.at("cells").size() == jf.at("cells").size());
+  long ended = 0;
+  for (size_t i = 0; i < je.at("cells").size(); ++i) {
+    const json &a = je.at("cells")[i], &b = jf.at("cells")[i];
+    CHECK(a.at("class") == b.at("class"));  // docs/envelope.md: the early end changes no class
+    CHECK(b.at("ended_early") == false);
+    if (a.at("ended_early").get<bool>()) {
+      ++ended;
+      CHECK(a.at("t_end_s").get<double>() < 4.0);  // --duration 4
+      CHECK(a.at("simulated_recovered") == true);
+    } else if (b.at("crash_time_s").is_null()) {
+      CHECK(b.at("t_end_s").get<double>() == Approx(4.0).margin(1e-9));
+    }
+  }
+  CHECK(ended > 0);
+  // Throughput: stderr and the timings file, never stdout.
+  CHECK(e.err.find("steps/s per thread") != std::string::npos);
+  CHECK(e.err.find("Simulator::step alone") != std::string::npos);
+  CHECK(e.out.find("steps_per_s") == std::string::npos);
+  const json t = json::parse(slurp(timings));
+  const json& c = t.at("computation");
+  CHECK(c.at("simulated_steps").get<long>() > 0);
+  CHECK(c.at("simulator_step_s").get<double>() > 0);
+  CHECK(c.at("floor_ratio").get<double>() ==
+        Approx(c.at("simulated_steps_per_s_per_thread").get<double>() * c.at("simulator_step_s").get<double>()));
 }

@@ -21,6 +21,8 @@
 
 #include "ftmr/scenario/envelope.hpp"
 #include "ftmr/scenario/run.hpp"
+#include "ftmr/scenario/scenario_file.hpp"
+#include "ftmr/scenario/scenarios.hpp"
 
 using namespace ftmr;
 
@@ -192,4 +194,36 @@ TEST_CASE("early end: invalid hold settings are named", "[scenario][envelope][ea
   ro.stop.pe_hold.vz_tolerance = 0;
   CHECK_FALSE(ro.IsValid(&why));
   CHECK_THAT(why, Catch::Contains("stop.pe_hold.vz_tolerance"));
+}
+
+TEST_CASE("early end: scenario I-2 (20 deg grid) crashes where the full duration crashes, figures of a prefix",
+          "[scenario][I-2][early_end]") {
+  // data/scenarios/I-2.toml at a 20 deg step (5 x 5 cells), three laws, stand-alone + 4 phi_PE.
+  ScenarioSpec o = load_scenario_file(std::string(FTMR_DATA_DIR) + "/scenarios/I-2.toml");
+  o.grid.step = 20 * kDeg;
+  REQUIRE(o.grid.early_end.enabled);  // the default
+  ScenarioHooks h;
+  h.threads = 2;
+  const GridReport early = run_grid(paper_airframe(), o, h);
+  o.grid.early_end.enabled = false;
+  const GridReport full = run_grid(paper_airframe(), o, h);
+  REQUIRE(early.controllers.size() == full.controllers.size());
+  for (size_t c = 0; c < full.controllers.size(); ++c) {
+    const GridController &ge = early.controllers[c], &gf = full.controllers[c];
+    REQUIRE(ge.cells.size() == 25);
+    CHECK(ge.standalone.n_crash == gf.standalone.n_crash);
+    CHECK(ge.planner_best.n_crash == gf.planner_best.n_crash);
+    for (size_t i = 0; i < gf.cells.size(); ++i) {
+      const GridCell &a = ge.cells[i], &b = gf.cells[i];
+      INFO(to_string(gf.law) << " cell " << i);
+      CHECK(a.standalone.crash_time_s == b.standalone.crash_time_s);
+      CHECK(a.standalone.max_attitude_error_rad <= b.standalone.max_attitude_error_rad);
+      CHECK(a.standalone.sat_time_s <= b.standalone.sat_time_s + 1e-12);
+      for (size_t p = 0; p < b.planner.size(); ++p) {
+        CHECK(a.planner[p].crash_time_s == b.planner[p].crash_time_s);
+        CHECK(a.planner[p].max_attitude_error_rad <= b.planner[p].max_attitude_error_rad);
+        CHECK(a.planner[p].sat_excess_max_N <= b.planner[p].sat_excess_max_N);
+      }
+    }
+  }
 }
