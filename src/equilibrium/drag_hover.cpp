@@ -456,6 +456,9 @@ DragPoint recheck(const HoverModel& m, const HoverDrag& dr, const DragHoverNlp& 
   }
   nlp.constraints(x, g);
   const double eq = g.head(ne).cwiseAbs().maxCoeff();
+  // The polish is unconstrained: a point that left its NLP's rate interval (its sense of rotation)
+  // belongs to the other problem and is not this one's result.
+  if (x[3] < nlp.x_lo()[3] - 1e-12 || x[3] > nlp.x_hi()[3] + 1e-12) return p;
   nlp.unpack(x, &p.n, &p.Omega, &p.F, &p.d, nullptr);
   if (!(eq <= 1e-9) || !p.F.allFinite() || !p.d.allFinite()) return p;
   // Independent re-check of the balances with the rotor speeds from the thrusts.
