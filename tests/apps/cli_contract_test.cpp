@@ -56,6 +56,9 @@ TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in
       // files
       {rep, {"--airframes", kBad}, 2, "bad_airframes"},
       {rep, {"--airframes", (out / "none").string()}, 2, "not a readable directory"},
+      {rep, {"--survival-margin-percent", "60"}, 2, "--survival-margin-percent: expected a number in [0, 50] %"},
+      {rep, {"--position-error-mm", "-2"}, 2, "--position-error-mm: expected"},
+      {rep, {"--axis-error-deg", "inf"}, 2, "--axis-error-deg: expected"},
       {tilt, {"--airframe", kBad + "negative_mass.toml", "--out", o}, 2, "--airframe: "},
       {tilt, {"--airframe", FTMR_DATA_DIR, "--out", o}, 2, "--airframe: "},
       {phipe, {"--airframe", kAf + "no_such_file.toml", "--out", o}, 2, "--airframe: "},
