@@ -40,8 +40,12 @@ std::string throughput_json(long simulated_steps, double wall_s, int threads, co
   j["simulated_steps"] = simulated_steps;
   const bool have_rate = wall_s > 0 && std::isfinite(wall_s) && threads > 0;
   const double rate = have_rate ? static_cast<double>(simulated_steps) / wall_s / threads : 0.0;
-  if (have_rate) j["simulated_steps_per_s_per_thread"] = rate;
-  else j["simulated_steps_per_s_per_thread"] = nullptr, why["simulated_steps_per_s_per_thread"] = "wall time not > 0";
+  if (have_rate) {
+    j["simulated_steps_per_s_per_thread"] = rate;
+  } else {
+    j["simulated_steps_per_s_per_thread"] = nullptr;
+    why["simulated_steps_per_s_per_thread"] = "wall time not > 0";
+  }
   const bool have_floor = floor.seconds_per_step > 0 && std::isfinite(floor.seconds_per_step);
   if (have_floor) {
     j["simulator_step_s"] = floor.seconds_per_step;
@@ -50,8 +54,12 @@ std::string throughput_json(long simulated_steps, double wall_s, int threads, co
     j["simulator_step_s"] = j["simulator_steps_per_s"] = nullptr;
     why["simulator_step_s"] = why["simulator_steps_per_s"] = "step time not > 0 (clock resolution)";
   }
-  if (have_rate && have_floor) j["floor_ratio"] = rate * floor.seconds_per_step;
-  else j["floor_ratio"] = nullptr, why["floor_ratio"] = "a rate is not defined";
+  if (have_rate && have_floor) {
+    j["floor_ratio"] = rate * floor.seconds_per_step;
+  } else {
+    j["floor_ratio"] = nullptr;
+    why["floor_ratio"] = "a rate is not defined";
+  }
   j["simulator_step_measurement"] = "best of " + std::to_string(floor.repeats) + " loops of " +
                                     std::to_string(floor.steps) +
                                     " Simulator::step on the sweep's airframe and dt, rotor failed, at start-up "

@@ -29,7 +29,10 @@ SimulatorStepCost simulator_step_cost(const Airframe& airframe, int failed_rotor
   double most = 0;
   for (int i = 0; i < n; ++i) {
     const double d = pf.dot(airframe.rotors[static_cast<size_t>(i)].position_B);
-    if (i != failed_rotor && (opposite == failed_rotor || d < most)) most = d, opposite = i;
+    if (i != failed_rotor && (opposite == failed_rotor || d < most)) {
+      most = d;
+      opposite = i;
+    }
   }
   const int active = n > 2 ? n - 2 : 1;
   RotorVec u(n);
