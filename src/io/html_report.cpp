@@ -109,23 +109,137 @@ void airframe_section(std::ostringstream& h, const json& rep) {
        "Margin: the smallest distance of a rotor thrust to its limits at the best equilibrium.</p>\n"
        "<table class=\"verdicts\"><tr><th>vehicle</th><th>rotors</th><th>nominal hover</th><th>single failures survived</th>"
        "<th>per failed rotor (verdict, margin N)</th></tr>\n";
+  std::string rule;  // the survival rule of the first airframe that states one (docs/verdict-robustness.md §7)
   for (const json& a : at(rep, {"airframes"}).is_array() ? at(rep, {"airframes"}) : json::array()) {
-    int survived = 0, n = 0;
+    int survived = 0, boundary = 0, fragile = 0, n = 0;
     std::ostringstream per;
     for (const json& f : at(a, {"single_failures"}).is_array() ? at(a, {"single_failures"}) : json::array()) {
       ++n;
       const std::string v = at(f, {"verdict"}).is_string() ? at(f, {"verdict"}).get<std::string>() : "unknown";
-      if (v == "controllable" || v == "still" || v == "spinning") ++survived;
+      // The survival class of ftmr-report; an older report.json without it counts every verdict
+      // but none as survived, as before.
+      const json& cls_j = at(f, {"survival"});
+      const std::string cls = cls_j.is_string() ? cls_j.get<std::string>()
+                                                : (v == "controllable" || v == "still" || v == "spinning" ? "survived" : "lost");
+      survived += cls == "survived";
+      boundary += cls == "boundary";
+      fragile += cls == "fragile";
       const json& margin = v == "spinning" ? at(f, {"spinning_hover_margin_N"}) : at(f, {"still_hover_margin_N"});
       per << "<span class=\"v-" << esc(v) << "\">R" << text(at(f, {"failed_rotor"})) << ": " << esc(v);
-      if (v == "still" || v == "spinning") per << " " << num(margin);
+      if (v == "controllable" || v == "still" || v == "spinning") per << " " << num(margin);
+      if (cls == "boundary" || cls == "fragile") per << " <b>" << esc(cls) << "</b>";
+      const json& fr = at(f, {"robustness", "fragile"});
+      if (cls == "boundary" && fr.is_boolean() && fr.get<bool>()) per << " <b>fragile</b>";
+      // A still / controllable verdict at the boundary or fragile may have a spinning fallback.
+      const json& spin = at(f, {"spinning_hover_margin_N"});
+      if ((cls == "boundary" || cls == "fragile") && v != "spinning" && spin.is_number())
+        per << " (spinning " << num(spin) << ")";
+      const json& wc = at(f, {"robustness", "worst_case_margin_N"});
+      if (at(f, {"robustness", "analysed"}).is_boolean() && at(f, {"robustness", "analysed"}).get<bool>())
+        per << " (worst case &ge; " << num(wc) << ")";
       per << "</span> ";
     }
+    const json& sv = at(a, {"single_failure_survival"});
+    if (rule.empty() && sv.is_object()) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "Survived: a verdict with margin above %s %% of the vehicle's largest rotor thrust limit that stays "
+                    "guaranteed when every rotor position is off by up to &plusmn;%s mm per coordinate and every axis by "
+                    "&plusmn;%s&deg;. ",
+                    num(at(sv, {"threshold_fraction_of_max_rotor_thrust"}).is_number()
+                            ? json(100.0 * at(sv, {"threshold_fraction_of_max_rotor_thrust"}).get<double>())
+                            : json(nullptr)).c_str(),
+                    num(at(sv, {"position_error_m"}).is_number() ? json(1e3 * at(sv, {"position_error_m"}).get<double>())
+                                                                 : json(nullptr)).c_str(),
+                    num(at(sv, {"axis_error_rad"}).is_number()
+                            ? json(at(sv, {"axis_error_rad"}).get<double>() * 57.29577951308232)
+                            : json(nullptr)).c_str());
+      rule = std::string(buf) +
+             "<b>boundary</b>: margin at or below that threshold; <b>fragile</b>: above it, but the verdict is not "
+             "guaranteed inside that geometry-error box (certified worst-case still margin; controllable and still "
+             "verdicts only, spinning verdicts are classed by their margin alone; docs/verdict-robustness.md).";
+    }
+    std::ostringstream head;
+    if (sv.is_object())
+      head << survived << " survived, " << boundary << " boundary, " << fragile << " fragile of " << n;
+    else  // an older report.json: no survival classes
+      head << survived << " of " << n;
+    std::string thr;
+    if (at(sv, {"threshold_N"}).is_number()) thr = "<br><span class=\"note\">threshold " + num(at(sv, {"threshold_N"})) + " N</span>";
     h << "<tr><td>" << text(at(a, {"name"})) << "</td><td>" << text(at(a, {"num_rotors"})) << "</td><td>"
-      << text(at(a, {"nominal_hover", "status"})) << "</td><td class=\"big\">" << survived << " of " << n
+      << text(at(a, {"nominal_hover", "status"})) << "</td><td class=\"big survival\">" << head.str() << thr
       << "</td><td>" << per.str() << "</td></tr>\n";
   }
   h << "</table>\n";
+  if (!rule.empty()) h << "<p class=\"note\" id=\"survival-rule\">" << rule << "</p>\n";
+}
+
+/// Inline SVG line plot of one case's spinning margin vs body yaw damping
+/// (spinning_hover.yaw_damping_sweep), with the zero line and min_yaw_damping marked. "" if the
+/// sweep has fewer than two numeric points.
+std::string yaw_damping_svg(const json& sp) {
+  std::vector<std::pair<double, double>> pts;
+  for (const json& q : at(sp, {"yaw_damping_sweep"}).is_array() ? at(sp, {"yaw_damping_sweep"}) : json::array())
+    if (at(q, {"yaw_damping_N_m_s"}).is_number() && at(q, {"margin_N"}).is_number()) {
+      const double k = at(q, {"yaw_damping_N_m_s"}).get<double>(), m = at(q, {"margin_N"}).get<double>();
+      if (std::isfinite(k) && std::isfinite(m)) pts.emplace_back(k, m);
+    }
+  if (pts.size() < 2) return "";
+  double x0 = pts.front().first, x1 = x0, y0 = 0, y1 = 0;
+  for (const auto& [k, m] : pts) {
+    x0 = std::min(x0, k);
+    x1 = std::max(x1, k);
+    y0 = std::min(y0, m);
+    y1 = std::max(y1, m);
+  }
+  if (!(x1 > x0)) return "";
+  if (!(y1 > y0)) y1 = y0 + 1;
+  const double W = 340, H = 190, L = 55, R = 10, T = 10, B = 35;
+  auto X = [&](double k) { return L + (W - L - R) * (k - x0) / (x1 - x0); };
+  auto Y = [&](double m) { return T + (H - T - B) * (y1 - m) / (y1 - y0); };
+  char buf[160];
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"yaw-damping\" width=\"" << W << "\" height=\"" << H
+    << "\" role=\"img\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
+    << "\" fill=\"none\" stroke=\"#999\"/>";
+  std::snprintf(buf, sizeof buf, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#b2182b\" stroke-dasharray=\"4 3\"/>",
+                L, Y(0), W - R, Y(0));
+  s << buf;
+  const json& kmin = at(sp, {"min_yaw_damping_N_m_s"});
+  if (kmin.is_number() && kmin.get<double>() > x0 && kmin.get<double>() <= x1) {
+    std::snprintf(buf, sizeof buf, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"#1b7837\"/>",
+                  X(kmin.get<double>()), T, X(kmin.get<double>()), H - B);
+    s << buf;
+  }
+  s << "<polyline fill=\"none\" stroke=\"#2166ac\" stroke-width=\"2\" points=\"";
+  for (const auto& [k, m] : pts) {
+    std::snprintf(buf, sizeof buf, "%.1f,%.1f ", X(k), Y(m));
+    s << buf;
+  }
+  s << "\"/>";
+  for (const auto& [k, m] : pts) {
+    std::snprintf(buf, sizeof buf, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.5\" fill=\"%s\"/>", X(k), Y(m),
+                  m >= 0 ? "#2166ac" : "#b2182b");
+    s << buf;
+  }
+  auto label = [&](double x, double y, const char* anchor, const std::string& t) {
+    std::snprintf(buf, sizeof buf, "<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" text-anchor=\"%s\">", x, y, anchor);
+    s << buf << esc(t) << "</text>";
+  };
+  std::snprintf(buf, sizeof buf, "%.3g", y1);
+  label(L - 4, T + 8, "end", buf);
+  std::snprintf(buf, sizeof buf, "%.3g", y0);
+  label(L - 4, H - B, "end", buf);
+  if (Y(0) - Y(y1) > 10 && Y(y0) - Y(0) > 10) label(L - 4, Y(0) + 3, "end", "0");
+  std::snprintf(buf, sizeof buf, "%.3g", x0);
+  label(L, H - B + 12, "start", buf);
+  std::snprintf(buf, sizeof buf, "%.3g", x1);
+  label(W - R, H - B + 12, "end", buf);
+  label(L + (W - L - R) / 2, H - 6, "middle", "body yaw damping k_r (N m s/rad)");
+  std::snprintf(buf, sizeof buf, "<text x=\"12\" y=\"%.1f\" font-size=\"10\" text-anchor=\"middle\" transform=\"rotate(-90 12 %.1f)\">",
+                T + (H - T - B) / 2, T + (H - T - B) / 2);
+  s << buf << "margin (N)</text></svg>";
+  return s.str();
 }
 
 void hover_section(std::ostringstream& h, const json& hv, const std::string& path) {
@@ -140,16 +254,36 @@ void hover_section(std::ostringstream& h, const json& hv, const std::string& pat
   for (const json& s : sets) count[at(s, {"verdict"}).is_string() ? at(s, {"verdict"}).get<std::string>() : "?"]++;
   h << "<p>" << sets.size() << " failure sets:";
   for (const auto& [v, c] : count) h << " <span class=\"v-" << esc(v) << "\">" << esc(v) << " " << c << "</span>";
-  h << "</p>\n<table><tr><th>failed rotors</th><th>verdict</th><th>why</th></tr>\n";
+  h << "</p>\n<table><tr><th>failed rotors</th><th>verdict</th><th>spinning margin set by</th><th>why</th></tr>\n";
   for (const json& s : sets) {
     std::string failed;
     for (const json& r : at(s, {"failed"}).is_array() ? at(s, {"failed"}) : json::array())
       failed += (failed.empty() ? "" : ", ") + text(r);
     const std::string v = at(s, {"verdict"}).is_string() ? at(s, {"verdict"}).get<std::string>() : "?";
-    h << "<tr><td>" << failed << "</td><td class=\"v-" << esc(v) << "\">" << esc(v) << "</td><td class=\"note\">"
-      << text(at(s, {"verdict_reason"})) << "</td></tr>\n";
+    h << "<tr><td>" << failed << "</td><td class=\"v-" << esc(v) << "\">" << esc(v) << "</td><td>"
+      << text(at(s, {"spinning_hover", "decided_by"})) << "</td><td class=\"note\">" << text(at(s, {"verdict_reason"}))
+      << "</td></tr>\n";
   }
   h << "</table>\n";
+  // Margin vs yaw damping, for the cases where the airframe has none (spinning_hover.yaw_damping_sweep).
+  std::ostringstream plots;
+  for (const json& s : sets) {
+    const json& sp = at(s, {"spinning_hover"});
+    const std::string svg = yaw_damping_svg(sp);
+    if (svg.empty()) continue;
+    std::string failed;
+    for (const json& r : at(s, {"failed"}).is_array() ? at(s, {"failed"}) : json::array())
+      failed += (failed.empty() ? "" : ", ") + text(r);
+    const json& kmin = at(sp, {"min_yaw_damping_N_m_s"});
+    plots << "<figure><figcaption>rotors " << failed << " lost: least k_r with a spinning hover "
+          << (kmin.is_number() ? num(kmin) + " N m s/rad" : std::string("none in the range")) << "</figcaption>" << svg
+          << "</figure>";
+  }
+  if (!plots.str().empty())
+    h << "<h4>Spinning margin vs body yaw damping (the airframe has none)</h4>\n<p class=\"note\">The spinning search "
+         "repeated with body yaw damping k_r (drag_yaw) set to each value, under the same caps; blue: margin (N), "
+         "red dashed: 0 (below it no hover), green: the least k_r with a hover.</p>\n<div class=\"maps\">"
+      << plots.str() << "</div>\n";
 }
 
 void tilt_section(std::ostringstream& h, const json& t) {

@@ -1,4 +1,4 @@
-// The contract every CLI keeps (README "The CLIs"): bad input -> exit 2 with a message naming the
+// The contract every CLI keeps (docs/cli.md): bad input -> exit 2 with a message naming the
 // flag or file/key/condition; run-time failure (lost stdout, unwritable target) -> exit 1; no
 // output file left behind; JSON parses. The CLIs are started without a shell (tests/support/
 // run_process.hpp: posix_spawn with an argument vector), stdout/stderr captured, or stdout sent to
@@ -84,6 +84,13 @@ TEST_CASE("every CLI: bad input exits 2 naming the flag or file, nothing left in
       {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-failures", "0", "--out", o}, 2, "--max-failures"},
       {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-rate", "-1", "--out", o}, 2, "--max-rate: expected"},
       {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--max-orbit-radius", "nan", "--out", o}, 2, "--max-orbit-radius"},
+      {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--position-error-mm", "-1", "--out", o}, 2,
+       "--position-error-mm: expected a number in [0, 100] mm"},
+      {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--axis-error-deg", "20", "--out", o}, 2,
+       "--axis-error-deg: expected a number in [0, 10] deg"},
+      {hover, {"--airframe", kAf + "hexacopter_paper.toml", "--axis-error-deg", "nan", "--out", o}, 2, "--axis-error-deg"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--yaw-damping-points", "2", "--out", o}, 2, "--yaw-damping-points: expected"},
+      {hover, {"--airframe", kAf + "quadrotor_paper.toml", "--yaw-damping-range", "0", "--out", o}, 2, "--yaw-damping-range: expected"},
   };
   for (const Case& c : cases) {
     std::string line = fs::path(c.exe).filename().string();
@@ -141,7 +148,7 @@ TEST_CASE("ftmr-report JSON parses and carries every preset", "[apps][contract]"
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j.at("airframes").is_array());
-  // data/airframes/ ships 10 presets (README "Layout"; x500_px4 and x500_gz from import-airframe);
+  // data/airframes/ ships 10 presets (docs/layout.md; x500_px4 and x500_gz from import-airframe);
   // each has a 6-row effectiveness matrix.
   CHECK(j["airframes"].size() == 10);
   for (const auto& a : j["airframes"]) {
@@ -217,7 +224,7 @@ TEST_CASE("plots with a hostile airframe name and --out path run nothing and wri
 
 namespace {
 
-/// Every null in the object has a sibling "<key>_reason" string (README: null with a reason).
+/// Every null in the object has a sibling "<key>_reason" string (docs/cli.md: null with a reason).
 void check_nulls_have_reasons(const nlohmann::json& j, const std::string& where) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -265,6 +272,53 @@ TEST_CASE("hover-after-failure JSON: Nam et al.'s quadrotor reproduces optimise-
   check_nulls_have_reasons(j, "");
 }
 
+TEST_CASE("hover-after-failure: text and JSON agree on what decides a spinning margin; yaw-damping study", "[apps][hover]") {
+  // px4_iris, rotor 1 lost (docs/results.md): no hover, the best point on the rate cap (its margin
+  // tends to F_max - m g / 2 < 0 as the rate grows, tests/equilibrium). No yaw damping in the
+  // airframe: the study runs and, by the JSON's own sweep, the least damping lies above the last
+  // sweep point without a hover below it and at or below the first with one.
+  const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "px4_iris.toml", "--failed", "1", "--json"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& s = j.at("cases").at(0).at("spinning_hover");
+  CHECK(j["cases"][0].at("verdict") == "none");
+  CHECK(s.at("rate_at_cap").get<bool>());
+  CHECK(s.at("decided_by") == "rate_cap");
+  REQUIRE(s.at("yaw_damping_sweep").is_array());
+  CHECK(s.at("yaw_damping_sweep").size() == static_cast<size_t>(j.at("options").at("yaw_damping_points").get<int>()));
+  REQUIRE(s.at("min_yaw_damping_N_m_s").is_number());
+  const double kmin = s["min_yaw_damping_N_m_s"].get<double>();
+  double first_hover = -1;
+  for (const auto& p : s["yaw_damping_sweep"])
+    if (p.at("hover").get<bool>() && first_hover < 0) first_hover = p.at("yaw_damping_N_m_s").get<double>();
+  REQUIRE(first_hover > 0);
+  CHECK(kmin <= first_hover);
+  CHECK(kmin > 0);
+  CHECK(s.at("yaw_damping_study").at("bracket_below_N_m_s").get<double>() < kmin);
+  check_nulls_have_reasons(j, "");
+  // The text table says the same in its "spin set by" column, and the reason names the flag.
+  const Result t = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "px4_iris.toml", "--failed", "1"});
+  REQUIRE(t.code == 0);
+  CHECK(t.out.find("spin set by") != std::string::npos);
+  CHECK(t.out.find("rate cap") != std::string::npos);
+  CHECK(t.out.find("--max-rate") != std::string::npos);
+  CHECK(t.out.find("least body yaw damping k_r with a spinning hover") != std::string::npos);
+  // Nam et al.'s quadrotor has yaw damping: decided by the vehicle, no study (null with the reason).
+  const Result q = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed", "4", "--json"});
+  REQUIRE(q.code == 0);
+  const auto qj = nlohmann::json::parse(q.out);
+  const auto& qs = qj.at("cases").at(0).at("spinning_hover");
+  CHECK(qs.at("decided_by") == "vehicle");
+  CHECK_FALSE(qs.at("rate_at_cap").get<bool>());
+  CHECK(qs.at("min_yaw_damping_N_m_s").is_null());
+  CHECK(qs.at("min_yaw_damping_N_m_s_reason").get<std::string>().find("drag_yaw") != std::string::npos);
+  // The reverse sense has no hover (tests/equilibrium: hand proof): null with a reason, or < 0.
+  const auto& cw = qs.at("margin_by_sense_N").at("cw");
+  if (cw.is_number()) CHECK(cw.get<double>() < 0);
+  else CHECK(qs.at("margin_by_sense_N").contains("cw_reason"));
+}
+
 TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes hover.json only", "[apps][hover]") {
   const fs::path d = scratch("hover_out");
   const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", kAf + "hexacopter_paper.toml", "--max-failures", "2",
@@ -295,4 +349,44 @@ TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes 
   REQUIRE(t.code == 0);
   CHECK(t.out.find("verdict") != std::string::npos);
   CHECK(t.out.find("still") != std::string::npos);
+  // Robustness (docs/verdict-robustness.md): the single failure's still hover with margin 0 is
+  // fragile (moving rotor 2 by 1 mm backward loses it), and so is the opposite pair's 3.24 N: it
+  // exists only on the exact rectangle (any offset of rotor 2 along x forces F3 = F6 = 6.86 N >
+  // 6.67 N; tests/equilibrium/verdict_robustness_test.cpp). The box of the options is echoed in SI.
+  const auto& single = j["cases"][0].at("robustness");
+  CHECK(single.at("analysed") == true);
+  CHECK(single.at("fragile") == true);
+  CHECK(single.at("position_error_m").get<double>() == Approx(0.005));
+  CHECK(single.at("axis_error_rad").get<double>() == Approx(3.14159265358979 / 180));
+  CHECK(rect.at("robustness").at("fragile") == true);
+  CHECK(rect.at("robustness").at("worst_case_margin_N").is_null());
+  CHECK(rect.at("robustness").contains("worst_case_margin_N_reason"));
+  CHECK(t.out.find("FRAGILE") != std::string::npos);
+}
+
+TEST_CASE("hover-after-failure: the Typhoon-like vehicle is labelled fragile in text and JSON; flags in mm and deg",
+          "[apps][hover]") {
+  // tests/equilibrium/data/typhoon_like.toml (README.md there): controllable with 0.04-0.13 N only
+  // because of <= 2.9 mm CAD offsets of the Typhoon H480 model; inside the default box (5 mm, 1 deg) the verdict
+  // is not guaranteed and a geometry that loses it is found.
+  const std::string ty = std::string(FTMR_TEST_DIR) + "/../equilibrium/data/typhoon_like.toml";
+  const Result r = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", ty, "--failed", "1", "--json"});
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& c = j.at("cases").at(0);
+  CHECK(c.at("verdict") == "controllable");
+  CHECK(c.at("robustness").at("fragile") == true);
+  CHECK(c.at("robustness").at("lost_at_found") == true);
+  check_nulls_have_reasons(j, "");
+  const Result t = run(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", ty, "--failed", "1"});
+  REQUIRE(t.code == 0);
+  CHECK(t.out.find("FRAGILE") != std::string::npos);
+  // A zero box: the worst case is the nominal margin, so the verdict is guaranteed (robust).
+  const Result z = run(FTMR_HOVER_AFTER_FAILURE_EXE,
+                       {"--airframe", ty, "--failed", "1", "--position-error-mm", "0", "--axis-error-deg", "0", "--json"});
+  REQUIRE(z.code == 0);
+  const auto zj = nlohmann::json::parse(z.out).at("cases").at(0).at("robustness");
+  CHECK(zj.at("fragile") == false);
+  CHECK(zj.at("position_error_m").get<double>() == 0.0);
 }

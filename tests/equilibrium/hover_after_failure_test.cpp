@@ -38,6 +38,21 @@ TEST_CASE("options are validated naming the field", "[equilibrium]") {
   o = {};
   o.kernel.rank_tolerance = 2;  // a nested member: its path
   CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("HoverAfterFailureOptions.kernel.rank_tolerance"));
+  o = {};
+  o.yaw_damping_points = 2;  // 0 (off) or >= 3
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("HoverAfterFailureOptions.yaw_damping_points"));
+  o = {};
+  o.yaw_damping_points = 0;
+  CHECK(o.IsValid(nullptr));
+  o = {};
+  o.yaw_damping_range = 0;
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("yaw_damping_range"));
+  o = {};
+  o.yaw_damping_tolerance = 0.5;
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("yaw_damping_tolerance"));
+  o = {};
+  o.yaw_damping_ipopt_starts = o.yaw_damping_starts + 1;
+  CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"), Catch::Contains("yaw_damping_ipopt_starts"));
   CHECK(HoverAfterFailureOptions{}.IsValid(nullptr));
 }
 
@@ -79,9 +94,72 @@ TEST_CASE("Nam et al.'s quadrotor: the spinning optimum is optimise-phiPE's, the
   CHECK(c.spinning.orbit_radius == Approx(ref.pe.radius_drag).epsilon(1e-3));
   CHECK_FALSE(c.spinning.rate_at_cap);
   CHECK_FALSE(c.spinning.radius_at_cap);
-  // The other sense exists too, with far less margin (the reverse yaw torque needs F2 > F1 + F3).
-  REQUIRE(c.spinning.margin_cw);
-  CHECK(*c.spinning.margin_cw < 0.6);
+  // The reverse (clockwise) sense has no hover within the rate cap: the next test case proves it;
+  // the best sense is the optimum's.
+  REQUIRE(c.spinning.margin_ccw);
+  CHECK(*c.spinning.margin_ccw == Approx(*c.spinning.margin).margin(1e-12));
+  if (c.spinning.margin_cw) CHECK(*c.spinning.margin_cw < 0);
+}
+
+TEST_CASE("Nam et al.'s quadrotor, R4 lost: no reverse-sense (clockwise) hover within 50 rad/s (hand proof)",
+          "[equilibrium][quad]") {
+  // Hand proof (docs/results.md, "Reverse spin sense of Nam et al.'s quadrotor"). Healthy rotors
+  // R1 (l, 0, 0) cw, R2 (0, l, 0) ccw, R3 (-l, 0, 0) cw, axes e_z, hubs in the plane of the CoM;
+  // per N of thrust A_tau has the columns p_i x e_z + s_i b e_z: R1 (0, -l, b), R2 (l, 0, -b),
+  // R3 (0, l, b). I = diag(I_x, I_x, I_z), dI = I_z - I_x > 0, so n x (I n) = dI n_z (n_y, -n_x, 0),
+  // and (E1), (E2) of hover_model.hpp read
+  //   x:  l F2 = dI Omega^2 n_y n_z          y:  l (F3 - F1) = -dI Omega^2 n_x n_z
+  //   z:  b (F1 - F2 + F3) = k_r Omega n_z   (E2):  n_z (F1 + F2 + F3) = m g.
+  // A margin >= 0 needs every F_i >= 0, hence F1 + F2 + F3 > 0 and n_z > 0 by (E2). Clockwise,
+  // Omega = -w with w > 0: z and (E2) give 2 F2 = m g / n_z + (k_r w / b) n_z, and x gives
+  // F2 = dI w^2 n_y n_z / l <= dI w^2 n_z s / l with s = sqrt(1 - n_z^2). Both, times 2 n_z:
+  //   m g <= (1 - s^2) (A s - B),   A = 2 dI w^2 / l,   B = k_r w / b,
+  // so a clockwise hover with margin >= 0 at rate w needs m g <= h(w) = max_{0<=s<=1} (1 - s^2)(A s - B).
+  // (1 - s^2)(A s - B) has its stationary point in s > 0 at s* = (B + sqrt(B^2 + 3 A^2)) / (3 A)
+  // (A - 3 A s^2 + 2 B s = 0), the maximum on [0, 1] (it is 0 at s = 1 and -B <= 0 at s = 0). A and B
+  // both grow with w, so on an interval [w_a, w_b], h(w) <= max_s (1 - s^2)(A(w_b) s - B(w_a)):
+  // a rigorous bound per interval. Below it is < m g on 2000 intervals covering (0, 50] rad/s:
+  // no clockwise hover exists within the cap (the root of h(w) = m g is at 57.02 rad/s; with the
+  // lower limits of F1 and F3 as well it moves to ~79 rad/s).
+  const Airframe a = eq_test::preset("quadrotor_paper");
+  const double l = 0.1, b = a.rotors[0].moment_ratio, kr = a.body.drag_yaw, mg = a.weight();
+  const double dI = a.body.inertia(2, 2) - a.body.inertia(0, 0);
+  REQUIRE(dI > 0);
+  auto bound = [&](double w_a, double w_b) {
+    const double A = 2 * dI * w_b * w_b / l, B = kr * w_a / b;
+    const double s = std::min(1.0, (B + std::sqrt(B * B + 3 * A * A)) / (3 * A));
+    return (1 - s * s) * (A * s - B);
+  };
+  const double cap = HoverAfterFailureOptions{}.max_rate;
+  REQUIRE(cap == 50.0);
+  double worst = -1e300;
+  const int intervals = 2000;
+  for (int k = 0; k < intervals; ++k) worst = std::max(worst, bound(cap * k / intervals, cap * (k + 1) / intervals));
+  INFO("largest bound on h(w) over (0, 50] rad/s: " << worst << " N, m g = " << mg << " N");
+  CHECK(worst < mg);
+  // Exact h at the cap (w_a = w_b = 50): about 5.0 N, far below m g = 12.58 N.
+  CHECK(bound(cap, cap) < 0.5 * mg);
+  // The classifier agrees: no clockwise point with margin >= 0 (a point is reported only if it
+  // passes the re-check, so either none, with a reason, or a negative margin).
+  const FailureCase c = classify_failure(a, {3});
+  INFO(c.spinning.reason_cw);
+  if (c.spinning.margin_cw) {
+    CHECK(*c.spinning.margin_cw < 0);
+  } else {
+    CHECK_FALSE(c.spinning.reason_cw.empty());
+  }
+  // R1 lost (a cw rotor): the same geometry turned by 90 deg (I_x = I_y) with every healthy
+  // rotor's spin reversed, i.e. b -> -b: the z row becomes b (F_nb + F_nb' - F_opp) = k_r (-Omega) n_z
+  // while x and y depend on Omega^2 only. So the senses swap: counter-clockwise is the reverse
+  // one, with no hover within the cap by the same bound.
+  const FailureCase c2 = classify_failure(a, {0});
+  REQUIRE(c2.spinning.margin_cw);
+  CHECK(*c2.spinning.margin_cw == Approx(*c.spinning.margin).margin(1e-6));
+  if (c2.spinning.margin_ccw) {
+    CHECK(*c2.spinning.margin_ccw < 0);
+  } else {
+    CHECK_FALSE(c2.spinning.reason_ccw.empty());
+  }
 }
 
 TEST_CASE("Vertical hexagon losing two opposite rotors: a rectangle, still hover with equal thrusts", "[equilibrium][hexa]") {
@@ -228,4 +306,170 @@ TEST_CASE("No yaw drag, F_max < m g / 2 (px4_iris): no hover at any spin rate", 
     CHECK(*c.spinning.ipopt.margin < 0);
     CHECK(*c.spinning.ipopt.margin < 7.0664 - 1.5 * 9.81 / 2 + 0.01);
   }
+}
+
+TEST_CASE("What decides a spinning margin: a figure labelled as a cap's changes with the cap, a vehicle's does not",
+          "[equilibrium][caps]") {
+  // Independent check of decided_by: re-classify with the cap doubled. A margin decided by the
+  // rate cap must change (the optimum sits on an active constraint that was moved); one decided by
+  // the vehicle must not (the optimum is interior to the caps, so widening them keeps it).
+  // crazyflie2x (no yaw drag): margin grows with the spin rate toward F_max - m g / 2 (docs/results.md);
+  // quadrotor_paper: the PE at 11.10 rad/s (k_r = 0.02), far inside the caps.
+  HoverAfterFailureOptions wide;
+  wide.max_rate = 100;
+  wide.yaw_damping_points = 0;
+  {
+    const Airframe a = eq_test::preset("crazyflie2x");
+    const FailureCase c = classify_failure(a, {0});
+    INFO(c.verdict_reason);
+    REQUIRE(c.spinning.exists);
+    CHECK(c.spinning.rate_at_cap);
+    CHECK(c.spinning.decided_by == SpinLimit::kRateCap);
+    CHECK(c.verdict_reason.find("decided by the rate cap") != std::string::npos);
+    CHECK(c.verdict_reason.find("--max-rate") != std::string::npos);
+    const FailureCase w = classify_failure(a, {0}, wide);
+    REQUIRE(w.spinning.margin);
+    CHECK(*w.spinning.margin > *c.spinning.margin + 1e-6);
+  }
+  {
+    const Airframe a = eq_test::preset("quadrotor_paper");
+    const FailureCase c = classify_failure(a, {3});
+    CHECK(c.spinning.decided_by == SpinLimit::kVehicle);
+    CHECK(c.verdict_reason.find("decided by") == std::string::npos);
+    const FailureCase w = classify_failure(a, {3}, wide);
+    REQUIRE(w.spinning.margin);
+    CHECK(*w.spinning.margin == Approx(*c.spinning.margin).margin(1e-6));
+    // It has yaw damping: no study, and the reason says why.
+    CHECK_FALSE(c.spinning.yaw_damping.computed);
+    CHECK(c.spinning.yaw_damping.reason.find("drag_yaw") != std::string::npos);
+  }
+  {
+    // px4_iris: no hover; its best point is on the rate cap, and both flags say so.
+    const FailureCase c = classify_failure(eq_test::preset("px4_iris"), {0}, [] {
+      HoverAfterFailureOptions o;
+      o.yaw_damping_points = 0;
+      return o;
+    }());
+    CHECK(c.verdict == Verdict::kNone);
+    CHECK(c.spinning.rate_at_cap);
+    CHECK(c.spinning.decided_by == SpinLimit::kRateCap);
+    CHECK(c.verdict_reason.find("--max-rate") != std::string::npos);
+    CHECK(c.spinning.yaw_damping.reason.find("yaw_damping_points = 0") != std::string::npos);
+  }
+  {
+    // hexacopter_paper, rotors 1 and 4 lost: the rectangle (test above), upright with equal thrusts;
+    // n = e_z and I diagonal give n x (I n) = 0 and k_r = 0, so (E1)-(E3) do not depend on Omega:
+    // any rate gives the same hover and no cap decides, wherever the solver left Omega.
+    const FailureCase c = classify_failure(eq_test::preset("hexacopter_paper"), {0, 3});
+    CHECK(c.spinning.decided_by == SpinLimit::kVehicle);
+    // The verdict is still: the yaw-damping study does not apply.
+    CHECK(c.verdict == Verdict::kStill);
+    CHECK_FALSE(c.spinning.yaw_damping.computed);
+    CHECK(c.spinning.yaw_damping.reason.find("still") != std::string::npos);
+  }
+}
+
+TEST_CASE("Yaw-damping study, x500_gz without its rotor drag: the least k_r checked by independent classifications",
+          "[equilibrium][yaw_damping]") {
+  // x500_gz with its rotor drag removed (the preset as imported before the SDF drag terms were
+  // read): drag_yaw = 0 and no rotor drag, so after any single failure no spinning hover
+  // (docs/results.md, best -1.275 N on the rate cap), while with the yaw damping that the Gazebo
+  // model's rotor drag amounts to, k_r ~ 0.0128 N m s/rad (docs/rotor-drag.md), one exists. So the least damping is in
+  // (0, 0.0128). Independent check of the reported value k*: classify_failure (the full
+  // classification: default starts, Ipopt) with body drag_yaw set to 1.05 k* finds a spinning
+  // hover with margin > 0, with 0.95 k* none (margin < 0); and the margin at k* is within the
+  // study's stop tolerance of 0 (kYawDampingMarginTolerance * F_max) or its bracket is narrower
+  // than yaw_damping_tolerance * K. By the symmetry of the airframe (rotors at (+-0.174, +-0.174,
+  // 0.06) m, equal limits, spins ccw ccw cw cw on the two diagonals, I_x = I_y), a 90 deg turn
+  // about z_B combined with the mirror y -> -y maps each single failure onto another, so all four
+  // least dampings are the same number r: each case's final bracket (bracket_below, k*] contains
+  // r, so the four brackets must overlap.
+  Airframe a = eq_test::preset("x500_gz");
+  for (Rotor& r : a.rotors) r.drag_coefficient = r.rolling_moment_coefficient = 0;
+  REQUIRE(a.body.drag_yaw == 0);
+  REQUIRE_FALSE(a.has_rotor_drag());
+  const HoverAfterFailureOptions o;
+  std::vector<double> mins, belows;
+  for (int j = 0; j < 4; ++j) {
+    const FailureCase c = classify_failure(a, {j});
+    const YawDampingStudy& y = c.spinning.yaw_damping;
+    INFO("rotor " << j + 1 << ": " << c.verdict_reason << " | " << y.reason << " | " << y.min_reason);
+    CHECK(c.verdict == Verdict::kNone);
+    REQUIRE(y.computed);
+    REQUIRE(y.sweep.size() == static_cast<size_t>(o.yaw_damping_points));
+    CHECK(y.sweep.front().yaw_damping == 0);
+    CHECK(y.sweep.back().yaw_damping == Approx(y.range_max).epsilon(1e-12));
+    // K = 4 k_ref, k_ref = m g max|A_tau[z, i]| / max_rate = 19.62 * 0.016 / 50 (vertical rotors: the
+    // yaw torque per N is the moment ratio).
+    CHECK(y.reference == Approx(19.62 * 0.016 / 50).epsilon(1e-12));
+    CHECK(y.range_max == Approx(4 * y.reference).epsilon(1e-12));
+    // The first sweep point is the classification itself (k_r = 0).
+    REQUIRE(y.sweep.front().margin);
+    CHECK_FALSE(y.sweep.front().exists);
+    REQUIRE(y.min_yaw_damping);
+    REQUIRE(y.margin_at_min);
+    REQUIRE(y.bracket_below);
+    const double k = *y.min_yaw_damping;
+    CHECK(k > 0);
+    CHECK(k < 0.0128);
+    CHECK(*y.bracket_below < k);
+    CHECK(*y.margin_at_min >= 0);
+    CHECK((*y.margin_at_min <= y.margin_tolerance || k - *y.bracket_below <= o.yaw_damping_tolerance * y.range_max));
+    CHECK(y.margin_tolerance == Approx(1e-3 * 8.54858).epsilon(1e-12));
+    CHECK(c.verdict_reason.find("k_r >= ") != std::string::npos);
+    mins.push_back(k);
+    belows.push_back(*y.bracket_below);
+    if (j == 0) {
+      Airframe above = a, below = a;
+      above.body.drag_yaw = 1.05 * k;
+      below.body.drag_yaw = 0.95 * k;
+      const FailureCase ca = classify_failure(above, {0}), cb = classify_failure(below, {0});
+      INFO(ca.verdict_reason << " | " << cb.verdict_reason);
+      CHECK(ca.verdict == Verdict::kSpinning);
+      REQUIRE(ca.spinning.margin);
+      CHECK(*ca.spinning.margin > 0);
+      CHECK(cb.verdict == Verdict::kNone);
+      REQUIRE(cb.spinning.ipopt.margin);
+      CHECK(*cb.spinning.ipopt.margin < 0);
+      // With drag_yaw set the airframe has damping: no study.
+      CHECK_FALSE(ca.spinning.yaw_damping.computed);
+      // At the Gazebo model's rotor-drag damping, 0.0128 N m s/rad (docs/rotor-drag.md), a hover off the caps.
+      Airframe gz = a;
+      gz.body.drag_yaw = 0.0128;
+      const FailureCase cg = classify_failure(gz, {0});
+      CHECK(cg.verdict == Verdict::kSpinning);
+      CHECK_FALSE(cg.spinning.rate_at_cap);
+      CHECK(cg.spinning.decided_by == SpinLimit::kVehicle);
+    }
+  }
+  REQUIRE(mins.size() == 4);
+  CHECK(*std::max_element(belows.begin(), belows.end()) < *std::min_element(mins.begin(), mins.end()));
+}
+
+TEST_CASE("Yaw-damping study: 0 when a hover exists without damping, null with a reason when none does in range",
+          "[equilibrium][yaw_damping]") {
+  // rotors_hummingbird: spinning hover with k_r = 0 in closed form (F_max / 3, test above), so the
+  // least damping is 0 and the first sweep point is that hover.
+  HoverAfterFailureOptions o;
+  o.yaw_damping_points = 3;
+  const YawDampingStudy h = yaw_damping_study(eq_test::preset("rotors_hummingbird"), {0}, o);
+  REQUIRE(h.computed);
+  REQUIRE(h.min_yaw_damping);
+  CHECK(*h.min_yaw_damping == 0);
+  REQUIRE(h.margin_at_min);
+  CHECK(*h.margin_at_min == Approx(6.00318901352 / 3).margin(1e-6));
+  // Table 1 with F_max = 0.3 m g: (E2) n_z (F1 + F2 + F3) = m g with n_z <= 1 needs a total
+  // thrust >= m g > 3 F_max, whatever the yaw balance, i.e. for every k_r: no sweep point has a hover.
+  Airframe a = eq_test::preset("quadrotor_paper");
+  for (Rotor& r : a.rotors) r.command_max = 0.3 * a.weight();
+  const YawDampingStudy n = yaw_damping_study(a, {3}, o);
+  REQUIRE(n.computed);
+  CHECK_FALSE(n.min_yaw_damping);
+  CHECK(n.min_reason.find("no spinning hover with margin >= 0") != std::string::npos);
+  for (const YawDampingPoint& p : n.sweep) CHECK_FALSE(p.exists);
+  // Off: not computed, with the reason.
+  o.yaw_damping_points = 0;
+  const YawDampingStudy off = yaw_damping_study(a, {3}, o);
+  CHECK_FALSE(off.computed);
+  CHECK(off.reason.find("yaw_damping_points = 0") != std::string::npos);
 }

@@ -49,6 +49,36 @@ TEST_CASE("html report: headline figures are the JSON's and hostile names stay t
   CHECK(html.find("http") == html.find("http://www.w3.org"));  // no network reference (only SVG's namespace, if any)
 }
 
+TEST_CASE("html report: the survival headline counts survived, boundary and fragile apart and states the rule",
+          "[io][html]") {
+  // Hand-written report.json in ftmr-report's form (docs/verdict-robustness.md §7): of four single
+  // failures one survived, one is boundary (and fragile), one fragile, one lost -> "1 survived,
+  // 1 boundary, 1 fragile of 4"; the rule names 1 % of the largest rotor thrust, 5 mm and 1 deg.
+  HtmlReportInputs in;
+  in.airframes = ReportFile{"out/report.json", R"({"airframes":[{"name":"hexa","num_rotors":6,"nominal_hover":{"status":"attainable"},
+      "single_failure_survival":{"survived":1,"boundary":1,"fragile":1,"lost":1,"of":4,"threshold_N":0.0667,
+        "threshold_fraction_of_max_rotor_thrust":0.01,"position_error_m":0.005,"axis_error_rad":0.017453292519943295},
+      "single_failures":[
+        {"failed_rotor":1,"verdict":"still","still_hover_margin_N":3.24,"survival":"survived",
+         "robustness":{"analysed":true,"fragile":false,"worst_case_margin_N":3.1}},
+        {"failed_rotor":2,"verdict":"still","still_hover_margin_N":0,"spinning_hover_margin_N":2.668,"survival":"boundary",
+         "robustness":{"analysed":true,"fragile":true,"worst_case_margin_N":-0.05}},
+        {"failed_rotor":3,"verdict":"controllable","still_hover_margin_N":0.5,"survival":"fragile",
+         "robustness":{"analysed":true,"fragile":true,"worst_case_margin_N":-0.2}},
+        {"failed_rotor":4,"verdict":"none","survival":"lost"}]}]})"};
+  const std::string html = render_html_report(in);
+  CHECK(html.find("1 survived, 1 boundary, 1 fragile of 4") != std::string::npos);
+  CHECK(html.find("threshold 0.0667 N") != std::string::npos);
+  CHECK(html.find("margin above 1 % of the vehicle's largest rotor thrust limit") != std::string::npos);
+  CHECK(html.find("&plusmn;5 mm per coordinate") != std::string::npos);
+  CHECK(html.find("&plusmn;1&deg;") != std::string::npos);
+  // Per rotor: the boundary case is also flagged fragile; the worst case is shown.
+  // The spinning fallback of a boundary still hover is shown beside it (2.668 -> %.4g "2.668").
+  CHECK(html.find("R2: still 0 <b>boundary</b> <b>fragile</b> (spinning 2.668) (worst case &ge; -0.05)") !=
+        std::string::npos);
+  CHECK(html.find("R3: controllable 0.5 <b>fragile</b>") != std::string::npos);
+}
+
 TEST_CASE("html report: envelope shares counted per controller", "[io][html]") {
   // Hand count, PD: cells (certified, recovered) = (1,1), (0,1), (0,0), (1,0): 2 recovered, 1 of
   // them certified -> the certificate covers 50.0 % of the simulated-safe envelope; one cell is
@@ -92,4 +122,30 @@ TEST_CASE("html report: a JSON file that does not parse is bad input naming the 
     CHECK_THAT(e.what(), Catch::StartsWith("results/tilt.json: not a JSON document"));
   }
   CHECK_THROWS_AS(read_results_folder("/no/such/folder"), BadInput);
+}
+
+TEST_CASE("html report: margin vs yaw damping drawn per case, with the zero line and the least damping", "[io][html]") {
+  // A hand-written hover.json with one swept case (two points, one below 0) and one without a
+  // sweep. Plot geometry (yaw_damping_svg): plot box x in [55, 330], y in [10, 155]; margins span
+  // [y0, y1] = [-1, 2] (0 included), so the zero line is at y = 10 + 145 * (2 - 0) / 3 = 106.7;
+  // k_r spans the points with a margin, [0, 0.01], so the least damping 0.005 is at
+  // x = 55 + 275 * 0.5 = 192.5.
+  HtmlReportInputs in;
+  in.hover = ReportFile{"out/hover.json", R"({"airframe":{"name":"quad"},"cases":[
+    {"failed":[1],"verdict":"none","verdict_reason":"r","spinning_hover":{"decided_by":"rate_cap",
+      "min_yaw_damping_N_m_s":0.005,
+      "yaw_damping_sweep":[{"yaw_damping_N_m_s":0,"margin_N":-1},{"yaw_damping_N_m_s":0.01,"margin_N":2},
+                           {"yaw_damping_N_m_s":0.02,"margin_N":null}]}},
+    {"failed":[2],"verdict":"spinning","verdict_reason":"r","spinning_hover":{"decided_by":"vehicle",
+      "min_yaw_damping_N_m_s":null,"yaw_damping_sweep":null}}]})"};
+  const std::string html = render_html_report(in);
+  CHECK(count(html, "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"yaw-damping\"") == 1);  // case 1 only
+  CHECK(html.find("x1=\"55.0\" y1=\"106.7\" x2=\"330.0\" y2=\"106.7\" stroke=\"#b2182b\"") != std::string::npos);
+  CHECK(html.find("x1=\"192.5\" y1=\"10.0\" x2=\"192.5\"") != std::string::npos);
+  // Points: (0, -1) -> (55.0, 155.0); (0.01, 2) -> (330.0, 10.0); the null margin is left out.
+  CHECK(html.find("points=\"55.0,155.0 330.0,10.0 \"") != std::string::npos);
+  CHECK(html.find("least k_r with a spinning hover 0.005 N m s/rad") != std::string::npos);
+  // What decides each spinning margin is a column of the table.
+  CHECK(html.find("<td>rate_cap</td>") != std::string::npos);
+  CHECK(html.find("<td>vehicle</td>") != std::string::npos);
 }
