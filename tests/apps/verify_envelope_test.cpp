@@ -248,7 +248,7 @@ TEST_CASE("GNU parallel runs a 2-shard sweep and ftmr-merge combines it byte-ide
 TEST_CASE("verify-envelope: early end by default, --full-duration flies every run to the end; throughput on "
           "stderr and in --timings only",
           "[apps][verify-envelope][early_end]") {
-  // The small sweep (4 s runs, phi_PE 20 and 40 deg): issue 27's contract of the two modes.
+  // The small sweep (4 s runs, phi_PE 20 and 40 deg): the contract of the two modes.
   const fs::path dir = scratch("early");
   fs::create_directories(dir);
   const fs::path timings = dir / "timings.json";

@@ -1,4 +1,4 @@
-// Early end of a run once it holds its periodic equilibrium (issue 27; scenario/run.hpp
+// Early end of a run once it holds its periodic equilibrium (scenario/run.hpp
 // PeHoldStop, scenario/envelope.hpp EnvelopeEarlyEnd, docs/envelope.md "Early end").
 //
 // The claim under test is that ending a settled run early changes no verdict. The reference is

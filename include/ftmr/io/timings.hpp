@@ -34,7 +34,7 @@ struct Timings {
   std::string computation = {};
 };
 
-/// The "computation" object of a simulating sweep (issue 27): {"simulated_steps": n,
+/// The "computation" object of a simulating sweep: {"simulated_steps": n,
 /// "simulated_steps_per_s_per_thread": n / (wall_s threads), "simulator_step_s": the floor's
 /// best per-step time, "simulator_steps_per_s": 1 / that, "floor_ratio": the ratio of the two
 /// rates (>= 0.8: the sweep runs at the simulator's floor), "simulator_step_measurement": how}

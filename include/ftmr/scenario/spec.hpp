@@ -76,7 +76,7 @@ struct GridSpec {
   std::vector<double> phi_pe{0.0, 20 * kScenarioDeg, 40 * kScenarioDeg, 60 * kScenarioDeg};
   /// The authors' upstream_grid.json to compare with; empty = no comparison.
   std::string upstream_grid;
-  /// Early end of every run of the grid (issue 27, docs/envelope.md "Early end"): a run ends once
+  /// Early end of every run of the grid (docs/envelope.md "Early end"): a run ends once
   /// it has held the PE of its target (phi_PE, or 0 for the stand-alone hover) for `periods` PE
   /// periods within 0.05 rad, 5 % of the PE spin rate and 0.05 m/s; its figures are then those
   /// up to the early end. enabled = false (simulate-scenario --full-duration, --setup authors)

@@ -1,5 +1,5 @@
 #pragma once
-// Wall-clock cost of one Simulator::step (issue 27): the simulator's floor, measured in the same
+// Wall-clock cost of one Simulator::step: the simulator's floor, measured in the same
 // process as a sweep so that its throughput can be read against it (verify-envelope,
 // simulate-scenario --timings). The loop is bm_sim's BM_SimulatorStep (benchmarks/bm_sim.cpp):
 // `airframe` with rotor `failed_rotor` failed from t = 0, from a moving state, a constant
