@@ -119,6 +119,12 @@ std::string airframe_summaries_json(const std::string& dir, const std::vector<eq
           f["spinning_hover_margin_N"] = nullptr;
           f["spinning_hover_margin_N_reason"] = c.spinning.reason;
         }
+        // What sets the spinning figure (the vehicle or a search cap) and, for an airframe without
+        // any yaw damping, the least body yaw damping with a spinning hover (docs/hover-verdicts.md).
+        f["spinning_decided_by"] = equilibrium::to_string(c.spinning.decided_by);
+        f["rotor_drag"] = c.spinning.rotor_drag;
+        if (c.spinning.yaw_damping.computed && c.spinning.yaw_damping.min_yaw_damping)
+          f["min_yaw_damping_N_m_s"] = number_or_null(*c.spinning.yaw_damping.min_yaw_damping);
         const std::string cls = equilibrium::to_string(equilibrium::survival_class(c, s.survival_threshold_N));
         f["survival"] = cls;
         ++classes[cls];

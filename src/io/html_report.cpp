@@ -128,6 +128,12 @@ void airframe_section(std::ostringstream& h, const json& rep) {
       per << "<span class=\"v-" << esc(v) << "\">R" << text(at(f, {"failed_rotor"})) << ": " << esc(v);
       if (v == "controllable" || v == "still" || v == "spinning") per << " " << num(margin);
       if (cls == "boundary" || cls == "fragile") per << " <b>" << esc(cls) << "</b>";
+      // A spinning figure set by a search cap is the cap's, not the vehicle's: say so.
+      const json& by = at(f, {"spinning_decided_by"});
+      if (v == "spinning" && by.is_string() && by.get<std::string>() != "vehicle")
+        per << " <b>at " << esc(by.get<std::string>() == "rate_cap" ? "the rate cap" : by.get<std::string>()) << "</b>";
+      if (at(f, {"rotor_drag"}).is_boolean() && at(f, {"rotor_drag"}).get<bool>() && v == "spinning")
+        per << " (rotor drag)";
       const json& fr = at(f, {"robustness", "fragile"});
       if (cls == "boundary" && fr.is_boolean() && fr.get<bool>()) per << " <b>fragile</b>";
       // A still / controllable verdict at the boundary or fragile may have a spinning fallback.
