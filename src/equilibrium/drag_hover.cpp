@@ -9,16 +9,12 @@
 #include <stdexcept>
 
 #include "ftmr/core/constants.hpp"
+#include "search_detail.hpp"
 
 namespace ftmr::equilibrium {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 Mat3 cross_matrix(const Vec3& v) {
   Mat3 K;
@@ -410,33 +406,6 @@ struct DragSeed {
   double score;
 };
 
-std::vector<Vec3> directions(const HoverAfterFailureOptions& o) {
-  std::vector<Vec3> dirs{Vec3::UnitZ()};
-  for (int i = 1; i <= o.scan_tilts; ++i) {
-    const double t = o.scan_max_tilt * i / o.scan_tilts;
-    for (int j = 0; j < o.scan_azimuths; ++j) {
-      const double az = kTwoPi * (j + 0.5 * (i % 2)) / o.scan_azimuths;
-      dirs.emplace_back(std::sin(t) * std::cos(az), std::sin(t) * std::sin(az), std::cos(t));
-    }
-  }
-  return dirs;
-}
-
-std::vector<DragSeed> diverse(std::vector<DragSeed> all, int k, double rate_scale) {
-  std::sort(all.begin(), all.end(), [](const DragSeed& a, const DragSeed& b) { return a.score > b.score; });
-  std::vector<DragSeed> out;
-  for (const DragSeed& s : all) {
-    bool far = true;
-    for (const DragSeed& t : out) {
-      const double ang = std::acos(std::clamp(s.n.dot(t.n), -1.0, 1.0));
-      if (ang + 0.5 * std::abs(s.Omega - t.Omega) / rate_scale < 0.2) far = false;
-    }
-    if (far) out.push_back(s);
-    if (static_cast<int>(out.size()) >= k) break;
-  }
-  return out;
-}
-
 /// Newton polish of the equalities (min-norm steps on the FD Jacobian), then the re-check:
 /// balances to 1e-9 (scaled), |Omega| <= cap, |d| <= R_max, d . n = 0.
 DragPoint recheck(const HoverModel& m, const HoverDrag& dr, const DragHoverNlp& nlp, const NlpRun& run, double cap,
@@ -473,20 +442,6 @@ DragPoint recheck(const HoverModel& m, const HoverDrag& dr, const DragHoverNlp& 
   return p;
 }
 
-std::string binding(const HoverModel& m, const Eigen::VectorXd& F) {
-  int best = 0;
-  double v = 1e300;
-  for (int i = 0; i < m.m(); ++i) {
-    const double g = std::min(F[i] - m.F_lo[i], m.F_hi[i] - F[i]);
-    if (g < v) {
-      v = g;
-      best = i;
-    }
-  }
-  return "rotor " + std::to_string(m.healthy[static_cast<size_t>(best)] + 1) + " at " + num(F[best]) +
-         " N (limits [" + num(m.F_lo[best]) + ", " + num(m.F_hi[best]) + "] N)";
-}
-
 }  // namespace
 
 SpinningHover solve_spinning_with_drag(const HoverModel& m, const HoverDrag& dr, const HoverAfterFailureOptions& o) {
@@ -509,7 +464,7 @@ SpinningHover solve_spinning_with_drag(const HoverModel& m, const HoverDrag& dr,
   const bool three = m.m() == 3;
   Eigen::VectorXd omega0(m.m());
   for (int i = 0; i < m.m(); ++i) omega0[i] = dr.speed(i, m.weight() / m.m());
-  for (const Vec3& n : directions(o)) {
+  for (const Vec3& n : detail::scan_directions(o)) {
     if (!three) {
       for (int j = 1; j <= o.scan_rates; ++j)
         for (int sense : {+1, -1}) {
@@ -570,7 +525,7 @@ SpinningHover solve_spinning_with_drag(const HoverModel& m, const HoverDrag& dr,
     }
   };
   for (int sense : {+1, -1}) {
-    const std::vector<DragSeed> seeds = diverse(sense > 0 ? pos : neg, o.starts, cap);
+    const std::vector<DragSeed> seeds = detail::pick_diverse(sense > 0 ? pos : neg, o.starts, cap);
     for (size_t k = 0; k < seeds.size(); ++k) {
       if (static_cast<int>(k) < o.ipopt_starts) run(0, sense, seeds[k].n, seeds[k].Omega, seeds[k].F, seeds[k].d);
       run(1, sense, seeds[k].n, seeds[k].Omega, seeds[k].F, seeds[k].d);
@@ -625,7 +580,7 @@ SpinningHover solve_spinning_with_drag(const HoverModel& m, const HoverDrag& dr,
     out.rotor_speeds.resize(0);
     out.reason = "no spinning hover with rotor drag, |Omega| <= " + num(cap) + " rad/s and orbit radius <= " +
                  num(o.max_orbit_radius) + " m keeps every rotor within its limits: the best found has margin " +
-                 num(p.margin) + " N, " + binding(m, p.F) + caps;
+                 num(p.margin) + " N, " + detail::binding_rotor(m, p.F) + caps;
     return out;
   }
   out.exists = true;
