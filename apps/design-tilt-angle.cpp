@@ -55,10 +55,14 @@ ftmr::analysis::TiltDesignOptions study_options(const Cli& c, const ftmr::Airfra
   o.sweep.theta_max = ftmr::deg_to_rad(r.theta_max_deg);
   o.sweep.theta_step = ftmr::deg_to_rad(r.step_deg);
   o.sweep.q_max = c.qmax;
-  if (c.failed != "all")
-    o.sweep.failed_rotor =
-        ftmr::io::rotors_from_cli(c.failed, airframe.num_rotors(), flag.empty() ? "--failed" : "--failed (" + flag + ")")
-            .at(0);
+  if (c.failed != "all") {
+    const std::string name = flag.empty() ? "--failed" : "--failed (" + flag + ")";
+    const std::vector<int> rotors = ftmr::io::rotors_from_cli(c.failed, airframe.num_rotors(), name);
+    if (rotors.size() != 1)  // the worst-case torque f(theta) is defined for one lost rotor
+      throw ftmr::io::BadInput(name + ": expected 'all' or one rotor number (the tilt design evaluates one failure "
+                               "at a time; use hover-after-failure --failed for sets), got \"" + c.failed + "\"");
+    o.sweep.failed_rotor = rotors.front();
+  }
   o.torque_plus_thrust = c.torque_plus_thrust;
   return o;
 }
@@ -124,6 +128,7 @@ int run(const Cli& c) {
   if (!(r.step_deg > 0) || !std::isfinite(r.step_deg)) bad("--step", "a step > 0 deg", r.step_deg);
   if (r.step_deg > r.theta_max_deg - r.theta_min_deg) bad("--step", "a step <= theta-max - theta-min", r.step_deg);
   if ((r.theta_max_deg - r.theta_min_deg) / r.step_deg > 1e5) bad("--step", "at most 1e5 grid points", r.step_deg);
+  if (!c.timings.empty()) ftmr::io::check_output_file(c.timings, "--timings");  // before the work
   if (!c.airframes.empty() && !r.airframe_file.empty())
     throw BadInput("--airframes: expected either --airframe F or --airframes F..., got both");
   if (!c.airframes.empty()) return run_list(c);

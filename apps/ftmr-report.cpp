@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
     ho.robustness.axis_error = ftmr::deg_to_rad(axis_error_deg);
     ho.robustness.survival_margin_fraction = survival_percent / 100.0;
     const auto reports = ftmr::equilibrium::summarise_directory(dir, {}, ho);  // std::invalid_argument -> exit 2
+    for (const auto& r : reports)
+      for (const std::string& w : r.warnings) std::cerr << "warning: " << r.file << ": " << w << "\n";
     const std::string text = ftmr::io::airframe_summaries_json(dir, reports);
     if (out_path.empty()) {
       ftmr::io::write_stdout(text);

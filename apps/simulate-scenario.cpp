@@ -50,6 +50,7 @@ int run(const ftmr::io::ScenarioCli& c, const std::vector<std::string>& args) {
                    (spec.governor_comparison && !spec.governor_comparison->horizon_sweep_s.empty()
                         ? " --governor-horizon-sweep" : ""));
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
+  if (!c.timings.empty()) ftmr::io::check_output_file(c.timings, "--timings");  // before the work
 
   // CSV command columns are in N when the commands are rotor thrusts (thrust_coefficient 1).
   bool thrusts = true;

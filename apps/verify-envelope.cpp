@@ -54,6 +54,7 @@ int run(const Cli& c) {
     }
   }();
   if (!c.out.empty()) ftmr::io::ensure_directory(c.out, "--out");
+  if (!c.timings.empty()) ftmr::io::check_output_file(c.timings, "--timings");  // before the work
 
   const ftmr::io::EnvelopeSource src{c.a.airframe, airframe.name};
   // The simulator's floor, measured in this process on this airframe (bm_sim's loop).

@@ -39,7 +39,15 @@ TiltDesignReport design_tilt(const Airframe& airframe, const TiltDesignOptions& 
   const int n_angles = static_cast<int>(std::floor((o.theta_max - o.theta_min) / o.theta_step + 1e-9)) + 1;
   say("sweeping " + std::to_string(n_angles) + " angles x " + std::to_string(o.failed_rotor ? 1 : airframe.num_rotors()) +
       " failure case(s) (min thrust, f, kernel LP)...");
-  d.sweep = tilt_sweep(airframe, o);
+  // A line every ~2 s of a long sweep (tens of thousands of angles take minutes).
+  auto last = t0;
+  d.sweep = tilt_sweep(airframe, o, [&](long done, long total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (done == total || now - last < std::chrono::seconds(2)) return;
+    last = now;
+    say("swept " + std::to_string(done) + "/" + std::to_string(total) + " angles (" +
+        std::to_string(done * 100 / total) + " %), " + seconds_since(t0));
+  });
   const auto t1 = std::chrono::steady_clock::now();
   say("sweep done in " + seconds_since(t0) + "; attainable torque sets...");
   std::vector<double> thetas;

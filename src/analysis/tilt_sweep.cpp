@@ -237,7 +237,7 @@ bool TiltSweepOptions::IsValid(std::string* why) const {
   return true;
 }
 
-TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) {
+TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o, const SweepProgressFn& progress) {
   ValidateOrThrow(o, "TiltSweepOptions");
   detail::check_airframe(airframe, "tilt_sweep");
   detail::checked_rotor(o.failed_rotor, airframe.num_rotors(), "tilt_sweep");
@@ -255,7 +255,10 @@ TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& o) 
   std::vector<double> grid;
   for (int k = 0; k <= K; ++k) grid.push_back(o.theta_min + k * o.theta_step);
   if (grid.back() < o.theta_max - 1e-12) grid.push_back(o.theta_max);
-  for (double t : grid) rep.samples.push_back(ev.sample(t));
+  for (double t : grid) {
+    rep.samples.push_back(ev.sample(t));
+    if (progress) progress(static_cast<long>(rep.samples.size()), static_cast<long>(grid.size()));
+  }
   const auto& S = rep.samples;
   const int G = static_cast<int>(S.size());
   const double tol = o.refine_tolerance;

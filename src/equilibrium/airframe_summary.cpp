@@ -30,6 +30,7 @@ std::vector<AirframeSummary> summarise_directory(const std::string& directory, c
     s.report = analyse_airframe(a, ro);
     s.hover = hover_after_failure(a, failure_sets(a.num_rotors(), 1), ho);
     s.survival_threshold_N = survival_threshold(a, ho.robustness);
+    s.warnings = check_plausibility(a).warnings;
     out.push_back(std::move(s));
   }
   return out;

@@ -145,6 +145,7 @@ std::string airframe_summaries_json(const std::string& dir, const std::vector<eq
                                      "survived: margin > threshold and not fragile; boundary: margin <= threshold; "
                                      "fragile: margin > threshold but the verdict is not guaranteed under the "
                                      "geometry error (controllable / still only); lost: none"}};
+    a["warnings"] = s.warnings;  // the plausibility warnings every CLI prints at load
     doc["airframes"].push_back(a);
   }
   return doc.dump(2) + "\n";

@@ -8,12 +8,23 @@
 #include <new>
 
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/io/escape.hpp"
 #include "ftmr/io/interrupt.hpp"
 #include "ftmr/io/output.hpp"
 
 namespace ftmr::io {
 
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, std::string_view prog) {
+  make_stderr_terminal_safe();
+  // Every argument is checked at the door: file names and values are recorded in JSON outputs,
+  // which hold UTF-8 only (a non-UTF-8 path would otherwise fail after the work, when written).
+  for (int i = 1; i < argc; ++i)
+    if (!valid_utf8(argv[i])) {
+      std::cerr << prog << ": error: argument " << i << " \"" << utf8_display(argv[i]) << "\""
+                << (i > 1 ? std::string(" (after ") + utf8_display(argv[i - 1]) + ")" : std::string())
+                << ": expected UTF-8 text (file names and values are recorded in the JSON outputs)\n";
+      return kExitBadInput;
+    }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -33,6 +44,7 @@ std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, std:
 }
 
 int run_cli(std::string_view prog, const std::function<int()>& body) {
+  make_stderr_terminal_safe();
   install_interrupt_handlers(prog);
   int rc = kExitRuntimeError;
   try {

@@ -31,7 +31,8 @@ namespace {
 
 constexpr double kDeg = kRadPerDeg;
 constexpr const char* kFormat = "ftmr-envelope-shard";
-constexpr int kVersion = 4;  // 2: parameter uncertainty; 3: allocation, BSC filter, value sources; 4: early end
+constexpr int kVersion = 5;  // 2: parameter uncertainty; 3: allocation, BSC filter, value sources; 4: early end;
+                              // 5: header and case digests (io/shard_io.hpp)
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -402,7 +403,12 @@ std::string envelope_json(const EnvelopeReport& r, const EnvelopeSource& src) {
       k["certified_share"] = nullptr;
       k["null_reasons"] = {{"certified_share", "no cell recovered in simulation"}};
     }
-    k["mean_max_attitude_error_deg"] = num(s.mean_max_attitude_error_rad / kDeg);
+    if (s.mean_max_attitude_error_rad) {
+      k["mean_max_attitude_error_deg"] = num(*s.mean_max_attitude_error_rad / kDeg);
+    } else {
+      k["mean_max_attitude_error_deg"] = nullptr;
+      k["null_reasons"]["mean_max_attitude_error_deg"] = "no cell";
+    }
     json bad = json::array();
     for (long i : s.certified_but_failed_cases)
       {
@@ -471,9 +477,11 @@ std::string envelope_text(const EnvelopeReport& r, const EnvelopeSource& src) {
   for (const EnvelopeSummary& s : r.summaries) {
     char share[32] = "-";
     if (s.certified_share) std::snprintf(share, sizeof share, "%.4f", *s.certified_share);
-    std::snprintf(buf, sizeof buf, "%-5s %7ld %9ld %10ld %12ld %9ld %7ld %12ld %14s %8.2f\n", to_string(s.law),
+    char att[32] = "-";
+    if (s.mean_max_attitude_error_rad) std::snprintf(att, sizeof att, "%.2f", *s.mean_max_attitude_error_rad / kDeg);
+    std::snprintf(buf, sizeof buf, "%-5s %7ld %9ld %10ld %12ld %9ld %7ld %12ld %14s %8s\n", to_string(s.law),
                   s.cells, s.certified, s.simulated_recovered, s.certified_and_recovered, s.simulated_only, s.failed,
-                  s.certified_but_failed, share, s.mean_max_attitude_error_rad / kDeg);
+                  s.certified_but_failed, share, att);
     t << buf;
   }
   t << "\ncertified_share = certified cells / simulated-safe cells (recovered); mean_att in deg\n";
@@ -676,6 +684,19 @@ struct Reader {
     if (!v.is_array()) fail(key, "an array");
     return v;
   }
+  /// A number >= 0 (null: `null_value`, for figures that were not computed).
+  double nonneg(const json& j, const std::string& key, double null_value = std::numeric_limits<double>::quiet_NaN()) const {
+    const double v = number(j, key, null_value);
+    if (!at(j, key).is_null() && !(v >= 0)) fail(key, "a number >= 0, got " + at(j, key).dump());
+    return v;
+  }
+  /// An integer in [lo, hi].
+  long long integer_in(const json& j, const std::string& key, long long lo, long long hi) const {
+    const long long v = integer(j, key);
+    if (v < lo || v > hi)
+      fail(key, "an integer in " + std::to_string(lo) + " .. " + std::to_string(hi) + ", got " + std::to_string(v));
+    return v;
+  }
 };
 
 std::vector<double> finite_list(const Reader& rd, const json& j, const std::string& key) {
@@ -765,7 +786,9 @@ EnvelopeOptions options_from_json(const Reader& rd, const json& j) {
   return o;
 }
 
-EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t nc) {
+// The values of a case line, each checked against what the sweep can produce (a shard's digest
+// catches edits; this catches a writer bug or a hand-made file that was re-digested).
+EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t nc, int draws, double duration) {
   EnvelopeCase cs;
   cs.index = static_cast<long>(rd.integer(j, "case"));
   const json& certs = rd.array(j, "certificates");
@@ -773,10 +796,10 @@ EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t n
   for (const json& c : certs) {
     EnvelopeCertificate e;
     e.certified = rd.boolean(c, "certified");
-    e.horizon_s = rd.number(c, "horizon_s");
-    e.certificates = static_cast<int>(rd.integer(c, "certificates"));
+    e.horizon_s = rd.nonneg(c, "horizon_s");
+    e.certificates = static_cast<int>(rd.integer_in(c, "certificates", 0, 1000000));
     e.reason = rd.string(c, "reason");
-    e.draws_certified = static_cast<int>(rd.integer(c, "draws_certified"));
+    e.draws_certified = static_cast<int>(rd.integer_in(c, "draws_certified", 0, draws));
     cs.certificates.push_back(e);
   }
   const json& runs = rd.array(j, "runs");
@@ -790,14 +813,20 @@ EnvelopeCase case_from_json(const Reader& rd, const json& j, size_t np, size_t n
       const auto st = loop_status_named(rd.string(r, "status"));
       if (!st) rd.fail("runs.status", "a closed-loop status (completed, crashed, ...)");
       e.status = *st;
-      if (rd.boolean(r, "crashed")) e.crash_time_s = rd.number(r, "crash_time_s");
-      e.max_attitude_error_rad = rd.number(r, "max_attitude_error_rad");
-      e.sat_time_s = rd.number(r, "sat_time_s");
-      e.sat_excess_max_N = rd.number(r, "sat_excess_max_N");
-      e.final_pe_error_rad = rd.number(r, "final_pe_error_rad", std::numeric_limits<double>::infinity());
-      e.worst_draw = static_cast<int>(rd.integer(r, "worst_draw"));
-      e.draws_recovered = static_cast<int>(rd.integer(r, "draws_recovered"));
-      e.t_end_s = rd.number(r, "t_end_s");
+      e.t_end_s = rd.nonneg(r, "t_end_s");
+      if (e.t_end_s > duration * (1 + 1e-9) + 1e-9)
+        rd.fail("t_end_s", "at most the duration " + format_number(duration) + " s, got " + format_number(e.t_end_s));
+      if (rd.boolean(r, "crashed")) {
+        e.crash_time_s = rd.nonneg(r, "crash_time_s");
+        if (e.crash_time_s > e.t_end_s) rd.fail("crash_time_s", "at most t_end_s");
+      }
+      e.max_attitude_error_rad = rd.nonneg(r, "max_attitude_error_rad");
+      e.sat_time_s = rd.nonneg(r, "sat_time_s");
+      if (e.sat_time_s > e.t_end_s * (1 + 1e-9) + 1e-9) rd.fail("sat_time_s", "at most t_end_s");
+      e.sat_excess_max_N = rd.nonneg(r, "sat_excess_max_N");
+      e.final_pe_error_rad = rd.nonneg(r, "final_pe_error_rad", std::numeric_limits<double>::infinity());
+      e.worst_draw = static_cast<int>(rd.integer_in(r, "worst_draw", -1, draws));
+      e.draws_recovered = static_cast<int>(rd.integer_in(r, "draws_recovered", 0, draws));
       e.ended_early = rd.boolean(r, "ended_early");
       v.push_back(e);
     }
@@ -822,9 +851,10 @@ std::string envelope_shard_jsonl(const EnvelopeReport& r, const EnvelopeSource& 
                  {"total_cases", r.total_cases}};
   h["shard"] = {{"index", r.options.shard_index}, {"count", r.options.shard_count}};
   h["cases"] = r.cases.size();
-  std::string out = h.dump() + "\n";
-  for (const EnvelopeCase& cs : r.cases) out += case_json(cs).dump() + "\n";
-  return out;
+  std::vector<std::string> lines;
+  lines.reserve(r.cases.size());
+  for (const EnvelopeCase& cs : r.cases) lines.push_back(case_json(cs).dump());
+  return shard_jsonl(std::move(h), lines);
 }
 
 EnvelopeShard envelope_shard_from(const ShardFile& f) {
@@ -846,6 +876,8 @@ EnvelopeShard envelope_shard_from(const ShardFile& f) {
   const json& lay = rd.at(h, "layout");
   std::vector<double> usable = finite_list(rd, lay, "phi_pe_usable_rad");
   std::vector<double> rejected = finite_list(rd, lay, "phi_pe_rejected_rad");
+  if (!(estimate_envelope_work(o).cases <= static_cast<double>(kMaxSweepCases)))
+    rd.fail("options", "a grid of at most " + std::to_string(kMaxSweepCases) + " cells (step and ranges)");
   try {
     s.layout = envelope_grid(o, std::move(usable), std::move(rejected));
   } catch (const std::invalid_argument& e) {
@@ -856,7 +888,8 @@ EnvelopeShard envelope_shard_from(const ShardFile& f) {
   const size_t np = s.layout.phi_pe.size(), nc = s.layout.options.controllers.size();
   for (size_t i = 0; i < f.case_lines.size(); ++i) {
     rd.where = f.file.string() + ":" + std::to_string(f.line_numbers[i]);
-    s.cases.push_back(case_from_json(rd, json::parse(f.case_lines[i]), np, nc));
+    s.cases.push_back(case_from_json(rd, json::parse(f.case_lines[i]), np, nc, std::max(1, o.uncertainty.draws),
+                                     o.duration));
     if (s.cases.back().index >= s.layout.total_cases)
       rd.fail("case", "an index below " + std::to_string(s.layout.total_cases) + ", got " +
                           std::to_string(s.cases.back().index));

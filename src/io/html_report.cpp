@@ -556,6 +556,10 @@ HtmlReportInputs read_results_folder(const std::string& dir) {
   for (const fs::path& p : sorted_matching(d, "envelope", ".json")) in.envelopes.push_back(*read(p));
   for (const char* sub : {"tilt", "phipe", "envelope"})
     for (const fs::path& p : sorted_matching(d / sub, "", ".svg")) in.plots.push_back(*read(p));
+  if (!in.airframes && !in.hover && !in.tilt && !in.phi_pe && in.scenarios.empty() && in.envelopes.empty())
+    throw BadInput(dir + ": expected at least one result file (report.json, hover.json, tilt.json, phipe.json, "
+                   "scenario_*.json or envelope*.json), got none: nothing to report (run scripts/run.sh, or point "
+                   "--in at its output folder)");
   return in;
 }
 

@@ -703,10 +703,14 @@ std::pair<json, std::string> render(const ScenarioReport& r) {
   json j = head_json(r);
   std::ostringstream text;
   for (const std::string& line : r.vehicle.lines) text << line << "\n";
-  if (r.monte_carlo) monte_carlo_out(r, j, text);
-  if (r.grid) grid_out(r, j, text);
+  if (r.status == ScenarioStatus::kEmpty) {
+    text << "Scenario " << r.spec.name << ": status empty: " << r.message << "\n";
+  } else {
+    if (r.monte_carlo) monte_carlo_out(r, j, text);
+    if (r.grid) grid_out(r, j, text);
+    if (r.governor_comparison) comparison_out(r, j, text);
+  }
   if (r.waypoint) waypoint_out(r, j, text);
-  if (r.governor_comparison) comparison_out(r, j, text);
   if (r.governor_sweep) sweep_out(r, j, text);
   j["settings"]["vehicle_values"] = vehicle_json(r);
   if (r.vehicle.progress) j["progress"] = progress_json(*r.vehicle.progress);
@@ -887,6 +891,9 @@ void apply_overrides(const ScenarioOverrides& o, ScenarioSpec& s) {
     if (!(*o.window_end > s.loop.metrics_start))
       bad_flag("--window-end", "> the window start " + format_number(s.loop.metrics_start) + " s",
                format_number(*o.window_end));
+    if (!(*o.window_end <= s.loop.duration))
+      bad_flag("--window-end", "<= the run's duration " + format_number(s.loop.duration) + " s (a longer window would "
+               "be reported but not flown)", format_number(*o.window_end));
     s.loop.metrics_end = *o.window_end;
   }
   if (o.window_start && !(s.loop.metrics_end > s.loop.metrics_start))

@@ -56,7 +56,8 @@ bool scenario_shards(const ScenarioSpec& spec) {
 namespace {
 
 constexpr const char* kFormat = "ftmr-scenario-shard";
-constexpr int kVersion = 2;  // 2: I-2 early end (a version-1 grid shard flew the full duration)
+constexpr int kVersion = 3;  // 2: I-2 early end (a version-1 grid shard flew the full duration);
+                              // 3: header and case digests (io/shard_io.hpp)
 
 /// A double exactly: the shortest text that reads back to it (nlohmann), or "nan" / "inf" /
 /// "-inf" for a non-finite value (kept apart: they print differently).
@@ -134,6 +135,18 @@ struct Reader {
     if (!v.is_string()) fail(key, "a string");
     return v.get<std::string>();
   }
+  /// exact() for a figure that cannot be negative (times, errors, excesses, distances); "nan"
+  /// stays allowed where the run did not produce the figure.
+  double nonneg(const json& j, const std::string& key) const {
+    const double v = exact(j, key);
+    if (v < 0) fail(key, "a number >= 0, got " + at(j, key).dump());
+    return v;
+  }
+  long long count(const json& j, const std::string& key) const {
+    const long long v = integer(j, key);
+    if (v < 0) fail(key, "an integer >= 0, got " + std::to_string(v));
+    return v;
+  }
 };
 
 RunFigures figures_from(const Reader& rd, const json& j) {
@@ -147,22 +160,23 @@ RunFigures figures_from(const Reader& rd, const json& j) {
       known = true;
     }
   if (!known) rd.fail("runs.status", "a closed-loop status (completed, crashed, ...)");
-  f.rmse_attitude_rad = rd.exact(j, "rmse_attitude_rad");
-  f.rmse_target_rad = rd.exact(j, "rmse_target_rad");
-  f.max_attitude_error_rad = rd.exact(j, "max_attitude_error_rad");
+  f.rmse_attitude_rad = rd.nonneg(j, "rmse_attitude_rad");
+  f.rmse_target_rad = rd.nonneg(j, "rmse_target_rad");
+  f.max_attitude_error_rad = rd.nonneg(j, "max_attitude_error_rad");
   f.alt_err_signed_m = rd.exact(j, "alt_err_signed_m");
-  f.sat_excess_max_N = rd.exact(j, "sat_excess_max_N");
-  f.sat_time_s = rd.exact(j, "sat_time_s");
+  f.sat_excess_max_N = rd.nonneg(j, "sat_excess_max_N");
+  f.sat_time_s = rd.nonneg(j, "sat_time_s");
   f.crash_attitude = rd.boolean(j, "crash_attitude");
   f.crash_ground = rd.boolean(j, "crash_ground");
-  if (!rd.at(j, "crash_time_s").is_null()) f.crash_time_s = rd.exact(j, "crash_time_s");
-  f.controller_fail_steps = static_cast<long>(rd.integer(j, "controller_fail_steps"));
+  if (!rd.at(j, "crash_time_s").is_null()) f.crash_time_s = rd.nonneg(j, "crash_time_s");
+  f.controller_fail_steps = static_cast<long>(rd.count(j, "controller_fail_steps"));
   return f;
 }
 
-std::optional<double> optional_exact(const Reader& rd, const json& j, const std::string& key) {
+/// A time that may be absent (null): >= 0 when present.
+std::optional<double> optional_time(const Reader& rd, const json& j, const std::string& key) {
   if (rd.at(j, key).is_null()) return std::nullopt;
-  return rd.exact(j, key);
+  return rd.nonneg(j, key);
 }
 
 ComparisonRun comparison_run_from(const Reader& rd, const json& j) {
@@ -170,16 +184,16 @@ ComparisonRun comparison_run_from(const Reader& rd, const json& j) {
   r.index = static_cast<long>(rd.integer(j, "run"));
   WaypointSide& w = r.side;
   w.figures = figures_from(rd, rd.at(j, "figures"));
-  w.arrival_time_s = optional_exact(rd, j, "arrival_time_s");
-  w.final_distance_m = rd.exact(j, "final_distance_m");
-  w.min_distance_m = rd.exact(j, "min_distance_m");
+  w.arrival_time_s = optional_time(rd, j, "arrival_time_s");
+  w.final_distance_m = rd.nonneg(j, "final_distance_m");
+  w.min_distance_m = rd.nonneg(j, "min_distance_m");
   w.inside_at_end = rd.boolean(j, "inside_at_end");
-  w.replans = static_cast<int>(rd.integer(j, "replans"));
+  w.replans = static_cast<int>(rd.count(j, "replans"));
   w.collided = rd.boolean(j, "collided");
-  w.collision_time_s = optional_exact(rd, j, "collision_time_s");
+  w.collision_time_s = optional_time(rd, j, "collision_time_s");
   w.collision_obstacle = static_cast<int>(rd.integer(j, "collision_obstacle"));
   w.min_clearance_m = rd.exact(j, "min_clearance_m");
-  w.t_end_s = rd.exact(j, "t_end_s");
+  w.t_end_s = rd.nonneg(j, "t_end_s");
   const std::string phase = rd.string(j, "final_phase");
   bool known = false;
   for (PlannerPhase v : {PlannerPhase::kIdle, PlannerPhase::kAsmp, PlannerPhase::kPeHold, PlannerPhase::kPsmp,
@@ -189,14 +203,14 @@ ComparisonRun comparison_run_from(const Reader& rd, const json& j) {
       known = true;
     }
   if (!known) rd.fail("comparison.final_phase", "a planner phase (idle, asmp, ...)");
-  r.compute_calls = rd.integer(j, "compute_calls");
-  r.governor_failed_solves = rd.integer(j, "governor_failed_solves");
+  r.compute_calls = rd.count(j, "compute_calls");
+  r.governor_failed_solves = rd.count(j, "governor_failed_solves");
   return r;
 }
 
 ScenarioCase case_from(const Reader& rd, const json& j) {
   ScenarioCase cs;
-  cs.index = static_cast<long>(rd.integer(j, "case"));
+  cs.index = static_cast<long>(rd.count(j, "case"));
   const json& runs = rd.at(j, "runs");
   if (!runs.is_array()) rd.fail("runs", "an array");
   for (const json& r : runs) cs.runs.push_back(figures_from(rd, r));
@@ -262,7 +276,8 @@ std::string scenario_shard_jsonl(const ScenarioReport& r, const PreparedScenario
   h["shard"] = {{"index", shard_index}, {"count", shard_count}};
   const std::vector<ScenarioCase>& cases = cases_of(r);
   h["cases"] = cases.size();
-  std::string out = h.dump() + "\n";
+  std::vector<std::string> lines;
+  lines.reserve(cases.size());
   for (const ScenarioCase& cs : cases) {
     json j;
     j["case"] = cs.index;
@@ -275,9 +290,9 @@ std::string scenario_shard_jsonl(const ScenarioReport& r, const PreparedScenario
       for (const ComparisonRun& c : cs.comparison) cmp.push_back(comparison_run_json(c));
       j["comparison"] = cmp;
     }
-    out += j.dump() + "\n";
+    lines.push_back(j.dump());
   }
-  return out;
+  return shard_jsonl(std::move(h), lines);
 }
 
 MergedScenario merge_scenario_shards(const std::vector<ShardFile>& shards, const std::string& data_dir,

@@ -16,6 +16,39 @@ namespace ftmr::io {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+namespace {
+
+/// FNV-1a 64 over bytes, continuing from `h` (start: the offset basis).
+constexpr std::uint64_t kFnvBasis = 14695981039346656037ULL;
+std::uint64_t fnv1a(std::uint64_t h, std::string_view bytes) {
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;  // FNV-1a 64 prime
+  }
+  return h;
+}
+
+std::string hex16(std::uint64_t h) {
+  char out[20];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+constexpr const char* kDigestAlgorithm = "fnv1a64";
+
+}  // namespace
+
+std::string shard_jsonl(json header, const std::vector<std::string>& case_lines) {
+  header.erase("digest");
+  std::uint64_t cases = kFnvBasis;
+  for (const std::string& line : case_lines) cases = fnv1a(fnv1a(cases, line), "\n");
+  const std::string header_digest = hex16(fnv1a(kFnvBasis, header.dump()));  // the header without "digest"
+  header["digest"] = {{"algorithm", kDigestAlgorithm}, {"header", header_digest}, {"cases", hex16(cases)}};
+  std::string out = header.dump() + "\n";
+  for (const std::string& line : case_lines) out += line + "\n";
+  return out;
+}
+
 std::string shard_file_name(const std::string& prefix, int shard_index, int shard_count) {
   return prefix + "_shard_" + std::to_string(shard_index) + "_of_" + std::to_string(shard_count) + ".jsonl";
 }
@@ -28,6 +61,8 @@ void parse_shard_arg(const std::string& s, const std::string& flag, int* k, int*
   *k = std::stoi(m[1].str());
   *n = std::stoi(m[2].str());
   if (*n < 1 || *k >= *n) throw BadInput(flag + ": expected " + cond + ", got '" + s + "'");
+  if (*n > kMaxShardCount)
+    throw BadInput(flag + ": expected at most " + std::to_string(kMaxShardCount) + " shards, got '" + s + "'");
 }
 
 ShardFile read_shard_file(const fs::path& file) {
@@ -60,21 +95,43 @@ ShardFile read_shard_file(const fs::path& file) {
       !sh["count"].is_number_integer())
     fail("shard", "integers index and count");
   const long long k = sh["index"].get<long long>(), n = sh["count"].get<long long>();
-  if (n < 1 || n > 1000000000LL || k < 0 || k >= n) fail("shard", "0 <= index < count");
+  if (n < 1 || n > kMaxShardCount || k < 0 || k >= n)
+    fail("shard", "0 <= index < count <= " + std::to_string(kMaxShardCount));
   s.shard_index = static_cast<int>(k);
   s.shard_count = static_cast<int>(n);
   if (!h.contains("cases") || !h["cases"].is_number_integer()) fail("cases", "an integer (case lines)");
   const long long n_cases = h["cases"].get<long long>();
+  if (n_cases < 0 || n_cases > kMaxSweepCases) fail("cases", "0 .. " + std::to_string(kMaxSweepCases));
+  const char* const digest_cond =
+      "an object {algorithm:\"fnv1a64\", header, cases} (shards written by this version of ftmr carry one; "
+      "re-run the shard if it is older)";
+  if (!h.contains("digest") || !h["digest"].is_object()) fail("digest", digest_cond);
+  const json& dg = h["digest"];
+  for (const char* k : {"algorithm", "header", "cases"})
+    if (!dg.contains(k) || !dg[k].is_string()) fail("digest", digest_cond);
+  if (dg["algorithm"] != kDigestAlgorithm) fail("digest.algorithm", std::string("\"") + kDigestAlgorithm + "\"");
+  const std::string want_cases = dg["cases"].get<std::string>();
+  {
+    json bare = h;
+    bare.erase("digest");
+    if (hex16(fnv1a(kFnvBasis, bare.dump())) != dg["header"].get<std::string>())
+      fail("digest.header", "the digest of this header (the header was changed after it was written)");
+  }
   s.header = line;
   json key = h;
   key.erase("shard");
   key.erase("cases");
+  key.erase("digest");
   s.header_key = key.dump();
+  std::uint64_t cases_digest = kFnvBasis;
   long lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
     where = file.string() + ":" + std::to_string(lineno);
     if (line.empty()) continue;
+    cases_digest = fnv1a(fnv1a(cases_digest, line), "\n");
+    if (static_cast<long long>(s.case_lines.size()) >= n_cases)
+      fail("case", "at most " + std::to_string(n_cases) + " case lines (header \"cases\")");
     const json c = parse(line);
     if (!c.is_object() || !c.contains("case") || !c["case"].is_number_integer()) fail("case", "an integer");
     const long long idx = c["case"].get<long long>();
@@ -88,6 +145,9 @@ ShardFile read_shard_file(const fs::path& file) {
   if (static_cast<long long>(s.case_lines.size()) != n_cases)
     throw BadInput(file.string() + ": expected " + std::to_string(n_cases) + " case lines (header \"cases\"), got " +
                    std::to_string(s.case_lines.size()) + " (truncated file?)");
+  if (hex16(cases_digest) != want_cases)
+    throw BadInput(file.string() + ": digest.cases: expected the digest of the case lines (a case line was changed "
+                   "after the shard was written: re-run the shard)");
   return s;
 }
 
@@ -117,8 +177,11 @@ std::string list_of(const std::vector<long>& v) {
 void check_one_sweep(const std::vector<ShardFile>& shards, long total) {
   if (shards.empty()) throw BadInput("DIR: expected at least one shard file (<kind>_shard_K_of_N.jsonl), got none");
   const ShardFile& first = shards.front();
+  if (total < 0 || total > kMaxSweepCases)
+    throw BadInput(first.file.string() + ":1: total_cases: expected 0 .. " + std::to_string(kMaxSweepCases) +
+                   ", got " + std::to_string(total));
   std::set<int> seen_shards;
-  std::vector<int> count(static_cast<size_t>(std::max(0L, total)), 0);
+  std::vector<int> count(static_cast<size_t>(total), 0);
   std::vector<long> out_of_range;
   for (const ShardFile& s : shards) {
     if (s.format != first.format)
@@ -148,10 +211,13 @@ void check_one_sweep(const std::vector<ShardFile>& shards, long total) {
     << " found): expected each exactly once";
   if (!missing.empty()) {
     m << "; missing " << missing.size() << ": " << list_of(missing);
-    std::vector<long> absent;
+    std::vector<long> absent;  // the first 20 only: shard_count may be large
+    long n_absent = 0;
     for (int k = 0; k < first.shard_count; ++k)
-      if (!seen_shards.count(k)) absent.push_back(k);
-    if (!absent.empty()) m << " (shards without a file: " << list_of(absent) << ")";
+      if (!seen_shards.count(k) && ++n_absent <= 20) absent.push_back(k);
+    if (n_absent > 0)
+      m << " (shards without a file: " << list_of(absent)
+        << (n_absent > 20 ? ", ... (" + std::to_string(n_absent) + " in all)" : std::string()) << ")";
   }
   if (!duplicate.empty()) m << "; duplicate " << duplicate.size() << ": " << list_of(duplicate);
   if (!out_of_range.empty()) m << "; out of range: " << list_of(out_of_range);

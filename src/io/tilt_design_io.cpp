@@ -363,7 +363,7 @@ namespace ftmr::io {
 
 namespace {
 constexpr const char* kTiltFormat = "ftmr-tilt-shard";
-constexpr int kTiltVersion = 1;
+constexpr int kTiltVersion = 2;  // 2: header and case digests (io/shard_io.hpp)
 }  // namespace
 
 std::string tilt_list_json(const std::vector<TiltListPiece>& pieces) {
@@ -408,11 +408,12 @@ std::string tilt_shard_jsonl(const std::string& request_json, long total_cases, 
   h["total_cases"] = total_cases;
   h["shard"] = {{"index", shard_index}, {"count", shard_count}};
   h["cases"] = pieces.size();
-  std::string out = h.dump() + "\n";
+  std::vector<std::string> lines;
+  lines.reserve(pieces.size());
   for (const TiltListPiece& p : pieces)
-    out += nlohmann::json{{"case", p.index}, {"airframe", p.airframe_file}, {"json", p.json}, {"text", p.text}}.dump() +
-           "\n";
-  return out;
+    lines.push_back(
+        nlohmann::json{{"case", p.index}, {"airframe", p.airframe_file}, {"json", p.json}, {"text", p.text}}.dump());
+  return shard_jsonl(std::move(h), lines);
 }
 
 MergedTilt merge_tilt_shards(const std::vector<ShardFile>& shards) {

@@ -262,6 +262,7 @@ const char* to_string(EnvelopeStatus s) noexcept {
     case EnvelopeStatus::kOk: return "ok";
     case EnvelopeStatus::kCertifiedButFailed: return "certified_but_failed";
     case EnvelopeStatus::kPartial: return "partial";
+    case EnvelopeStatus::kEmpty: return "empty";
   }
   return "?";
 }
@@ -517,7 +518,7 @@ EnvelopeReport assemble_envelope(EnvelopeReport rep, std::vector<EnvelopeCase> c
     }
     if (s.simulated_recovered > 0)
       s.certified_share = static_cast<double>(s.certified_and_recovered) / static_cast<double>(s.simulated_recovered);
-    s.mean_max_attitude_error_rad = s.cells > 0 ? att / static_cast<double>(s.cells) : 0.0;
+    if (s.cells > 0) s.mean_max_attitude_error_rad = att / static_cast<double>(s.cells);
     cbf_total += s.certified_but_failed;
     rep.summaries.push_back(std::move(s));
   }
@@ -535,6 +536,12 @@ EnvelopeReport assemble_envelope(EnvelopeReport rep, std::vector<EnvelopeCase> c
     for (double p : rep.phi_pe_rejected) msg << " " << num(p / kRadPerDeg) << " deg";
   }
   rep.message = msg.str().empty() ? "ok" : msg.str();
+  if (rep.cases.empty()) {
+    rep.status = EnvelopeStatus::kEmpty;
+    rep.message = "no cell in this shard (shard " + std::to_string(rep.options.shard_index) + "/" +
+                  std::to_string(rep.options.shard_count) + " of " + std::to_string(rep.total_cases) +
+                  " cells): nothing to summarise";
+  }
   return rep;
 }
 

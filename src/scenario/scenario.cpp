@@ -83,6 +83,16 @@ ScenarioReport run_scenario(const ScenarioSpec& spec, const Airframe& airframe, 
       }
       break;
   }
+  // A sweep's shard without a case: say so instead of reporting statistics of nothing.
+  const auto empty_shard = [&](long total, size_t cases) {
+    if (cases == 0)
+      take(ScenarioStatus::kEmpty, "no case in this shard (shard " + std::to_string(hooks.shard_index) + "/" +
+                                       std::to_string(hooks.shard_count) + " of " + std::to_string(total) +
+                                       " cases): nothing to summarise");
+  };
+  if (rep.monte_carlo) empty_shard(rep.monte_carlo->total_cases, rep.monte_carlo->cases.size());
+  if (rep.grid) empty_shard(rep.grid->total_cases, rep.grid->cases.size());
+  if (rep.governor_comparison) empty_shard(rep.governor_comparison->total_cases, rep.governor_comparison->cases.size());
   return rep;
 }
 

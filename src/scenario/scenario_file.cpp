@@ -368,6 +368,9 @@ void read_field(const Reader& r, const toml::table& t, ScenarioSpec& s) {
   ObstacleField& f = s.waypoint.field;
   if (const toml::node* on = t.get("obstacles_m")) {
     const toml::array& a = r.array(*on, p + "obstacles_m");
+    if (a.size() > kMaxObstacles)
+      r.fail(on, p + "obstacles_m", "must hold at most " + std::to_string(kMaxObstacles) + " obstacles (docs/limits.md), got " +
+                                        std::to_string(a.size()));
     for (size_t i = 0; i < a.size(); ++i) {
       const std::string k = p + "obstacles_m[" + std::to_string(i) + "]";
       const std::vector<double> b = r.numbers(*a.get(i), k, 4);

@@ -159,6 +159,7 @@ const char* to_string(ScenarioStatus s) noexcept {
     case ScenarioStatus::kOk: return "ok";
     case ScenarioStatus::kPartial: return "partial";
     case ScenarioStatus::kNoResult: return "no_result";
+    case ScenarioStatus::kEmpty: return "empty";
   }
   return "?";
 }

@@ -167,6 +167,9 @@ bool ScenarioSpec::IsValid(std::string* why) const {
       if (planner.num_waypoints < 1 && !w.plan_route) return bad(why, "planner.num_waypoints", ">= 1 (the route)", 0);
       if (!(std::isfinite(w.field.inflation) && w.field.inflation >= 0))
         return bad(why, "waypoint.field.inflation", "finite and >= 0 (m)", w.field.inflation);
+      if (w.field.obstacles.size() > kMaxObstacles)
+        return bad(why, "waypoint.field.obstacles", "at most " + std::to_string(kMaxObstacles) + " obstacles",
+                   static_cast<double>(w.field.obstacles.size()));
       for (size_t i = 0; i < w.field.obstacles.size(); ++i) {
         const Obstacle& o = w.field.obstacles[i];
         if (!(std::isfinite(o.x_min) && std::isfinite(o.y_min) && std::isfinite(o.width) && std::isfinite(o.height)))

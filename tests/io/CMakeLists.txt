@@ -7,4 +7,5 @@ ftmr_add_test(NAME test_io
     scenario_io_test.cpp
     scenario_cli_test.cpp
     html_report_test.cpp
+    shard_io_test.cpp
   LIBS ftmr::io tinyxml2::tinyxml2)

@@ -112,3 +112,40 @@ TEST_CASE("ensure_directory creates parents and rejects a file", "[io][output]")
   CHECK_THROWS_WITH(ftmr::io::ensure_directory(d / "f", "--out"), Catch::StartsWith("--out: cannot create directory"));
   fs::remove_all(d);
 }
+
+namespace {
+unsigned mode_of(const fs::path& p) {
+  struct stat st {};
+  REQUIRE(::stat(p.c_str(), &st) == 0);
+  return st.st_mode & 07777;
+}
+}  // namespace
+
+TEST_CASE("write_file_atomic: a new file gets 0666 less the umask, a replaced file keeps its mode", "[io][output]") {
+  // Expected modes: open(2) with O_CREAT and mode 0666 gives 0666 & ~umask (POSIX), so 0600 under
+  // umask 077 and 0644 under 022; a replaced file keeps the mode it had (here set by chmod).
+  const fs::path d = fresh_dir("modes");
+  const mode_t old = ::umask(077);
+  write_file_atomic(d / "private.json", "{}\n");
+  ::umask(022);
+  write_file_atomic(d / "shared.json", "{}\n");
+  CHECK(mode_of(d / "private.json") == 0600);
+  CHECK(mode_of(d / "shared.json") == 0644);
+  REQUIRE(::chmod((d / "shared.json").c_str(), 0640) == 0);
+  write_file_atomic(d / "shared.json", "{\"again\": 1}\n");
+  CHECK(mode_of(d / "shared.json") == 0640);
+  CHECK(slurp(d / "shared.json") == "{\"again\": 1}\n");
+  ::umask(old);
+  fs::remove_all(d);
+}
+
+TEST_CASE("check_output_file / ensure_directory find an unwritable place before the work", "[io][output]") {
+  // /proc is a directory in which no file can be created (not even by root): the probe fails.
+  CHECK_THROWS_WITH(ftmr::io::check_output_file("/proc/ftmr_timings.json", "--timings"),
+                    Catch::StartsWith("--timings: /proc/ftmr_timings.json: cannot create a file in /proc"));
+  CHECK_THROWS_AS(ftmr::io::check_output_file("/no/such/dir/t.json", "--timings"), IoError);
+  const fs::path d = fresh_dir("probe");
+  CHECK_NOTHROW(ftmr::io::check_output_file(d / "t.json", "--timings"));
+  CHECK(entries(d) == 0);  // the probe leaves nothing behind
+  fs::remove_all(d);
+}

@@ -72,7 +72,7 @@ void require_same_report(const EnvelopeReport& a, const EnvelopeReport& b) {
     CHECK(x.certified_and_recovered == y.certified_and_recovered);
     CHECK(x.certified_but_failed == y.certified_but_failed);
     CHECK(x.certified_share == y.certified_share);
-    CHECK(x.mean_max_attitude_error_rad == y.mean_max_attitude_error_rad);
+    CHECK(x.mean_max_attitude_error_rad == y.mean_max_attitude_error_rad);  // optionals: equal values or both empty
   }
   CHECK(a.status == b.status);
   CHECK(a.message == b.message);
@@ -205,7 +205,15 @@ TEST_CASE("envelope: shards and threads change nothing", "[scenario][envelope]")
   EnvelopeOptions far = o;
   far.shard_index = 20;
   far.shard_count = 21;
-  CHECK(run_envelope(paper_airframe(), far).cases.empty());
+  const EnvelopeReport empty = run_envelope(paper_airframe(), far);
+  CHECK(empty.cases.empty());
+  // ... and says so: status empty, no statistics of nothing (no mean, no share).
+  CHECK(empty.status == EnvelopeStatus::kEmpty);
+  for (const EnvelopeSummary& s : empty.summaries) {
+    CHECK(s.cells == 0);
+    CHECK_FALSE(s.mean_max_attitude_error_rad);
+    CHECK_FALSE(s.certified_share);
+  }
 }
 
 TEST_CASE("envelope: a certified cell that fails in simulation is classified and reported, never hidden",
@@ -250,7 +258,8 @@ TEST_CASE("envelope: a certified cell that fails in simulation is classified and
   CHECK(smc.certified_but_failed == 1);
   CHECK(smc.certified_but_failed_cases == std::vector<long>{0});
   CHECK_FALSE(smc.certified_share);  // nothing recovered: no share
-  CHECK(pd.mean_max_attitude_error_rad == Approx(0.3));
+  REQUIRE(pd.mean_max_attitude_error_rad);
+  CHECK(*pd.mean_max_attitude_error_rad == Approx(0.3));
   // Duplicates and foreign indices are refused.
   CHECK_THROWS_AS(assemble_envelope(layout, {a, a}), std::invalid_argument);
   EnvelopeCase c = a;

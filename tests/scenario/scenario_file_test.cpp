@@ -247,6 +247,47 @@ switching_radius_m = 1
   }
 }
 
+TEST_CASE("Scenario files: obstacles and waypoints are limited at the door, at and past the bound",
+          "[scenario][file][limits]") {
+  // Limits of docs/limits.md: kMaxObstacles obstacles, kMaxWaypoints waypoints.
+  const std::string head = R"(
+name = "limits"
+source = "test"
+kind = "waypoint"
+airframe = "/abs/quad.toml"
+failed_rotor = 1
+controllers = ["BSC"]
+[simulation]
+step_s = 0.01
+duration_s = 1
+[start]
+position_m = [0, 0, 5]
+attitude_deg = [0, 0, 0]
+)";
+  auto route = [](size_t n) {
+    std::string w = "[route]\nwaypoints_m = [";
+    for (size_t i = 0; i < n; ++i) w += (i ? ", [" : "[") + std::to_string(i + 1) + ", 0]";
+    return w + "]\nsafe_zone_radius_m = 1\nswitching_radius_m = 1\n";
+  };
+  auto field = [](size_t n) {
+    std::string f = "[field]\nobstacles_m = [";
+    for (size_t i = 0; i < n; ++i) f += (i ? ", [" : "[") + std::to_string(100 + 3 * i) + ", 50, 1, 1]";
+    return f + "]\n";
+  };
+  CHECK(parse_scenario(head + route(1) + field(kMaxObstacles), "f.toml").waypoint.field.obstacles.size() ==
+        kMaxObstacles);
+  try {
+    (void)parse_scenario(head + route(1) + field(kMaxObstacles + 1), "f.toml");
+    FAIL("1001 obstacles were accepted");
+  } catch (const ScenarioFileError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("field.obstacles_m") && Catch::Contains("at most 1000 obstacles") &&
+                             Catch::Contains("got 1001"));
+  }
+  CHECK(parse_scenario(head + route(kMaxWaypoints), "w.toml").planner.num_waypoints == kMaxWaypoints);
+  CHECK_THROWS_WITH(parse_scenario(head + route(kMaxWaypoints + 1), "w.toml"),
+                    Catch::Contains("route.waypoints_m") && Catch::Contains("at most 32 waypoints"));
+}
+
 TEST_CASE("A user's obstacle field: straight through is reported as a collision, RRT* flies around",
           "[scenario][file][III]") {
   // tests/scenario/data/single_obstacle.toml: one 4 m x 4 m block [8, 12] x [-2, 2] on the

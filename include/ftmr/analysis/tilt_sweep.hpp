@@ -2,6 +2,7 @@
 // Tilt-angle sweep and design recommendations (Giribet et al. Sec. III-C/D, Example 2, Figs. 4-6;
 // docs/papers.md H8, H10, H11, H12), for any airframe: every rotor axis is set to
 // a_i(theta) = -cos(theta) d_i + sin(theta) z_B (core::with_uniform_tilt), theta in radians.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -114,7 +115,11 @@ struct [[nodiscard]] TiltSweepReport {
   std::optional<double> design_max_command;      ///< worst-case hover command there [command units]
 };
 
+/// Called after each swept angle with (angles done, angles in all), from the calling thread.
+using SweepProgressFn = std::function<void(long done, long total)>;
+
 /// Throws std::invalid_argument for an invalid airframe, bad option (naming it) or rotor index.
-TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& options = {});
+TiltSweepReport tilt_sweep(const Airframe& airframe, const TiltSweepOptions& options = {},
+                           const SweepProgressFn& progress = {});
 
 }  // namespace ftmr::analysis

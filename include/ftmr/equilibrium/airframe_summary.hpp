@@ -18,6 +18,8 @@ struct AirframeSummary {
   /// N, the survival headline's margin threshold (survival_threshold: the options' fraction of the
   /// largest rotor thrust limit; docs/verdict-robustness.md §7).
   double survival_threshold_N = 0;
+  /// check_plausibility's warnings for this file (the same the other CLIs print at load).
+  std::vector<std::string> warnings;
 };
 
 /// Loads every `*.toml` in `directory` (sorted by file name), analyses it and classifies every

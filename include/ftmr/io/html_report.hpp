@@ -38,7 +38,7 @@ std::string render_html_report(const HtmlReportInputs& in);
 /// Reads the known files of a results folder `dir` (report.json, hover.json, tilt.json,
 /// phipe.json, scenario_*.json, envelope*.json, and the SVGs of tilt/,
 /// phipe/, envelope/), each at most 64 MiB; missing files are left out. Throws BadInput if `dir`
-/// is not a directory.
+/// is not a directory or holds none of the result files (an empty report is never written).
 HtmlReportInputs read_results_folder(const std::string& dir);
 
 }  // namespace ftmr::io

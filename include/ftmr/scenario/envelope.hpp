@@ -238,7 +238,7 @@ struct EnvelopeSummary {
   long certified_but_failed = 0;    ///< kCertifiedButFailed: 0 for a sound certificate, never hidden
   /// certified_and_recovered / simulated_recovered (empty when nothing recovered).
   std::optional<double> certified_share;
-  double mean_max_attitude_error_rad = 0;  ///< over the best runs (0 if no cell)
+  std::optional<double> mean_max_attitude_error_rad;  ///< over the best runs (empty if no cell)
   std::vector<long> certified_but_failed_cases;  ///< their case indices (increasing)
 };
 
@@ -246,8 +246,9 @@ enum class EnvelopeStatus {
   kOk,                  ///< every certified cell recovered
   kCertifiedButFailed,  ///< some certified cell failed in simulation (see the summaries)
   kPartial,             ///< some phi_PE candidates were rejected (and no certified cell failed)
+  kEmpty,               ///< no cell (a shard K/N with K beyond the cells): no statistics at all
 };
-const char* to_string(EnvelopeStatus s) noexcept;  ///< ok, certified_but_failed, partial
+const char* to_string(EnvelopeStatus s) noexcept;  ///< ok, certified_but_failed, partial, empty
 
 struct [[nodiscard]] EnvelopeReport {
   EnvelopeOptions options;

@@ -66,6 +66,10 @@ enum class ReferenceSource {
 };
 const char* to_string(ReferenceSource s) noexcept;
 
+/// At most this many obstacles in a field: every step checks each of them (and RRT* every edge),
+/// so the count multiplies the work of every run (docs/limits.md; scenario III has 10).
+inline constexpr size_t kMaxObstacles = 1000;
+
 /// The obstacle field of a run (scenario III): collision check of (x_k, y_k) against every
 /// rectangle grown by `inflation`, clearance to the raw rectangles.
 struct ObstacleField {

@@ -113,8 +113,9 @@ struct HoverMonteCarloController {
 
 /// kPartial: some runs crashed / failed / were rejected; kNoResult: the simulator rejected every
 /// run (the figures describe nothing: never reported as ok).
-enum class ScenarioStatus { kOk, kPartial, kNoResult };
-const char* to_string(ScenarioStatus s) noexcept;  ///< "ok", "partial", "no_result"
+/// kEmpty: a sweep's shard K/N that holds no case (K beyond the cases): no statistics at all.
+enum class ScenarioStatus { kOk, kPartial, kNoResult, kEmpty };
+const char* to_string(ScenarioStatus s) noexcept;  ///< "ok", "partial", "no_result", "empty"
 struct [[nodiscard]] HoverMonteCarloReport {
   ScenarioStatus status = ScenarioStatus::kOk;
   std::string message;
