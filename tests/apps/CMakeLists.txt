@@ -10,6 +10,7 @@ if(TARGET design-tilt-angle AND TARGET optimise-phiPE AND TARGET ftmr-report AND
       vehicle_defaults_cli_test.cpp
       verify_envelope_test.cpp
       sharded_sweeps_test.cpp
+      hostile_inputs_test.cpp
     RUN_PROCESS
     LIBS nlohmann_json::nlohmann_json tinyxml2::tinyxml2 ftmr::core)
   add_dependencies(test_apps design-tilt-angle optimise-phiPE ftmr-report simulate-scenario hover-after-failure import-airframe ftmr-html-report verify-envelope ftmr-merge)
