@@ -14,9 +14,9 @@ FTMR_EXTRA_PACKAGES="$SAN_PACKAGES" scripts/setup.sh --packages-only
 # tree scripts/test.sh runs the test suite in: configured identically, nothing is built twice.
 B=$(realpath -m "$SAN_BUILD_DIR")
 cmake -S . -B "$B" -G Ninja "${SAN_CMAKE_ARGS[@]}" >&2
-cmake --build "$B" -j "$(nproc)" --target fuzz_airframe fuzz_rotor_list fuzz_px4 fuzz_sdf fuzz_scenario fuzz_scenario_cli >&2
+cmake --build "$B" -j "$(nproc)" --target fuzz_airframe fuzz_rotor_list fuzz_px4 fuzz_sdf fuzz_scenario fuzz_scenario_cli fuzz_shard >&2
 B=$B/tests/fuzz
-# One target per core at a time (CI's time budget: 6 targets x 20 s in 60 s on 2 cores); each
+# One target per core at a time (CI's time budget: 7 targets x 20 s in 80 s on 2 cores); each
 # target's summary and findings are printed when it ends.
 PAR=${FUZZ_PARALLEL:-$(nproc)}
 fuzz_one() {
@@ -44,7 +44,7 @@ fuzz_one() {
 }
 STATUS_DIR=$(mktemp -d)
 trap 'rm -rf "$STATUS_DIR"' EXIT
-TARGETS=(airframe rotor_list px4 sdf scenario scenario_cli)
+TARGETS=(airframe rotor_list px4 sdf scenario scenario_cli shard)
 for target in "${TARGETS[@]}"; do
   while [ "$(jobs -rp | wc -l)" -ge "$PAR" ]; do sleep 0.5; done
   fuzz_one "$target" &

@@ -962,8 +962,8 @@ std::vector<fs::path> write_envelope_files(const fs::path& dir, const EnvelopeRe
     std::ostringstream csv;
     csv.precision(10);
     for (const EnvelopeCase& cs : r.cases)
-      csv << grid_deg(r.theta0[static_cast<size_t>(cs.index % r.n_theta)]) << ','
-          << grid_deg(r.phi0[static_cast<size_t>(cs.index / r.n_theta)]) << ','
+      csv << grid_deg(r.phi0[static_cast<size_t>(cs.index / r.n_theta)]) << ','
+          << grid_deg(r.theta0[static_cast<size_t>(cs.index % r.n_theta)]) << ','
           << class_code(envelope_verdict(cs, c).klass) << '\n';
     const EnvelopeSummary& s = r.summaries[c];
     char share[64] = "no cell recovered";
@@ -974,13 +974,18 @@ std::vector<fs::path> write_envelope_files(const fs::path& dir, const EnvelopeRe
                                        std::to_string(rotor_to_cli(r.options.failed_rotor)) + " lost: " + share +
                                        ", certified but failed " + std::to_string(s.certified_but_failed))
       << " noenhanced\n"
-      << "set xlabel 'theta_0 [deg]' noenhanced\nset ylabel 'phi_0 [deg]' noenhanced\n"
+      // phi_0 on x, theta_0 on y and the colours of the HTML report's map (io/html_report.cpp), so
+      // both pictures of one envelope read the same.
+      << "set xlabel 'phi_0 [deg]' noenhanced\nset ylabel 'theta_0 [deg]' noenhanced\n"
       << "set palette maxcolors 4\n"
-      << "set palette defined (0 '#2ca02c', 1 '#1f77b4', 2 '#d62728', 3 '#ff00ff')\n"
+      << "set palette defined (0 '#1b7837', 1 '#f1c232', 2 '#b2182b', 3 '#c51b7d')\n"
       << "set cbrange [-0.5:3.5]\n"
       << "set cbtics ('certified' 0, 'simulated only' 1, 'failed' 2, 'certified but failed' 3)\n"
-      << "set size ratio -1\nset tics out\nunset key\n"
-      << "plot $cells using 1:2:3 with image\n";
+      << "set size ratio -1\nset tics out\nunset key\nset rmargin 24\n"
+      // One filled square per cell (half a grid step each side): crisp at any size, where an
+      // image is smoothed by the viewer into colours of no class.
+      << "h = " << grid_deg(r.options.step) / 2 << "\n"
+      << "plot $cells using 1:2:(h):(h):3 with boxxyerror fillstyle solid 1.0 noborder fillcolor palette\n";
     const fs::path svg = dir / ("envelope_" + law + ".svg");
     const PlotReport p = write_svg_plot(svg, g.str(), 760, 600);
     if (p) out.push_back(svg);

@@ -269,8 +269,8 @@ SweepFiles write_failed_quad_sweep(const fs::path& dir, const FailedQuadStudyRep
   s.precision(10);
   s << gnuplot_datablock("sweep", csv.str())
     << "set datafile separator ','\nset key outside bottom center horizontal\n"
-    << "set title 'Periodic equilibrium vs {/Symbol f}_{PE} (rotor R4 lost, cf. Fig. 5)'\n"
-    << "set xlabel '{/Symbol f}_{PE} [deg]'\nset ylabel 'thrust, margin [N]'\n"
+    << "set title 'Periodic equilibrium vs φ_{PE} (rotor R4 lost, cf. Fig. 5)'\n"
+    << "set xlabel 'φ_{PE} [deg]'\nset ylabel 'thrust, margin [N]'\n"
     << "set y2label 'orbit radius [m]'\nset ytics nomirror\nset y2tics\nset grid\n"
     << "set object 1 rect from " << opt.range.phi_min * kDeg << ", graph 0 to "
     << opt.range.phi_max * kDeg << ", graph 1 fc rgb '#e8f4e8' fs solid 0.5 noborder behind\n"

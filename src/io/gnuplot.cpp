@@ -166,7 +166,8 @@ PlotReport write_svg_plot(const fs::path& target, std::string_view script, int w
   }
   ::unlink(tmpl.c_str());
   std::ostringstream full;
-  full << "set terminal svg size " << width << "," << height << " dynamic enhanced font 'sans,12'\n"
+  full << "set encoding utf8\n"  // titles hold UTF-8 (phi, theta): written as text, drawn by a font that has them
+       << "set terminal svg size " << width << "," << height << " dynamic enhanced font 'sans,12'\n"
        << "set output\n"
        << script << "\n";
   const std::string text = full.str();

@@ -492,9 +492,12 @@ std::string render_html_report(const HtmlReportInputs& in) {
 
   h << "<h2 id=\"details\">Details</h2>\n";
   if (hover) hover_section(h, *hover, in.hover->path);
-  for (const ReportFile& p : in.plots)
+  for (const ReportFile& p : in.plots) {
+    // An envelope drawn above from its JSON is not drawn a second time from its gnuplot SVG.
+    if (!in.envelopes.empty() && fs::path(p.path).parent_path().filename() == "envelope") continue;
     h << "<figure><figcaption>" << esc(file_name(p.path)) << "</figcaption><img alt=\"" << esc(file_name(p.path))
       << "\" src=\"data:image/svg+xml;base64," << base64(p.text) << "\"/></figure>\n";
+  }
 
   h << "<h2 id=\"data\">Embedded data</h2>\n<ul>\n";
   auto embed = [&](const ReportFile& f, const std::string& id) {

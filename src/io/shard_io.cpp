@@ -68,6 +68,10 @@ void parse_shard_arg(const std::string& s, const std::string& flag, int* k, int*
 ShardFile read_shard_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw BadInput(file.string() + ": expected a readable shard file");
+  return read_shard_stream(in, file);
+}
+
+ShardFile read_shard_stream(std::istream& in, const fs::path& file) {
   ShardFile s;
   s.file = file;
   std::string where = file.string() + ":1";

@@ -8,9 +8,10 @@
 # and replayed in every ordinary test run by tests/core/fuzz_regression_test.cpp (airframe),
 # tests/io/cli_test.cpp (rotor_list), tests/import/fuzz_regression_test.cpp (px4, sdf) and
 # tests/scenario/fuzz_regression_test.cpp (scenario) and tests/io/scenario_cli_test.cpp
-# (scenario_cli: the command line of simulate-scenario, one argument per line).
+# (scenario_cli: the command line of simulate-scenario, one argument per line) and
+# tests/io/shard_io_test.cpp (shard: a shard file as ftmr-merge reads it).
 foreach(pair "airframe;ftmr::core" "rotor_list;ftmr::io" "px4;ftmr::import" "sdf;ftmr::import"
-             "scenario;ftmr::scenario" "scenario_cli;ftmr::io")
+             "scenario;ftmr::scenario" "scenario_cli;ftmr::io" "shard;ftmr::io")
   list(GET pair 0 t)
   list(GET pair 1 lib)
   add_executable(fuzz_${t} fuzz_${t}.cpp)

@@ -7,7 +7,10 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "../support/fuzz_inputs.hpp"
+#include "ftmr/io/envelope_io.hpp"
 #include "ftmr/io/shard_io.hpp"
+#include "ftmr/io/tilt_design_io.hpp"
 
 namespace fs = std::filesystem;
 using namespace ftmr::io;
@@ -144,4 +147,31 @@ TEST_CASE("a sweep of many absent shards lists the first ones only", "[io][shard
   }
   CHECK(slurp(d / "x_shard_0_of_1000000.jsonl").find("\"digest\"") != std::string::npos);
   fs::remove_all(d);
+}
+
+TEST_CASE("fuzz corpus and regressions: a shard file gives a shard or BadInput", "[io][shard][fuzz]") {
+  // The seeds are shards written by verify-envelope, design-tilt-angle and simulate-scenario at
+  // the current shard versions: each must read back whole (a stale seed after a format change
+  // fails here and is regenerated); every input must end in a shard or BadInput.
+  const auto seeds = ftmr::test::fuzz_inputs({"corpus/shard"});
+  for (const ftmr::test::FuzzInput& in : seeds) {
+    INFO(in.path);
+    std::istringstream text(in.text);
+    const ShardFile f = read_shard_stream(text, in.path);
+    if (f.format == "ftmr-envelope-shard") CHECK_NOTHROW(envelope_shard_from(f));
+    if (f.format == "ftmr-tilt-shard") CHECK_NOTHROW(merge_tilt_shards({f}));
+  }
+  CHECK(seeds.size() >= 3);
+  for (const ftmr::test::FuzzInput& in : ftmr::test::fuzz_inputs({"corpus/shard", "regressions/shard"})) {
+    INFO(in.path);
+    std::istringstream text(in.text);
+    try {
+      const ShardFile f = read_shard_stream(text, "fuzz_shard_0_of_1.jsonl");
+      try {
+        (void)envelope_shard_from(f);
+      } catch (const BadInput&) {
+      }
+    } catch (const BadInput&) {
+    }
+  }
 }

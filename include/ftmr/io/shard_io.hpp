@@ -19,6 +19,7 @@
 // Bounds, checked before anything is allocated from them: at most kMaxShardCount shards, at most
 // kMaxSweepCases cases in a sweep.
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,9 @@ struct ShardFile {
 /// comment); every case line an object with an integer "case" >= 0, case % count == index.
 /// BadInput "<file>:<line>: <key>: expected ..." otherwise.
 ShardFile read_shard_file(const std::filesystem::path& file);
+
+/// read_shard_file on a stream; `file` names it in the messages (the fuzz target reads from memory).
+ShardFile read_shard_stream(std::istream& in, const std::filesystem::path& file);
 
 /// The shard files (*_shard_<K>_of_<N>.jsonl) in `dir`, sorted by name; BadInput if `dir` is
 /// not a directory.
