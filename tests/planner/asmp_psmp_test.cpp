@@ -112,6 +112,70 @@ TEST_CASE("Eq. (29) certificate: minimal horizon, conservatism vs inverse dynami
   CHECK(minimal_certified_horizon(q, 0, in, 62 * kDeg, 0.0).status == PlanStatus::kInfeasible);
 }
 
+namespace {
+
+/// Eq. (29) exactly as printed, with Lemma 2 as printed (r from 0 at t0) and the rest-to-rest
+/// critical times of (E.3): t_c1 = (3 - sqrt 3) T / 6, t_c2 = T / 2, t_c3 = (3 + sqrt 3) T / 6.
+/// An independent implementation of the literal reading (docs/papers.md Q15), not ftmr's version.
+bool printed_eq29(const QuadFaultModel& q, const AsmpTrajectory& tr) {
+  auto asmp_phi = [](const AsmpTrajectory& a, double t) {
+    double p = 0, pd = 0, pdd = 0;
+    a.eval(a.t0 + t, &p, &pd, &pdd);
+    return p;
+  };
+  auto asmp_ddphi = [](const AsmpTrajectory& a, double t) {
+    double p = 0, pd = 0, pdd = 0;
+    a.eval(a.t0 + t, &p, &pd, &pdd);
+    return pdd;
+  };
+  const double T = tr.T, mg = q.m * q.g, D = q.Iz - q.Iy;
+  double amax = 0, amin = 1e9, pmax = -1e9;
+  for (int k = 0; k <= 2000; ++k) {
+    const double p = asmp_phi(tr, T * k / 2000);
+    amax = std::max(amax, std::abs(p));
+    amin = std::min(amin, std::abs(p));
+    pmax = std::max(pmax, p);
+  }
+  const double tc1 = (3 - std::sqrt(3.0)) * T / 6, tc2 = T / 2, tc3 = (3 + std::sqrt(3.0)) * T / 6;
+  const double ur_max = q.b * mg / std::cos(amax);
+  const double up_max = q.Ix * (D / q.Ix * std::pow(ur_max / q.kr, 2) * std::tan(pmax) + asmp_ddphi(tr, tc1));
+  const double ur_min = q.b * (mg / std::cos(amin) - 2 / q.l * up_max);
+  const double r_low = ur_min / q.kr * (1 - std::exp(-q.kr / q.Iz * tc2));
+  const bool line1 = 0 <= tr.phi_pe && tr.phi_pe <= std::acos(mg / (2 * q.Fmax));
+  const bool line2 = q.Ix * (D / q.Ix * std::pow(ur_max / q.kr, 2) * std::tan(tr.phi_pe) + asmp_ddphi(tr, tc1)) <=
+                     q.l * q.Fmax;
+  const bool line3 = 0 <= D / q.Ix * r_low * r_low * std::tan(asmp_phi(tr, tc2)) + asmp_ddphi(tr, tc3);
+  return line1 && line2 && line3;
+}
+
+}  // namespace
+
+TEST_CASE("Eq. (29) read literally certifies a roll-down from rest that needs negative thrust; ftmr's does not",
+          "[planner][asmp]") {
+  // docs/papers.md Q15. From phi0 = 60 deg at rest to phi_PE = 40 deg the roll acceleration is
+  // negative from t0 on, so the printed t_c1 / t_c3 pick the wrong extrema: line 2 sees the minimum
+  // of phi'' (< 0) and line 3 its maximum (> 0), and every horizon passes. With r = 0 at t0 a
+  // negative phi'' needs u_p = I_x phi'' < 0, i.e. F_2 < 0. Independent figure (a Python Euler
+  // integration of the same inverse dynamics at dt = 1e-5 s): min F_2 = -39.12 N at t = 0.011 s for
+  // T = 0.05 s.
+  const QuadFaultModel q = test::table1_model();
+  const RollInitial in{60 * kDeg, 0, 0};
+  for (double T : {0.05, 0.2, 1.0, 3.0, 9.95}) {
+    const AsmpTrajectory tr = make_asmp(0, T, in, 40 * kDeg);
+    INFO("T = " << T << " s");
+    CHECK(printed_eq29(q, tr));                    // the literal reading certifies it
+    CHECK_FALSE(asmp_feasibility(q, tr, 0.0));     // ftmr's sound version refuses it
+    CHECK_FALSE(asmp_inverse_dynamics(q, tr, 0.0).within_limits);  // and the thrusts leave U
+  }
+  const InverseDynamicsCheck short_T = asmp_inverse_dynamics(q, make_asmp(0, 0.05, in, 40 * kDeg), 0.0);
+  CHECK(short_T.max_excess == Approx(39.12).margin(1.0));  // F_2 down to about -39 N (dt 1e-3 s here)
+  CHECK(minimal_certified_horizon(q, 0, in, 40 * kDeg, 0.0).status == PlanStatus::kInfeasible);
+  // On the usual side (phi0 = 0 <= phi_PE) both readings certify the minimal horizon's quintic.
+  const AsmpHorizon up = minimal_certified_horizon(q, 0, RollInitial{0, 0, 0}, 40 * kDeg, 0.0);
+  REQUIRE(up);
+  CHECK(printed_eq29(q, make_asmp(0, up.T, RollInitial{0, 0, 0}, 40 * kDeg)));
+}
+
 TEST_CASE("Lemma 2 yaw-rate bounds: negative lower bound clamped, not squared", "[planner][asmp]") {
   const QuadFaultModel q = test::table1_model();
   // Short horizon: bar u_p large -> underline u_r < 0 (hand check: phi''max = 5.77 * 0.698 / T^2

@@ -79,7 +79,7 @@ double asmp_margin(const QuadFaultModel& q, const AsmpFeasibility& f) noexcept;
 
 /// Certified feasibility of `traj` per Lemma 2 / Proposition 2 (eq. (29)), generalised as
 /// follows (each reduces to the printed formula for a rest-to-rest quintic from r(t0) = 0,
-/// 0 <= phi0 <= phi_PE):
+/// 0 <= phi0 <= phi_PE; why the printed one is not sound otherwise: docs/papers.md Q15):
 ///  * yaw-rate bounds solve (D.1) from the actual initial yaw rate r0 (rad/s):
 ///      r(t) bounds = u/k_r + (r0 - u/k_r) exp(-k_r (t - t0)/I_z), u = bar u_r or underline u_r;
 ///  * max|phi_a|, min|phi_a| and max phi_a are the true extrema of the quintic (not phi_PE);
