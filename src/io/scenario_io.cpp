@@ -420,14 +420,16 @@ void waypoint_out(const ScenarioReport& rep, json& j, std::ostringstream& text) 
     j["controllers"][to_string(wc.law)] = cj;
     auto line = [&](const char* name, const WaypointSide& w, const std::optional<double>& paper) {
       const std::string arrival = w.arrival_time_s ? txt_num(*w.arrival_time_s) + " s" : "never";
-      const std::string crash = w.figures.crash_time_s ? ", crashed at " + txt_num(*w.figures.crash_time_s) + " s" : "";
+      // A crashed run's figures end at the crash (the run stops there): said first, so a diverged
+      // attitude error or demand is not read as an ordinary figure.
+      const std::string crash =
+          w.figures.crash_time_s ? "CRASHED at " + txt_num(*w.figures.crash_time_s) + " s, figures up to the crash: " : "";
       const std::string coll = !obstacles ? ""
                                : w.collided ? ", collided at " + txt_num(*w.collision_time_s) + " s"
                                             : ", no collision, min clearance " + txt_num(w.min_clearance_m) + " m";
-      pf(text, "  %-4s %-11s arrival %s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, sat %6.2f s%s%s\n",
-         to_string(wc.law), name, arrival.c_str(), w.final_distance_m, w.figures.rmse_attitude_rad / kDeg,
-         paper ? txt_num(*paper).c_str() : "-", w.figures.sat_excess_max_N, w.figures.sat_time_s, crash.c_str(),
-         coll.c_str());
+      pf(text, "  %-4s %-11s %sarrival %s, final distance %7.2f m, RMSE %7.3f deg [%s], excess %6.3f N, sat %6.2f s%s\n",
+         to_string(wc.law), name, crash.c_str(), arrival.c_str(), w.final_distance_m, w.figures.rmse_attitude_rad / kDeg,
+         paper ? txt_num(*paper).c_str() : "-", w.figures.sat_excess_max_N, w.figures.sat_time_s, coll.c_str());
     };
     line("planner", wc.planner, wc.paper_planner_rmse_deg);
     if (wc.standalone) line("stand-alone", *wc.standalone, wc.paper_standalone_rmse_deg);

@@ -105,6 +105,45 @@ TEST_CASE("ftmr-html-report: a report of real CLI output renders in headless chr
   CHECK(bytes.compare(1, 3, "PNG") == 0);
 }
 
+TEST_CASE("ftmr-html-report: an envelope is drawn once, phi_0 across; phi renders as the glyph", "[apps][html]") {
+  // A results folder as scripts/run.sh lays it out: envelope.json and envelope/ with the gnuplot
+  // heat maps, phipe/ with the phi_PE sweep plot.
+  REQUIRE(fs::exists(chromium()));
+  const fs::path dir = ftmr::test::scratch_dir("html_report", "once");
+  auto env = run_process(FTMR_VERIFY_ENVELOPE_EXE,
+                         {"--airframe", kAf + "quadrotor_paper.toml", "--failed-rotor", "4", "--phi0-range", "-10",
+                          "10", "--theta0-range", "0", "10", "--step", "10", "--duration", "2", "--out",
+                          (dir / "envelope").string(), "--json"});
+  REQUIRE(env.code == 0);
+  { std::ofstream(dir / "envelope.json") << env.out; }
+  auto phipe = run_process(FTMR_OPTIMISE_PHIPE_EXE, {"--airframe", kAf + "quadrotor_paper.toml", "--failed-rotor", "4",
+                                                     "--solver", "nlopt", "--plot", "--out", (dir / "phipe").string()});
+  REQUIRE(phipe.code == 0);
+  REQUIRE(fs::exists(dir / "envelope" / "envelope_PD.svg"));
+  REQUIRE(fs::exists(dir / "phipe" / "phi_pe_sweep.svg"));
+  // The gnuplot map: phi_0 on x (xlabel), theta_0 on y, and the phi_PE plot writes the glyph
+  // U+03C6 (UTF-8 CF 86), not the Symbol-font letter f.
+  const std::string map = slurp(dir / "envelope" / "envelope_PD.svg");
+  CHECK(map.find("phi_0 [deg]") != std::string::npos);
+  const std::string sweep = slurp(dir / "phipe" / "phi_pe_sweep.svg");
+  CHECK(sweep.find("\xcf\x86") != std::string::npos);
+  CHECK(sweep.find("Symbol") == std::string::npos);
+
+  auto html = run_process(FTMR_HTML_REPORT_EXE, {"--in", dir.string()});
+  INFO("ftmr-html-report stderr: " << html.err);
+  REQUIRE(html.code == 0);
+  const auto dom = browser({"--dump-dom", "file://" + (dir / "report.html").string()});
+  REQUIRE(dom.code == 0);
+  // One map per controller (three: PD, SMC, BSC) from the JSON; the gnuplot envelope_*.svg of the
+  // same sweep is not drawn a second time, the phi_PE plot is.
+  size_t maps = 0;
+  for (size_t at = dom.out.find("alt=\"envelope "); at != std::string::npos; at = dom.out.find("alt=\"envelope ", at + 1))
+    ++maps;
+  CHECK(maps == 3);
+  CHECK(dom.out.find("envelope_PD.svg") == std::string::npos);
+  CHECK(dom.out.find("phi_pe_sweep.svg") != std::string::npos);
+}
+
 TEST_CASE("ftmr-html-report: bad input exits 2 naming the folder or file, and writes nothing", "[apps][html]") {
   const fs::path dir = ftmr::test::scratch_dir("html_report", "bad");
   auto none = run_process(FTMR_HTML_REPORT_EXE, {"--in", (dir / "missing").string()});
