@@ -25,7 +25,10 @@ function(ftmr_add_test)
   target_compile_definitions(${T_NAME} PRIVATE
     FTMR_DATA_DIR="${FTMR_DATA_DIR}"
     FTMR_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # --warn NoTests: a test whose filter matches no test case fails instead of passing with "No
+  # tests ran" (a ';' in a TEST_CASE name splits it into ctest entries that match nothing).
+  catch_discover_tests(${T_NAME} TEST_PREFIX "${T_NAME}:" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       EXTRA_ARGS --warn NoTests)
 endfunction()
 
 foreach(mod core solvers import sim planner control analysis optim equilibrium baselines pathplan scenario io apps boundaries)

@@ -275,7 +275,7 @@ TEST_CASE("hover-after-failure JSON: Nam et al.'s quadrotor reproduces optimise-
   check_nulls_have_reasons(j, "");
 }
 
-TEST_CASE("hover-after-failure: text and JSON agree on what decides a spinning margin; yaw-damping study", "[apps][hover]") {
+TEST_CASE("hover-after-failure: text and JSON agree on what decides a spinning margin, yaw-damping study", "[apps][hover]") {
   // px4_iris, rotor 1 lost (docs/results.md): no hover, the best point on the rate cap (its margin
   // tends to F_max - m g / 2 < 0 as the rate grows, tests/equilibrium). No yaw damping in the
   // airframe: the study runs and, by the JSON's own sweep, the least damping lies above the last
@@ -367,7 +367,7 @@ TEST_CASE("hover-after-failure JSON: hexacopter singles and pairs, --out writes 
   CHECK(t.out.find("FRAGILE") != std::string::npos);
 }
 
-TEST_CASE("hover-after-failure: the Typhoon-like vehicle is labelled fragile in text and JSON; flags in mm and deg",
+TEST_CASE("hover-after-failure: the Typhoon-like vehicle is labelled fragile in text and JSON, flags in mm and deg",
           "[apps][hover]") {
   // tests/equilibrium/data/typhoon_like.toml (README.md there): controllable with 0.04-0.13 N only
   // because of <= 2.9 mm CAD offsets of the Typhoon H480 model; inside the default box (5 mm, 1 deg) the verdict

@@ -105,7 +105,7 @@ TEST_CASE("ftmr-html-report: a report of real CLI output renders in headless chr
   CHECK(bytes.compare(1, 3, "PNG") == 0);
 }
 
-TEST_CASE("ftmr-html-report: an envelope is drawn once, phi_0 across; phi renders as the glyph", "[apps][html]") {
+TEST_CASE("ftmr-html-report: an envelope is drawn once with phi_0 across, and phi renders as the glyph", "[apps][html]") {
   // A results folder as scripts/run.sh lays it out: envelope.json and envelope/ with the gnuplot
   // heat maps, phipe/ with the phi_PE sweep plot.
   REQUIRE(fs::exists(chromium()));

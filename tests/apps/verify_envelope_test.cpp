@@ -245,7 +245,7 @@ TEST_CASE("GNU parallel runs a 2-shard sweep and ftmr-merge combines it byte-ide
   CHECK(merge({(dir / "out").string(), "--json"}).out == u.out);
 }
 
-TEST_CASE("verify-envelope: early end by default, --full-duration flies every run to the end; throughput on "
+TEST_CASE("verify-envelope: early end by default, --full-duration flies every run to the end, throughput on "
           "stderr and in --timings only",
           "[apps][verify-envelope][early_end]") {
   // The small sweep (4 s runs, phi_PE 20 and 40 deg): the contract of the two modes.

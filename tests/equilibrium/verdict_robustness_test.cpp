@@ -318,7 +318,7 @@ TEST_CASE("a zero box: the worst case is the nominal margin", "[equilibrium][rob
   CHECK_FALSE(r.robustness.fragile);
 }
 
-TEST_CASE("robustness options are validated naming the field; disabled means not analysed", "[equilibrium][robustness]") {
+TEST_CASE("robustness options are validated naming the field, disabled means not analysed", "[equilibrium][robustness]") {
   HoverAfterFailureOptions o;
   o.robustness.position_error = -1e-3;
   CHECK_THROWS_WITH(ValidateOrThrow(o, "HoverAfterFailureOptions"),

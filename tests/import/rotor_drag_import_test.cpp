@@ -261,7 +261,7 @@ TEST_CASE("rotor drag: overlay [rotor_default] and [[rotors]] keys, and their er
   CHECK_THAT(overlay_error("rotors = 1\n"), Catch::StartsWith("o.toml:1: rotors: expected [[rotors]] tables"));
 }
 
-TEST_CASE("rotor drag: the overlay supplies it to a PX4 import; flags override it for every rotor", "[import][convert][drag]") {
+TEST_CASE("rotor drag: the overlay supplies it to a PX4 import, flags override it for every rotor", "[import][convert][drag]") {
   // The shipped overlay carries the SDF's numbers (its comment), so x500_px4 gets exactly the
   // drag of the Gazebo x500's plugins, read from the SDF text here.
   const std::map<int, PluginNumbers> file = plugin_numbers(slurp(kX500Sdf));

@@ -150,7 +150,7 @@ bool printed_eq29(const QuadFaultModel& q, const AsmpTrajectory& tr) {
 
 }  // namespace
 
-TEST_CASE("Eq. (29) read literally certifies a roll-down from rest that needs negative thrust; ftmr's does not",
+TEST_CASE("Eq. (29) read literally certifies a roll-down from rest that needs negative thrust, ftmr's does not",
           "[planner][asmp]") {
   // docs/papers.md Q15. From phi0 = 60 deg at rest to phi_PE = 40 deg the roll acceleration is
   // negative from t0 on, so the printed t_c1 / t_c3 pick the wrong extrema: line 2 sees the minimum

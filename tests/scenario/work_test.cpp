@@ -101,7 +101,7 @@ TEST_CASE("work limits name the setting, the value, the limit and the implied wo
   CHECK(why.find("max_total_steps") != std::string::npos);
 }
 
-TEST_CASE("work limits of a shard count its own cases; a merge flies nothing but holds every case", "[scenario][work]") {
+TEST_CASE("work limits of a shard count its own cases, a merge flies nothing but holds every case", "[scenario][work]") {
   // Cases of shard K/N among n: #{i < n : i % N == K} = ceil((n - K) / N). Hand counts for n = 7,
   // N = 3: {0, 3, 6}, {1, 4}, {2, 5}.
   ScenarioSpec i = shipped("I");

@@ -111,7 +111,7 @@ TEST_CASE("simulator with rotor drag: yaw spin and drift decay at the hand-deriv
   }
 }
 
-TEST_CASE("simulator without rotor drag is unchanged; with drag it does not allocate", "[sim][rotor_drag]") {
+TEST_CASE("simulator without rotor drag is unchanged, with drag it does not allocate", "[sim][rotor_drag]") {
   // Drag-free airframes take the drag-free RK4 step: the same state bit for bit.
   const Airframe a = test::paper_quadrotor();
   Simulator sim(a);
