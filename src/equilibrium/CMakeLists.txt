@@ -5,6 +5,7 @@
 ftmr_add_module(NAME equilibrium
   SOURCES
     hover_model.cpp
+    scan_lp.cpp
     hover_nlp.cpp
     hover_nlp_ipopt.cpp
     hover_nlp_nlopt.cpp

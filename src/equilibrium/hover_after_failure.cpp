@@ -13,6 +13,7 @@
 #include "ftmr/core/format.hpp"
 #include "ftmr/equilibrium/drag_hover.hpp"
 #include "ftmr/equilibrium/hover_nlp.hpp"
+#include "scan_lp.hpp"
 #include "search_detail.hpp"
 #include "ftmr/optim/phi_pe_optimiser.hpp"
 #include "ftmr/planner/quad_fault_model.hpp"
@@ -22,6 +23,8 @@ namespace ftmr::equilibrium {
 namespace {
 
 using detail::binding_rotor;
+using detail::DirectionLp;
+using detail::ScanLpCache;
 using detail::num;
 using detail::pick_diverse;
 using detail::scan_directions;
@@ -123,7 +126,7 @@ Point recheck_still(const HoverModel& m, const StillHoverNlp& nlp, const NlpRun&
 }
 
 // ---------------------------------------------------------------------------------------------
-StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o) {
+StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o, const ScanLpCache& cache) {
   StillHover out;
   out.ipopt.solver = "ipopt";
   out.nlopt.solver = "nlopt-slsqp";
@@ -153,9 +156,11 @@ StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o) {
     if (lp.status == LpStatus::kOk) seeds.push_back({m.A_f.col(0), 0.0, lp.F, lp.margin});
   } else {
     std::vector<Seed> all;
-    for (const Vec3& d : scan_directions(o)) {
-      const MarginLp lp = relaxed_hover_lp(m, d, 0.0, kScanCandidates);
-      if (lp.status == LpStatus::kOk) all.push_back({d, 0.0, lp.F, lp.margin});
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(4);  // [torque_demand(n, 0) = 0; m g]
+    rhs[3] = mg;
+    for (const DirectionLp& dl : cache.coarse()) {
+      const MarginLp lp = dl.solve(rhs);
+      if (lp.status == LpStatus::kOk) all.push_back({dl.raw(), 0.0, lp.F, lp.margin});
     }
     seeds = pick_diverse(all, o.starts, 1.0);
   }
@@ -230,7 +235,7 @@ StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o) {
 }
 
 // ---------------------------------------------------------------------------------------------
-SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions& o) {
+SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions& o, const ScanLpCache& cache) {
   SpinningHover out;
   out.ipopt.solver = "ipopt";
   out.nlopt.solver = "nlopt-slsqp";
@@ -240,18 +245,28 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
   // is scanned again on a 3 x finer direction grid (the reverse spin of a quadrotor lives in a
   // narrow band of tilts).
   std::vector<Seed> pos, neg;
-  auto scan = [&](const HoverAfterFailureOptions& grid, int want_sense) {
-    for (const Vec3& n : scan_directions(grid)) {
-      const ConsistentRates cr = consistent_rates(m, n, cap);
+  // The LPs' set-up per direction comes from `cache` (built once per failure set); a full-rank
+  // [A_tau; n^T A_f] admits every rate (consistent_rates' any_rate) without another SVD.
+  Eigen::VectorXd rhs(4);
+  rhs[3] = m.weight();
+  auto scan = [&](const std::vector<DirectionLp>& dirs, int want_sense) {
+    for (const DirectionLp& dl : dirs) {
+      const Vec3& n = dl.raw();
+      ConsistentRates cr;
+      if (dl.rank() == 4)
+        cr.any_rate = true;
+      else
+        cr = consistent_rates(m, n, cap);
       std::vector<double> rates = cr.rates;
       if (cr.any_rate)
-        for (int j = 1; j <= grid.scan_rates; ++j) {
-          rates.push_back(cap * j / grid.scan_rates);
-          rates.push_back(-cap * j / grid.scan_rates);
+        for (int j = 1; j <= o.scan_rates; ++j) {
+          rates.push_back(cap * j / o.scan_rates);
+          rates.push_back(-cap * j / o.scan_rates);
         }
       for (double Om : rates) {
         if (Om == 0 || (want_sense > 0 && Om < 0) || (want_sense < 0 && Om > 0)) continue;
-        const MarginLp lp = relaxed_hover_lp(m, n, Om, kScanCandidates);
+        rhs.head<3>() = torque_demand(m, dl.n(), Om);
+        const MarginLp lp = dl.solve(rhs);
         Seed s{n, Om, {}, 0};
         if (lp.status == LpStatus::kOk) {
           s.F = lp.F;
@@ -272,12 +287,9 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
       }
     }
   };
-  scan(o, 0);
-  HoverAfterFailureOptions fine = o;
-  fine.scan_tilts = 3 * o.scan_tilts;
-  fine.scan_azimuths = 3 * o.scan_azimuths;
-  if (pos.empty()) scan(fine, +1);
-  if (neg.empty()) scan(fine, -1);
+  scan(cache.coarse(), 0);
+  if (pos.empty()) scan(cache.fine(), +1);
+  if (neg.empty()) scan(cache.fine(), -1);
   const NlpSettings settings{o.solver_tolerance, o.max_iterations};
   const RelaxedHoverNlp nlp_ccw(m, 0.0, cap, o.max_orbit_radius), nlp_cw(m, -cap, 0.0, o.max_orbit_radius);
   Point best_i, best_n;
@@ -459,12 +471,12 @@ std::string cap_clause(const SpinningHover& s, const HoverAfterFailureOptions& o
 
 /// The spinning search of `a` minus `failed` with the body yaw damping set to k_r (rotor drag kept).
 SpinningHover spinning_with_yaw_damping(const Airframe& a, const std::vector<int>& failed, double k_r,
-                                        const HoverAfterFailureOptions& o) {
+                                        const HoverAfterFailureOptions& o, const ScanLpCache& cache) {
   Airframe b = a;
   b.body.drag_yaw = k_r;
   const HoverModel m = make_hover_model(b, failed);
   const HoverDrag drag = make_hover_drag(b, m);
-  return drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o);
+  return drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o, cache);
 }
 
 YawDampingPoint damping_point(double k_r, const SpinningHover& s, double cap) {
@@ -482,7 +494,8 @@ YawDampingPoint damping_point(double k_r, const SpinningHover& s, double cap) {
 /// The study; `at_zero`, if given, is the spinning result of the same failure set at k_r = 0
 /// (reused for the first sweep point).
 YawDampingStudy run_yaw_damping_study(const Airframe& a, const std::vector<int>& failed, const HoverModel& m,
-                                      const HoverAfterFailureOptions& o, const SpinningHover* at_zero) {
+                                      const HoverAfterFailureOptions& o, const SpinningHover* at_zero,
+                                      const ScanLpCache& cache) {
   YawDampingStudy st;
   if (o.yaw_damping_points == 0) {
     st.reason = "not computed: yaw_damping_points = 0";
@@ -503,7 +516,7 @@ YawDampingStudy run_yaw_damping_study(const Airframe& a, const std::vector<int>&
   so.starts = o.yaw_damping_starts;
   so.ipopt_starts = o.yaw_damping_ipopt_starts;
   const double margin_tolerance = kYawDampingMarginTolerance * m.F_hi.cwiseAbs().maxCoeff();
-  auto point = [&](double k_r) { return damping_point(k_r, spinning_with_yaw_damping(a, failed, k_r, so), o.max_rate); };
+  auto point = [&](double k_r) { return damping_point(k_r, spinning_with_yaw_damping(a, failed, k_r, so, cache), o.max_rate); };
   for (int j = 0; j < p; ++j) {
     const double k_r = st.range_max * j / (p - 1);
     st.sweep.push_back(j == 0 && at_zero ? damping_point(0.0, *at_zero, o.max_rate) : point(k_r));
@@ -620,7 +633,8 @@ YawDampingStudy yaw_damping_study(const Airframe& a, const std::vector<int>& fai
   std::vector<int> failed = failed_in;
   std::sort(failed.begin(), failed.end());
   const HoverModel m = make_hover_model(a, failed);  // validates airframe and indices
-  return run_yaw_damping_study(a, failed, m, o, nullptr);
+  const ScanLpCache cache(m, o, kScanCandidates);
+  return run_yaw_damping_study(a, failed, m, o, nullptr, cache);
 }
 
 const char* to_string(Verdict v) {
@@ -671,10 +685,12 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
   c.controllable.status = k.status;
   c.controllable.kernel_margin = k.margin;
   // 2.-3.
-  c.still = solve_still(m, o);
+  // The seed scans' LP set-up, shared by the still and spinning searches and the yaw-damping study.
+  const ScanLpCache cache(m, o, kScanCandidates);
+  c.still = solve_still(m, o, cache);
   // Rotor drag changes only the spinning hover (a still hover does not move through the air).
   const HoverDrag drag = make_hover_drag(a, m);
-  c.spinning = drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o);
+  c.spinning = drag.any ? solve_spinning_with_drag(m, drag, o) : solve_spinning(m, o, cache);
   const bool yaw_damped = m.k_r > 0 || drag.any;
   c.spinning.decided_by = spin_limit(m, yaw_damped, c.spinning);
   const std::string cap_note = cap_clause(c.spinning, o, yaw_damped);
@@ -734,7 +750,7 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
     yd.reason = std::string("not computed: the verdict is ") + to_string(c.verdict) +
                 " (a still hover does not move, so yaw damping does not change it)";
   } else {
-    yd = run_yaw_damping_study(a, failed, m, o, &c.spinning);
+    yd = run_yaw_damping_study(a, failed, m, o, &c.spinning, cache);
     if (yd.min_yaw_damping && *yd.min_yaw_damping > 0)
       why << "; the airframe has no yaw damping: with body yaw damping k_r >= " << num(*yd.min_yaw_damping)
           << " N m s/rad a spinning hover exists (yaw-damping study)";
