@@ -173,8 +173,11 @@ StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o, c
   const StillHoverNlp nlp(m);
   const NlpSettings settings{o.solver_tolerance, o.max_iterations};
   Point best_i, best_n;
-  auto run = [&](int solver, const Eigen::VectorXd& x0) {
-    const NlpRun r = solver == 0 ? solve_with_ipopt(nlp, x0, settings) : solve_with_nlopt(nlp, x0, settings);
+  NlpSettings warm = settings;
+  warm.warm_start = true;
+  auto run = [&](int solver, const Eigen::VectorXd& x0, bool from_optimum = false) {
+    const NlpRun r = solver == 0 ? solve_with_ipopt(nlp, x0, from_optimum ? warm : settings)
+                                 : solve_with_nlopt(nlp, x0, settings);
     SolverSummary& sum = solver == 0 ? out.ipopt : out.nlopt;
     Point& best = solver == 0 ? best_i : best_n;
     add_run(sum, r);
@@ -195,8 +198,8 @@ StillHover solve_still(const HoverModel& m, const HoverAfterFailureOptions& o, c
   if (best_n.ok) out.nlopt.margin_from_seeds = best_n.margin;
   // Exchange: each solver restarted from the other's better point.
   const double xtol = 0.1 * o.agreement_tolerance;
-  if (best_n.ok && (!best_i.ok || best_n.margin > best_i.margin + xtol)) run(0, nlp.pack(best_n.F, best_n.margin));
-  if (best_i.ok && (!best_n.ok || best_i.margin > best_n.margin + xtol)) run(1, nlp.pack(best_i.F, best_i.margin));
+  if (best_n.ok && (!best_i.ok || best_n.margin > best_i.margin + xtol)) run(0, nlp.pack(best_n.F, best_n.margin), true);
+  if (best_i.ok && (!best_n.ok || best_i.margin > best_n.margin + xtol)) run(1, nlp.pack(best_i.F, best_i.margin), true);
   if (best_i.ok) out.ipopt.margin = best_i.margin;
   if (best_n.ok) out.nlopt.margin = best_n.margin;
   if (best_i.ok && best_n.ok) {
@@ -294,10 +297,13 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
   const RelaxedHoverNlp nlp_ccw(m, 0.0, cap, o.max_orbit_radius), nlp_cw(m, -cap, 0.0, o.max_orbit_radius);
   Point best_i, best_n;
   Point best_sense[2];  // [0] ccw, [1] cw
-  auto run = [&](int solver, int sense, const Vec3& n, double Om, const Eigen::VectorXd& F) {
+  NlpSettings warm = settings;
+  warm.warm_start = true;
+  auto run = [&](int solver, int sense, const Vec3& n, double Om, const Eigen::VectorXd& F, bool from_optimum = false) {
     const RelaxedHoverNlp& nlp = sense > 0 ? nlp_ccw : nlp_cw;
     const Eigen::VectorXd x0 = nlp.pack(n, Om, F, saturation_margin(m, F));
-    const NlpRun r = solver == 0 ? solve_with_ipopt(nlp, x0, settings) : solve_with_nlopt(nlp, x0, settings);
+    const NlpRun r = solver == 0 ? solve_with_ipopt(nlp, x0, from_optimum ? warm : settings)
+                                 : solve_with_nlopt(nlp, x0, settings);
     SolverSummary& sum = solver == 0 ? out.ipopt : out.nlopt;
     Point& best = solver == 0 ? best_i : best_n;
     add_run(sum, r);
@@ -338,9 +344,9 @@ SpinningHover solve_spinning(const HoverModel& m, const HoverAfterFailureOptions
   const double xtol = 0.1 * o.agreement_tolerance;
   auto sense_of = [](const Point& p) { return p.Omega >= 0 ? +1 : -1; };
   if (best_n.ok && (!best_i.ok || best_n.margin > best_i.margin + xtol))
-    run(0, sense_of(best_n), best_n.n, best_n.Omega, best_n.F);
+    run(0, sense_of(best_n), best_n.n, best_n.Omega, best_n.F, true);
   if (best_i.ok && (!best_n.ok || best_i.margin > best_n.margin + xtol))
-    run(1, sense_of(best_i), best_i.n, best_i.Omega, best_i.F);
+    run(1, sense_of(best_i), best_i.n, best_i.Omega, best_i.F, true);
   if (best_i.ok) out.ipopt.margin = best_i.margin;
   if (best_n.ok) out.nlopt.margin = best_n.margin;
   if (best_sense[0].ok) out.margin_ccw = best_sense[0].margin;

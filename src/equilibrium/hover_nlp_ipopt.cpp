@@ -8,9 +8,11 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
+#include <vector>
 
 #include "ftmr/equilibrium/hover_nlp.hpp"
 
@@ -21,19 +23,27 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 /// What both TNLPs share: the bounds and start of `Nlp` (x_lo/x_hi, g_lo/g_hi), and the final x.
+/// `reset` points the same TNLP object at another problem of the same dimensions (Ipopt's
+/// ReOptimizeTNLP needs the same object and structure; the dense TNLP's structure is its size).
 template <class Nlp>
 class BoxedTnlp : public Ipopt::TNLP {
  public:
-  BoxedTnlp(const Nlp& nlp, const Eigen::VectorXd& x0) : nlp_(nlp), x0_(x0), x_final_(x0) {}
+  BoxedTnlp(const Nlp& nlp, const Eigen::VectorXd& x0) : nlp_(&nlp), x0_(x0), x_final_(x0) {}
+
+  void reset(const Nlp& nlp, const Eigen::VectorXd& x0) {
+    nlp_ = &nlp;
+    x0_ = x0;
+    x_final_ = x0;
+  }
 
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
     for (Index i = 0; i < n; ++i) {
-      x_l[i] = nlp_.x_lo()[i];
-      x_u[i] = nlp_.x_hi()[i];
+      x_l[i] = nlp_->x_lo()[i];
+      x_u[i] = nlp_->x_hi()[i];
     }
     for (Index j = 0; j < m; ++j) {
-      g_l[j] = nlp_.g_lo()[j];
-      g_u[j] = nlp_.g_hi()[j];
+      g_l[j] = nlp_->g_lo()[j];
+      g_u[j] = nlp_->g_hi()[j];
     }
     return true;
   }
@@ -54,7 +64,7 @@ class BoxedTnlp : public Ipopt::TNLP {
   const Eigen::VectorXd& x_final() const { return x_final_; }
 
  protected:
-  const Nlp& nlp_;
+  const Nlp* nlp_;
   Eigen::VectorXd x0_, x_final_;
 };
 
@@ -63,8 +73,8 @@ class DenseTnlp final : public BoxedTnlp<HoverNlp> {
   using BoxedTnlp::BoxedTnlp;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
-    n = nlp_.num_variables();
-    m = nlp_.num_constraints();
+    n = nlp_->num_variables();
+    m = nlp_->num_constraints();
     nnz_jac_g = n * m;
     nnz_h_lag = n * (n + 1) / 2;
     style = C_STYLE;
@@ -72,18 +82,18 @@ class DenseTnlp final : public BoxedTnlp<HoverNlp> {
   }
 
   bool eval_f(Index, const Number* x, bool, Number& f) override {
-    f = -x[nlp_.objective_index()];
+    f = -x[nlp_->objective_index()];
     return true;
   }
 
   bool eval_grad_f(Index n, const Number*, bool, Number* grad) override {
     for (Index i = 0; i < n; ++i) grad[i] = 0;
-    grad[nlp_.objective_index()] = -1;
+    grad[nlp_->objective_index()] = -1;
     return true;
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    nlp_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), g_);
+    nlp_->constraints(Eigen::Map<const Eigen::VectorXd>(x, n), g_);
     for (Index j = 0; j < m; ++j) g[j] = g_[j];
     return g_.allFinite();
   }
@@ -98,7 +108,7 @@ class DenseTnlp final : public BoxedTnlp<HoverNlp> {
         }
       return true;
     }
-    nlp_.jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), J_);
+    nlp_->jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), J_);
     Index k = 0;
     for (Index r = 0; r < m; ++r)
       for (Index c = 0; c < n; ++c, ++k) values[k] = J_(r, c);
@@ -116,7 +126,7 @@ class DenseTnlp final : public BoxedTnlp<HoverNlp> {
         }
       return true;
     }
-    nlp_.hessian(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<const Eigen::VectorXd>(lambda, m), H_);
+    nlp_->hessian(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<const Eigen::VectorXd>(lambda, m), H_);
     Index k = 0;
     for (Index r = 0; r < n; ++r)
       for (Index c = 0; c <= r; ++c, ++k) values[k] = H_(r, c);
@@ -134,27 +144,27 @@ class SparseTnlp final : public BoxedTnlp<SparseNlp> {
   using BoxedTnlp::BoxedTnlp;
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
-    n = nlp_.num_variables();
-    m = nlp_.num_constraints();
-    nnz_jac_g = static_cast<Index>(nlp_.jacobian_rows().size());
-    nnz_h_lag = static_cast<Index>(nlp_.hessian_rows().size());
+    n = nlp_->num_variables();
+    m = nlp_->num_constraints();
+    nnz_jac_g = static_cast<Index>(nlp_->jacobian_rows().size());
+    nnz_h_lag = static_cast<Index>(nlp_->hessian_rows().size());
     style = C_STYLE;
     return true;
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& f) override {
-    f = nlp_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    f = nlp_->objective(Eigen::Map<const Eigen::VectorXd>(x, n));
     return std::isfinite(f);
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
-    nlp_.gradient(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
+    nlp_->gradient(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
     for (Index i = 0; i < n; ++i) grad[i] = v_[i];
     return v_.allFinite();
   }
 
   bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
-    nlp_.constraints(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
+    nlp_->constraints(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
     for (Index j = 0; j < m; ++j) g[j] = v_[j];
     return v_.allFinite();
   }
@@ -163,12 +173,12 @@ class SparseTnlp final : public BoxedTnlp<SparseNlp> {
                   Number* values) override {
     if (!values) {
       for (Index k = 0; k < nele; ++k) {
-        iRow[k] = nlp_.jacobian_rows()[static_cast<size_t>(k)];
-        jCol[k] = nlp_.jacobian_cols()[static_cast<size_t>(k)];
+        iRow[k] = nlp_->jacobian_rows()[static_cast<size_t>(k)];
+        jCol[k] = nlp_->jacobian_cols()[static_cast<size_t>(k)];
       }
       return true;
     }
-    nlp_.jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
+    nlp_->jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), v_);
     for (Index k = 0; k < nele; ++k) values[k] = v_[k];
     return v_.allFinite();
   }
@@ -177,12 +187,12 @@ class SparseTnlp final : public BoxedTnlp<SparseNlp> {
               Index* iRow, Index* jCol, Number* values) override {
     if (!values) {
       for (Index k = 0; k < nele; ++k) {
-        iRow[k] = nlp_.hessian_rows()[static_cast<size_t>(k)];
-        jCol[k] = nlp_.hessian_cols()[static_cast<size_t>(k)];
+        iRow[k] = nlp_->hessian_rows()[static_cast<size_t>(k)];
+        jCol[k] = nlp_->hessian_cols()[static_cast<size_t>(k)];
       }
       return true;
     }
-    nlp_.hessian(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, Eigen::Map<const Eigen::VectorXd>(lambda, m),
+    nlp_->hessian(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, Eigen::Map<const Eigen::VectorXd>(lambda, m),
                  v_);
     for (Index k = 0; k < nele; ++k) values[k] = v_[k];
     return v_.allFinite();
@@ -230,6 +240,7 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> new_application(bool dense) {
   if (dense) {
     a->Options()->SetStringValue("mu_strategy", "monotone");
     a->Options()->SetIntegerValue("mumps_mem_percent", 100);
+
   } else {
     a->Options()->SetStringValue("mu_strategy", "adaptive");
   }
@@ -273,10 +284,75 @@ NlpRun run_ipopt(bool dense, Ipopt::SmartPtr<Tnlp> tnlp, const Eigen::VectorXd& 
   return r;
 }
 
+/// The thread's dense solves by problem size: an application and the one TNLP object it last
+/// optimised. A later problem of the same size (n variables, m rows) re-uses both through
+/// ReOptimizeTNLP, so the algorithm objects, the options and MUMPS's instance are set up once per
+/// size instead of once per solve (the dense structure depends on n and m only; bounds and the
+/// start are read again on every solve).
+struct DenseSlot {
+  Index n = -1, m = -1;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<DenseTnlp> tnlp;
+};
+
+NlpRun run_dense(const HoverNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
+  constexpr size_t kSlots = 4;
+  thread_local std::vector<DenseSlot> slots;
+  thread_local size_t next = 0;
+  const Index n = nlp.num_variables(), m = nlp.num_constraints();
+  DenseSlot* slot = nullptr;
+  for (DenseSlot& s : slots)
+    if (s.n == n && s.m == m) slot = &s;
+  NlpRun r;
+  r.x = x0;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool reuse = slot != nullptr;
+  if (!slot) {
+    if (slots.size() < kSlots) {
+      slots.emplace_back();
+      slot = &slots.back();
+    } else {
+      slot = &slots[next];
+      next = (next + 1) % kSlots;
+    }
+    *slot = DenseSlot{};
+    slot->app = new_application(true);
+    if (!Ipopt::IsValid(slot->app)) {
+      r.message = "Ipopt: Initialize failed";
+      return r;
+    }
+    slot->n = n;
+    slot->m = m;
+    slot->tnlp = new DenseTnlp(nlp, x0);
+  } else {
+    slot->tnlp->reset(nlp, x0);
+  }
+  Ipopt::IpoptApplication& app = *slot->app;
+  app.Options()->SetNumericValue("tol", settings.tolerance);
+  app.Options()->SetNumericValue("constr_viol_tol", settings.tolerance);
+  app.Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  // Ipopt's defaults (mu_init 0.1, pushes 1e-2) for a cold start; a warm one (NlpSettings).
+  const double mu0 = settings.warm_start ? std::max(settings.tolerance, 1e-11) : 0.1;
+  const double push = settings.warm_start ? 1e-10 : 1e-2;
+  app.Options()->SetNumericValue("mu_init", mu0);
+  for (const char* o : {"bound_push", "bound_frac", "slack_bound_push", "slack_bound_frac"})
+    app.Options()->SetNumericValue(o, push);
+  const Ipopt::SmartPtr<Ipopt::TNLP> t(Ipopt::GetRawPtr(slot->tnlp));
+  const Ipopt::ApplicationReturnStatus st = reuse ? app.ReOptimizeTNLP(t) : app.OptimizeTNLP(t);
+  r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (st <= Ipopt::Not_Enough_Degrees_Of_Freedom) slot->n = -1;  // a failed set-up: start afresh next time
+  if (Ipopt::IsValid(app.Statistics())) r.iterations = app.Statistics()->IterationCount();
+  r.message = std::string("Ipopt: ") + status_name(st);
+  r.x = slot->tnlp->x_final();
+  r.converged = (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level) && r.x.allFinite();
+  if (!r.x.allFinite()) r.x = x0;
+  return r;
+}
+
 }  // namespace
 
 NlpRun solve_with_ipopt(const HoverNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {
-  return run_ipopt(true, Ipopt::SmartPtr<DenseTnlp>(new DenseTnlp(nlp, x0)), x0, settings);
+  return run_dense(nlp, x0, settings);
 }
 
 NlpRun solve_sparse_with_ipopt(const SparseNlp& nlp, const Eigen::VectorXd& x0, const NlpSettings& settings) {

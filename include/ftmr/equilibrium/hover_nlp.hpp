@@ -87,6 +87,10 @@ class StillHoverNlp final : public HoverNlp {
 struct NlpSettings {
   double tolerance = 1e-10;  ///< Ipopt tol; NLopt xtol_abs per (scaled) variable. In (0, 1e-3].
   int max_iterations = 500;  ///< Ipopt max_iter; NLopt maxeval (evaluations). >= 1.
+  /// The start is already an optimum of the same problem (the other solver's, re-checked): Ipopt
+  /// starts its barrier at mu = tolerance and pushes the start off its bounds by only 1e-10
+  /// instead of 1e-2 (a few iterations instead of the whole barrier path); NLopt ignores it.
+  bool warm_start = false;
 };
 
 struct NlpRun {
