@@ -1,5 +1,6 @@
 // Benchmarks of the hover-after-failure classification (figures are machine specific).
-// Target: all single failures of a hexacopter in well under a second.
+// Targets: all single failures of a hexacopter in well under a second; every single and pair
+// failure of the coaxial octocopter px4_octo_cox in <= 1 s on one core.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -26,6 +27,11 @@ BENCHMARK_CAPTURE(BM_HoverAfterFailure, hexacopter_paper_singles, "hexacopter_pa
 BENCHMARK_CAPTURE(BM_HoverAfterFailure, rotors_firefly_singles, "rotors_firefly", 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_HoverAfterFailure, quadrotor_paper_singles, "quadrotor_paper", 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_HoverAfterFailure, hexacopter_paper_singles_and_pairs, "hexacopter_paper", 2)
+    ->Unit(benchmark::kMillisecond);
+// PX4's coaxial octocopter (12001_octo_cox geometry): the 8 single and 28 pair failures, as
+// `hover-after-failure --max-failures 2` (with the yaw-damping study of its 24 spinning / none
+// sets and the robustness analysis of its 12 controllable ones). Target: <= 1 s on one core.
+BENCHMARK_CAPTURE(BM_HoverAfterFailure, px4_octo_cox_singles_and_pairs, "px4_octo_cox", 2)
     ->Unit(benchmark::kMillisecond);
 
 void BM_RelaxedHoverLp(benchmark::State& state) {

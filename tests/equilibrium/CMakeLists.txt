@@ -8,6 +8,7 @@ ftmr_add_test(NAME test_equilibrium
     recheck_test.cpp
     drag_hover_test.cpp
     verdict_robustness_test.cpp
+    octo_cox_test.cpp
   LIBS ftmr::equilibrium ftmr::sim ftmr::optim)
 
 # Recoverability after the failure (equilibrium/recovery.hpp), cross-checked by simulation.
