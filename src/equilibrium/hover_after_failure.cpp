@@ -27,7 +27,6 @@ using detail::DirectionLp;
 using detail::ScanLpCache;
 using detail::num;
 using detail::pick_diverse;
-using detail::scan_directions;
 
 
 std::string deg(double rad) { return num(rad_to_deg(rad)); }
