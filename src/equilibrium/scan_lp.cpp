@@ -15,7 +15,7 @@ namespace {
 constexpr double kRankTol = 1e-10;     // as hover_model.cpp
 constexpr double kResidualTol = 1e-10; // max_margin_lp's default tolerance
 constexpr double kDualTol = 1e-12;     // lambda_j >= -kDualTol (sum lambda = 1)
-constexpr int kMaxBasis = 2 * kMaxRotors + 1;
+constexpr int kMaxBasis = kMaxRotors + 1;  // k + 1 <= h + 1
 
 using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBasis, kMaxBasis>;
 
