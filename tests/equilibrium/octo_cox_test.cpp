@@ -25,6 +25,7 @@
 //     torque; margin T - m g / 6, the best since sum F = m g puts some F_i >= m g / 6. Controllable.
 // (Y) Two rotors of the same spin lost: that spin keeps two rotors, so sum F = 2 sum_same <= 4 T
 //     = 34.19 N < m g = 39.24 N (and sum F >= m g in any hover): no still and no spinning hover.
+//     The best margin any search can find is at most T - m g / 4 (the two carry >= m g / 2).
 // (O) The other twelve pairs (opposite spins, not point reflections: the two lost are on one side
 //     of the frame or on one arm): no still hover. Both on one side (front, rear, left or right:
 //     |x| = d, resp. |y| = d, for every rotor): the pitch (resp. roll) balance gives each side
@@ -130,6 +131,8 @@ TEST_CASE("px4_octo_cox: every single and pair verdict as derived from the geome
         CHECK(c.verdict == Verdict::kNone);
         CHECK(!c.still.exists);
         CHECK(!c.spinning.exists);
+        if (c.spinning.ipopt.margin) CHECK(*c.spinning.ipopt.margin <= T - mg / 4 + 1e-9);
+        if (c.spinning.nlopt.margin) CHECK(*c.spinning.nlopt.margin <= T - mg / 4 + 1e-9);
         break;
       case PairKind::kOther: {  // (O)
         ++counts[3];
