@@ -41,7 +41,7 @@ bool PositiveKernelOptions::IsValid(std::string* why) const {
   return true;
 }
 
-PositiveKernelReport positive_kernel_test(const TorqueMap& A, const PositiveKernelOptions& o) {
+PositiveKernelReport positive_kernel_test(const TorqueMap& A, const PositiveKernelOptions& o, RotorMask free_columns) {
   ValidateOrThrow(o, "PositiveKernelOptions");
   const int m = static_cast<int>(A.cols());
   if (m < 1) throw std::invalid_argument("positive_kernel_test: A: expected at least one column, got 0");
@@ -60,19 +60,35 @@ PositiveKernelReport positive_kernel_test(const TorqueMap& A, const PositiveKern
   for (int k = 0; k < 3; ++k)
     if (r.singular_values(k) > o.rank_tolerance * smax && r.singular_values(k) > 0) ++r.rank;
   if (r.rank == 3) r.condition_number = r.singular_values(0) / r.singular_values(2);
+  const auto is_free = [&](int k) { return (free_columns & rotor_bit(k)) != 0; };
+  int fixed_sign = 0;
+  for (int k = 0; k < m; ++k) fixed_sign += is_free(k) ? 0 : 1;
+  if (fixed_sign == 0) {  // every rotor reversible: the torques attainable are span(A)
+    r.status = r.rank == 3 ? KernelStatus::kFaultTolerant : KernelStatus::kRankDeficient;
+    r.message = "every column reversible (thrust of both signs): rank(A) = " + std::to_string(r.rank) +
+                (r.rank == 3 ? " gives every torque" : " < 3");
+    return r;
+  }
 
   // LP: variables x = [w_0..w_{m-1}, t], all free. maximise t <=> minimise -t.
-  //   rows 0..2: A w = 0;  row 3: sum w = 1;  rows 4..3+m: w_k - t >= 0.
+  //   rows 0..2: A w = 0;  row 3: sum w = 1;  rows 4..3+m: w_k - t >= 0 (the sum and these rows
+  //   over the fixed-sign columns only; a free column's row is 0 >= 0).
   LP lp(CGAL::EQUAL, false, 0.0, false, 0.0);
   for (int i = 0; i < 3; ++i) {
     for (int k = 0; k < m; ++k) lp.set_a(k, i, A(i, k));
     lp.set_b(i, 0.0);
     lp.set_r(i, CGAL::EQUAL);
   }
-  for (int k = 0; k < m; ++k) lp.set_a(k, 3, 1.0);
+  for (int k = 0; k < m; ++k)
+    if (!is_free(k)) lp.set_a(k, 3, 1.0);
   lp.set_b(3, 1.0);
   lp.set_r(3, CGAL::EQUAL);
   for (int k = 0; k < m; ++k) {
+    if (is_free(k)) {
+      lp.set_b(4 + k, 0.0);
+      lp.set_r(4 + k, CGAL::LARGER);
+      continue;
+    }
     lp.set_a(k, 4 + k, 1.0);
     lp.set_a(m, 4 + k, -1.0);
     lp.set_b(4 + k, 0.0);
@@ -123,11 +139,21 @@ PositiveKernelReport positive_kernel_test(const Airframe& airframe, std::optiona
   const int j = detail::checked_rotor(failed_rotor, n, "positive_kernel_test");
   const RotorMask failed = j >= 0 ? rotor_bit(j) : RotorMask{0};
   const TorqueMap A = torque_rows(effectiveness(airframe, failed, FailedColumns::kRemoved));
-  PositiveKernelReport r = positive_kernel_test(A, o);
+  PositiveKernelReport r = positive_kernel_test(A, o, reversible_columns(airframe, failed));
   r.failed_rotor = j;
   for (int i = 0, k = 0; i < n; ++i)
     if (i != j) r.column_rotor[static_cast<size_t>(k++)] = i;
   return r;
+}
+
+RotorMask reversible_columns(const Airframe& airframe, RotorMask failed) {
+  RotorMask out = 0;
+  for (int i = 0, k = 0; i < airframe.num_rotors(); ++i) {
+    if (failed & rotor_bit(i)) continue;
+    if (airframe.rotors[static_cast<size_t>(i)].command_min < 0) out |= rotor_bit(k);
+    ++k;
+  }
+  return out;
 }
 
 FaultToleranceReport single_failure_analysis(const Airframe& airframe, const PositiveKernelOptions& o) {

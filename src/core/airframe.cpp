@@ -99,6 +99,16 @@ Plausibility check_plausibility(const Airframe& a) {
     p.warnings.push_back("body.inertia: principal moments " + num(I[0]) + ", " + num(I[1]) + ", " + num(I[2]) +
                          " kg m^2 violate I_a + I_b >= I_c (no rigid body has them; kept as given)");
   double up = 0;
+  // Thrust-weighted sum of the axes: near zero for an omnidirectional vehicle (axes in both
+  // hemispheres by design), whose downward rotors are no sign of an unconverted FRD frame.
+  Vec3 axis_sum = Vec3::Zero();
+  double thrust_sum = 0;
+  for (const Rotor& r : a.rotors) {
+    const double f = std::abs(r.thrust_coefficient * r.command_max);
+    axis_sum += f * r.axis_B.normalized();
+    thrust_sum += f;
+  }
+  const bool omnidirectional = axis_sum.norm() < 0.1 * thrust_sum;
   for (int i = 0; i < a.num_rotors(); ++i) {
     const Rotor& r = a.rotors[static_cast<size_t>(i)];
     const std::string at = "rotors[" + std::to_string(i) + "].";
@@ -119,10 +129,12 @@ Plausibility check_plausibility(const Airframe& a) {
     }
     if (r.moment_ratio > 1.0)
       p.warnings.push_back(at + "moment_ratio: " + num(r.moment_ratio) + " m is unusually large (propellers: 0.005-0.07 m)");
-    if (r.axis_B.z() < 0)
+    if (r.axis_B.z() < 0 && !(r.command_min < 0) && !omnidirectional)
       p.warnings.push_back(at + "axis: points down (z = " + num(r.axis_B.z()) +
                            ") in the z-up body frame; PX4 data are FRD and must be converted");
-    up += std::max(0.0, r.axis_B.z()) * std::max(0.0, fmax);
+    // Upward thrust at the better end of the command range (a reversible rotor pointing down
+    // lifts at command_min < 0).
+    up += std::max({0.0, r.axis_B.z() * fmax, r.axis_B.z() * r.thrust_coefficient * r.command_min});
     for (int j = 0; j < i; ++j)
       if ((a.rotors[static_cast<size_t>(j)].position_B - r.position_B).norm() < 1e-3)
         p.errors.push_back(at + "position: same as rotors[" + std::to_string(j) + "] (within 1 mm): duplicated rotor");

@@ -664,9 +664,10 @@ FailureCase classify_failure(const Airframe& a, const std::vector<int>& failed_i
   RotorMask mask = 0;
   for (int j : failed) mask |= rotor_bit(j);
 
-  // 1. Positive-kernel LP (per command unit, as analysis::positive_kernel_test(airframe, j)).
+  // 1. Positive-kernel LP (per command unit, as analysis::positive_kernel_test(airframe, j);
+  //    reversible rotors' weights free).
   const TorqueMap A = torque_rows(effectiveness(a, mask, FailedColumns::kRemoved));
-  const analysis::PositiveKernelReport k = analysis::positive_kernel_test(A, o.kernel);
+  const analysis::PositiveKernelReport k = analysis::positive_kernel_test(A, o.kernel, analysis::reversible_columns(a, mask));
   c.controllable.fault_tolerant = k.fault_tolerant();
   c.controllable.status = k.status;
   c.controllable.kernel_margin = k.margin;

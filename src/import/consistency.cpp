@@ -1,6 +1,7 @@
 // Rotor-by-rotor comparison of two descriptions (include/ftmr/import/consistency.hpp).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -68,6 +69,37 @@ ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std:
     std::sort(pairs.begin(), pairs.end());
   }
 
+  // One factor between the position sets, compared where a position acts: the moment arm of a
+  // rotor is p x a, so only the part of p perpendicular to the rotor axis a counts (the offset
+  // along the axis gives no moment). Least squares: k = sum q_a . q_b / sum |q_a|^2, q = p - (p.a) a.
+  const auto perp = [](const ImportedRotor& r, const Vec3& axis) { return Vec3(r.position_B - r.position_B.dot(axis) * axis); };
+  const auto pair_axis = [&](int i, int j) {
+    const Vec3 s = a[static_cast<size_t>(i)].axis_B.normalized() + b[static_cast<size_t>(j)].axis_B.normalized();
+    return s.norm() > 1e-9 ? Vec3(s.normalized()) : Vec3(b[static_cast<size_t>(j)].axis_B.normalized());
+  };
+  std::optional<double> k_fit;
+  {
+    double ab = 0, aa = 0;
+    bool differ = false;
+    for (const auto& [i, j] : pairs) {
+      const Vec3 ax = pair_axis(i, j);
+      const Vec3 qa = perp(a[static_cast<size_t>(i)], ax), qb = perp(b[static_cast<size_t>(j)], ax);
+      ab += qa.dot(qb);
+      aa += qa.squaredNorm();
+      differ = differ || (a[static_cast<size_t>(i)].position_B - b[static_cast<size_t>(j)].position_B).norm() > o.position_tolerance_m;
+    }
+    if (differ && aa > 0 && ab > 0 && a.size() == b.size()) {
+      const double k = ab / aa;
+      bool fits = std::abs(k - 1.0) > 0.01;
+      for (const auto& [i, j] : pairs) {
+        const Vec3 ax = pair_axis(i, j);
+        fits = fits && (k * perp(a[static_cast<size_t>(i)], ax) - perp(b[static_cast<size_t>(j)], ax)).norm() <= o.position_tolerance_m;
+      }
+      if (fits) k_fit = k;
+    }
+  }
+  rep.uniform_scale = k_fit;
+
   for (const auto& [i, j] : pairs) {
     const ImportedRotor& ra = a[static_cast<size_t>(i)];
     const ImportedRotor& rb = b[static_cast<size_t>(j)];
@@ -95,7 +127,11 @@ ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std:
         c.nearest_b = static_cast<int>(k);
       }
     }
-    if (c.position_difference_m > o.position_tolerance_m) {
+    if (rep.uniform_scale) {
+      const Vec3 ax = pair_axis(i, j);
+      c.scaled_position_difference_m = (*rep.uniform_scale * perp(ra, ax) - perp(rb, ax)).norm();
+    }
+    if (!rep.uniform_scale && c.position_difference_m > o.position_tolerance_m) {
       std::string s = "position: " + num(c.position_difference_m) + " m apart > " + num(o.position_tolerance_m) + " m";
       if (c.nearest_b != j) s += " (nearest rotor of the other description: " + b[static_cast<size_t>(c.nearest_b)].label + ")";
       c.differences.push_back(s);
@@ -110,6 +146,10 @@ ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std:
     if (std::abs(c.moment_ratio_a - c.moment_ratio_b) > o.moment_ratio_tolerance_m)
       c.differences.push_back("moment ratio: " + num(c.moment_ratio_a) + " m vs " + num(c.moment_ratio_b) +
                               " m (tolerance " + num(o.moment_ratio_tolerance_m) + " m)");
+    c.reversible_a = ra.reversible;
+    c.reversible_b = rb.reversible;
+    if (c.reversible_a != c.reversible_b)
+      c.differences.push_back(std::string("reversible: ") + (c.reversible_a ? "yes" : "no") + " vs " + (c.reversible_b ? "yes" : "no"));
     c.drag_a = ra.drag;
     c.drag_b = rb.drag;
     if (c.drag_a && c.drag_b) {
@@ -129,6 +169,35 @@ ConsistencyReport compare_rotors(const std::vector<ImportedRotor>& a, const std:
     rep.rotors.push_back(c);
   }
   return rep;
+}
+
+MergeResult merge_px4_with_sdf(const Px4Geometry& px4, const SdfModel& model, const AirframeLabel& label,
+                               const ConsistencyOptions& o) {
+  if (px4.rotors.size() != model.rotors.size())
+    throw ImportError(px4.source + " and " + model.source + ": cannot merge: " + std::to_string(px4.rotors.size()) +
+                      " PX4 rotors (CA_ROTOR_COUNT) vs " + std::to_string(model.rotors.size()) + " motor plugins");
+  MergeResult out;
+  out.comparison = compare_rotors(rotors_from_px4(px4), rotors_from_sdf(model), o);
+  if (out.comparison.uniform_scale)
+    out.disagreements.push_back("positions: the PX4 geometry is the model's divided by " + num(*out.comparison.uniform_scale) +
+                                " (a normalised geometry): the model's positions used");
+  for (const std::string& d : out.comparison.differences) out.disagreements.push_back(d);
+  SdfModel merged = model;
+  merged.rotors.clear();
+  for (const RotorComparison& c : out.comparison.rotors) {
+    SdfRotor r = model.rotors[static_cast<size_t>(c.index_b)];
+    const Px4Rotor& p = px4.rotors[static_cast<size_t>(c.index_a)];
+    r.spin = p.moment_ratio > 0 ? Spin::kCCW : Spin::kCW;
+    r.reversible = p.reversible;
+    for (const std::string& d : c.differences) {
+      const bool px4_side = d.rfind("spin", 0) == 0 || d.rfind("reversible", 0) == 0;
+      out.disagreements.push_back("rotor " + std::to_string(c.index_a + 1) + " (" + c.label_a + " / " + c.label_b + "): " + d +
+                                  (px4_side ? ": PX4's used" : ": the model's used"));
+    }
+    merged.rotors.push_back(r);
+  }
+  out.airframe = airframe_from_sdf(merged, label);
+  return out;
 }
 
 }  // namespace ftmr::import

@@ -81,6 +81,7 @@ std::vector<ImportedRotor> rotors_from_px4(const Px4Geometry& g, const VehicleOv
     o.spin = r.moment_ratio > 0 ? Spin::kCCW : Spin::kCW;
     o.moment_ratio = std::abs(r.moment_ratio);
     o.relative_thrust = r.thrust_coefficient / ct_max;
+    o.reversible = r.reversible;
     o.drag = drag[i];
     out.push_back(o);
   }
@@ -99,6 +100,7 @@ std::vector<ImportedRotor> rotors_from_sdf(const SdfModel& m) {
     o.spin = r.spin;
     o.moment_ratio = r.moment_ratio;
     o.relative_thrust = r.max_thrust() / t_max;
+    o.reversible = r.reversible;
     o.drag = RotorDragConstants{r.rotor_drag_coefficient, r.rolling_moment_coefficient, r.motor_constant};
     out.push_back(o);
   }
@@ -126,8 +128,8 @@ Airframe airframe_from_px4(const Px4Geometry& g, const VehicleOverlay& overlay, 
     rot.spin = r.spin;
     rot.moment_ratio = r.moment_ratio;
     rot.thrust_coefficient = 1.0;
-    rot.command_min = 0.0;
     rot.command_max = f_max * r.relative_thrust;
+    rot.command_min = r.reversible ? -rot.command_max : 0.0;
     if (r.drag) {
       rot.drag_coefficient = r.drag->drag_coefficient;
       rot.rolling_moment_coefficient = r.drag->rolling_moment_coefficient;
@@ -154,8 +156,8 @@ Airframe airframe_from_sdf(const SdfModel& m, const AirframeLabel& label) {
     rot.spin = r.spin;
     rot.moment_ratio = r.moment_ratio;
     rot.thrust_coefficient = 1.0;
-    rot.command_min = 0.0;
     rot.command_max = r.max_thrust();
+    rot.command_min = r.reversible ? -rot.command_max : 0.0;
     rot.drag_coefficient = r.rotor_drag_coefficient;
     rot.rolling_moment_coefficient = r.rolling_moment_coefficient;
     rot.motor_constant = r.motor_constant;

@@ -82,8 +82,7 @@ class Parser {
 
   /// Records NAME = VALUE of `line` if it belongs to what the importer reads.
   void add(const std::string& name, const std::string& value, int line) {
-    const bool ours = name.rfind("CA_ROTOR", 0) == 0 || name == "CA_SV_TL_COUNT";
-    if (!ours) return;
+    if (!is_ours(name)) return;
     if (name.rfind("CA_ROTOR", 0) == 0 && name != "CA_ROTOR_COUNT") check_rotor_name(name, line);
     const auto it = params_.find(name);
     if (it != params_.end())
@@ -91,13 +90,24 @@ class Parser {
     params_[name] = Param{number(value, line, name), line};
   }
 
+  /// The names this parser reads (everything else is ignored).
+  static bool is_ours(const std::string& name) {
+    return name.rfind("CA_ROTOR", 0) == 0 || name == "CA_SV_TL_COUNT" || name == "CA_R_REV";
+  }
+
+  /// A script line ". path" sourcing another airframe, or "set MIXER name" (hints only).
+  void note_source(int line, const std::string& what) { hints_.push_back("line " + std::to_string(line) + ": " + what); }
+
   Px4Geometry finish(std::string format) const {
     Px4Geometry g;
     g.source = file_;
     g.format = std::move(format);
     const auto count_it = params_.find("CA_ROTOR_COUNT");
-    if (count_it == params_.end())
-      fail(0, "CA_ROTOR_COUNT", "required parameter is missing (the number of rotors PX4 allocates to)");
+    if (count_it == params_.end()) {
+      std::string hint;
+      for (const std::string& h : hints_) hint += (hint.empty() ? "; the file " : ", ") + h;
+      fail(0, "CA_ROTOR_COUNT", "required parameter is missing (the number of rotors PX4 allocates to)" + hint);
+    }
     const Param& count_p = count_it->second;
     const double count_v = count_p.value;
     if (count_v != std::floor(count_v) || count_v < 1 || count_v > kPx4MaxRotors)
@@ -106,9 +116,17 @@ class Parser {
     const int n = static_cast<int>(count_v);
     std::optional<Param> tilt_count;
     if (const auto it = params_.find("CA_SV_TL_COUNT"); it != params_.end()) tilt_count = it->second;
+    long long rev_mask = 0;
+    if (const auto it = params_.find("CA_R_REV"); it != params_.end()) {
+      const double v = it->second.value;
+      if (v != std::floor(v) || v < 0 || v > 65535)
+        fail(it->second.line, "CA_R_REV", "expected a bitmask 0..65535 (bit i: rotor i reversible), got " + format_number(v));
+      rev_mask = static_cast<long long>(v);
+    }
+    g.reversible_mask = static_cast<int>(rev_mask);
 
     for (const auto& [name, p] : params_) {
-      if (name == "CA_ROTOR_COUNT" || name == "CA_SV_TL_COUNT") continue;
+      if (name == "CA_ROTOR_COUNT" || name == "CA_SV_TL_COUNT" || name == "CA_R_REV") continue;
       if (rotor_index(name) >= n) ++g.ignored_rotor_parameters;
     }
     for (int i = 0; i < n; ++i) {
@@ -160,6 +178,7 @@ class Parser {
                  ": tilting rotors are not supported (ftmr imports fixed rotor axes only; set TILT = 0 to import the "
                  "axis CA_ROTORi_AX/AY/AZ as fixed)");
       }
+      r.reversible = ((rev_mask >> i) & 1) != 0;
       g.rotors.push_back(r);
     }
     return g;
@@ -193,9 +212,35 @@ class Parser {
 
   std::string file_;
   std::map<std::string, Param> params_;
+  std::vector<std::string> hints_;
 };
 
 enum class Format { kUnknown, kQgc, kMissionPlanner, kScript };
+
+/// The commands of one shell line, split at ";", "&&" and "||" (no quoting rules: parameter
+/// values have none of these characters).
+std::vector<std::string> shell_commands(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (size_t k = 0; k < line.size(); ++k) {
+    const bool two = k + 1 < line.size() && ((line[k] == '&' && line[k + 1] == '&') || (line[k] == '|' && line[k + 1] == '|'));
+    if (line[k] == ';' || two) {
+      out.push_back(cur);
+      cur.clear();
+      if (two) ++k;
+    } else {
+      cur += line[k];
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+/// A shell word without one pair of surrounding quotes.
+std::string unquote(const std::string& w) {
+  if (w.size() >= 2 && (w.front() == '"' || w.front() == '\'') && w.back() == w.front()) return w.substr(1, w.size() - 2);
+  return w;
+}
 
 bool is_param_name(const std::string& s) {
   if (s.empty()) return false;
@@ -255,16 +300,39 @@ Px4Geometry parse_px4_params(std::string_view text, std::string_view source_name
         break;
       }
       case Format::kScript: {
-        std::vector<std::string> w = words(line);
-        if (w.empty() || w[0] != "param" || w.size() < 2 || (w[1] != "set-default" && w[1] != "set")) break;
-        for (size_t k = 2; k < w.size(); ++k)
-          if (w[k][0] == '#') {
-            w.resize(k);
+        // A shell line: drop a trailing comment, split at ";", "&&", "||", drop leading "if",
+        // "then", "else", "elif", "do", "!" of each command, then read "param set[-default]".
+        std::string code = line;
+        for (size_t k = 0; k < code.size(); ++k)
+          if (code[k] == '#' && (k == 0 || code[k - 1] == ' ' || code[k - 1] == '\t')) {
+            code.resize(k);
             break;
           }
-        if (w.size() != 4 || !is_param_name(w[2]))
-          p.fail(line_no, "param " + w[1], "expected \"param " + w[1] + " NAME VALUE\", got \"" + line + "\"");
-        p.add(w[2], w[3], line_no);
+        for (const std::string& cmd : shell_commands(code)) {
+          std::vector<std::string> w = words(cmd);
+          size_t k = 0;
+          while (k < w.size() && (w[k] == "if" || w[k] == "then" || w[k] == "else" || w[k] == "elif" || w[k] == "do" || w[k] == "!"))
+            ++k;
+          w.erase(w.begin(), w.begin() + static_cast<std::ptrdiff_t>(k));
+          if (w.size() >= 2 && w[0] == "." && w[1].find("airframes/") != std::string::npos)
+            p.note_source(line_no, "sources " + w[1] + ": import that file, which may set the CA_* parameters");
+          if (w.size() >= 3 && w[0] == "set" && w[1] == "MIXER")
+            p.note_source(line_no, "sets MIXER " + w[2] + ": a mixer-file geometry of PX4 before control allocation "
+                                   "(v1.13), which has no CA_* parameters: take the airframe from a newer PX4");
+          if (w.size() < 2 || w[0] != "param" || (w[1] != "set-default" && w[1] != "set")) continue;
+          const std::string verb = w[1];
+          std::vector<std::string> args;
+          for (size_t a = 2; a < w.size(); ++a)
+            if (!(args.empty() && w[a].size() > 1 && w[a][0] == '-')) args.push_back(unquote(w[a]));  // options (-s)
+          if (args.empty() || !Parser::is_ours(args[0])) continue;  // a parameter this importer does not read
+          if (verb == "set" && args.size() == 3 && args[2] == "fail") args.pop_back();
+          if (args.size() != 2 || !is_param_name(args[0]))
+            p.fail(line_no, "param " + verb, "expected \"param " + verb + " [-s] NAME VALUE\", got \"" + line + "\"");
+          if (args[1].find('$') != std::string::npos || args[1].find('`') != std::string::npos)
+            p.fail(line_no, args[0], "value \"" + args[1] + "\" is a shell expression, which the importer does not evaluate: "
+                                     "write the number");
+          p.add(args[0], args[1], line_no);
+        }
         break;
       }
       case Format::kUnknown: break;
@@ -276,4 +344,36 @@ Px4Geometry parse_px4_params(std::string_view text, std::string_view source_name
 
 Px4Geometry load_px4_params(const std::string& path) { return parse_px4_params(read_import_file(path), path); }
 
+Px4GeometryScale px4_geometry_scale(const Px4Geometry& g) {
+  Px4GeometryScale s;
+  double r_min = INFINITY, c_max = 0;
+  for (const Px4Rotor& r : g.rotors) {
+    const double h = std::hypot(r.position_FRD.x(), r.position_FRD.y());
+    s.arm_length_m = std::max(s.arm_length_m, h);
+    r_min = std::min(r_min, h);
+    c_max = std::max({c_max, std::abs(r.position_FRD.x()), std::abs(r.position_FRD.y())});
+  }
+  if (g.rotors.empty() || !(s.arm_length_m >= 0.95)) return s;
+  if (std::abs(r_min - 1.0) <= 1e-3 && std::abs(s.arm_length_m - 1.0) <= 1e-3) {
+    s.normalised = true;
+    s.why = "every rotor is at hypot(PX, PY) = 1 (a unit arm: " + std::to_string(g.rotors.size()) +
+            " rotors on the unit circle)";
+  } else if (std::abs(c_max - 1.0) <= 1e-6) {
+    s.normalised = true;
+    s.why = "the largest |PX|, |PY| is exactly 1 (unit coordinates; farthest rotor at " + format_number(s.arm_length_m) + " m)";
+  }
+  if (s.normalised)
+    s.why += ": PX4's allocation is scale-free, so airframe scripts often write a normalised geometry; a real vehicle "
+             "of this size would span " + format_number(2 * s.arm_length_m) + " m";
+  return s;
+}
+
+Px4Geometry scaled(const Px4Geometry& g, double k) {
+  if (!(std::isfinite(k) && k > 0)) throw ImportError(g.source + ": geometry scale: expected a finite number > 0, got " + format_number(k));
+  Px4Geometry out = g;
+  for (Px4Rotor& r : out.rotors) r.position_FRD *= k;
+  return out;
+}
+
 }  // namespace ftmr::import
+

@@ -119,10 +119,17 @@ struct Plugin {
   const XMLElement* element = nullptr;
 };
 
+struct Joint {
+  std::string name, type, parent, child, file;
+  int line = 0;
+};
+
 struct Collected {
   std::string model_name;
   std::vector<Link> links;
   std::vector<Plugin> plugins;
+  std::vector<Joint> joints;
+  std::vector<std::string> warnings;  ///< skipped includes (SdfModel::warnings)
   std::vector<std::string> files;
   std::vector<std::unique_ptr<XMLDocument>> docs;  ///< keep plugin elements alive
 };
@@ -135,7 +142,22 @@ bool is_motor_plugin(const XMLElement* e) {
          file.find("gazebo_motor_model") != std::string::npos;
 }
 
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/// How to render a PX4-SITL_gazebo-classic template (scripts/jinja_gen.py: filename, env_dir).
+std::string jinja_hint(const std::string& file) {
+  const std::string name = fs::path(file).filename().string();
+  const std::string out = ends_with(name, ".jinja") ? name.substr(0, name.size() - 6) : name + ".sdf";
+  return "a Jinja template (PX4-SITL_gazebo-classic models/*/*.sdf.jinja): render it first, in a "
+         "PX4-SITL_gazebo-classic checkout: python3 scripts/jinja_gen.py " + file + " . --stdout > " + out +
+         " (Debian package python3-jinja2), then import " + out;
+}
+
 XMLDocument& parse_xml(Collected& c, const std::string& text, const std::string& file) {
+  if (ends_with(file, ".jinja") || text.find("{%") != std::string::npos || text.find("{{") != std::string::npos)
+    fail(file, 0, "file", jinja_hint(file));
   c.docs.push_back(std::make_unique<XMLDocument>());
   XMLDocument& doc = *c.docs.back();
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
@@ -177,7 +199,21 @@ struct Resolver {
       searched->push_back(p.string());
       std::error_code ec;
       if (fs::is_directory(p, ec)) {
+        // gz-sim: model.sdf; Gazebo classic: the <sdf> file of model.config, else NAME.sdf.
         if (fs::is_regular_file(p / "model.sdf", ec)) return p / "model.sdf";
+        const std::string name = p.filename().empty() ? p.parent_path().filename().string() : p.filename().string();
+        if (fs::is_regular_file(p / "model.config", ec)) {
+          XMLDocument cfg;
+          const std::string text = read_import_file((p / "model.config").string());
+          if (cfg.Parse(text.data(), text.size()) == tinyxml2::XML_SUCCESS && cfg.RootElement())
+            for (const XMLElement* e = cfg.RootElement()->FirstChildElement("sdf"); e; e = e->NextSiblingElement("sdf")) {
+              const std::string f = trim(e->GetText());
+              if (!f.empty() && fs::is_regular_file(p / f, ec)) return p / f;
+            }
+        }
+        if (fs::is_regular_file(p / (name + ".sdf"), ec)) return p / (name + ".sdf");
+        if (fs::is_regular_file(p / (name + ".sdf.jinja"), ec))
+          searched->back() += " (holds only " + name + ".sdf.jinja, " + jinja_hint((p / (name + ".sdf.jinja")).string()) + ")";
         return std::nullopt;
       }
       if (fs::is_regular_file(p, ec)) return p;
@@ -245,11 +281,21 @@ void collect_sdf_model(const XMLElement* model, const Pose& X_MP, const std::str
       c.links.push_back(l);
     } else if (tag == "plugin") {
       if (is_motor_plugin(e)) c.plugins.push_back(Plugin{file, e->GetLineNum(), e});
+    } else if (tag == "joint") {
+      Joint j;
+      j.name = e->Attribute("name") ? e->Attribute("name") : "";
+      j.type = e->Attribute("type") ? e->Attribute("type") : "";
+      const XMLElement* pa = e->FirstChildElement("parent");
+      const XMLElement* ch = e->FirstChildElement("child");
+      j.parent = pa ? trim(pa->GetText()) : "";
+      j.child = ch ? trim(ch->GetText()) : "";
+      j.file = file;
+      j.line = e->GetLineNum();
+      c.joints.push_back(j);
     } else if (tag == "include") {
       const int line = e->GetLineNum();
       const char* merge = e->Attribute("merge");
-      if (!merge || (std::string(merge) != "true" && std::string(merge) != "1"))
-        fail(file, line, "include", "only <include merge=\"true\"> is supported (a nested model keeps its own frame)");
+      const bool merged = merge && (std::string(merge) == "true" || std::string(merge) == "1");
       const XMLElement* u = e->FirstChildElement("uri");
       const std::string uri = u ? trim(u->GetText()) : "";
       if (uri.empty()) fail(file, line, "include/uri", "required element is missing or empty");
@@ -259,25 +305,54 @@ void collect_sdf_model(const XMLElement* model, const Pose& X_MP, const std::str
       std::vector<std::string> searched;
       const auto path = resolver.resolve(uri, fs::path(file).parent_path(), &searched);
       if (!path) {
+        // Only the rotor plugins and base_link matter: a sensor or accessory that cannot be found
+        // is skipped (an error the model then has lists it).
         std::string where;
-        for (const std::string& s : searched) where += (where.empty() ? "" : ", ") + s;
-        fail(file, u->GetLineNum(), "include/uri",
-             "cannot resolve \"" + uri + "\" (searched: " + (where.empty() ? "nothing; give --model-path DIR" : where) + ")");
+        for (const std::string& w : searched) where += (where.empty() ? "" : ", ") + w;
+        c.warnings.push_back(file + ":" + std::to_string(u->GetLineNum()) + ": include/uri: skipped: cannot resolve \"" +
+                             uri + "\" (searched: " + (where.empty() ? "nothing; give --model-path DIR" : where) + ")");
+        continue;
       }
       std::error_code ec;
       const std::string canon = fs::weakly_canonical(*path, ec).string();
       if (std::find(stack.begin(), stack.end(), canon) != stack.end()) {
         std::string chain;
-        for (const std::string& s : stack) chain += s + " -> ";
+        for (const std::string& st : stack) chain += st + " -> ";
         fail(file, line, "include " + uri, "include cycle: " + chain + canon);
       }
       std::optional<Pose> pose;
       if (const XMLElement* p = e->FirstChildElement("pose")) pose = sdf_pose(p, file, "include/pose");
       stack.push_back(canon);
-      collect_sdf_file(*path, pose, X_MP, depth + 1, stack, resolver, c);
+      if (merged) {
+        collect_sdf_file(*path, pose, X_MP, depth + 1, stack, resolver, c);
+      } else {
+        // A nested model keeps its own frame and scoped names; one without motor plugins (a
+        // sensor) does not change the rotors and is skipped.
+        Collected nested;
+        collect_sdf_file(*path, pose, X_MP, depth + 1, stack, resolver, nested);
+        if (!nested.plugins.empty())
+          fail(file, line, "include",
+               "only <include merge=\"true\"> is supported for a model with motor plugins (" + uri +
+                   " has " + std::to_string(nested.plugins.size()) + "; a nested model keeps its own frame)");
+        c.warnings.push_back(file + ":" + std::to_string(line) + ": include " + uri +
+                             ": skipped: a nested model without motor plugins (its links and mass are not part of the "
+                             "imported vehicle)");
+        c.warnings.insert(c.warnings.end(), nested.warnings.begin(), nested.warnings.end());
+      }
       stack.pop_back();
     } else if (tag == "model") {
-      fail(file, e->GetLineNum(), "model", "a nested <model> is not supported (use <include merge=\"true\">)");
+      // A nested model (Gazebo classic writes sensors such as gps0 inline): skipped if it has no
+      // motor plugin, as a nested include is.
+      Collected nested;
+      collect_sdf_model(e, X_MP, file, depth + 1, stack, resolver, nested);
+      const std::string name = e->Attribute("name") ? e->Attribute("name") : "";
+      if (!nested.plugins.empty())
+        fail(file, e->GetLineNum(), "model " + name,
+             "a nested <model> with motor plugins is not supported (use <include merge=\"true\">)");
+      c.warnings.push_back(file + ":" + std::to_string(e->GetLineNum()) + ": model " + name +
+                           ": skipped: a nested model without motor plugins (its links and mass are not part of the "
+                           "imported vehicle)");
+      c.warnings.insert(c.warnings.end(), nested.warnings.begin(), nested.warnings.end());
     }
   }
 }
@@ -405,6 +480,14 @@ PluginValues read_plugin(const Plugin& p) {
     fail(p.file, child("maxRotVelocity")->GetLineNum(), "plugin/maxRotVelocity",
          "must be > 0 rad/s, got " + format_number(v.rotor.max_rot_velocity));
   if (const XMLElement* j = p.element->FirstChildElement("jointName")) v.rotor.joint = trim(j->GetText());
+  if (const XMLElement* r = p.element->FirstChildElement("reversible")) {
+    const std::string t = trim(r->GetText());
+    if (t == "true" || t == "1") {
+      v.rotor.reversible = true;
+    } else if (!(t == "false" || t == "0")) {
+      fail(p.file, r->GetLineNum(), "plugin/reversible", "expected true or false, got \"" + t + "\"");
+    }
+  }
   // Rotor drag: optional, as in both Gazebo plugins, which then apply their defaults
   // (kGazeboDefault*, sdf_model.hpp); a given value must be a finite number >= 0.
   const std::string who = " (motor plugin of link " + v.rotor.link + (v.rotor.joint.empty() ? "" : ", joint " + v.rotor.joint) + ")";
@@ -429,6 +512,85 @@ PluginValues read_plugin(const Plugin& p) {
   v.rotor.rolling_moment_coefficient =
       drag_term("rollingMomentCoefficient", kGazeboDefaultRollingMomentCoefficient, "N s per rad/s");
   return v;
+}
+
+/// A rotor on a tilt arm: a joint that is not fixed between base_link and the rotor link's own
+/// (spin) joint. ImportError naming that joint.
+void refuse_tilting(const Collected& c, const SdfRotor& r, const std::string& plugin_file, int plugin_line) {
+  const auto bare = [](const std::string& n) {
+    const size_t k = n.rfind("::");
+    return k == std::string::npos ? n : n.substr(k + 2);
+  };
+  const auto parent_joint = [&](const std::string& child) -> const Joint* {
+    for (const Joint& j : c.joints)
+      if (j.child == child || bare(j.child) == bare(child)) return &j;
+    return nullptr;
+  };
+  const Joint* spin = parent_joint(r.link);
+  if (!spin) return;
+  std::string at = spin->parent;
+  for (size_t steps = 0; steps <= c.joints.size() && bare(at) != "base_link"; ++steps) {
+    const Joint* j = parent_joint(at);
+    if (!j) return;
+    if (j->type != "fixed")
+      fail(j->file, j->line, "joint " + j->name,
+           "tilting rotor: the link " + r.link + " of motorNumber " + std::to_string(r.motor_number) + " (plugin at " +
+               plugin_file + ":" + std::to_string(plugin_line) + ") hangs on this " + (j->type.empty() ? "untyped" : j->type) +
+               " joint between " + j->parent + " and " + j->child +
+               ", a tilt arm or tilt servo: ftmr imports fixed rotor axes only (to import the rotor at the pose in the "
+               "file, make this joint type=\"fixed\")");
+    at = j->parent;
+  }
+}
+
+void assemble(const Collected& c, const std::string& path, SdfModel& m) {
+  // Body frame B: base_link's axes at its centre of mass.
+  const auto base = std::find_if(c.links.begin(), c.links.end(), [](const Link& l) { return l.name == "base_link"; });
+  if (base == c.links.end()) fail(path, 0, "base_link", "no link named base_link (the vehicle body) in the model");
+  if (!base->inertial) fail(base->file, base->line, "link base_link/inertial", "required element is missing (mass, inertia)");
+  const Inertial& in = *base->inertial;
+  if (!(in.mass > 0)) fail(base->file, base->line, "link base_link/inertial/mass", "must be > 0 kg, got " + format_number(in.mass));
+  Pose X_MB = base->X_ML;
+  X_MB.translation() = base->X_ML * in.pose.translation();
+  m.mass = in.mass;
+  const Mat3 R = in.pose.linear();
+  m.inertia = R * in.inertia * R.transpose();
+  const double lmin = Eigen::SelfAdjointEigenSolver<Mat3>(m.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  if (!(lmin > 0))
+    fail(base->file, base->line, "link base_link/inertial/inertia",
+         "must be positive definite, got smallest eigenvalue " + format_number(lmin));
+
+  if (c.plugins.empty())
+    fail(path, 0, "plugin", "no MulticopterMotorModel plugin in the model (nothing produces thrust)");
+  std::vector<std::optional<PluginValues>> by_number(kMaxRotors);
+  int count = 0;
+  for (const Plugin& p : c.plugins) {
+    PluginValues v = read_plugin(p);
+    const auto link = std::find_if(c.links.begin(), c.links.end(), [&](const Link& l) { return l.name == v.rotor.link; });
+    if (link == c.links.end())
+      fail(p.file, v.link_line, "plugin/linkName", "plugin without its link: no link named \"" + v.rotor.link + "\" in the model");
+    auto& slot = by_number[static_cast<size_t>(v.rotor.motor_number)];
+    if (slot)
+      fail(p.file, v.number_line, "plugin/motorNumber",
+           std::to_string(v.rotor.motor_number) + " used twice (also at " + slot->file + ":" +
+               std::to_string(slot->number_line) + ")");
+    const Pose X_BR = X_MB.inverse() * link->X_ML;
+    v.rotor.position_B = X_BR.translation();
+    v.rotor.axis_B = (X_BR.linear() * Vec3::UnitZ()).normalized();
+    refuse_tilting(c, v.rotor, p.file, p.line);
+    slot = v;
+    ++count;
+  }
+  for (int k = 0; k < count; ++k)
+    if (!by_number[static_cast<size_t>(k)])
+      fail(path, 0, "plugin/motorNumber",
+           "motor numbers must be 0.." + std::to_string(count - 1) + " for " + std::to_string(count) +
+               " motor plugins; " + std::to_string(k) + " is missing");
+  for (int k = 0; k < count; ++k) {
+    const PluginValues& v = *by_number[static_cast<size_t>(k)];
+    m.rotors.push_back(v.rotor);
+    m.defaulted.insert(m.defaulted.end(), v.defaulted.begin(), v.defaulted.end());
+  }
 }
 
 }  // namespace
@@ -470,52 +632,14 @@ SdfModel parse_sdf_model(std::string_view text, const std::string& path, const S
   }
   m.model_name = c.model_name;
   m.files = c.files;
-
-  // Body frame B: base_link's axes at its centre of mass.
-  const auto base = std::find_if(c.links.begin(), c.links.end(), [](const Link& l) { return l.name == "base_link"; });
-  if (base == c.links.end()) fail(path, 0, "base_link", "no link named base_link (the vehicle body) in the model");
-  if (!base->inertial) fail(base->file, base->line, "link base_link/inertial", "required element is missing (mass, inertia)");
-  const Inertial& in = *base->inertial;
-  if (!(in.mass > 0)) fail(base->file, base->line, "link base_link/inertial/mass", "must be > 0 kg, got " + format_number(in.mass));
-  Pose X_MB = base->X_ML;
-  X_MB.translation() = base->X_ML * in.pose.translation();
-  m.mass = in.mass;
-  const Mat3 R = in.pose.linear();
-  m.inertia = R * in.inertia * R.transpose();
-  const double lmin = Eigen::SelfAdjointEigenSolver<Mat3>(m.inertia, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
-  if (!(lmin > 0))
-    fail(base->file, base->line, "link base_link/inertial/inertia",
-         "must be positive definite, got smallest eigenvalue " + format_number(lmin));
-
-  if (c.plugins.empty())
-    fail(path, 0, "plugin", "no MulticopterMotorModel plugin in the model (nothing produces thrust)");
-  std::vector<std::optional<PluginValues>> by_number(kMaxRotors);
-  int count = 0;
-  for (const Plugin& p : c.plugins) {
-    PluginValues v = read_plugin(p);
-    const auto link = std::find_if(c.links.begin(), c.links.end(), [&](const Link& l) { return l.name == v.rotor.link; });
-    if (link == c.links.end())
-      fail(p.file, v.link_line, "plugin/linkName", "plugin without its link: no link named \"" + v.rotor.link + "\" in the model");
-    auto& slot = by_number[static_cast<size_t>(v.rotor.motor_number)];
-    if (slot)
-      fail(p.file, v.number_line, "plugin/motorNumber",
-           std::to_string(v.rotor.motor_number) + " used twice (also at " + slot->file + ":" +
-               std::to_string(slot->number_line) + ")");
-    const Pose X_BR = X_MB.inverse() * link->X_ML;
-    v.rotor.position_B = X_BR.translation();
-    v.rotor.axis_B = (X_BR.linear() * Vec3::UnitZ()).normalized();
-    slot = v;
-    ++count;
-  }
-  for (int k = 0; k < count; ++k)
-    if (!by_number[static_cast<size_t>(k)])
-      fail(path, 0, "plugin/motorNumber",
-           "motor numbers must be 0.." + std::to_string(count - 1) + " for " + std::to_string(count) +
-               " motor plugins; " + std::to_string(k) + " is missing");
-  for (int k = 0; k < count; ++k) {
-    const PluginValues& v = *by_number[static_cast<size_t>(k)];
-    m.rotors.push_back(v.rotor);
-    m.defaulted.insert(m.defaulted.end(), v.defaulted.begin(), v.defaulted.end());
+  m.warnings = c.warnings;
+  try {
+    assemble(c, path, m);
+  } catch (const ImportError& e) {
+    if (c.warnings.empty()) throw;
+    std::string skipped;
+    for (const std::string& w : c.warnings) skipped += "\n  " + w;
+    throw ImportError(std::string(e.what()) + "\n  (skipped includes, which may hold what is missing:" + skipped + ")");
   }
   return m;
 }

@@ -20,6 +20,7 @@ ftmr_add_module(NAME io
     html_report.cpp
     envelope_io.cpp
     envelope_cli.cpp
+    import_cli.cpp
     shard_io.cpp
     scenario_shard_io.cpp
     timings.cpp

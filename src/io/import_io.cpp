@@ -1,6 +1,7 @@
 // JSON and text of import-airframe (io/import_io.hpp).
 #include "ftmr/io/import_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -56,6 +57,7 @@ std::string consistency_json(const im::ConsistencyReport& r, const ComparedSide&
   j["consistent"] = r.consistent();
   j["rotors_differing"] = r.rotors_differing;
   j["drag_compared"] = r.drag_compared;
+  j["uniform_scale"] = r.uniform_scale ? num(*r.uniform_scale) : json(nullptr);
   j["differences"] = r.differences;
   json rows = json::array();
   for (const im::RotorComparison& c : r.rotors) {
@@ -73,6 +75,10 @@ std::string consistency_json(const im::ConsistencyReport& r, const ComparedSide&
                     {"relative_thrust_b", num(c.relative_thrust_b)},
                     {"moment_ratio_a_m", num(c.moment_ratio_a)},
                     {"moment_ratio_b_m", num(c.moment_ratio_b)},
+                    {"scaled_position_difference_m",
+                     c.scaled_position_difference_m ? num(*c.scaled_position_difference_m) : json(nullptr)},
+                    {"reversible_a", c.reversible_a},
+                    {"reversible_b", c.reversible_b},
                     {"drag_a", drag(c.drag_a)},
                     {"drag_b", drag(c.drag_b)},
                     {"nearest_rotor_b", c.nearest_b + 1},
@@ -112,12 +118,31 @@ std::string consistency_text(const im::ConsistencyReport& r, const ComparedSide&
     s << "rotor drag compared for " << r.drag_compared << " of " << r.rotors.size()
       << " rotor pairs (only where both descriptions have it)\n\n";
   }
+  if (r.uniform_scale) {
+    double worst = 0;
+    for (const im::RotorComparison& c : r.rotors) worst = std::max(worst, c.scaled_position_difference_m.value_or(0.0));
+    s << "positions: the same up to a uniform factor k = " << fmt("%.6g", *r.uniform_scale) << " (B = k A; largest |k q_A - q_B| = "
+      << fmt("%.4g", worst) << " m, positions perpendicular to each rotor axis: an offset along the axis gives no moment): one description "
+      << "is normalised (PX4's allocation is scale-free); import with "
+      << "--arm-length M or --scale K, or merge (--px4 with --sdf, without --check)\n";
+  }
+  bool any_rev = false;
+  for (const im::RotorComparison& c : r.rotors) any_rev = any_rev || c.reversible_a || c.reversible_b;
+  if (any_rev) {
+    s << "reversible rotors (A/B):";
+    for (const im::RotorComparison& c : r.rotors)
+      s << " " << c.index_a + 1 << ":" << (c.reversible_a ? "yes" : "no") << "/" << (c.reversible_b ? "yes" : "no");
+    s << "\n";
+  }
   for (const std::string& d : r.differences) s << "difference: " << d << "\n";
   for (const im::RotorComparison& c : r.rotors)
     for (const std::string& d : c.differences)
       s << "rotor " << c.index_a + 1 << " (" << c.label_a << ") vs " << c.index_b + 1 << " (" << c.label_b << "): " << d
         << "\n";
-  if (r.consistent()) {
+  if (r.consistent() && r.uniform_scale) {
+    s << "verdict: consistent up to a uniform geometry scale k = " << fmt("%.6g", *r.uniform_scale)
+      << " (every other quantity within tolerance)\n";
+  } else if (r.consistent()) {
     s << "verdict: consistent (every rotor within tolerance)\n";
   } else {
     s << "verdict: INCONSISTENT (" << r.rotors_differing << " of " << r.rotors.size() << " rotor pairs differ"

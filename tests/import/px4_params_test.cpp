@@ -104,7 +104,10 @@ TEST_CASE("px4: bad input names the file, line, parameter and condition", "[impo
       {head + "CA_ROTOR1_PX\n", "t.params:3: row: expected NAME,VALUE"},
       {"1\t1\tCA_ROTOR_COUNT\t4\t6\n1\t1\tCA_ROTOR0_PX\t0.1\n", "t.params:2: row: expected 5 tab-separated fields"},
       {"1\t1\tCA_ROTOR_COUNT\t4\t42\n", "t.params:1: CA_ROTOR_COUNT type: expected a MAVLink parameter type 1..10"},
-      {"param set-default CA_ROTOR_COUNT\n", "t.params:1: param set-default: expected \"param set-default NAME VALUE\""},
+      {"param set-default CA_ROTOR_COUNT\n", "t.params:1: param set-default: expected \"param set-default [-s] NAME VALUE\""},
+      {"param set -s CA_ROTOR_COUNT 4 extra\n", "t.params:1: param set: expected \"param set [-s] NAME VALUE\""},
+      {"param set-default CA_ROTOR_COUNT ${N}\n", "t.params:1: CA_ROTOR_COUNT: value \"${N}\" is a shell expression"},
+      {"CA_ROTOR_COUNT,1\nCA_ROTOR0_PX,1\nCA_R_REV,2.5\n", "t.params:3: CA_R_REV: expected a bitmask 0..65535"},
       {[] {
          std::string t = "CA_ROTOR_COUNT,1\nCA_ROTOR0_PX,0@,1\n";
          t[t.find('@')] = '\0';
@@ -123,6 +126,24 @@ TEST_CASE("px4: bad input names the file, line, parameter and condition", "[impo
       "t");
   REQUIRE(ok.rotors.size() == 1);
   CHECK(ok.rotors[0].position_FRD.x() == 0.5);
+  // Every form of PX4's param command that sets a value (src/systems_cmd param: "param set
+  // [-s] NAME VALUE [fail]", "param set-default [-s] NAME VALUE"), after shell keywords or ";";
+  // malformed lines of parameters the importer does not read are ignored.
+  const Px4Geometry forms = parse_px4_params(
+      "param set-default -s SER_TEL4_PROTO 34\nparam set-default -s CA_ROTOR_COUNT 3\n"
+      "param set CA_ROTOR0_PX 0.25 fail\nif true; then param set -s CA_ROTOR1_PX '0.5'; fi\n"
+      "true && param set-default CA_ROTOR2_PX \"0.75\"  # quoted\nparam set-default MPC_THR_HOVER\n"
+      "param set-default SYS_AUTOSTART ${X}\nparam set-default CA_R_REV 5\n",
+      "t");
+  REQUIRE(forms.rotors.size() == 3);
+  CHECK(forms.rotors[0].position_FRD.x() == 0.25);
+  CHECK(forms.rotors[1].position_FRD.x() == 0.5);
+  CHECK(forms.rotors[2].position_FRD.x() == 0.75);
+  // CA_R_REV = 5 = 0b101: rotors 0 and 2 reversible, rotor 1 not.
+  CHECK(forms.reversible_mask == 5);
+  CHECK(forms.rotors[0].reversible);
+  CHECK_FALSE(forms.rotors[1].reversible);
+  CHECK(forms.rotors[2].reversible);
   CHECK_THROWS_WITH(load_px4_params("/no/such/file.params"), Catch::Contains("/no/such/file.params: cannot open"));
   CHECK_THROWS_WITH(load_px4_params(FTMR_DATA_DIR), Catch::Contains("not a regular file"));
 }

@@ -118,7 +118,9 @@ TEST_CASE("sdf: bad models name the file, line, element and condition", "[import
   };
   const std::vector<Case> cases = {
       {"malformed.sdf", "malformed.sdf:5: XML: malformed: XML_ERROR_MISMATCHED_ELEMENT"},
-      {"unresolved_include.sdf", "unresolved_include.sdf:5: include/uri: cannot resolve \"model://no_such_model\" (searched: "},
+      // An include that cannot be found is skipped; the error the model then has lists it.
+      {"unresolved_include.sdf", "unresolved_include.sdf: base_link: no link named base_link"},
+      {"unresolved_include.sdf", "unresolved_include.sdf:5: include/uri: skipped: cannot resolve \"model://no_such_model\" (searched: "},
       {"plugin_without_link.sdf", "plugin_without_link.sdf:39: plugin/linkName: plugin without its link: no link named \"rotor_3\""},
       {"duplicate_motor.sdf", "duplicate_motor.sdf:44: plugin/motorNumber: 1 used twice (also at "},
       {"duplicate_motor.sdf", "duplicate_motor.sdf:28)"},
@@ -128,7 +130,7 @@ TEST_CASE("sdf: bad models name the file, line, element and condition", "[import
       {"negative_motor_constant.sdf", "negative_motor_constant.sdf:18: plugin/motorConstant: must be > 0"},
       {"no_plugin.sdf", "no_plugin.sdf: plugin: no MulticopterMotorModel plugin"},
       {"relative_to.sdf", "relative_to.sdf:12: link r2/pose: relative_to=\"r0\" is not supported"},
-      {"not_merged_include.sdf", "not_merged_include.sdf:4: include: only <include merge=\"true\"> is supported"},
+      {"not_merged_include.sdf", "not_merged_include.sdf:4: include: only <include merge=\"true\"> is supported for a model with motor plugins"},
       {"cycle.sdf", "include model://cycle_a: include cycle: "},
   };
   for (const Case& c : cases) {

@@ -9,6 +9,10 @@
 // solved in exact arithmetic (CGAL, double input converted exactly). t* is dimensionless and
 // invariant to a scaling of A; the test passes iff rank(A) = 3 and t* > margin_tolerance.
 // t* <= 1/m always. The LP is infeasible iff no kernel vector has a nonzero sum.
+// Reversible rotors (command_min < 0, thrust of both signs): their weights w_i are free (no
+// w_i >= t, not in the sum), since cone{a_i : i fixed-sign} + span{a_j : j reversible} = R^3 iff
+// rank(A) = 3 and some kernel vector is positive on the fixed-sign columns (split u_j = u_j+ - u_j-
+// and apply Theorem 1 to [A_fixed, A_rev, -A_rev]). With every column reversible the rank decides.
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,7 +51,7 @@ struct [[nodiscard]] PositiveKernelReport {
   int rank = 0;                 ///< numerical rank of A (see rank_tolerance)
   Vec3 singular_values = Vec3::Zero();     ///< sigma_1 >= sigma_2 >= sigma_3 of A (zeros pad m < 3)
   std::optional<double> condition_number;  ///< sigma_1 / sigma_3; empty if rank < 3
-  std::optional<double> margin;            ///< t* of the LP; empty if the LP is infeasible (kNoKernel)
+  std::optional<double> margin;            ///< t* of the LP; empty if the LP is infeasible (kNoKernel) or every column is free
   /// Optimal w of the LP (sum 1, A w = 0 exactly in rational arithmetic, rounded to double),
   /// one entry per tested column, i.e. per healthy rotor in index order. Empty if kNoKernel.
   RotorVec kernel_vector;
@@ -57,11 +61,17 @@ struct [[nodiscard]] PositiveKernelReport {
   bool fault_tolerant() const { return status == KernelStatus::kFaultTolerant; }
 };
 
-/// Test a raw 3 x m torque map (m >= 1). Throws std::invalid_argument if A is empty or not finite.
-PositiveKernelReport positive_kernel_test(const TorqueMap& A, const PositiveKernelOptions& options = {});
+/// Test a raw 3 x m torque map (m >= 1); bit k of `free_columns`: column k is a reversible rotor
+/// (its weight free, see above). Throws std::invalid_argument if A is empty or not finite.
+PositiveKernelReport positive_kernel_test(const TorqueMap& A, const PositiveKernelOptions& options = {},
+                                          RotorMask free_columns = 0);
+
+/// Bit k set where the k-th healthy rotor (index order, `failed` removed) is reversible
+/// (command_min < 0): the free_columns of the airframe's torque map.
+RotorMask reversible_columns(const Airframe& airframe, RotorMask failed);
 
 /// Test the airframe's torque map after the failure of `failed_rotor` (0-based; std::nullopt =
-/// nominal, no failure). Throws std::invalid_argument if the airframe is invalid or the index is
+/// nominal, no failure); reversible rotors counted in both directions (reversible_columns). Throws std::invalid_argument if the airframe is invalid or the index is
 /// outside [0, n).
 PositiveKernelReport positive_kernel_test(const Airframe& airframe, std::optional<int> failed_rotor,
                                           const PositiveKernelOptions& options = {});

@@ -75,9 +75,10 @@ bool IsValid(const Airframe& airframe, std::string* why);
 ///   m/s^2; a principal moment of inertia outside [1e-9, 1e5] kg m^2; a drag coefficient above 1e3; a rotor farther than
 ///   100 m from the centre of mass; a thrust limit k_i command_max_i outside [1e-5, 1e6] N; a
 ///   moment ratio above 10 m; two rotors at the same position (within 1 mm); no rotor with an
-///   upward thrust component;
+///   upward thrust component (a reversible rotor, command_min < 0, counts at either end of its range);
 ///   warnings (unusual, not wrong): a thrust axis pointing down (z-up body frame: check the
-///   FRD->FLU conversion), a moment ratio above 1 m, total upward thrust below m g, principal
+///   FRD->FLU conversion) - not for a reversible rotor, nor on an omnidirectional vehicle (the
+///   thrust-weighted sum of the unit axes shorter than 0.1 x the total thrust) - a moment ratio above 1 m, total upward thrust below m g, principal
 ///   moments violating the rigid-body triangle inequality I_a + I_b >= I_c (the RotorS firefly
 ///   model's published inertia does: 0.0348 + 0.0459 < 0.0977 kg m^2), a hover allocation
 ///   [tau_x; tau_y; tau_z; f_z] (per command unit) of rank < 4 (singular values below

@@ -9,8 +9,10 @@
 // This is the only choice for which ftmr's effectiveness column of rotor i equals T applied to the
 // force and to the moment of PX4's column [CT (p x a) - CT KM a; CT a], up to the positive
 // newton scale of the overlay (derivation in docs/importers.md; checked in tests/import).
-// Airframes are written with thrust_coefficient 1, command_min 0 and command_max = the rotor's
-// max thrust in N, so that commands are newtons as in the other presets.
+// Airframes are written with thrust_coefficient 1, command_max = the rotor's max thrust in N (so
+// that commands are newtons as in the other presets) and command_min = 0, or -command_max for a
+// reversible rotor (PX4 CA_R_REV bit set: command u in [-1, 1]; SDF <reversible>true: thrust
+// sign(omega) k omega^2 with |omega| <= maxRotVelocity).
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +39,7 @@ struct ImportedRotor {
   Spin spin = Spin::kCW;
   double relative_thrust = 1.0;    ///< max thrust / the largest max thrust of the vehicle, (0, 1]
   double moment_ratio = 0.0;       ///< m, >= 0
+  bool reversible = false;         ///< thrust of both signs: command range [-max, max] (PX4 CA_R_REV, SDF <reversible>)
   /// Rotor drag where the description has it: an SDF model always (its plugin values or Gazebo's
   /// defaults), PX4 parameters only with an overlay or flags that give some constant.
   std::optional<RotorDragConstants> drag;

@@ -9,18 +9,27 @@
 //   * every <plugin> named "...MulticopterMotorModel" (gz-sim; also the Gazebo-classic
 //     "gazebo_motor_model" file): <linkName>, <motorNumber> (0..n-1, each once),
 //     <turningDirection> cw|ccw, <motorConstant> (N/(rad/s)^2, > 0), <momentConstant> (m, >= 0),
-//     <maxRotVelocity> (rad/s, > 0). Max thrust = motorConstant * maxRotVelocity^2 N, moment ratio
+//     <maxRotVelocity> (rad/s, > 0), <reversible> (Gazebo classic; true/false, default false: a
+//     reversible rotor's thrust takes both signs). Max thrust = motorConstant * maxRotVelocity^2 N, moment ratio
 //     = momentConstant; rotor drag (docs/rotor-drag.md): <rotorDragCoefficient> (N s/m per rad/s,
 //     >= 0) and <rollingMomentCoefficient> (N s per rad/s, >= 0), each optional: where absent, the
 //     value both Gazebo plugins then apply (kGazeboDefault* below) is used and listed in
 //     SdfModel::defaulted;
 //   * the rotor link's <pose> "x y z roll pitch yaw" (model frame, R = Rz(yaw) Ry(pitch) Rx(roll),
 //     degrees="true" honoured): position = its origin, axis = its +z, both expressed in B.
-//   * <include merge="true"><uri>model://NAME</uri>[<pose>]</include>: NAME/model.sdf found in the
-//     first directory of the model path that has it (or a path relative to the including file, or
-//     file:///abs); the included model is placed at the include's <pose>, else at its own <pose>.
-//     At most SdfOptions::max_include_depth levels; a file that includes itself (directly or not)
-//     is refused.
+//   * <include merge="true"><uri>model://NAME</uri>[<pose>]</include>: NAME/model.sdf (or the file
+//     NAME/model.config names, or NAME/NAME.sdf, as PX4-SITL_gazebo-classic lays models out) found
+//     in the first directory of the model path that has it (or a path relative to the including
+//     file, or file:///abs); the included model is placed at the include's <pose>, else at its own
+//     <pose>. At most SdfOptions::max_include_depth levels; a file that includes itself (directly
+//     or not) is refused. An include that cannot be resolved, and a nested (not merged) include
+//     without motor plugins (a sensor such as model://gps), is skipped and listed in
+//     SdfModel::warnings; an error the model then has (no base_link, no plugin, a plugin without
+//     its link) lists the skipped includes. A Jinja template (*.jinja, or a directory holding only
+//     NAME.sdf.jinja) is refused with the command that renders it.
+//   * <joint> (type, parent, child): a rotor link whose chain of joints up to base_link has a
+//     joint that is not fixed other than the rotor's own spin joint (a tilt arm, a tilt servo) is
+//     refused: ftmr imports fixed rotor axes only.
 // URDF (<robot>): links placed by the chain of <joint><origin xyz rpy> from base_link, inertial
 // from base_link's <inertial> (<origin>, <mass value>, <inertia ixx=...>), the same plugins inside
 // <gazebo> elements.
@@ -66,6 +75,7 @@ struct SdfRotor {
   double moment_ratio = 0;         ///< m (momentConstant)
   double rotor_drag_coefficient = 0;      ///< N s/m per rad/s (rotorDragCoefficient): D = -c_d |omega| v_perp
   double rolling_moment_coefficient = 0;  ///< N s per rad/s (rollingMomentCoefficient): M = -c_roll |omega| v_perp
+  bool reversible = false;                ///< <reversible>true</reversible>: thrust sign(omega) k omega^2, both signs
   double max_thrust() const { return motor_constant * max_rot_velocity * max_rot_velocity; }  ///< N
 };
 
@@ -80,6 +90,9 @@ struct SdfModel {
   /// Drag elements a motor plugin leaves out, in motor order, e.g. "motorNumber 0 (rotor_0)
   /// rotorDragCoefficient = 0.0001" (Gazebo's default, which the rotor then gets).
   std::vector<std::string> defaulted;
+  /// Includes skipped (not resolvable, or a nested model without motor plugins: a sensor or an
+  /// accessory whose mass is then not counted), e.g. "model.sdf:12: include model://gps: skipped: ...".
+  std::vector<std::string> warnings;
 };
 
 /// Reads the model file at `path` (regular, at most kMaxImportFileBytes each) and its includes.

@@ -7,11 +7,13 @@
 // JSON: {"a": {"name", "file", "rotors"}, "b": {...}, "matching": "number" | "position",
 //        "tolerances": {"position_m", "axis_deg", "relative_thrust", "moment_ratio_m", "drag_relative"},
 //        "consistent": bool, "rotors_differing": int, "drag_compared": int (pairs whose rotor drag
-//        was compared), "differences": [vehicle-level strings],
+//        was compared), "uniform_scale": k or null (positions agree up to B = k A),
+//        "differences": [vehicle-level strings],
 //        "rotors": [{"rotor_a", "rotor_b" (1-based), "label_a", "label_b", "position_a_m" [3],
 //                    "position_b_m" [3], "position_difference_m", "axis_angle_deg", "spin_a",
 //                    "spin_b", "relative_thrust_a", "relative_thrust_b", "moment_ratio_a_m",
-//                    "moment_ratio_b_m", "drag_a", "drag_b" (null: no rotor drag, else
+//                    "moment_ratio_b_m", "scaled_position_difference_m" (|k p_a - p_b| or null),
+//                    "reversible_a", "reversible_b", "drag_a", "drag_b" (null: no rotor drag, else
 //                    {"drag_coefficient", "rolling_moment_coefficient", "motor_constant"}),
 //                    "nearest_rotor_b" (1-based), "differences": [...]}]}
 #include <string>
