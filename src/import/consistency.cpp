@@ -18,6 +18,13 @@ std::string num(double v) {
   return s.str();
 }
 
+std::string num6(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
 const char* spin_name(Spin s) { return s == Spin::kCW ? "cw" : "ccw"; }
 
 }  // namespace
@@ -179,7 +186,7 @@ MergeResult merge_px4_with_sdf(const Px4Geometry& px4, const SdfModel& model, co
   MergeResult out;
   out.comparison = compare_rotors(rotors_from_px4(px4), rotors_from_sdf(model), o);
   if (out.comparison.uniform_scale)
-    out.disagreements.push_back("positions: the PX4 geometry is the model's divided by " + num(*out.comparison.uniform_scale) +
+    out.disagreements.push_back("positions: the PX4 geometry is the model's divided by k = " + num6(*out.comparison.uniform_scale) +
                                 " (a normalised geometry): the model's positions used");
   for (const std::string& d : out.comparison.differences) out.disagreements.push_back(d);
   SdfModel merged = model;

@@ -326,7 +326,7 @@ TEST_CASE("upstream merge: PX4 numbering and spins, the model's geometry and num
   CHECK(r.airframe.body.mass == 1.5);
   // Disagreements: the factor 0.10025 and the four moment ratios.
   REQUIRE(r.disagreements.size() == 5);
-  CHECK_THAT(r.disagreements[0], Contains("divided by 0.1002"));
+  CHECK_THAT(r.disagreements[0], Contains("divided by k = 0.10025"));
   CHECK_THAT(r.disagreements[1], Contains("rotor 1 (CA_ROTOR0 / motorNumber 0 (rotor_0)): moment ratio"));
   CHECK_THAT(r.disagreements[1], Contains("the model's used"));
   // Different rotor counts are refused.
