@@ -187,7 +187,7 @@ MergeResult merge_px4_with_sdf(const Px4Geometry& px4, const SdfModel& model, co
   out.comparison = compare_rotors(rotors_from_px4(px4), rotors_from_sdf(model), o);
   if (out.comparison.uniform_scale)
     out.disagreements.push_back("positions: the PX4 geometry is the model's divided by k = " + num6(*out.comparison.uniform_scale) +
-                                " (a normalised geometry): the model's positions used");
+                                " (PX4's allocation is scale-free, so the script need not be in metres): the model's positions used");
   for (const std::string& d : out.comparison.differences) out.disagreements.push_back(d);
   SdfModel merged = model;
   merged.rotors.clear();

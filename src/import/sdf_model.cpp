@@ -148,11 +148,13 @@ bool ends_with(const std::string& s, const std::string& tail) {
 
 /// How to render a PX4-SITL_gazebo-classic template (scripts/jinja_gen.py: filename, env_dir).
 std::string jinja_hint(const std::string& file) {
-  const std::string name = fs::path(file).filename().string();
+  const fs::path p(file);
+  const std::string name = p.filename().string();
   const std::string out = ends_with(name, ".jinja") ? name.substr(0, name.size() - 6) : name + ".sdf";
+  const std::string in_repo = "models/" + p.parent_path().filename().string() + "/" + name;
   return "a Jinja template (PX4-SITL_gazebo-classic models/*/*.sdf.jinja): render it first, in a "
-         "PX4-SITL_gazebo-classic checkout: python3 scripts/jinja_gen.py " + file + " . --stdout > " + out +
-         " (Debian package python3-jinja2), then import " + out;
+         "PX4-SITL_gazebo-classic checkout: python3 scripts/jinja_gen.py " + in_repo + " . --stdout > " + out +
+         " (needs the Debian packages python3-jinja2 and python3-numpy), then import " + out;
 }
 
 XMLDocument& parse_xml(Collected& c, const std::string& text, const std::string& file) {

@@ -35,6 +35,7 @@ const std::string kV = std::string(FTMR_DATA_DIR) + "/vehicles/x500/";
 const std::string kScript = kV + "4001_gz_x500", kParams = kV + "x500.params", kOverlay = kV + "px4_overlay.toml";
 const std::string kSdfFile = kV + "models/x500/model.sdf", kModels = kV + "models";
 const std::string kBadSdf = std::string(FTMR_SOURCE_DIR) + "/tests/import/data/sdf/";
+const std::string kUp = std::string(FTMR_SOURCE_DIR) + "/tests/import/data/upstream/";  // README.md there: sources
 
 }  // namespace
 
@@ -76,13 +77,26 @@ TEST_CASE("import-airframe: bad input exits 2 naming file, line, key and conditi
       {{"--px4", unknown, "--overlay", kOverlay, "--out", o}, unknown + ":2: CA_ROTOR0_PXX: unknown parameter"},
       {{"--px4", zero_axis, "--overlay", kOverlay, "--out", o}, zero_axis + ":2: CA_ROTOR0_AX/AY/AZ: thrust axis must be non-zero"},
       {{"--px4", tilt, "--overlay", kOverlay, "--out", o}, tilt + ":2: CA_ROTOR0_TILT: refers to tilt servo 1, which the file does not define"},
-      {{"--sdf", kSdfFile, "--out", o}, "--sdf: " + kSdfFile + ":7: include/uri: cannot resolve \"model://x500_base\""},
+      {{"--sdf", kSdfFile, "--out", o}, "--sdf: " + kSdfFile + ": base_link: no link named base_link"},
+      {{"--sdf", kSdfFile, "--out", o}, kSdfFile + ":7: include/uri: skipped: cannot resolve \"model://x500_base\""},
       {{"--sdf", kSdfFile, "--model-path", (out / "none").string(), "--out", o}, "--model-path: "},
       {{"--sdf", kBadSdf + "malformed.sdf", "--out", o}, "malformed.sdf:5: XML: malformed"},
       {{"--sdf", kBadSdf + "plugin_without_link.sdf", "--out", o}, "plugin_without_link.sdf:39: plugin/linkName: plugin without its link"},
       {{"--sdf", kBadSdf + "cycle.sdf", "--model-path", kBadSdf + "models", "--out", o}, "include cycle: "},
       {{"--sdf", kSdfFile, "--model-path", kModels, "--mass", "2", "--out", o}, "apply to --px4 only"},
-      {{"--px4", kScript, "--sdf", kSdfFile, "--out", o}, "need --check"},
+      {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--mass", "2", "--out", o},
+       "--px4 with --sdf (merge): geometry, mass, inertia, thrust and rotor drag come from the model"},
+      // A normalised geometry (every rotor at hypot(PX, PY) = 1) is refused until scaled.
+      {{"--px4", kUp + "px4/10044_sihsim_hex", "--mass", "1", "--inertia", "0.025,0.025,0.03", "--max-thrust-per-rotor", "5", "--out", o},
+       "the rotor geometry looks normalised, not in metres: every rotor is at hypot(PX, PY) = 1"},
+      {{"--px4", kUp + "px4/10044_sihsim_hex", "--mass", "1", "--inertia", "0.025,0.025,0.03", "--max-thrust-per-rotor", "5",
+        "--arm-length", "0", "--out", o},
+       "--arm-length: expected a finite number > 0 m, got 0"},
+      {{"--px4", kScript, "--overlay", kOverlay, "--arm-length", "0.2", "--scale", "2", "--out", o}, "--arm-length and --scale: give one of them"},
+      {{"--sdf", kSdfFile, "--model-path", kModels, "--scale", "2", "--out", o}, "apply to --px4 only"},
+      {{"--sdf", kUp + "classic/iris/iris.sdf.jinja", "--out", o}, "iris.sdf.jinja: file: a Jinja template"},
+      {{"--px4", kUp + "px4/1042_gazebo-classic_tiltrotor", "--overlay", kOverlay, "--out", o}, "CA_ROTOR0_TILT: tilt servo 1: tilting rotors are not supported"},
+      {{"--sdf", kUp + "gz/tiltrotor/model.sdf", "--out", o}, "joint motor_0_joint: tilting rotor"},
       {{"--px4", kScript, "--check"}, "--check: needs both"},
       {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--out", o}, "--out: not with --check"},
       {{"--px4", kScript, "--sdf", kSdfFile, "--model-path", kModels, "--check", "--match", "name"}, "--match: expected number or position"},
@@ -297,4 +311,46 @@ TEST_CASE("import-airframe --check: the published x500 pair is inconsistent (exi
     CHECK(lost.code == 1);
     CHECK(lost.err.find("standard output: write failed") != std::string::npos);
   }
+}
+
+TEST_CASE("import-airframe: a normalised PX4 geometry is scaled by --arm-length, merged with its model, or checked up to a factor",
+          "[apps][import][scale]") {
+  const fs::path out = scratch("import_scale");
+  // 10044_sihsim_hex with --arm-length 0.2: k = 0.2 / 1 (the farthest rotor, (0, 1), at hypot 1);
+  // rotor 1 FRD (0.866, 0.5, 0) -> FLU 0.2 (0.866, -0.5, 0) = (0.1732, -0.1, 0).
+  const std::string hex = (out / "hex.toml").string();
+  const RunResult h = run({"--px4", kUp + "px4/10044_sihsim_hex", "--mass", "1", "--inertia", "0.025,0.025,0.03",
+                           "--max-thrust-per-rotor", "5", "--arm-length", "0.2", "--out", hex});
+  INFO(h.err);
+  REQUIRE(h.code == 0);
+  CHECK(h.err.find("note: --px4: positions scaled by 0.2 (--arm-length 0.2 m") != std::string::npos);
+  const ftmr::Airframe a = ftmr::load_airframe(hex);
+  CHECK(a.rotors[0].position_B.x() == Approx(0.1732).epsilon(1e-12));
+  CHECK(a.rotors[0].position_B.y() == Approx(-0.1).epsilon(1e-12));
+  CHECK(a.notes.find("the file's geometry is normalised") != std::string::npos);
+  // 4016_holybro_px4vision merged with the gz px4vision model: rotor 1 at the model's rotor_0
+  // (0.0935, -0.107, 0.03), moment ratio 0.06 (model), spin ccw (PX4: KM default 0.05 > 0).
+  const std::string vis = (out / "vision.toml").string();
+  const RunResult m = run({"--px4", kUp + "px4/4016_holybro_px4vision", "--sdf", kUp + "gz/px4vision/model.sdf", "--out", vis});
+  INFO(m.err);
+  REQUIRE(m.code == 0);
+  CHECK(m.err.find("note: merge: 5 disagreement(s)") != std::string::npos);
+  const ftmr::Airframe v = ftmr::load_airframe(vis);
+  CHECK(v.rotors[0].position_B.x() == 0.0935);
+  CHECK(v.rotors[0].position_B.y() == -0.107);
+  CHECK(v.rotors[0].moment_ratio == 0.06);
+  CHECK(v.rotors[0].spin == ftmr::Spin::kCCW);
+  // --check: the same up to k = 4 (0.0935 + 0.107) / 8 = 0.10025 (least squares, by symmetry);
+  // still INCONSISTENT through the moment ratios (0.05 vs 0.06 m), exit 3.
+  const RunResult c = run({"--px4", kUp + "px4/4016_holybro_px4vision", "--sdf", kUp + "gz/px4vision/model.sdf", "--check", "--json"});
+  CHECK(c.code == 3);
+  const auto j = nlohmann::json::parse(c.out);
+  CHECK(j.at("uniform_scale").get<double>() == Approx(0.10025).epsilon(1e-12));
+  // Reversible rotors: the classic omnicopter imports with command_min = -30.367612 N (2.50972e-05 * 1100^2).
+  const std::string omni = (out / "omni.toml").string();
+  const RunResult o = run({"--sdf", kUp + "classic/omnicopter/omnicopter.sdf", "--out", omni});
+  INFO(o.err);
+  REQUIRE(o.code == 0);
+  CHECK(o.err.find("include/uri: skipped: cannot resolve \"model://gps\"") != std::string::npos);
+  CHECK(ftmr::load_airframe(omni).rotors[7].command_min == Approx(-30.367612).epsilon(1e-12));
 }
