@@ -122,8 +122,8 @@ std::string consistency_text(const im::ConsistencyReport& r, const ComparedSide&
     double worst = 0;
     for (const im::RotorComparison& c : r.rotors) worst = std::max(worst, c.scaled_position_difference_m.value_or(0.0));
     s << "positions: the same up to a uniform factor k = " << fmt("%.6g", *r.uniform_scale) << " (B = k A; largest |k q_A - q_B| = "
-      << fmt("%.4g", worst) << " m, positions perpendicular to each rotor axis: an offset along the axis gives no moment): one description "
-      << "is normalised (PX4's allocation is scale-free); import with "
+      << fmt("%.4g", worst) << " m, positions perpendicular to each rotor axis: an offset along the axis gives no moment): the descriptions "
+      << "differ by one scale factor (PX4's allocation is scale-free, so a PX4 geometry may be normalised); import with "
       << "--arm-length M or --scale K, or merge (--px4 with --sdf, without --check)\n";
   }
   bool any_rev = false;
