@@ -209,3 +209,42 @@ TEST_CASE("kernel test: rank deficiency, no kernel, bad input", "[analysis][kern
   nan.setConstant(std::nan(""));
   CHECK_THROWS_AS(positive_kernel_test(nan), std::invalid_argument);
 }
+
+TEST_CASE("positive kernel with reversible rotors: their weights are free (u = u+ - u-)", "[analysis][kernel][reversible]") {
+  // A = [e1, e2, e3, -(e1 + e2)]: A w = 0 forces w1 = w2 = w4 and w3 = 0 (hand elimination).
+  TorqueMap A(3, 4);
+  A << 1, 0, 0, -1,  //
+      0, 1, 0, -1,   //
+      0, 0, 1, 0;
+  // All fixed-sign: w3 = 0 caps t* at 0 -> no positive kernel (e3 points one way only).
+  const PositiveKernelReport fixed = positive_kernel_test(A);
+  CHECK(fixed.status == KernelStatus::kNoPositiveKernel);
+  REQUIRE(fixed.margin);
+  CHECK(*fixed.margin == Approx(0.0).margin(1e-15));
+  // Column 3 reversible: w3 free; the fixed-sign weights w1 = w2 = w4 sum to 1 -> t* = 1/3.
+  const PositiveKernelReport rev = positive_kernel_test(A, {}, rotor_bit(2));
+  CHECK(rev.status == KernelStatus::kFaultTolerant);
+  REQUIRE(rev.margin);
+  CHECK(*rev.margin == Approx(1.0 / 3.0).epsilon(1e-12));
+  // Every column reversible: span(A) = R^3 decides (rank 3), no LP margin.
+  const PositiveKernelReport all = positive_kernel_test(A, {}, 0xF);
+  CHECK(all.status == KernelStatus::kFaultTolerant);
+  CHECK_FALSE(all.margin);
+  TorqueMap flat(3, 2);
+  flat << 1, 0, 0, 1, 0, 0;  // rank 2
+  CHECK(positive_kernel_test(flat, {}, 0x3).status == KernelStatus::kRankDeficient);
+}
+
+TEST_CASE("reversible_columns: the k-th healthy rotor's bit", "[analysis][kernel][reversible]") {
+  Airframe a = load_airframe(std::string(FTMR_DATA_DIR) + "/airframes/quadrotor_paper_x.toml");
+  a.rotors[2].command_min = -a.rotors[2].command_max;  // rotor 2 (0-based) reversible
+  CHECK(reversible_columns(a, 0) == rotor_bit(2));
+  // Rotor 1 failed: healthy rotors 0, 2, 3 -> rotor 2 is column 1.
+  CHECK(reversible_columns(a, rotor_bit(1)) == rotor_bit(1));
+  // Rotor 3 failed: rotor 2 is still column 2.
+  CHECK(reversible_columns(a, rotor_bit(3)) == rotor_bit(2));
+  // The airframe overload passes them on: column_rotor is unchanged (one column per healthy rotor).
+  const PositiveKernelReport r = positive_kernel_test(a, 1);
+  CHECK(r.columns == 3);
+  CHECK(r.column_rotor == std::vector<int>{0, 2, 3});
+}

@@ -227,3 +227,18 @@ TEST_CASE("zero_torque_reach: hand-derived cases", "[equilibrium][model]") {
   CHECK(r.kernel_dimension == 0);
   CHECK(r.max_force == 0);
 }
+
+TEST_CASE("still_hover_lp: a reversible rotor's margin counts from command_min < 0", "[equilibrium][lp][reversible]") {
+  // quadrotor_paper_x upright (n = z): four equations (three torques, thrust m g) in four thrusts
+  // have the one solution F_i = m g / 4 = 12.57642 / 4 = 3.144105 N (the file: command_max = m g).
+  // Margin min_i min(F_i - F_lo, F_hi - F_i): fixed-sign F_lo = 0 -> min(3.144105, 9.432315) =
+  // 3.144105 N; reversible F_lo = -12.57642 -> min(15.720525, 9.432315) = 9.432315 N.
+  Airframe a = eq_test::preset("quadrotor_paper_x");
+  const MarginLp fixed = still_hover_lp(make_hover_model(a, {}), Vec3::UnitZ());
+  REQUIRE(fixed.status == LpStatus::kOk);
+  CHECK(fixed.margin == Approx(3.144105).epsilon(1e-9));
+  for (Rotor& r : a.rotors) r.command_min = -r.command_max;
+  const MarginLp rev = still_hover_lp(make_hover_model(a, {}), Vec3::UnitZ());
+  REQUIRE(rev.status == LpStatus::kOk);
+  CHECK(rev.margin == Approx(9.432315).epsilon(1e-9));
+}
