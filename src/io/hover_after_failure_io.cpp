@@ -68,8 +68,13 @@ json controllable_json(const eq::ControllableHover& c) {
   json j;
   j["fault_tolerant"] = c.fault_tolerant;
   j["status"] = analysis::to_string(c.status);
+  // No t*: the LP is infeasible, or every healthy rotor is reversible (no LP: the rank decides,
+  // analysis/fault_tolerance.hpp).
   put(j, "kernel_margin", opt(c.kernel_margin), c.kernel_margin.has_value(),
-      "the positive-kernel LP is infeasible (no kernel vector with a nonzero sum)");
+      c.status == analysis::KernelStatus::kFaultTolerant
+          ? "every healthy rotor is reversible (thrust of both signs): no LP, rank 3 gives every torque"
+          : "the positive-kernel LP is infeasible (no kernel vector with a nonzero sum), or every healthy rotor is "
+            "reversible and the torque map has rank < 3");
   j["hover"] = c.hover;
   j["reason"] = c.reason;
   return j;

@@ -353,4 +353,24 @@ TEST_CASE("import-airframe: a normalised PX4 geometry is scaled by --arm-length,
   REQUIRE(o.code == 0);
   CHECK(o.err.find("include/uri: skipped: cannot resolve \"model://gps\"") != std::string::npos);
   CHECK(ftmr::load_airframe(omni).rotors[7].command_min == Approx(-30.367612).epsilon(1e-12));
+  // hover-after-failure on it: the gz omnicopter has the same rotor poses and constants (both
+  // files) but no <reversible>; widening every [0, F] to [-F, F] only enlarges the still-hover LP's
+  // feasible set, so the reversible margin is >= the fixed-sign one (an invariant, not a number).
+  const std::string fixed = (out / "omni_gz.toml").string();
+  REQUIRE(run({"--sdf", kUp + "gz/omnicopter/model.sdf", "--out", fixed}).code == 0);
+  const auto hover = [](const std::string& airframe) {
+    const RunResult h = ftmr::test::run_process(FTMR_HOVER_AFTER_FAILURE_EXE, {"--airframe", airframe, "--failed", "1", "--json"}, {});
+    INFO(h.err);
+    REQUIRE(h.code == 0);
+    return nlohmann::json::parse(h.out);
+  };
+  const auto jr = hover(omni), jf = hover(fixed);
+  const auto& cr = jr.at("cases").at(0);
+  const auto& cf = jf.at("cases").at(0);
+  CHECK(cr.at("verdict") == "controllable");
+  CHECK(cr.at("controllable").at("fault_tolerant") == true);
+  CHECK(cr.at("controllable").at("kernel_margin").is_null());  // every healthy rotor reversible: no LP
+  CHECK(cr.at("controllable").at("kernel_margin_reason").get<std::string>().find("every healthy rotor is reversible") !=
+        std::string::npos);
+  CHECK(cr.at("still_hover").at("margin_N").get<double>() >= cf.at("still_hover").at("margin_N").get<double>());
 }
