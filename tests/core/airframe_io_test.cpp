@@ -368,6 +368,9 @@ TEST_CASE("plausibility: every preset passes without warnings, unusual models wa
   CHECK(down.errors.empty());
   REQUIRE(down.warnings.size() == 1);
   CHECK_THAT(down.warnings[0], Catch::Contains("rotors[2].axis: points down"));
+  // The same rotor reversible (command_min = -command_max): it lifts at command_min, no warning.
+  a.rotors[2].command_min = -a.rotors[2].command_max;
+  CHECK(check_plausibility(a).warnings.empty());
   // good_control: 4 rotors x 5 N = 20 N upward; a 3 kg body (29.4 N) cannot hover.
   a = load_airframe(std::string(FTMR_TEST_DIR) + "/good_control.toml");
   a.body.mass = 3.0;
