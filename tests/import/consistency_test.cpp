@@ -86,3 +86,36 @@ TEST_CASE("consistency: swapped numbering, a flipped spin, a tilted axis and a m
   CHECK(fewer.rotors.size() == 3);
   CHECK_FALSE(fewer.consistent());
 }
+
+TEST_CASE("consistency: positions one factor apart are reported as a uniform scale, not as differences", "[import][check][scale]") {
+  // B = the x500 PX4 rotors with every position times 3 and 0.05 m added along the (vertical)
+  // axis: perpendicular parts q_B = 3 q_A exactly, so k = 3 and every residual is 0; the axial
+  // offset gives no moment and is not compared.
+  const std::vector<ImportedRotor> a = px4();
+  std::vector<ImportedRotor> b = a;
+  for (ImportedRotor& r : b) r.position_B = 3.0 * r.position_B + 0.05 * r.axis_B;
+  const ConsistencyReport r = compare_rotors(a, b);
+  REQUIRE(r.uniform_scale);
+  CHECK(*r.uniform_scale == Approx(3.0).epsilon(1e-12));
+  CHECK(r.consistent());  // nothing else differs
+  for (const RotorComparison& c : r.rotors) CHECK(*c.scaled_position_difference_m == Approx(0.0).margin(1e-12));
+  // One rotor off the common factor by 2 cm (> 0.01 m): no uniform scale, positions differ.
+  b[1].position_B.x() += 0.02;
+  const ConsistencyReport off = compare_rotors(a, b);
+  CHECK_FALSE(off.uniform_scale);
+  CHECK_FALSE(off.consistent());
+  // A factor within 1 % of 1 is no scale: the ordinary position comparison applies. (On a 25.6 m
+  // arm, 100 x the x500's 0.2555 m, a factor 1.005 moves each rotor 0.128 m > 0.01 m.)
+  std::vector<ImportedRotor> big = a, near = a;
+  for (ImportedRotor& x : big) x.position_B *= 100.0;
+  for (ImportedRotor& x : near) x.position_B *= 100.5;
+  const ConsistencyReport nr = compare_rotors(big, near);
+  CHECK_FALSE(nr.uniform_scale);
+  CHECK(nr.rotors_differing == 4);
+  // Reversibility is compared: one rotor reversible on one side only.
+  std::vector<ImportedRotor> rev = a;
+  rev[2].reversible = true;
+  const ConsistencyReport rr = compare_rotors(a, rev);
+  REQUIRE(rr.rotors[2].differences.size() == 1);
+  CHECK(rr.rotors[2].differences[0] == "reversible: no vs yes");
+}
