@@ -33,11 +33,12 @@
 // URDF (<robot>): links placed by the chain of <joint><origin xyz rpy> from base_link, inertial
 // from base_link's <inertial> (<origin>, <mass value>, <inertia ixx=...>), the same plugins inside
 // <gazebo> elements.
-// Refused (ImportError "<file>:<line>: <element>: <condition>"): malformed XML (tinyxml2's line),
-// no <model>/<robot>, no base_link or no inertial, an include that cannot be resolved, is not
-// merge="true", is too deep or cyclic, a plugin whose link does not exist ("plugin without its
-// link"), a missing or bad plugin value, duplicate or missing motor numbers, fewer than one motor
-// plugin, a pose relative_to another frame, an unsupported rotation format.
+// Refused (ImportError "<file>:<line>: <element>: <condition>"): a Jinja template, malformed XML
+// (tinyxml2's line), no <model>/<robot>, no base_link or no inertial, a not-merged include or a
+// nested <model> with motor plugins, an include too deep or cyclic, a tilting rotor, a plugin
+// whose link does not exist ("plugin without its link"), a missing or bad plugin value, duplicate
+// or missing motor numbers, fewer than one motor plugin, a pose relative_to another frame, an
+// unsupported rotation format. Where includes were skipped, the error lists them.
 #include <string>
 #include <string_view>
 #include <vector>
