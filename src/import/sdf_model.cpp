@@ -132,7 +132,17 @@ struct Collected {
   std::vector<std::string> warnings;  ///< skipped includes (SdfModel::warnings)
   std::vector<std::string> files;
   std::vector<std::unique_ptr<XMLDocument>> docs;  ///< keep plugin elements alive
+  unsigned long long bytes = 0;                     ///< parsed so far (kMaxSdfBytes)
 };
+
+/// ImportError once the model has more links, joints and plugins than kMaxSdfElements (a
+/// multirotor has tens; the pose resolution walks joint chains, so the work grows with the square).
+void check_elements(const Collected& c, const std::string& file, int line) {
+  const size_t n = c.links.size() + c.joints.size() + c.plugins.size();
+  if (n > static_cast<size_t>(kMaxSdfElements))
+    fail(file, line, "model", "more than " + std::to_string(kMaxSdfElements) +
+                                  " links, joints and motor plugins (a work limit, docs/limits.md)");
+}
 
 bool is_motor_plugin(const XMLElement* e) {
   const std::string name = e->Attribute("name") ? e->Attribute("name") : "";
@@ -160,6 +170,15 @@ std::string jinja_hint(const std::string& file) {
 XMLDocument& parse_xml(Collected& c, const std::string& text, const std::string& file) {
   if (ends_with(file, ".jinja") || text.find("{%") != std::string::npos || text.find("{{") != std::string::npos)
     fail(file, 0, "file", jinja_hint(file));
+  // Work limits before parsing (docs/limits.md): every include is a file read and parsed again.
+  if (c.docs.size() >= static_cast<size_t>(kMaxSdfFiles))
+    fail(file, 0, "include", "more than " + std::to_string(kMaxSdfFiles) +
+                                 " files read for one model (the include tree repeats files; a work limit, "
+                                 "docs/limits.md)");
+  c.bytes += text.size();
+  if (c.bytes > kMaxSdfBytes)
+    fail(file, 0, "include", "more than " + std::to_string(kMaxSdfBytes >> 20) +
+                                 " MiB read for one model over its includes (a work limit, docs/limits.md)");
   c.docs.push_back(std::make_unique<XMLDocument>());
   XMLDocument& doc = *c.docs.back();
   if (doc.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS)
@@ -281,6 +300,7 @@ void collect_sdf_model(const XMLElement* model, const Pose& X_MP, const std::str
       l.X_ML = X_MP * sdf_pose(e->FirstChildElement("pose"), file, "link " + l.name + "/pose");
       if (const XMLElement* in = e->FirstChildElement("inertial")) l.inertial = sdf_inertial(in, file, "link " + l.name + "/inertial");
       c.links.push_back(l);
+      check_elements(c, file, e->GetLineNum());
     } else if (tag == "plugin") {
       if (is_motor_plugin(e)) c.plugins.push_back(Plugin{file, e->GetLineNum(), e});
     } else if (tag == "joint") {
@@ -294,6 +314,7 @@ void collect_sdf_model(const XMLElement* model, const Pose& X_MP, const std::str
       j.file = file;
       j.line = e->GetLineNum();
       c.joints.push_back(j);
+      check_elements(c, file, e->GetLineNum());
     } else if (tag == "include") {
       const int line = e->GetLineNum();
       const char* merge = e->Attribute("merge");
@@ -373,6 +394,9 @@ void collect_urdf(const XMLElement* robot, const std::string& file, Collected& c
     if (name.empty()) fail(file, e->GetLineNum(), "link", "name attribute is missing");
     if (links.count(name)) fail(file, e->GetLineNum(), "link " + name, "defined twice");
     links[name] = e;
+    if (links.size() + parent_of.size() > static_cast<size_t>(kMaxSdfElements))
+      fail(file, e->GetLineNum(), "robot", "more than " + std::to_string(kMaxSdfElements) +
+                                               " links and joints (a work limit, docs/limits.md)");
   }
   for (const XMLElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
     const std::string jname = e->Attribute("name") ? e->Attribute("name") : "";
@@ -384,6 +408,9 @@ void collect_urdf(const XMLElement* robot, const std::string& file, Collected& c
       fail(file, e->GetLineNum(), "joint " + jname, "needs <parent link=\"...\"/> and <child link=\"...\"/>");
     if (parent_of.count(child)) fail(file, e->GetLineNum(), "joint " + jname, "link " + child + " has two parent joints");
     parent_of[child] = Joint{parent, urdf_origin(e->FirstChildElement("origin"), file, "joint " + jname + "/origin")};
+    if (links.size() + parent_of.size() > static_cast<size_t>(kMaxSdfElements))
+      fail(file, e->GetLineNum(), "robot", "more than " + std::to_string(kMaxSdfElements) +
+                                               " links and joints (a work limit, docs/limits.md)");
   }
   for (const auto& [name, e] : links) {
     Link l;
@@ -422,6 +449,7 @@ void collect_urdf(const XMLElement* robot, const std::string& file, Collected& c
       l.inertial = inert;
     }
     c.links.push_back(l);
+    check_elements(c, file, 0);
   }
   for (const XMLElement* g = robot->FirstChildElement("gazebo"); g; g = g->NextSiblingElement("gazebo"))
     for (const XMLElement* e = g->FirstChildElement("plugin"); e; e = e->NextSiblingElement("plugin"))

@@ -25,7 +25,7 @@ namespace im = ftmr::import;
 using Cli = ImportCli;
 
 bool body_flags(const Cli& c) {
-  return !std::isnan(c.mass) || !c.inertia.empty() || !std::isnan(c.max_thrust) || !std::isnan(c.gravity);
+  return c.mass_given || !c.inertia.empty() || c.max_thrust_given || c.gravity_given;
 }
 bool drag_flags(const Cli& c) { return c.drag_given || c.rolling_given || c.motor_given; }
 bool scale_flags(const Cli& c) { return c.arm_given || c.scale_given; }
@@ -101,10 +101,13 @@ im::VehicleOverlay px4_overlay(const Cli& c, im::VehicleOverlay* file = nullptr)
     }
   }
   im::VehicleOverlay flags;
-  if (!std::isnan(c.mass)) flags.mass = c.mass;
-  if (!std::isnan(c.max_thrust)) flags.max_thrust_per_rotor = c.max_thrust;
-  if (!std::isnan(c.gravity)) {
-    if (!(std::isfinite(c.gravity) && c.gravity > 0)) throw BadInput("--gravity: expected a finite number > 0 m/s^2");
+  // A given flag is used or refused, never dropped ("--mass nan" reaches the overlay's check and
+  // is refused there, naming --mass; "--gravity nan" is refused here, not replaced by 9.81).
+  if (c.mass_given) flags.mass = c.mass;
+  if (c.max_thrust_given) flags.max_thrust_per_rotor = c.max_thrust;
+  if (c.gravity_given) {
+    if (!(std::isfinite(c.gravity) && c.gravity > 0))
+      throw BadInput("--gravity: expected a finite number > 0 m/s^2, got " + format_shortest(c.gravity));
     flags.gravity = c.gravity;
   }
   if (!c.inertia.empty()) flags.inertia = im::inertia_from_values(c.inertia, "--inertia");
@@ -346,6 +349,9 @@ void add_import_flags(CLI::App& app, ImportCli& c) {
 }
 
 void note_given_flags(const CLI::App& app, ImportCli& c) {
+  c.mass_given = app.count("--mass") > 0;
+  c.max_thrust_given = app.count("--max-thrust-per-rotor") > 0;
+  c.gravity_given = app.count("--gravity") > 0;
   c.drag_given = app.count("--rotor-drag-coefficient") > 0;
   c.rolling_given = app.count("--rolling-moment-coefficient") > 0;
   c.motor_given = app.count("--motor-constant") > 0;

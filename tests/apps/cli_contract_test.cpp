@@ -151,9 +151,13 @@ TEST_CASE("ftmr-report JSON parses and carries every preset", "[apps][contract]"
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j.at("airframes").is_array());
-  // data/airframes/ ships 10 presets (docs/layout.md; x500_px4 and x500_gz from import-airframe);
-  // each has a 6-row effectiveness matrix.
-  CHECK(j["airframes"].size() == 10);
+  // One entry per *.toml of data/airframes/ (counted here from the folder; docs/layout.md), each
+  // with a 6-row effectiveness matrix.
+  size_t presets = 0;
+  for (const auto& e : fs::directory_iterator(std::string(FTMR_DATA_DIR) + "/airframes"))
+    presets += e.path().extension() == ".toml";
+  CHECK(presets >= 11);  // the ten presets of before and PX4's coaxial octocopter
+  CHECK(j["airframes"].size() == presets);
   for (const auto& a : j["airframes"]) {
     CHECK(a.at("effectiveness").size() == 6);
     CHECK(a.at("single_failures").size() == a.at("num_rotors").get<size_t>());

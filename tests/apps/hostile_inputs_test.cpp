@@ -301,6 +301,22 @@ TEST_CASE("hostile inputs: every entry of the corpus is handled, counted by clas
          return expect(run(scen, {"--scenario", "I", "--runs", "1", "--window-end", "100"}), 2,
                        "--window-end: expected <= the run's duration 10 s", why);
        }},
+      {"altered", "import-airframe --gravity nan (was: silently 9.81)",
+       [&](std::string* why) {
+         const std::string v = std::string(FTMR_DATA_DIR) + "/vehicles/x500/";
+         return expect(run(FTMR_IMPORT_AIRFRAME_EXE, {"--px4", v + "4001_gz_x500", "--overlay", v + "px4_overlay.toml",
+                                                      "--gravity", "nan", "--out", (out / "g.toml").string()}),
+                       2, "--gravity: expected a finite number > 0 m/s^2, got nan", why) &&
+                !fs::exists(out / "g.toml");
+       }},
+      {"altered", "import-airframe --mass nan (was: silently the overlay's mass)",
+       [&](std::string* why) {
+         const std::string v = std::string(FTMR_DATA_DIR) + "/vehicles/x500/";
+         return expect(run(FTMR_IMPORT_AIRFRAME_EXE, {"--px4", v + "4001_gz_x500", "--overlay", v + "px4_overlay.toml",
+                                                      "--mass", "nan", "--out", (out / "m.toml").string()}),
+                       2, "--mass", why) &&
+                !fs::exists(out / "m.toml");
+       }},
       // 7. outputs checked before the work
       {"late", "--timings in a place no file can be created",
        [&](std::string* why) {

@@ -139,7 +139,7 @@ TEST_CASE("Limit-aware allocation does not allocate", "[control][allocation][all
   CHECK(std::isfinite(sink));
 }
 
-TEST_CASE("Limit-aware allocation: altitude_weight outside (0, 1] is refused by name", "[control][allocation]") {
+TEST_CASE("Limit-aware allocation: altitude_weight outside 0 < w <= 1 is refused by name", "[control][allocation]") {
   NdiFtcOptions o;
   o.altitude_weight = 0;
   std::string why;

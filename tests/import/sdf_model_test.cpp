@@ -157,3 +157,101 @@ TEST_CASE("sdf: a model including itself is a cycle", "[import][sdf][errors]") {
   CHECK_THAT(error_of((d / "model.sdf").string(), o), Catch::Contains(":2: include model://self: include cycle: "));
   fs::remove_all(d.parent_path());
 }
+
+namespace {
+
+/// A copy of the Gazebo x500 (model x500 including x500_base) under <tmp>/<tag>/, with `extra`
+/// merged includes of model://leaf (a model without links or plugins, `leaf_bytes` long with a
+/// comment as padding) added to x500/model.sdf. Returns the x500 model file.
+fs::path x500_with_includes(const std::string& tag, int extra, size_t leaf_bytes = 0) {
+  const fs::path root = fs::temp_directory_path() / ("ftmr_sdf_limits_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "leaf");
+  fs::copy(kX500 + "models/x500", root / "x500", fs::copy_options::recursive);
+  fs::copy(kX500 + "models/x500_base", root / "x500_base", fs::copy_options::recursive);
+  std::string leaf = "<sdf version='1.9'><model name='leaf'></model></sdf>\n";
+  if (leaf_bytes > leaf.size() + 10) leaf += "<!--" + std::string(leaf_bytes - leaf.size() - 8, 'x') + "-->\n";
+  std::ofstream(root / "leaf" / "model.sdf", std::ios::binary) << leaf;
+  std::ifstream in(root / "x500" / "model.sdf");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string inc;
+  for (int i = 0; i < extra; ++i) inc += "<include merge='true'><uri>model://leaf</uri></include>\n";
+  const size_t at = text.rfind("</model>");
+  REQUIRE(at != std::string::npos);
+  text.insert(at, inc);
+  std::ofstream(root / "x500" / "model.sdf", std::ios::binary) << text;
+  return root / "x500" / "model.sdf";
+}
+
+}  // namespace
+
+TEST_CASE("sdf: the files and bytes read for one model are bounded, at and past the bound", "[import][sdf][limits]") {
+  // kMaxSdfFiles = 256: the x500 reads 2 files (x500, x500_base), so 254 leaf includes reach the
+  // bound exactly and 255 pass it.
+  {
+    const fs::path f = x500_with_includes("files", 254);
+    const SdfModel m = load_sdf_model(f.string(), with_path(f.parent_path().parent_path().string()));
+    CHECK(m.files.size() == 256);
+    CHECK(m.rotors.size() == 4);
+  }
+  {
+    const fs::path f = x500_with_includes("files", 255);
+    CHECK_THAT(error_of(f.string(), with_path(f.parent_path().parent_path().string())),
+               Catch::Contains("more than 256 files read for one model"));
+  }
+  // The x500 include tree of the hardening report (8 files x 20 includes each) would read 20^7
+  // files: it stops at the file limit, after 256 reads.
+  {
+    const fs::path root = fs::temp_directory_path() / ("ftmr_sdf_limits_tree_" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    for (int level = 0; level < 8; ++level) {
+      fs::create_directories(root / ("t" + std::to_string(level)));
+      std::string t = "<sdf version='1.9'><model name='t" + std::to_string(level) + "'>\n";
+      if (level < 7)
+        for (int i = 0; i < 20; ++i) t += "<include merge='true'><uri>model://t" + std::to_string(level + 1) + "</uri></include>\n";
+      t += "</model></sdf>\n";
+      std::ofstream(root / ("t" + std::to_string(level)) / "model.sdf") << t;
+    }
+    CHECK_THAT(error_of((root / "t0" / "model.sdf").string(), with_path(root.string())),
+               Catch::Contains("more than 256 files read for one model"));
+    fs::remove_all(root);
+  }
+  // kMaxSdfBytes = 16 MiB: leaves of 1 MiB each (the per-file limit); with the x500's 7 kB, 15
+  // leaves stay below 16 MiB and 16 pass it.
+  {
+    const fs::path f = x500_with_includes("bytes", 15, 1u << 20);
+    CHECK(load_sdf_model(f.string(), with_path(f.parent_path().parent_path().string())).files.size() == 17);
+  }
+  {
+    const fs::path f = x500_with_includes("bytes", 16, 1u << 20);
+    CHECK_THAT(error_of(f.string(), with_path(f.parent_path().parent_path().string())),
+               Catch::Contains("more than 16 MiB read for one model"));
+  }
+}
+
+TEST_CASE("urdf: links and joints are bounded, at and past the bound", "[import][sdf][urdf][limits]") {
+  // kMaxSdfElements = 2000 counted as links + joints: the x500 URDF plus a chain of dummy links,
+  // each hung on the previous one by a fixed joint (the quadratic case of the hardening report).
+  std::ifstream in(kSdf + "x500.urdf");
+  const std::string base((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t links0 = 6, joints0 = 5;  // the <link> and <joint> children of <robot> in x500.urdf
+  auto with_chain = [&](size_t n) {
+    std::string t = base, chain;
+    for (size_t i = 0; i < n; ++i) {
+      chain += "<link name='d" + std::to_string(i) + "'/>\n<joint name='j" + std::to_string(i) + "' type='fixed'><parent link='" +
+               (i ? "d" + std::to_string(i - 1) : std::string("base_link")) + "'/><child link='d" + std::to_string(i) +
+               "'/><origin xyz='0 0 0.001'/></joint>\n";
+    }
+    t.insert(t.rfind("</robot>"), chain);
+    const fs::path p = fs::temp_directory_path() / ("ftmr_urdf_chain_" + std::to_string(n) + "_" + std::to_string(::getpid()) + ".urdf");
+    std::ofstream(p) << t;
+    return p;
+  };
+  const size_t at_bound = (2000 - links0 - joints0) / 2;  // 994 pairs: 6 + 5 + 2 x 994 = 1999 <= 2000
+  const fs::path ok = with_chain(at_bound);
+  CHECK(load_sdf_model(ok.string()).rotors.size() == 4);
+  const fs::path over = with_chain(at_bound + 1);  // 2001
+  CHECK_THAT(error_of(over.string()), Catch::Contains("more than 2000 links and joints"));
+  fs::remove(ok);
+  fs::remove(over);
+}

@@ -29,7 +29,7 @@ TEST_CASE("xml_escape covers the five predefined entities", "[io][escape]") {
   CHECK(single_line("a\r\nb") == "a  b");
 }
 
-TEST_CASE("terminal_safe writes control characters as \\u00XX and keeps a JSON document's meaning", "[io][escape]") {
+TEST_CASE("terminal_safe writes control characters as u00XX escapes and keeps a JSON document's meaning", "[io][escape]") {
   // The retitling sequence of the hardening report: OSC "ESC ] 0 ; text BEL".
   CHECK(terminal_safe("q\x1b]0;PWNED\x07") == "q\\u001b]0;PWNED\\u0007");
   CHECK(terminal_safe("line 1\nline\t2") == "line 1\nline\t2");   // newline and tab stay

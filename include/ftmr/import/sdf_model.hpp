@@ -55,6 +55,12 @@ namespace ftmr::import {
 inline constexpr double kGazeboDefaultRotorDragCoefficient = 1.0e-4;      ///< N s/m per rad/s
 inline constexpr double kGazeboDefaultRollingMomentCoefficient = 1.0e-6;  ///< N s per rad/s
 
+/// Work limits of one model import (docs/limits.md), checked as the files are read: an include
+/// tree re-reads a file once per include, so a few small files can expand geometrically.
+inline constexpr int kMaxSdfFiles = 256;                            ///< files parsed (the model and every include)
+inline constexpr unsigned long long kMaxSdfBytes = 16ull << 20;     ///< bytes parsed over those files
+inline constexpr int kMaxSdfElements = 2000;                        ///< links + joints + motor plugins
+
 struct SdfOptions {
   std::vector<std::string> model_path;  ///< directories searched for model://NAME (in order); default none
   int max_include_depth = 8;            ///< nesting levels of <include> (>= 0; 0 = no include allowed)

@@ -27,6 +27,7 @@ struct ImportCli {
   std::string px4, sdf, overlay, out, name;
   std::vector<std::string> model_path;
   double mass = NAN, max_thrust = NAN, gravity = NAN;
+  bool mass_given = false, max_thrust_given = false, gravity_given = false;  ///< the flag was given (a NaN value too)
   double drag_coefficient = NAN, rolling_moment_coefficient = NAN, motor_constant = NAN;  ///< rotor drag, every rotor
   bool drag_given = false, rolling_given = false, motor_given = false;  ///< the flag was given (a NaN value too)
   std::vector<double> inertia;
