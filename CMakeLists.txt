@@ -26,6 +26,10 @@ option(FTMR_WERROR "Treat warnings as errors" OFF)
 option(FTMR_BUILD_TESTS "Build Catch2 tests" ON)
 option(FTMR_TEST_PCH "Precompile Catch2 and Eigen once per test executable" ON)
 option(FTMR_BUILD_BENCHMARKS "Build Google Benchmark executables" ON)
+# FTMR_PYTHON: the Python module `ftmr` (pybind11, python/), built into <build>/python/ftmr and
+# tested by pytest through ctest (docs/python.md). The module libraries are then compiled as
+# position-independent code (they are linked into a shared object).
+option(FTMR_PYTHON "Build the Python module ftmr (pybind11) into <build>/python and its pytest suite" OFF)
 option(FTMR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (any report aborts)" OFF)
 # FTMR_FUZZ (clang + FTMR_SANITIZE): the modules holding the parsers the fuzzers exercise
 # (FTMR_FUZZ_MODULES) also get libFuzzer's coverage instrumentation, and the libFuzzer targets of
@@ -64,11 +68,18 @@ target_compile_options(ftmr_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL
 # Where the shipped data lives (tests and apps locate presets through this).
 set(FTMR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+if(FTMR_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FtmrModule)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(FTMR_PYTHON)
+  add_subdirectory(python)
+endif()
 if(FTMR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(Catch)

@@ -3,7 +3,8 @@
 # (libraries, CLIs, tests, benchmarks) with clang, AddressSanitizer + UndefinedBehaviorSanitizer and
 # warnings as errors into build-san/, runs every test through ctest there (any sanitizer report,
 # leaks included, fails its test), then runs the libFuzzer targets built in the same tree for a
-# bounded time (a crash input becomes a regression file replayed by ctest).
+# bounded time (a crash input becomes a regression file replayed by ctest). The pytest suite of the
+# Python module (python/tests) is one of those ctest tests (python_pytest, docs/python.md).
 # The sanitizer tree is the one test tree of CI: a second (release) tree doubled the build time
 # and did not fit the 40-minute budget of the 2-core CI machine (docs/commands.md).
 #   FTMR_RELEASE_TESTS=1  first build the release tree (gcc, -Werror, build/) and run ctest there
@@ -18,7 +19,7 @@ unset FTMR_BUILD_TARGET  # command 2 builds every target (command 1 builds only 
 
 if [ "${FTMR_RELEASE_TESTS:-0}" = 1 ] || [ "${FTMR_SANITIZERS:-1}" = 0 ]; then
   echo "== test: release build (gcc, build/), warnings as errors" >&2
-  FTMR_EXTRA_PACKAGES="chromium" scripts/setup.sh -DFTMR_WERROR=ON
+  FTMR_EXTRA_PACKAGES="chromium $PY_PACKAGES" scripts/setup.sh -DFTMR_WERROR=ON -DFTMR_PYTHON=ON
   ctest --test-dir "${FTMR_BUILD_DIR:-build}" --output-on-failure -j "$J"
   echo "== release tests done after $((SECONDS - t0)) s" >&2
 fi

@@ -64,7 +64,7 @@ QuadFaultModel fault_model_of(const Airframe& airframe, int failed_rotor) {
 }
 
 /// Runs fn(i) for i in [0, n) on `threads` threads (the caller included), results written by
-/// index (scenarios.cpp parallel_for); the first exception is rethrown after all threads stop.
+/// index (scenarios.cpp parallel_for); the first exception of fn or progress is rethrown after all threads stop.
 template <class Fn>
 void parallel_for(long n, int threads, const Fn& fn, const std::function<void(long, long)>& progress) {
   std::atomic<long> next{0}, done{0};
@@ -78,14 +78,14 @@ void parallel_for(long n, int threads, const Fn& fn, const std::function<void(lo
       if (i >= n) return;
       try {
         fn(i);
+        const long d = done.fetch_add(1) + 1;
+        if (caller && progress) progress(d, n);  // may throw (a caller's cancellation): as fn
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         failed = true;
         return;
       }
-      const long d = done.fetch_add(1) + 1;
-      if (caller && progress) progress(d, n);
     }
   };
   std::vector<std::thread> pool;

@@ -18,7 +18,8 @@ namespace {
 
 /// Runs fn(i) for i in [0, n) on `threads` threads (the caller included); every result is
 /// written by index, so the outcome does not depend on the thread count. The first exception
-/// is rethrown after all threads have stopped. `progress(done, n)` runs on the calling thread.
+/// of fn or of progress (e.g. a caller cancelling) is rethrown after all threads have stopped.
+/// `progress(done, n)` runs on the calling thread.
 template <class Fn>
 void parallel_for(long n, int threads, const Fn& fn, const std::function<void(long, long)>& progress = {}) {
   std::atomic<long> next{0}, done{0};
@@ -32,14 +33,14 @@ void parallel_for(long n, int threads, const Fn& fn, const std::function<void(lo
       if (i >= n) return;
       try {
         fn(i);
+        const long d = done.fetch_add(1) + 1;
+        if (caller && progress) progress(d, n);  // may throw (a caller's cancellation): as fn
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
         failed = true;
         return;
       }
-      const long d = done.fetch_add(1) + 1;
-      if (caller && progress) progress(d, n);
     }
   };
   std::vector<std::thread> pool;

@@ -266,7 +266,9 @@ struct [[nodiscard]] EnvelopeReport {
 /// How the sweep runs (not what it computes).
 struct EnvelopeHooks {
   int threads = 1;  ///< >= 1 (the result does not depend on it)
-  /// (cases done, cases of this shard), from the calling thread, after every case.
+  /// (cases done, cases of this shard), from the calling thread, after every case. An exception
+  /// it throws (a caller cancelling, e.g. Python's KeyboardInterrupt) stops the sweep: the other
+  /// threads finish their current case, then run_envelope rethrows it.
   std::function<void(long, long)> progress;
 };
 

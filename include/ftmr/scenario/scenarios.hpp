@@ -36,7 +36,8 @@ struct ScenarioCase;  // below
 /// which cases of a sweep (I, I-2) run and where their results come from.
 struct ScenarioHooks {
   int threads = 1;  ///< >= 1 worker threads (results do not depend on it)
-  /// Progress lines (may be empty), called from the calling thread.
+  /// Progress lines (may be empty), called from the calling thread. An exception it throws (a
+  /// caller cancelling) stops the run at that point and propagates out of run_scenario.
   std::function<void(const std::string&)> progress;
   /// II / III (may be empty): called per (law, with_planner) to get a Recorder* (or null).
   std::function<Recorder*(VirtualControl, bool with_planner)> recorders;
