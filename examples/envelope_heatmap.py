@@ -37,7 +37,7 @@ def main():
     phi, theta = r.phi0_deg, r.theta0_deg
     fig, axes = plt.subplots(1, len(laws), figsize=(4.2 * len(laws), 4), squeeze=False)
     for ax, law in zip(axes[0], laws):
-        rec, cert = r.grid("recovered", law), r.grid("certified", law)
+        rec, cert = r.grid("simulated_recovered", law), r.grid("certified", law)
         cls = np.where(cert == 1, np.where(rec == 1, 2, -1), np.where(rec == 1, 1, 0))
         im = ax.imshow(cls, origin="lower", cmap="RdYlGn", vmin=-1, vmax=2, aspect="auto",
                        extent=[theta[0], theta[-1], phi[0], phi[-1]])

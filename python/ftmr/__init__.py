@@ -142,7 +142,7 @@ class EnvelopeResult(Result):
         return _np.unique([c["theta0_deg"] for c in self._data["cells"]])
 
     def grid(self, field, controller):
-        """Cell field `field` (e.g. "recovered", "certified", "max_attitude_error_deg") of
+        """Cell field `field` (e.g. "simulated_recovered", "certified", "max_attitude_error_deg") of
         `controller` ("PD", "SMC", "BSC") as a float array [i_phi0, j_theta0]; booleans as 0/1,
         null as nan (absent figures: see the cell's null_reasons)."""
         phi, theta = self.phi0_deg, self.theta0_deg
@@ -151,7 +151,12 @@ class EnvelopeResult(Result):
         for c in self._data["cells"]:
             if c.get("controller") != controller:
                 continue
-            v = c.get(field)
+            if field not in c:
+                raise ValueError(f"field: expected a numeric or boolean cell field ({', '.join(sorted(c))}), "
+                                 f"got {field!r}")
+            v = c[field]
+            if isinstance(v, str):
+                raise ValueError(f"field: {field!r} is a string field, not a number")
             found = True
             i = int(_np.searchsorted(phi, c["phi0_deg"]))
             j = int(_np.searchsorted(theta, c["theta0_deg"]))
@@ -431,7 +436,7 @@ def run_scenario(scenario, *, threads=1, progress=None, **options):
     simulate-scenario; docs/scenarios.md). `scenario`: a shipped name ("I", "I-2", "II",
     "II-rest", "III") or the path of a scenario TOML file. Every other keyword is a
     simulate-scenario flag with "_" for "-" and the CLI's units (degrees, 1-based rotors), e.g.
-    controller="BSC", airframe="my.toml", grid_step=10, grid_range=(-40, 40), runs=20; True
+    controller="BSC", airframe="my.toml", grid_step=10, grid_range=40, runs=20; True
     for a flag without value. threads: worker threads (results do not depend on it).
     progress: None or f(line).
 

@@ -29,6 +29,7 @@
 #include "ftmr/core/constants.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/format.hpp"
+#include "ftmr/core/validation.hpp"
 #include "ftmr/equilibrium/hover_after_failure.hpp"
 #include "ftmr/import/convert.hpp"
 #include "ftmr/import/overlay.hpp"

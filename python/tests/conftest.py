@@ -41,3 +41,13 @@ def run_python(*args, timeout=900, **kw):
     """A child /usr/bin/python3 (this interpreter) with this environment (LD_PRELOAD kept)."""
     return subprocess.run([sys.executable, *args], capture_output=True, text=True, cwd=SOURCE_DIR,
                           timeout=timeout, **kw)
+
+
+_WALL_CLOCK = __import__("re").compile(r'"time_ms": [-0-9.e+]+')
+
+
+def same_output(python_json, cli_json):
+    """The module's JSON equals the CLI's byte for byte, except the solvers' wall-clock
+    "time_ms" figures (hover_after_failure_io.hpp, failed_quad_study_io.hpp): measured per run."""
+    assert _WALL_CLOCK.sub('"time_ms": T', python_json) == _WALL_CLOCK.sub('"time_ms": T', cli_json)
+    return True

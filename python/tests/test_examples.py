@@ -32,7 +32,7 @@ def test_envelope_heatmap(tmp_path):
         assert f.read(8) == b"\x89PNG\r\n\x1a\n"
     share = float(re.search(r"PD: recovered ([0-9.]+) of 25 cells", out).group(1))
     r = ftmr.verify_envelope(ftmr.preset("quadrotor_paper"), 4, step_deg=20, controller="PD")
-    assert share == pytest.approx(float(np.mean(r.grid("recovered", "PD"))), abs=5e-5)  # printed with 4 decimals
+    assert share == pytest.approx(float(np.mean(r.grid("simulated_recovered", "PD"))), abs=5e-5)  # printed with 4 decimals
 
 
 def test_imported_vehicle():

@@ -7,14 +7,14 @@ import numpy as np
 import pytest
 
 import ftmr
-from conftest import preset, run_cli
+from conftest import preset, run_cli, same_output
 
 HEX, QUAD, X500 = preset("hexacopter_paper"), preset("quadrotor_paper"), preset("x500_gz")
 
 
 def test_hover_after_failure_pair_equals_the_cli():
     r = ftmr.hover_after_failure(ftmr.Airframe.load(HEX), failed=[2, 5])
-    assert r.to_json() == run_cli("hover-after-failure", "--airframe", HEX, "--failed", "2,5", "--json")
+    assert same_output(r.to_json(), run_cli("hover-after-failure", "--airframe", HEX, "--failed", "2,5", "--json"))
     (case,) = r.cases
     np.testing.assert_array_equal(case.failed, [2, 5])  # 1-based, as given
     assert case.verdict in ("controllable", "still", "spinning", "none")
@@ -24,7 +24,7 @@ def test_hover_after_failure_pair_equals_the_cli():
 def test_hover_after_failure_every_single_failure_of_an_imported_vehicle_equals_the_cli():
     a = ftmr.Airframe.load(X500)
     r = ftmr.hover_after_failure(a)
-    assert r.to_json() == run_cli("hover-after-failure", "--airframe", X500, "--json")
+    assert same_output(r.to_json(), run_cli("hover-after-failure", "--airframe", X500, "--json"))
     assert [tuple(c["failed"]) for c in r.to_dict()["cases"]] == [(1,), (2,), (3,), (4,)]
     sp = r.cases[0].spinning_hover
     assert isinstance(sp.thrusts_N, np.ndarray) and sp.thrusts_N.shape == (4,)
@@ -37,8 +37,8 @@ def test_hover_after_failure_every_single_failure_of_an_imported_vehicle_equals_
 def test_hover_after_failure_options_reach_the_library():
     a = ftmr.Airframe.load(HEX)
     r = ftmr.hover_after_failure(a, failed=[1], max_rate=20.0, max_orbit_radius=0.5, yaw_damping_points=0)
-    assert r.to_json() == run_cli("hover-after-failure", "--airframe", HEX, "--failed", "1", "--max-rate", "20",
-                                  "--max-orbit-radius", "0.5", "--yaw-damping-points", "0", "--json")
+    assert same_output(r.to_json(), run_cli("hover-after-failure", "--airframe", HEX, "--failed", "1", "--max-rate", "20",
+                                  "--max-orbit-radius", "0.5", "--yaw-damping-points", "0", "--json"))
 
 
 def test_hover_after_failure_bad_input():
@@ -57,7 +57,7 @@ def test_hover_after_failure_bad_input():
 
 def test_design_tilt_equals_the_cli():
     r = ftmr.design_tilt(ftmr.Airframe.load(HEX), qmax=0.01, step_deg=1.0)
-    assert r.to_json() == run_cli("design-tilt-angle", "--airframe", HEX, "--qmax", "0.01", "--step", "1", "--json")
+    assert same_output(r.to_json(), run_cli("design-tilt-angle", "--airframe", HEX, "--qmax", "0.01", "--step", "1", "--json"))
     lines = []
     ftmr.design_tilt(HEX, qmax=0.01, step_deg=1.0, failed=3, progress=lines.append)
     assert lines and all(isinstance(s, str) for s in lines)
@@ -69,10 +69,10 @@ def test_design_tilt_equals_the_cli():
 
 def test_optimise_phi_pe_equals_the_cli():
     r = ftmr.optimise_phi_pe(ftmr.Airframe.load(QUAD), failed_rotor=4)
-    assert r.to_json() == run_cli("optimise-phiPE", "--airframe", QUAD, "--failed-rotor", "4", "--json")
+    assert same_output(r.to_json(), run_cli("optimise-phiPE", "--airframe", QUAD, "--failed-rotor", "4", "--json"))
     r2 = ftmr.optimise_phi_pe(QUAD, 4, phi_pe=40, solver="nlopt", margin="0.5N")
-    assert r2.to_json() == run_cli("optimise-phiPE", "--airframe", QUAD, "--failed-rotor", "4", "--phi-pe", "40",
-                                   "--solver", "nlopt", "--margin", "0.5N", "--json")
+    assert same_output(r2.to_json(), run_cli("optimise-phiPE", "--airframe", QUAD, "--failed-rotor", "4", "--phi-pe", "40",
+                                   "--solver", "nlopt", "--margin", "0.5N", "--json"))
     with pytest.raises(ValueError, match="phi_pe: expected degrees, 'paper' .* got 'steep'"):
         ftmr.optimise_phi_pe(QUAD, 4, phi_pe="steep")
     with pytest.raises(ValueError, match="solver"):
@@ -89,13 +89,13 @@ def test_verify_envelope_equals_the_cli_and_grids_are_numpy():
     r = ftmr.verify_envelope(ftmr.Airframe.load(QUAD), 4, progress=lambda d, n: calls.append((d, n)), **ENVELOPE)
     assert r.to_json() == run_cli("verify-envelope", "--airframe", QUAD, *ENVELOPE_CLI)
     np.testing.assert_array_equal(r.phi0_deg, [-40, -20, 0, 20, 40])
-    g = r.grid("recovered", "PD")
+    g = r.grid("simulated_recovered", "PD")
     assert g.shape == (5, 5)
     cells = [c for c in r.to_dict()["cells"] if c["controller"] == "PD"]
     assert len(cells) == 25
     for c in cells:  # each grid entry is its cell's field (EnvelopeResult.grid)
         i, j = [-40, -20, 0, 20, 40].index(c["phi0_deg"]), [-40, -20, 0, 20, 40].index(c["theta0_deg"])
-        assert g[i, j] == float(c["recovered"])
+        assert g[i, j] == float(c["simulated_recovered"])
     assert calls[-1] == (25, 25) and all(n == 25 for _, n in calls)  # progress(done, total) per case
 
 
@@ -127,8 +127,8 @@ def test_an_exception_in_the_progress_callback_stops_the_study():
             ftmr.verify_envelope(QUAD, 4, threads=threads, progress=stop, **ENVELOPE)
 
 
-SCENARIO = dict(controller="PD", grid_step=20, grid_range=(-40, 40))
-SCENARIO_CLI = ["--scenario", "I-2", "--controller", "PD", "--grid-step", "20", "--grid-range", "-40", "40", "--json"]
+SCENARIO = dict(controller="PD", grid_step=20, grid_range=40)
+SCENARIO_CLI = ["--scenario", "I-2", "--controller", "PD", "--grid-step", "20", "--grid-range", "40", "--json"]
 
 
 def test_run_scenario_equals_the_cli():
@@ -152,3 +152,13 @@ def test_result_objects():
     assert sorted(dir(r)) == sorted(d)
     with pytest.raises(AttributeError, match="no field 'nope'"):
         r.nope
+
+
+def test_a_study_repeated_in_one_process_gives_the_same_bytes():
+    # A session calls the library many times; nothing may depend on earlier calls. (CGAL's LP
+    # used clock-seeded random pricing: repeated tilt designs differed in the last bit of the
+    # attainable radius; analysis/attainable_set.cpp deterministic_lp_options.)
+    a = ftmr.Airframe.load(HEX)
+    first = ftmr.design_tilt(a, qmax=0.01, step_deg=1.0).to_json()
+    for _ in range(5):
+        assert ftmr.design_tilt(a, qmax=0.01, step_deg=1.0).to_json() == first
