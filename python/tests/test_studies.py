@@ -13,7 +13,9 @@ HEX, QUAD, X500 = preset("hexacopter_paper"), preset("quadrotor_paper"), preset(
 
 
 def test_hover_after_failure_pair_equals_the_cli():
-    r = ftmr.hover_after_failure(ftmr.Airframe.load(HEX), failed=[2, 5])
+    calls = []
+    r = ftmr.hover_after_failure(ftmr.Airframe.load(HEX), failed=[2, 5], progress=lambda d, n: calls.append((d, n)))
+    assert calls == [(0, 1), (1, 1)]  # before and after the one failure set
     assert same_output(r.to_json(), run_cli("hover-after-failure", "--airframe", HEX, "--failed", "2,5", "--json"))
     (case,) = r.cases
     np.testing.assert_array_equal(case.failed, [2, 5])  # 1-based, as given
@@ -162,3 +164,30 @@ def test_a_study_repeated_in_one_process_gives_the_same_bytes():
     first = ftmr.design_tilt(a, qmax=0.01, step_deg=1.0).to_json()
     for _ in range(5):
         assert ftmr.design_tilt(a, qmax=0.01, step_deg=1.0).to_json() == first
+
+
+def test_the_gil_is_released_during_a_study():
+    import threading
+    import time
+
+    ticks, stop = [0], threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks[0] += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    try:
+        t0 = time.monotonic()
+        before = ticks[0]
+        ftmr.verify_envelope(QUAD, 4, phi0_range_deg=(-40, 40), theta0_range_deg=(-40, 40), step_deg=10,
+                             controller="PD", setup="paper")
+        elapsed, during = time.monotonic() - t0, ticks[0] - before
+    finally:
+        stop.set()
+        t.join()
+    # The other thread ran while the sweep (81 cells, > 0.1 s) held no GIL: at 1 ms sleeps it
+    # ticks hundreds of times per second; with the GIL held it would tick only at progress calls.
+    assert elapsed > 0.1 and during > 0.2 * elapsed / 0.002, (elapsed, during)
