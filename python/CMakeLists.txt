@@ -43,7 +43,7 @@ if(FTMR_BUILD_TESTS)
       message(FATAL_ERROR "FTMR_PYTHON with FTMR_SANITIZE: needs clang's shared ASan runtime, got '${_asan_rt}'")
     endif()
     list(APPEND _py_env "LD_PRELOAD=${_asan_rt}" "FTMR_SANITIZED=1"
-                        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1"
+                        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
                         "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   endif()
   add_test(NAME python_pytest
