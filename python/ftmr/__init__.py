@@ -101,7 +101,8 @@ class Record:
 
 class Result(Record):
     """A study's result: the JSON object the CLI prints with ``--json``, as a Record.
-    ``to_json()`` returns that text exactly (same formatter, same bytes)."""
+    ``to_json()`` returns that text exactly (same formatter; the CLI's bytes for the same inputs,
+    but for wall-clock "time_ms" figures where a study reports them)."""
 
     __slots__ = ("_json_text",)
 
@@ -110,7 +111,7 @@ class Result(Record):
         object.__setattr__(self, "_json_text", json_text)
 
     def to_json(self):
-        """The JSON text, byte for byte what the matching CLI prints with --json."""
+        """The JSON text of the library's formatter, as the matching CLI prints it with --json."""
         return self._json_text
 
     def __repr__(self):
@@ -365,7 +366,8 @@ def hover_after_failure(airframe, failed=None, *, max_failures=1, max_rate=50.0,
     spinning_hover (margin_N, body_rate_rad_s [3] in B, yaw_rate_rad_s, tilt_deg, thrusts_N,
     orbit_radius_m, decided_by, ...). Margins are N of rotor thrust, min_i min(F_i - F_lo,
     F_hi - F_i); a missing figure is None with a "<key>_reason". ``to_json()`` equals the CLI's
-    ``hover-after-failure --airframe FILE [--failed 2,5] --json`` for the same inputs."""
+    ``hover-after-failure --airframe FILE [--failed 2,5] --json`` for the same inputs, except the
+    solvers' wall-clock "time_ms" figures (measured per run)."""
     return HoverResult(_ftmr.hover_after_failure(_native(airframe), _rotors(failed), int(max_failures),
                                                  float(max_rate), float(max_orbit_radius),
                                                  float(position_error_mm), float(axis_error_deg),
@@ -405,7 +407,8 @@ def optimise_phi_pe(airframe, failed_rotor=4, *, phi0_deg=20.0, phi_pe="optimal"
     progress      None or f(line).
 
     Returns a Result with the CLI's --json fields (angles in deg); ``to_json()`` equals
-    ``optimise-phiPE --airframe FILE --failed-rotor K --json``."""
+    ``optimise-phiPE --airframe FILE --failed-rotor K --json`` except the solvers' wall-clock
+    "time_ms" figures."""
     phi = phi_pe if isinstance(phi_pe, str) else repr(float(phi_pe))
     return Result(_ftmr.optimise_phi_pe(_native(airframe), int(failed_rotor), float(phi0_deg), phi, str(solver),
                                         str(margin), float(distance),
