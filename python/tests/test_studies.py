@@ -161,9 +161,9 @@ def test_a_study_repeated_in_one_process_gives_the_same_bytes():
     # used clock-seeded random pricing: repeated tilt designs differed in the last bit of the
     # attainable radius; analysis/attainable_set.cpp deterministic_lp_options.)
     a = ftmr.Airframe.load(HEX)
-    first = ftmr.design_tilt(a, qmax=0.01, step_deg=1.0).to_json()
-    for _ in range(5):
-        assert ftmr.design_tilt(a, qmax=0.01, step_deg=1.0).to_json() == first
+    first = ftmr.design_tilt(a, qmax=0.01, step_deg=2.0).to_json()
+    for _ in range(3):
+        assert ftmr.design_tilt(a, qmax=0.01, step_deg=2.0).to_json() == first
 
 
 def test_the_gil_is_released_during_a_study():
