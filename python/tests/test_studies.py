@@ -182,12 +182,13 @@ def test_the_gil_is_released_during_a_study():
     try:
         t0 = time.monotonic()
         before = ticks[0]
-        ftmr.verify_envelope(QUAD, 4, phi0_range_deg=(-40, 40), theta0_range_deg=(-40, 40), step_deg=10,
+        ftmr.verify_envelope(QUAD, 4, phi0_range_deg=(-40, 40), theta0_range_deg=(-40, 40), step_deg=5,
                              controller="PD", setup="paper")
         elapsed, during = time.monotonic() - t0, ticks[0] - before
     finally:
         stop.set()
         t.join()
-    # The other thread ran while the sweep (81 cells, > 0.1 s) held no GIL: at 1 ms sleeps it
-    # ticks hundreds of times per second; with the GIL held it would tick only at progress calls.
-    assert elapsed > 0.1 and during > 0.2 * elapsed / 0.002, (elapsed, during)
+    # The other thread ran while the sweep (289 cells) held no GIL: sleeping 1 ms per tick it
+    # ticks up to ~1000 times a second; with the GIL held through the call it could not run at all
+    # (the progress hook re-takes a GIL it would already hold, so no switch happens there).
+    assert during >= max(5, 100 * elapsed), (elapsed, during)
