@@ -212,6 +212,14 @@ AttainableSetReport attainable_torque_set(const TorqueMap& A, const RotorVec& a,
   };
   std::vector<Tri> tris;
   tris.reserve(mesh.number_of_faces());
+  // The hull's face order and each face's first vertex follow CGAL's internal containers, whose
+  // order can depend on heap addresses (a long-lived process such as a Python session got other
+  // orders than a fresh CLI). So each triangle starts at its lexicographically smallest vertex
+  // (orientation kept) and ties of area are broken by the vertices: the planes below, hence the
+  // radius, are then the same bits whatever that order.
+  const auto lex_less = [](const Vec3& a, const Vec3& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  };
   for (Mesh::Face_index f : mesh.faces()) {
     Tri t;
     int k = 0;
@@ -219,13 +227,20 @@ AttainableSetReport attainable_torque_set(const TorqueMap& A, const RotorVec& a,
       if (k < 3) t.p[k] = to_vec(mesh.point(vi));
       ++k;
     }
+    const int first = lex_less(t.p[1], t.p[0]) ? (lex_less(t.p[2], t.p[1]) ? 2 : 1) : (lex_less(t.p[2], t.p[0]) ? 2 : 0);
+    std::rotate(t.p, t.p + first, t.p + 3);
     const Vec3 cr = (t.p[1] - t.p[0]).cross(t.p[2] - t.p[0]);
     t.area2 = cr.norm();
     t.n = t.area2 > 0.0 ? Vec3(cr / t.area2) : Vec3::Zero();
     t.f = f;
     tris.push_back(t);
   }
-  std::sort(tris.begin(), tris.end(), [](const Tri& x, const Tri& y) { return x.area2 > y.area2; });
+  std::sort(tris.begin(), tris.end(), [&lex_less](const Tri& x, const Tri& y) {
+    if (x.area2 != y.area2) return x.area2 > y.area2;
+    for (int k = 0; k < 3; ++k)
+      if (x.p[k] != y.p[k]) return lex_less(x.p[k], y.p[k]);
+    return false;
+  });
 
   // Merge coplanar triangles: a triangle joins a plane if its normal agrees and its vertices lie
   // on the plane within the tolerance.
