@@ -157,9 +157,9 @@ def test_result_objects():
 
 
 def test_a_study_repeated_in_one_process_gives_the_same_bytes():
-    # A session calls the library many times; nothing may depend on earlier calls. (CGAL's LP
-    # used clock-seeded random pricing: repeated tilt designs differed in the last bit of the
-    # attainable radius; analysis/attainable_set.cpp deterministic_lp_options.)
+    # A session calls the library many times; nothing may depend on earlier calls or on heap
+    # addresses. (The attainable-set planes followed CGAL's face order: repeated tilt designs
+    # differed in the last bit of the attainable radius; analysis/attainable_set.cpp.)
     a = ftmr.Airframe.load(HEX)
     first = ftmr.design_tilt(a, qmax=0.01, step_deg=2.0).to_json()
     for _ in range(3):
