@@ -9,34 +9,21 @@
 #include <stdexcept>
 
 #include "ftmr/core/airframe_io.hpp"
+#include "ftmr/core/numerics.hpp"
 #include "ftmr/core/effectiveness.hpp"
 #include "ftmr/core/validation.hpp"
 
 namespace ftmr {
 namespace {
 
+using numerics::binomial;
+using numerics::next_combination;
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(6);
   s << v;
   return s.str();
-}
-
-/// Advances `idx` (k sorted indices in [0, n)) to the next k-combination; false after the last.
-bool next_combination(std::vector<int>& idx, int n) {
-  const int k = static_cast<int>(idx.size());
-  int i = k - 1;
-  while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
-  if (i < 0) return false;
-  ++idx[static_cast<size_t>(i)];
-  for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
-  return true;
-}
-
-double binomial(int n, int k) {
-  double r = 1;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
 }
 
 }  // namespace

@@ -8,28 +8,16 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ftmr/core/numerics.hpp"
 #include "ftmr/core/effectiveness.hpp"
 
 namespace ftmr::equilibrium {
 namespace {
 
-double binomial(int n, int k) {
-  if (k < 0 || k > n) return 0;
-  double r = 1;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
+using numerics::binomial;
+using numerics::next_combination;
 
-/// Advances `idx` (k sorted indices in [0, n)) to the next k-combination; false after the last.
-bool next_combination(std::vector<int>& idx, int n) {
-  const int k = static_cast<int>(idx.size());
-  int i = k - 1;
-  while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
-  if (i < 0) return false;
-  ++idx[static_cast<size_t>(i)];
-  for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
-  return true;
-}
+
 
 /// Numerical rank with the relative threshold used throughout this file.
 constexpr double kRankTol = 1e-10;

@@ -7,10 +7,14 @@
 #include <cmath>
 #include <limits>
 
+#include "ftmr/core/numerics.hpp"
 #include "search_detail.hpp"
 
 namespace ftmr::equilibrium::detail {
 namespace {
+
+using numerics::binomial;
+using numerics::next_combination;
 
 constexpr double kRankTol = 1e-10;     // as hover_model.cpp
 constexpr double kResidualTol = 1e-10; // max_margin_lp's default tolerance
@@ -19,22 +23,7 @@ constexpr int kMaxBasis = kMaxRotors + 1;  // k + 1 <= h + 1
 
 using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBasis, kMaxBasis>;
 
-double binomial(int n, int k) {
-  if (k < 0 || k > n) return 0;
-  double r = 1;
-  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-  return r;
-}
 
-bool next_combination(std::vector<int>& idx, int n) {
-  const int k = static_cast<int>(idx.size());
-  int i = k - 1;
-  while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
-  if (i < 0) return false;
-  ++idx[static_cast<size_t>(i)];
-  for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
-  return true;
-}
 
 Eigen::MatrixXd equality_rows(const HoverModel& m, const Vec3& n) {
   Eigen::MatrixXd E(4, m.m());

@@ -21,18 +21,11 @@
 namespace ftmr::equilibrium {
 namespace {
 
+using numerics::next_combination;
+
 constexpr double kRankTol = 1e-10;
 constexpr double kMaxAxisError = 0.17453292519943295;  // 10 deg
 
-bool next_combination(std::vector<int>& idx, int n) {
-  const int k = static_cast<int>(idx.size());
-  int i = k - 1;
-  while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
-  if (i < 0) return false;
-  ++idx[static_cast<size_t>(i)];
-  for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
-  return true;
-}
 
 /// max s subject to E F = d and C F + gamma s <= b (every row), by vertex enumeration in the
 /// kernel coordinates F = F0 + N z (as max_margin_lp, hover_model.hpp). Empty if infeasible or the

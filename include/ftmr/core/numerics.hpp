@@ -1,14 +1,37 @@
 #pragma once
 // Shared 1-D numerics: bisection on a predicate, scan-then-bisect for the first change of a
-// predicate on a grid, golden-section search. Header-only templates (no std::function, no
+// predicate on a grid, golden-section search; and the k-subsets of n rotors (binomial,
+// next_combination) that the failure-set and vertex enumerations walk. Header-only templates (no std::function, no
 // allocation, no exceptions of their own), so the planner's noexcept real-time code uses them too.
 //
 // The NLP-based 1-D max-min (Ipopt / NLopt) is ftmr::optim::maximise_min (optim/maxmin_1d.hpp);
 // the routines here are the derivative-free building blocks around it.
 
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 namespace ftmr::numerics {
+
+/// C(n, k) as a double (0 outside 0 <= k <= n): the count of k-subsets, for work limits.
+inline double binomial(int n, int k) noexcept {
+  if (k < 0 || k > n) return 0;
+  double r = 1;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
+/// Advances `idx` (k sorted indices in [0, n)) to the next k-combination in lexicographic
+/// order; false after the last (idx is then unchanged).
+inline bool next_combination(std::vector<int>& idx, int n) noexcept {
+  const int k = static_cast<int>(idx.size());
+  int i = k - 1;
+  while (i >= 0 && idx[static_cast<size_t>(i)] == n - k + i) --i;
+  if (i < 0) return false;
+  ++idx[static_cast<size_t>(i)];
+  for (int j = i + 1; j < k; ++j) idx[static_cast<size_t>(j)] = idx[static_cast<size_t>(j - 1)] + 1;
+  return true;
+}
 
 /// A bracket of a change of a boolean predicate: pred(keep) == the value it had at the start of the
 /// bisection, pred(flip) is the other value; |flip - keep| <= the requested tolerance (or the
