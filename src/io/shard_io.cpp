@@ -81,7 +81,7 @@ ShardFile read_shard_stream(std::istream& in, const fs::path& file) {
   auto parse = [&](const std::string& text) {
     try {
       return json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // parse_error, and out_of_range 406 (a number that overflows a double)
       throw BadInput(where + ": expected one JSON object per line (" + e.what() + ")");
     }
   };
